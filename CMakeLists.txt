@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(colmap_pointmvsnet LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Torch headers are slow to compile (15-25 s a file): ccache makes rebuilds cheap.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(GTest REQUIRED)
+find_package(Torch REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+include(GoogleTest)
+
+# Directory with repository data that tests and demos read (textures list, small fixtures).
+set(PROJECT_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Adds a GoogleTest executable for one library: mvs_add_test(name SOURCES ... LIBS ...)
+function(mvs_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE MVS_SOURCE_ROOT="${PROJECT_SOURCE_ROOT}"
+                                             MVS_BINARY_ROOT="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+# Libraries, bottom-up: formats, then geometry users, then the network, then the executable.
+add_subdirectory(colmap_plugin)
+add_subdirectory(view_selection)
+add_subdirectory(fusion_bridge)
+add_subdirectory(evaluation)
+add_subdirectory(pointmvsnet/synthetic)
+add_subdirectory(pointmvsnet)
+add_subdirectory(colmap_plugin/commands)
+add_subdirectory(tests)
