@@ -39,11 +39,10 @@ function(mvs_add_test name)
 endfunction()
 
 # Libraries, bottom-up: formats, then geometry users, then the network, then the executable.
-add_subdirectory(colmap_plugin)
-add_subdirectory(view_selection)
-add_subdirectory(fusion_bridge)
-add_subdirectory(evaluation)
-add_subdirectory(pointmvsnet/synthetic)
-add_subdirectory(pointmvsnet)
-add_subdirectory(colmap_plugin/commands)
-add_subdirectory(tests)
+# MVS_FOLDERS restricts a build to some folders (partial builds while developing one library).
+set(MVS_ALL_FOLDERS colmap_plugin view_selection fusion_bridge evaluation pointmvsnet/synthetic pointmvsnet
+    colmap_plugin/commands tests)
+set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order")
+foreach(folder ${MVS_FOLDERS})
+  add_subdirectory(${folder})
+endforeach()

@@ -1,0 +1,580 @@
+#include "colmap_plugin/sparse_model.h"
+
+#include "colmap_plugin/workspace.h"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ModelInfo {
+  CameraModel model;
+  const char* name;
+  int num_params;
+};
+
+constexpr ModelInfo kModels[] = {
+    {CameraModel::kSimplePinhole, "SIMPLE_PINHOLE", 3},
+    {CameraModel::kPinhole, "PINHOLE", 4},
+    {CameraModel::kSimpleRadial, "SIMPLE_RADIAL", 4},
+    {CameraModel::kRadial, "RADIAL", 5},
+    {CameraModel::kOpenCV, "OPENCV", 8},
+    {CameraModel::kOpenCVFisheye, "OPENCV_FISHEYE", 8},
+    {CameraModel::kFullOpenCV, "FULL_OPENCV", 12},
+    {CameraModel::kFOV, "FOV", 5},
+    {CameraModel::kSimpleRadialFisheye, "SIMPLE_RADIAL_FISHEYE", 4},
+    {CameraModel::kRadialFisheye, "RADIAL_FISHEYE", 5},
+    {CameraModel::kThinPrismFisheye, "THIN_PRISM_FISHEYE", 12},
+};
+
+const ModelInfo& Info(CameraModel model) {
+  for (const auto& info : kModels) {
+    if (info.model == model) return info;
+  }
+  throw std::runtime_error("unknown camera model id " + std::to_string(static_cast<int>(model)));
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error(path + ": " + what);
+}
+
+// Sequential little-endian reader over a whole file in memory, failing with the file name and offset.
+class BinaryReader {
+ public:
+  explicit BinaryReader(const std::string& path) : path_(path) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) Fail(path, "cannot open file");
+    bytes_.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
+
+  template <typename T>
+  T Read() {
+    Need(sizeof(T));
+    T value;
+    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
+    offset_ += sizeof(T);
+    return value;
+  }
+
+  std::string ReadNullTerminated() {
+    const size_t end = bytes_.find('\0', offset_);
+    if (end == std::string::npos) Fail(path_, "truncated file (unterminated image name at byte " +
+                                                  std::to_string(offset_) + ")");
+    std::string value = bytes_.substr(offset_, end - offset_);
+    offset_ = end + 1;
+    return value;
+  }
+
+  // Guards against a corrupt count making us allocate terabytes: each element needs >= min_bytes.
+  uint64_t ReadCount(size_t min_bytes_each, const char* what) {
+    const uint64_t count = Read<uint64_t>();
+    if (min_bytes_each > 0 && count > Remaining() / min_bytes_each) {
+      Fail(path_, "truncated or corrupt file: " + std::string(what) + " count " + std::to_string(count) +
+                      " does not fit in the remaining " + std::to_string(Remaining()) + " bytes");
+    }
+    return count;
+  }
+
+  void ExpectEnd() const {
+    if (offset_ != bytes_.size()) {
+      Fail(path_, "corrupt file: " + std::to_string(bytes_.size() - offset_) +
+                      " unexpected bytes after the last record");
+    }
+  }
+
+  size_t Remaining() const { return bytes_.size() - offset_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  void Need(size_t n) const {
+    if (offset_ + n > bytes_.size()) {
+      Fail(path_, "truncated file (needed " + std::to_string(n) + " bytes at byte " + std::to_string(offset_) +
+                      " of " + std::to_string(bytes_.size()) + ")");
+    }
+  }
+
+  std::string path_;
+  std::string bytes_;
+  size_t offset_ = 0;
+};
+
+class BinaryWriter {
+ public:
+  template <typename T>
+  void Write(const T& value) {
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void WriteString(const std::string& value) { bytes_.append(value.c_str(), value.size() + 1); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+void CheckFinite(double value, const std::string& path, const std::string& what) {
+  if (!std::isfinite(value)) Fail(path, "non-finite " + what);
+}
+
+Camera ValidatedCamera(Camera camera, const std::string& path) {
+  const int expected = CameraModelNumParams(camera.model);
+  if (static_cast<int>(camera.params.size()) != expected) {
+    Fail(path, "camera " + std::to_string(camera.camera_id) + " (" + CameraModelName(camera.model) + ") has " +
+                   std::to_string(camera.params.size()) + " parameters, expected " + std::to_string(expected));
+  }
+  if (camera.width == 0 || camera.height == 0 || camera.width > 1000000 || camera.height > 1000000) {
+    Fail(path, "camera " + std::to_string(camera.camera_id) + " has an invalid size " +
+                   std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  }
+  for (double p : camera.params) CheckFinite(p, path, "camera parameter");
+  return camera;
+}
+
+// --- binary -------------------------------------------------------------------------------------------
+
+std::map<uint32_t, Camera> ReadCamerasBinary(const std::string& path) {
+  BinaryReader reader(path);
+  std::map<uint32_t, Camera> cameras;
+  const uint64_t count = reader.ReadCount(4 + 4 + 8 + 8, "camera");
+  for (uint64_t i = 0; i < count; ++i) {
+    Camera camera;
+    camera.camera_id = reader.Read<uint32_t>();
+    const int model_id = reader.Read<int32_t>();
+    try {
+      camera.model = CameraModelFromId(model_id);
+    } catch (const std::exception&) {
+      Fail(path, "camera " + std::to_string(camera.camera_id) + " has unknown model id " + std::to_string(model_id));
+    }
+    camera.width = reader.Read<uint64_t>();
+    camera.height = reader.Read<uint64_t>();
+    camera.params.resize(CameraModelNumParams(camera.model));
+    for (double& p : camera.params) p = reader.Read<double>();
+    if (!cameras.emplace(camera.camera_id, ValidatedCamera(camera, path)).second) {
+      Fail(path, "duplicate camera id " + std::to_string(camera.camera_id));
+    }
+  }
+  reader.ExpectEnd();
+  return cameras;
+}
+
+std::map<uint32_t, Image> ReadImagesBinary(const std::string& path) {
+  BinaryReader reader(path);
+  std::map<uint32_t, Image> images;
+  const uint64_t count = reader.ReadCount(4 + 7 * 8 + 4 + 1 + 8, "image");
+  for (uint64_t i = 0; i < count; ++i) {
+    Image image;
+    image.image_id = reader.Read<uint32_t>();
+    for (int k = 0; k < 4; ++k) image.qvec[k] = reader.Read<double>();
+    for (int k = 0; k < 3; ++k) image.tvec[k] = reader.Read<double>();
+    image.camera_id = reader.Read<uint32_t>();
+    image.name = reader.ReadNullTerminated();
+    const uint64_t num_points = reader.ReadCount(24, "point2D");
+    image.points2D.resize(num_points);
+    image.point3D_ids.resize(num_points);
+    for (uint64_t p = 0; p < num_points; ++p) {
+      image.points2D[p].x() = reader.Read<double>();
+      image.points2D[p].y() = reader.Read<double>();
+      const uint64_t id = reader.Read<uint64_t>();
+      image.point3D_ids[p] = id == std::numeric_limits<uint64_t>::max() ? kInvalidPoint3DId
+                                                                        : static_cast<int64_t>(id);
+    }
+    for (int k = 0; k < 4; ++k) CheckFinite(image.qvec[k], path, "quaternion of image " + image.name);
+    for (int k = 0; k < 3; ++k) CheckFinite(image.tvec[k], path, "translation of image " + image.name);
+    if (!images.emplace(image.image_id, std::move(image)).second) {
+      Fail(path, "duplicate image id " + std::to_string(image.image_id));
+    }
+  }
+  reader.ExpectEnd();
+  return images;
+}
+
+std::map<uint64_t, Point3D> ReadPoints3DBinary(const std::string& path) {
+  BinaryReader reader(path);
+  std::map<uint64_t, Point3D> points;
+  const uint64_t count = reader.ReadCount(8 + 24 + 3 + 8 + 8, "point3D");
+  for (uint64_t i = 0; i < count; ++i) {
+    Point3D point;
+    point.point3D_id = reader.Read<uint64_t>();
+    for (int k = 0; k < 3; ++k) point.xyz[k] = reader.Read<double>();
+    for (int k = 0; k < 3; ++k) point.rgb[k] = reader.Read<uint8_t>();
+    point.error = reader.Read<double>();
+    const uint64_t track_length = reader.ReadCount(8, "track element");
+    point.track.resize(track_length);
+    for (auto& element : point.track) {
+      element.image_id = reader.Read<uint32_t>();
+      element.point2D_idx = reader.Read<uint32_t>();
+    }
+    for (int k = 0; k < 3; ++k) CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
+    if (!points.emplace(point.point3D_id, std::move(point)).second) {
+      Fail(path, "duplicate point3D id " + std::to_string(point.point3D_id));
+    }
+  }
+  reader.ExpectEnd();
+  return points;
+}
+
+// --- text ---------------------------------------------------------------------------------------------
+
+// Yields the non-comment, non-empty lines of a text model file with their line numbers.
+class TextLines {
+ public:
+  explicit TextLines(const std::string& path) : path_(path), file_(path) {
+    if (!file_) Fail(path, "cannot open file");
+  }
+  // `keep_empty` returns empty lines too (the POINTS2D line of an image may be empty).
+  bool Next(std::string* line, bool keep_empty = false) {
+    while (std::getline(file_, *line)) {
+      ++line_number_;
+      if (!line->empty() && line->back() == '\r') line->pop_back();
+      if (keep_empty) return true;
+      const size_t first = line->find_first_not_of(" \t");
+      if (first == std::string::npos || (*line)[first] == '#') continue;
+      return true;
+    }
+    return false;
+  }
+  [[noreturn]] void FailLine(const std::string& what) const {
+    Fail(path_, "line " + std::to_string(line_number_) + ": " + what);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream file_;
+  int line_number_ = 0;
+};
+
+template <typename T>
+T ParseField(std::istringstream& stream, const TextLines& lines, const char* what) {
+  T value;
+  if (!(stream >> value)) lines.FailLine(std::string("malformed or missing ") + what);
+  return value;
+}
+
+void ExpectNoTrailing(std::istringstream& stream, const TextLines& lines) {
+  std::string rest;
+  if (stream >> rest) lines.FailLine("unexpected trailing field '" + rest + "'");
+}
+
+std::map<uint32_t, Camera> ReadCamerasText(const std::string& path) {
+  TextLines lines(path);
+  std::map<uint32_t, Camera> cameras;
+  std::string line;
+  while (lines.Next(&line)) {
+    std::istringstream stream(line);
+    Camera camera;
+    camera.camera_id = ParseField<uint32_t>(stream, lines, "CAMERA_ID");
+    const std::string model = ParseField<std::string>(stream, lines, "MODEL");
+    try {
+      camera.model = CameraModelFromName(model);
+    } catch (const std::exception&) {
+      lines.FailLine("unknown camera model '" + model + "'");
+    }
+    camera.width = ParseField<uint64_t>(stream, lines, "WIDTH");
+    camera.height = ParseField<uint64_t>(stream, lines, "HEIGHT");
+    camera.params.resize(CameraModelNumParams(camera.model));
+    for (double& p : camera.params) p = ParseField<double>(stream, lines, "camera parameter");
+    ExpectNoTrailing(stream, lines);
+    if (!cameras.emplace(camera.camera_id, ValidatedCamera(camera, path)).second) {
+      lines.FailLine("duplicate camera id " + std::to_string(camera.camera_id));
+    }
+  }
+  return cameras;
+}
+
+std::map<uint32_t, Image> ReadImagesText(const std::string& path) {
+  TextLines lines(path);
+  std::map<uint32_t, Image> images;
+  std::string line;
+  while (lines.Next(&line)) {
+    std::istringstream stream(line);
+    Image image;
+    image.image_id = ParseField<uint32_t>(stream, lines, "IMAGE_ID");
+    for (int k = 0; k < 4; ++k) image.qvec[k] = ParseField<double>(stream, lines, "quaternion");
+    for (int k = 0; k < 3; ++k) image.tvec[k] = ParseField<double>(stream, lines, "translation");
+    image.camera_id = ParseField<uint32_t>(stream, lines, "CAMERA_ID");
+    std::getline(stream >> std::ws, image.name);
+    while (!image.name.empty() && (image.name.back() == ' ' || image.name.back() == '\t')) image.name.pop_back();
+    if (image.name.empty()) lines.FailLine("missing image NAME");
+    for (int k = 0; k < 4; ++k) CheckFinite(image.qvec[k], path, "quaternion of image " + image.name);
+    for (int k = 0; k < 3; ++k) CheckFinite(image.tvec[k], path, "translation of image " + image.name);
+    // The next line holds POINTS2D as (X, Y, POINT3D_ID) triples, possibly empty.
+    if (!lines.Next(&line, /*keep_empty=*/true)) lines.FailLine("missing POINTS2D line of image " + image.name);
+    std::istringstream points(line);
+    double x, y;
+    int64_t id;
+    while (points >> x) {
+      if (!(points >> y >> id)) lines.FailLine("malformed POINTS2D triple of image " + image.name);
+      image.points2D.emplace_back(x, y);
+      image.point3D_ids.push_back(id < 0 ? kInvalidPoint3DId : id);
+    }
+    if (!points.eof()) lines.FailLine("malformed POINTS2D line of image " + image.name);
+    const uint32_t image_id = image.image_id;
+    if (!images.emplace(image_id, std::move(image)).second) {
+      lines.FailLine("duplicate image id " + std::to_string(image_id));
+    }
+  }
+  return images;
+}
+
+std::map<uint64_t, Point3D> ReadPoints3DText(const std::string& path) {
+  TextLines lines(path);
+  std::map<uint64_t, Point3D> points;
+  std::string line;
+  while (lines.Next(&line)) {
+    std::istringstream stream(line);
+    Point3D point;
+    point.point3D_id = ParseField<uint64_t>(stream, lines, "POINT3D_ID");
+    for (int k = 0; k < 3; ++k) point.xyz[k] = ParseField<double>(stream, lines, "coordinate");
+    for (int k = 0; k < 3; ++k) {
+      const int c = ParseField<int>(stream, lines, "colour");
+      if (c < 0 || c > 255) lines.FailLine("colour out of range");
+      point.rgb[k] = static_cast<uint8_t>(c);
+    }
+    point.error = ParseField<double>(stream, lines, "ERROR");
+    uint32_t image_id;
+    while (stream >> image_id) {
+      TrackElement element;
+      element.image_id = image_id;
+      element.point2D_idx = ParseField<uint32_t>(stream, lines, "POINT2D_IDX");
+      point.track.push_back(element);
+    }
+    if (!stream.eof()) lines.FailLine("malformed TRACK");
+    for (int k = 0; k < 3; ++k) CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
+    const uint64_t point_id = point.point3D_id;
+    if (!points.emplace(point_id, std::move(point)).second) {
+      lines.FailLine("duplicate point3D id " + std::to_string(point_id));
+    }
+  }
+  return points;
+}
+
+std::string FormatDouble(double value) {
+  std::ostringstream stream;
+  stream.precision(17);
+  stream << value;
+  return stream.str();
+}
+
+void RequireFolder(const std::string& dir) {
+  if (!fs::is_directory(dir)) {
+    throw std::runtime_error(dir + ": sparse model folder does not exist");
+  }
+}
+
+}  // namespace
+
+std::string CameraModelName(CameraModel model) { return Info(model).name; }
+
+CameraModel CameraModelFromName(const std::string& name) {
+  for (const auto& info : kModels) {
+    if (name == info.name) return info.model;
+  }
+  throw std::runtime_error("unknown camera model '" + name + "'");
+}
+
+CameraModel CameraModelFromId(int id) { return Info(static_cast<CameraModel>(id)).model; }
+
+int CameraModelNumParams(CameraModel model) { return Info(model).num_params; }
+
+bool Camera::IsPinhole() const { return model == CameraModel::kPinhole || model == CameraModel::kSimplePinhole; }
+
+Eigen::Matrix3d Camera::K() const {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  if (model == CameraModel::kSimplePinhole) {
+    K(0, 0) = K(1, 1) = params.at(0);
+    K(0, 2) = params.at(1);
+    K(1, 2) = params.at(2);
+  } else if (model == CameraModel::kPinhole) {
+    K(0, 0) = params.at(0);
+    K(1, 1) = params.at(1);
+    K(0, 2) = params.at(2);
+    K(1, 2) = params.at(3);
+  } else {
+    throw std::runtime_error("camera " + std::to_string(camera_id) + " uses the " + CameraModelName(model) +
+                             " model; dense stereo needs undistorted PINHOLE or SIMPLE_PINHOLE cameras: "
+                             "run `colmap image_undistorter` first");
+  }
+  return K;
+}
+
+Eigen::Matrix3d Image::R() const {
+  return Eigen::Quaterniond(qvec[0], qvec[1], qvec[2], qvec[3]).normalized().toRotationMatrix();
+}
+
+Eigen::Vector3d Image::ProjectionCenter() const { return -R().transpose() * tvec; }
+
+void Image::SetPose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
+  Eigen::Quaterniond q(rotation);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;  // COLMAP writes qw >= 0
+  qvec = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  tvec = translation;
+}
+
+void SparseModel::CheckConsistency(const std::string& source) const {
+  for (const auto& [id, image] : images) {
+    if (!cameras.count(image.camera_id)) {
+      throw std::runtime_error(source + ": image " + image.name + " refers to missing camera " +
+                               std::to_string(image.camera_id));
+    }
+    for (int64_t point_id : image.point3D_ids) {
+      if (point_id != kInvalidPoint3DId && !points3D.count(static_cast<uint64_t>(point_id))) {
+        throw std::runtime_error(source + ": image " + image.name + " refers to missing point3D " +
+                                 std::to_string(point_id));
+      }
+    }
+  }
+  for (const auto& [id, point] : points3D) {
+    for (const auto& element : point.track) {
+      const auto image = images.find(element.image_id);
+      if (image == images.end()) {
+        throw std::runtime_error(source + ": point3D " + std::to_string(id) + " refers to missing image " +
+                                 std::to_string(element.image_id));
+      }
+      if (element.point2D_idx >= image->second.points2D.size()) {
+        throw std::runtime_error(source + ": point3D " + std::to_string(id) + " refers to point2D " +
+                                 std::to_string(element.point2D_idx) + " of image " + image->second.name +
+                                 ", which has only " + std::to_string(image->second.points2D.size()));
+      }
+    }
+  }
+}
+
+SparseModel ReadSparseModelBinary(const std::string& dir) {
+  RequireFolder(dir);
+  SparseModel model;
+  model.cameras = ReadCamerasBinary((fs::path(dir) / "cameras.bin").string());
+  model.images = ReadImagesBinary((fs::path(dir) / "images.bin").string());
+  model.points3D = ReadPoints3DBinary((fs::path(dir) / "points3D.bin").string());
+  model.CheckConsistency(dir);
+  return model;
+}
+
+SparseModel ReadSparseModelText(const std::string& dir) {
+  RequireFolder(dir);
+  SparseModel model;
+  model.cameras = ReadCamerasText((fs::path(dir) / "cameras.txt").string());
+  model.images = ReadImagesText((fs::path(dir) / "images.txt").string());
+  model.points3D = ReadPoints3DText((fs::path(dir) / "points3D.txt").string());
+  model.CheckConsistency(dir);
+  return model;
+}
+
+SparseModel ReadSparseModel(const std::string& dir) {
+  RequireFolder(dir);
+  const fs::path root(dir);
+  // COLMAP prefers the binary files when both exist.
+  if (fs::exists(root / "cameras.bin") || fs::exists(root / "images.bin") || fs::exists(root / "points3D.bin")) {
+    return ReadSparseModelBinary(dir);
+  }
+  if (fs::exists(root / "cameras.txt") || fs::exists(root / "images.txt") || fs::exists(root / "points3D.txt")) {
+    return ReadSparseModelText(dir);
+  }
+  throw std::runtime_error(dir + ": no sparse model (neither cameras.bin nor cameras.txt)");
+}
+
+void WriteSparseModelBinary(const SparseModel& model, const std::string& dir) {
+  fs::create_directories(dir);
+  BinaryWriter cameras;
+  cameras.Write<uint64_t>(model.cameras.size());
+  for (const auto& [id, camera] : model.cameras) {
+    cameras.Write<uint32_t>(camera.camera_id);
+    cameras.Write<int32_t>(static_cast<int32_t>(camera.model));
+    cameras.Write<uint64_t>(camera.width);
+    cameras.Write<uint64_t>(camera.height);
+    for (double p : camera.params) cameras.Write<double>(p);
+  }
+  BinaryWriter images;
+  images.Write<uint64_t>(model.images.size());
+  for (const auto& [id, image] : model.images) {
+    images.Write<uint32_t>(image.image_id);
+    for (int k = 0; k < 4; ++k) images.Write<double>(image.qvec[k]);
+    for (int k = 0; k < 3; ++k) images.Write<double>(image.tvec[k]);
+    images.Write<uint32_t>(image.camera_id);
+    images.WriteString(image.name);
+    images.Write<uint64_t>(image.points2D.size());
+    for (size_t p = 0; p < image.points2D.size(); ++p) {
+      images.Write<double>(image.points2D[p].x());
+      images.Write<double>(image.points2D[p].y());
+      const int64_t point_id = image.point3D_ids.at(p);
+      images.Write<uint64_t>(point_id == kInvalidPoint3DId ? std::numeric_limits<uint64_t>::max()
+                                                           : static_cast<uint64_t>(point_id));
+    }
+  }
+  BinaryWriter points;
+  points.Write<uint64_t>(model.points3D.size());
+  for (const auto& [id, point] : model.points3D) {
+    points.Write<uint64_t>(point.point3D_id);
+    for (int k = 0; k < 3; ++k) points.Write<double>(point.xyz[k]);
+    for (int k = 0; k < 3; ++k) points.Write<uint8_t>(point.rgb[k]);
+    points.Write<double>(point.error);
+    points.Write<uint64_t>(point.track.size());
+    for (const auto& element : point.track) {
+      points.Write<uint32_t>(element.image_id);
+      points.Write<uint32_t>(element.point2D_idx);
+    }
+  }
+  WriteFileAtomically((fs::path(dir) / "cameras.bin").string(), cameras.bytes());
+  WriteFileAtomically((fs::path(dir) / "images.bin").string(), images.bytes());
+  WriteFileAtomically((fs::path(dir) / "points3D.bin").string(), points.bytes());
+}
+
+void WriteSparseModelText(const SparseModel& model, const std::string& dir) {
+  fs::create_directories(dir);
+  std::ostringstream cameras;
+  cameras << "# Camera list with one line of data per camera:\n"
+             "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
+             "# Number of cameras: "
+          << model.cameras.size() << "\n";
+  for (const auto& [id, camera] : model.cameras) {
+    cameras << camera.camera_id << " " << CameraModelName(camera.model) << " " << camera.width << " "
+            << camera.height;
+    for (double p : camera.params) cameras << " " << FormatDouble(p);
+    cameras << "\n";
+  }
+  std::ostringstream images;
+  images << "# Image list with two lines of data per image:\n"
+            "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+            "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
+            "# Number of images: "
+         << model.images.size() << "\n";
+  for (const auto& [id, image] : model.images) {
+    images << image.image_id;
+    for (int k = 0; k < 4; ++k) images << " " << FormatDouble(image.qvec[k]);
+    for (int k = 0; k < 3; ++k) images << " " << FormatDouble(image.tvec[k]);
+    images << " " << image.camera_id << " " << image.name << "\n";
+    for (size_t p = 0; p < image.points2D.size(); ++p) {
+      if (p > 0) images << " ";
+      images << FormatDouble(image.points2D[p].x()) << " " << FormatDouble(image.points2D[p].y()) << " "
+             << image.point3D_ids.at(p);
+    }
+    images << "\n";
+  }
+  std::ostringstream points;
+  points << "# 3D point list with one line of data per point:\n"
+            "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
+            "# Number of points: "
+         << model.points3D.size() << "\n";
+  for (const auto& [id, point] : model.points3D) {
+    points << point.point3D_id;
+    for (int k = 0; k < 3; ++k) points << " " << FormatDouble(point.xyz[k]);
+    for (int k = 0; k < 3; ++k) points << " " << static_cast<int>(point.rgb[k]);
+    points << " " << FormatDouble(point.error);
+    for (const auto& element : point.track) points << " " << element.image_id << " " << element.point2D_idx;
+    points << "\n";
+  }
+  WriteFileAtomically((fs::path(dir) / "cameras.txt").string(), cameras.str());
+  WriteFileAtomically((fs::path(dir) / "images.txt").string(), images.str());
+  WriteFileAtomically((fs::path(dir) / "points3D.txt").string(), points.str());
+}
+
+}  // namespace mvs

@@ -1,0 +1,273 @@
+#include "colmap_plugin/workspace.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Trim(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const size_t last = text.find_last_not_of(" \t\r\n");
+  return text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> SplitCommaList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    item = Trim(item);
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+// Non-empty, non-comment lines with their 1-based line numbers.
+std::vector<std::pair<int, std::string>> ReadConfigLines(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot open file");
+  std::vector<std::pair<int, std::string>> lines;
+  std::string line;
+  int number = 0;
+  while (std::getline(file, line)) {
+    ++number;
+    line = Trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    lines.emplace_back(number, line);
+  }
+  return lines;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 3, 4> View::P() const {
+  Eigen::Matrix<double, 3, 4> Rt;
+  Rt << R, t;
+  return K * Rt;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& bytes) {
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  // Unique per process and call, so concurrent writers (shards on one folder) never share a temporary.
+  static std::atomic<int> counter{0};
+  const std::string temporary =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error(path + ": cannot write (cannot create " + temporary + ")");
+    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    file.flush();
+    if (!file) {
+      file.close();
+      std::remove(temporary.c_str());
+      throw std::runtime_error(path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code error;
+  fs::rename(temporary, target, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot rename the temporary file into place: " + error.message());
+  }
+}
+
+std::vector<PatchMatchEntry> ReadPatchMatchConfig(const std::string& path) {
+  const auto lines = ReadConfigLines(path);
+  if (lines.size() % 2 != 0) {
+    throw std::runtime_error(path + ": line " + std::to_string(lines.back().first) +
+                             ": reference image '" + lines.back().second + "' has no source line after it");
+  }
+  std::vector<PatchMatchEntry> entries;
+  for (size_t i = 0; i < lines.size(); i += 2) {
+    PatchMatchEntry entry;
+    entry.reference = lines[i].second;
+    const std::string& sources = lines[i + 1].second;
+    const int line_number = lines[i + 1].first;
+    const std::vector<std::string> items = SplitCommaList(sources);
+    if (items.empty()) {
+      throw std::runtime_error(path + ": line " + std::to_string(line_number) + ": empty source list");
+    }
+    if (items[0] == "__auto__") {
+      entry.kind = PatchMatchEntry::Kind::kAuto;
+      if (items.size() != 2) {
+        throw std::runtime_error(path + ": line " + std::to_string(line_number) +
+                                 ": expected '__auto__, N', got '" + sources + "'");
+      }
+      try {
+        size_t used = 0;
+        entry.auto_count = std::stoi(items[1], &used);
+        if (used != items[1].size() || entry.auto_count <= 0) throw std::invalid_argument("count");
+      } catch (const std::exception&) {
+        throw std::runtime_error(path + ": line " + std::to_string(line_number) +
+                                 ": '__auto__' needs a positive count, got '" + items[1] + "'");
+      }
+    } else if (items[0] == "__all__") {
+      entry.kind = PatchMatchEntry::Kind::kAll;
+      if (items.size() != 1) {
+        throw std::runtime_error(path + ": line " + std::to_string(line_number) + ": '__all__' takes no names");
+      }
+    } else {
+      entry.kind = PatchMatchEntry::Kind::kExplicit;
+      entry.source_names = items;
+    }
+    entries.push_back(std::move(entry));
+  }
+  return entries;
+}
+
+void WritePatchMatchConfig(const std::string& path, const std::vector<PatchMatchEntry>& entries) {
+  std::ostringstream out;
+  for (const auto& entry : entries) {
+    out << entry.reference << "\n";
+    switch (entry.kind) {
+      case PatchMatchEntry::Kind::kAuto:
+        out << "__auto__, " << entry.auto_count << "\n";
+        break;
+      case PatchMatchEntry::Kind::kAll:
+        out << "__all__\n";
+        break;
+      case PatchMatchEntry::Kind::kExplicit:
+        for (size_t i = 0; i < entry.source_names.size(); ++i) {
+          out << (i ? ", " : "") << entry.source_names[i];
+        }
+        out << "\n";
+        break;
+    }
+  }
+  WriteFileAtomically(path, out.str());
+}
+
+std::vector<std::string> ReadFusionConfig(const std::string& path) {
+  std::vector<std::string> names;
+  for (const auto& [number, line] : ReadConfigLines(path)) names.push_back(line);
+  return names;
+}
+
+void WriteFusionConfig(const std::string& path, const std::vector<std::string>& names) {
+  std::ostringstream out;
+  for (const auto& name : names) out << name << "\n";
+  WriteFileAtomically(path, out.str());
+}
+
+Workspace::Workspace(const std::string& path, bool check_images) : path_(path) {
+  if (!fs::is_directory(path)) throw std::runtime_error(path + ": workspace folder does not exist");
+  const std::string sparse = (fs::path(path) / "sparse").string();
+  if (!fs::is_directory(sparse)) {
+    throw std::runtime_error(sparse + ": missing sparse/ folder; is this a dense workspace written by "
+                             "`colmap image_undistorter --output_type COLMAP`?");
+  }
+  model_ = ReadSparseModel(sparse);
+  for (const auto& [id, camera] : model_.cameras) {
+    if (!camera.IsPinhole()) {
+      throw std::runtime_error(sparse + ": camera " + std::to_string(id) + " uses the " +
+                               CameraModelName(camera.model) +
+                               " model; dense stereo needs undistorted PINHOLE or SIMPLE_PINHOLE cameras: run "
+                               "`colmap image_undistorter --output_type COLMAP` and use its output folder");
+    }
+  }
+  if (model_.images.empty()) throw std::runtime_error(sparse + ": the sparse model has no registered images");
+  for (const auto& [id, image] : model_.images) {
+    const Camera& camera = model_.cameras.at(image.camera_id);
+    View view;
+    view.image_id = id;
+    view.name = image.name;
+    view.image_path = (fs::path(path) / "images" / image.name).string();
+    view.width = static_cast<int>(camera.width);
+    view.height = static_cast<int>(camera.height);
+    view.K = camera.K();
+    view.R = image.R();
+    view.t = image.tvec;
+    std::set<uint64_t> unique;
+    for (int64_t point_id : image.point3D_ids) {
+      if (point_id != kInvalidPoint3DId) unique.insert(static_cast<uint64_t>(point_id));
+    }
+    view.point3D_ids.assign(unique.begin(), unique.end());
+    if (check_images && !fs::is_regular_file(view.image_path)) {
+      throw std::runtime_error(view.image_path + ": image of the sparse model is missing on disk");
+    }
+    if (!index_by_name_.emplace(view.name, views_.size()).second) {
+      throw std::runtime_error(sparse + ": image name " + view.name + " appears twice");
+    }
+    views_.push_back(std::move(view));
+  }
+}
+
+size_t Workspace::ViewIndex(const std::string& name) const {
+  const auto it = index_by_name_.find(name);
+  if (it == index_by_name_.end()) {
+    throw std::runtime_error(path_ + ": no image named '" + name + "' in the sparse model");
+  }
+  return it->second;
+}
+
+bool Workspace::HasView(const std::string& name) const { return index_by_name_.count(name) > 0; }
+
+std::string Workspace::StereoPath() const { return (fs::path(path_) / "stereo").string(); }
+
+std::string Workspace::PatchMatchConfigPath() const {
+  return (fs::path(StereoPath()) / "patch-match.cfg").string();
+}
+
+std::string Workspace::FusionConfigPath() const { return (fs::path(StereoPath()) / "fusion.cfg").string(); }
+
+std::string Workspace::DepthMapPath(const std::string& name, const std::string& type) const {
+  return (fs::path(StereoPath()) / "depth_maps" / (name + "." + type + ".bin")).string();
+}
+
+std::string Workspace::NormalMapPath(const std::string& name, const std::string& type) const {
+  return (fs::path(StereoPath()) / "normal_maps" / (name + "." + type + ".bin")).string();
+}
+
+std::string Workspace::ConfidenceMapPath(const std::string& name) const {
+  return (fs::path(StereoPath()) / "confidence_maps" / (name + ".bin")).string();
+}
+
+std::vector<PatchMatchEntry> Workspace::ReadPatchMatchEntries() const {
+  const std::string config = PatchMatchConfigPath();
+  std::vector<PatchMatchEntry> entries;
+  if (!fs::exists(config)) {
+    for (const auto& view : views_) {
+      PatchMatchEntry entry;
+      entry.reference = view.name;
+      entry.kind = PatchMatchEntry::Kind::kAuto;
+      entry.auto_count = 20;
+      entries.push_back(entry);
+    }
+    return entries;
+  }
+  entries = ReadPatchMatchConfig(config);
+  std::set<std::string> seen;
+  for (const auto& entry : entries) {
+    if (!HasView(entry.reference)) {
+      throw std::runtime_error(config + ": reference image '" + entry.reference +
+                               "' is not in the sparse model");
+    }
+    if (!seen.insert(entry.reference).second) {
+      throw std::runtime_error(config + ": reference image '" + entry.reference + "' is listed twice");
+    }
+    for (const auto& source : entry.source_names) {
+      if (!HasView(source)) {
+        throw std::runtime_error(config + ": source image '" + source + "' of reference '" + entry.reference +
+                                 "' is not in the sparse model");
+      }
+      if (source == entry.reference) {
+        throw std::runtime_error(config + ": reference image '" + entry.reference + "' lists itself as a source");
+      }
+    }
+  }
+  return entries;
+}
+
+}  // namespace mvs

@@ -1,0 +1,168 @@
+#include "colmap_plugin/workspace.h"
+
+#include "colmap_plugin/testing/temp_dir.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A minimal dense workspace: 3 PINHOLE views, 2 points, placeholder image files.
+SparseModel MakeWorkspace(const std::string& root) {
+  SparseModel model;
+  Camera camera;
+  camera.camera_id = 1;
+  camera.model = CameraModel::kPinhole;
+  camera.width = 64;
+  camera.height = 48;
+  camera.params = {50, 51, 32, 24};
+  model.cameras[1] = camera;
+  for (uint32_t id = 1; id <= 3; ++id) {
+    Image image;
+    image.image_id = id;
+    image.camera_id = 1;
+    image.name = "view" + std::to_string(id) + ".png";
+    image.SetPose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.1 * id, 0, 0));
+    image.points2D = {{1, 2}, {3, 4}, {5, 6}};
+    image.point3D_ids = {1, 2, 1};  // point 1 observed twice: listed once in the view
+    model.images[id] = image;
+    WriteFileBytes(root + "/images/" + image.name, "not decoded here");
+  }
+  for (uint64_t id = 1; id <= 2; ++id) {
+    Point3D point;
+    point.point3D_id = id;
+    point.xyz = Eigen::Vector3d(0, 0, 2.0 * id);
+    point.track = {{1, 0}, {2, 0}, {3, 1}};
+    model.points3D[id] = point;
+  }
+  WriteSparseModelBinary(model, root + "/sparse");
+  return model;
+}
+
+TEST(Workspace, ViewsCarryGeometryAndPaths) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  ASSERT_EQ(workspace.views().size(), 3u);
+  const View& view = workspace.view(workspace.ViewIndex("view2.png"));
+  EXPECT_EQ(view.width, 64);
+  EXPECT_EQ(view.height, 48);
+  EXPECT_DOUBLE_EQ(view.K(0, 0), 50);
+  EXPECT_DOUBLE_EQ(view.K(1, 1), 51);
+  EXPECT_DOUBLE_EQ(view.K(0, 2), 32);
+  EXPECT_TRUE(view.Center().isApprox(Eigen::Vector3d(0.2, 0, 0)));
+  EXPECT_EQ(view.point3D_ids, (std::vector<uint64_t>{1, 2}));
+  EXPECT_EQ(view.image_path, (fs::path(dir.path()) / "images" / "view2.png").string());
+  // P projects a world point as K (R X + t).
+  const Eigen::Vector3d x = view.P() * Eigen::Vector4d(0.2, 0, 2, 1);
+  EXPECT_NEAR(x.x() / x.z(), 32, 1e-12);
+  EXPECT_EQ(workspace.DepthMapPath("a/b.png", "geometric"),
+            (fs::path(dir.path()) / "stereo/depth_maps/a/b.png.geometric.bin").string());
+  EXPECT_EQ(workspace.ConfidenceMapPath("x.png"), (fs::path(dir.path()) / "stereo/confidence_maps/x.png.bin").string());
+}
+
+TEST(Workspace, ReadsTextModelsToo) {
+  TempDir dir;
+  const SparseModel model = MakeWorkspace(dir.path());
+  fs::remove_all(dir / "sparse");
+  WriteSparseModelText(model, dir / "sparse");
+  EXPECT_EQ(Workspace(dir.path()).views().size(), 3u);
+}
+
+TEST(Workspace, MissingSparseFolder) {
+  TempDir dir;
+  const std::string error = ErrorOf([&] { Workspace workspace(dir.path()); });
+  EXPECT_NE(error.find("missing sparse/ folder"), std::string::npos) << error;
+  EXPECT_NE(ErrorOf([&] { Workspace workspace(dir / "nothing"); }).find("workspace folder does not exist"),
+            std::string::npos);
+}
+
+TEST(Workspace, NonPinholeCameraAsksForUndistortion) {
+  TempDir dir;
+  SparseModel model = MakeWorkspace(dir.path());
+  model.cameras[1].model = CameraModel::kSimpleRadial;
+  model.cameras[1].params = {50, 32, 24, 0.01};
+  WriteSparseModelBinary(model, dir / "sparse");
+  const std::string error = ErrorOf([&] { Workspace workspace(dir.path()); });
+  EXPECT_NE(error.find("SIMPLE_RADIAL"), std::string::npos) << error;
+  EXPECT_NE(error.find("colmap image_undistorter"), std::string::npos) << error;
+}
+
+TEST(Workspace, MissingImageNamesTheFile) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  fs::remove(dir / "images/view3.png");
+  const std::string error = ErrorOf([&] { Workspace workspace(dir.path()); });
+  EXPECT_NE(error.find("view3.png"), std::string::npos) << error;
+  EXPECT_NE(error.find("missing on disk"), std::string::npos) << error;
+  EXPECT_NO_THROW(Workspace(dir.path(), /*check_images=*/false));
+}
+
+TEST(PatchMatchConfig, ParsesAllForms) {
+  TempDir dir;
+  WriteFileBytes(dir / "patch-match.cfg",
+                 "# comment\nview1.png\n__auto__, 5\n\nview2.png\n__all__\nview3.png\nview2.png, view1.png\n");
+  const auto entries = ReadPatchMatchConfig(dir / "patch-match.cfg");
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0].kind, PatchMatchEntry::Kind::kAuto);
+  EXPECT_EQ(entries[0].auto_count, 5);
+  EXPECT_EQ(entries[1].kind, PatchMatchEntry::Kind::kAll);
+  EXPECT_EQ(entries[2].kind, PatchMatchEntry::Kind::kExplicit);
+  EXPECT_EQ(entries[2].source_names, (std::vector<std::string>{"view2.png", "view1.png"}));
+  // Writing and reading back gives the same entries.
+  WritePatchMatchConfig(dir / "copy.cfg", entries);
+  const auto copy = ReadPatchMatchConfig(dir / "copy.cfg");
+  ASSERT_EQ(copy.size(), 3u);
+  EXPECT_EQ(copy[2].source_names, entries[2].source_names);
+  EXPECT_EQ(copy[0].auto_count, 5);
+}
+
+TEST(PatchMatchConfig, MalformedLinesNameFileAndLine) {
+  TempDir dir;
+  WriteFileBytes(dir / "a.cfg", "view1.png\n__auto__, many\n");
+  EXPECT_NE(ErrorOf([&] { ReadPatchMatchConfig(dir / "a.cfg"); }).find("a.cfg: line 2"), std::string::npos);
+  WriteFileBytes(dir / "b.cfg", "view1.png\n__auto__, 3\nview2.png\n");
+  EXPECT_NE(ErrorOf([&] { ReadPatchMatchConfig(dir / "b.cfg"); }).find("line 3: reference image 'view2.png' has no"),
+            std::string::npos);
+}
+
+TEST(PatchMatchConfig, UnknownImagesAreErrors) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  // No file: every view gets COLMAP's default.
+  auto entries = workspace.ReadPatchMatchEntries();
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0].kind, PatchMatchEntry::Kind::kAuto);
+  EXPECT_EQ(entries[0].auto_count, 20);
+
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "view1.png\nview2.png, ghost.png\n");
+  std::string error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
+  EXPECT_NE(error.find("patch-match.cfg"), std::string::npos) << error;
+  EXPECT_NE(error.find("'ghost.png'"), std::string::npos) << error;
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "nope.png\n__auto__, 2\n");
+  error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
+  EXPECT_NE(error.find("reference image 'nope.png' is not in the sparse model"), std::string::npos) << error;
+}
+
+TEST(FusionConfig, RoundTrip) {
+  TempDir dir;
+  WriteFusionConfig(dir / "stereo/fusion.cfg", {"a.png", "sub/b.png"});
+  EXPECT_EQ(ReadFusionConfig(dir / "stereo/fusion.cfg"), (std::vector<std::string>{"a.png", "sub/b.png"}));
+}
+
+}  // namespace
+}  // namespace mvs
