@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what the project needs from Debian 12's apt, and nothing else. Idempotent: exits at once when
+# everything is already there. Run as root (or with sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  colmap                                  # SfM, undistortion and stereo_fusion (the real binary, CPU)
+  libtorch-dev libopenblas0-pthread       # LibTorch 1.13 CPU; OpenBLAS instead of the ATLAS fallback (3x)
+  libopencv-dev libeigen3-dev libceres-dev libboost-program-options-dev libgtest-dev libnanoflann-dev
+  sqlite3                                 # reads COLMAP's database ids in the SfM script
+  python3-skimage opencv-doc              # photographs used as textures by the renderer
+  xvfb                                    # headless display for COLMAP's Qt parts
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "All dependencies are installed."
+  exit 0
+fi
+echo "Installing: ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
