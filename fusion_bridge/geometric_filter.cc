@@ -1,0 +1,311 @@
+#include "fusion_bridge/geometric_filter.h"
+
+#include "view_selection/view_score.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace mvs {
+
+namespace fs = std::filesystem;
+
+void ConsistencyOptions::Check() const {
+  if (!(max_reprojection_error > 0.0)) throw std::runtime_error("geometric filter: max_reprojection_error must be > 0");
+  if (!(max_relative_depth_error > 0.0)) {
+    throw std::runtime_error("geometric filter: max_relative_depth_error must be > 0");
+  }
+  if (min_num_consistent < 0) throw std::runtime_error("geometric filter: min_num_consistent must be >= 0");
+}
+
+void GeometricFilterOptions::Check() const {
+  consistency.Check();
+  photometric.Check();
+  normals.Check();
+  const auto check_type = [](const std::string& type, const char* what) {
+    if (type.empty() || type.find('/') != std::string::npos || type.find('.') != std::string::npos) {
+      throw std::runtime_error(std::string("geometric filter: bad ") + what + " '" + type + "'");
+    }
+  };
+  check_type(input_type, "input_type");
+  check_type(output_type, "output_type");
+  if (input_type == output_type) {
+    throw std::runtime_error("geometric filter: input_type and output_type must differ (both '" + input_type + "')");
+  }
+  if (max_num_source_views == 0 || max_num_source_views < -1) {
+    throw std::runtime_error("geometric filter: max_num_source_views must be -1 (all) or > 0");
+  }
+}
+
+namespace {
+
+// Lets bilinear interpolation mix only depths of one surface; across a depth edge the nearest pixel is used.
+constexpr double kBilinearMaxRelativeSpread = 0.05;
+
+// Source depth at map coordinates (x, y): bilinear when the four neighbours are valid and close, else the
+// nearest pixel. Returns <= 0 when there is none.
+double SampleDepth(const MatFile& depth, double x, double y) {
+  const int w = depth.width();
+  const int h = depth.height();
+  if (!(x > -0.5 && y > -0.5 && x < w - 0.5 && y < h - 0.5)) return 0.0;
+  const int x0 = static_cast<int>(std::floor(x));
+  const int y0 = static_cast<int>(std::floor(y));
+  if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {
+    const double d00 = depth.at(y0, x0), d01 = depth.at(y0, x0 + 1);
+    const double d10 = depth.at(y0 + 1, x0), d11 = depth.at(y0 + 1, x0 + 1);
+    const double lo = std::min({d00, d01, d10, d11});
+    const double hi = std::max({d00, d01, d10, d11});
+    if (lo > 0.0 && hi - lo <= kBilinearMaxRelativeSpread * lo) {
+      const double fx = x - x0, fy = y - y0;
+      return (1 - fy) * ((1 - fx) * d00 + fx * d01) + fy * ((1 - fx) * d10 + fx * d11);
+    }
+  }
+  const int xn = std::clamp(static_cast<int>(std::lround(x)), 0, w - 1);
+  const int yn = std::clamp(static_cast<int>(std::lround(y)), 0, h - 1);
+  return depth.at(yn, xn);
+}
+
+void CheckMap(const CameraDepthMap& map, const char* what) {
+  if (map.depth == nullptr || map.depth->empty() || map.depth->channels() != 1) {
+    throw std::runtime_error(std::string("geometric filter: ") + what + " needs a non-empty 1-channel depth map");
+  }
+  if (map.camera.width != map.depth->width() || map.camera.height != map.depth->height()) {
+    throw std::runtime_error(std::string("geometric filter: ") + what + " camera is " +
+                             std::to_string(map.camera.width) + "x" + std::to_string(map.camera.height) +
+                             " but its depth map is " + std::to_string(map.depth->width()) + "x" +
+                             std::to_string(map.depth->height()));
+  }
+}
+
+size_t CountValid(const MatFile& depth) {
+  return static_cast<size_t>(
+      std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
+}
+
+}  // namespace
+
+std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                      const ConsistencyOptions& options) {
+  options.Check();
+  CheckMap(reference, "reference");
+  for (const CameraDepthMap& source : sources) CheckMap(source, "source");
+  const MatFile& ref_depth = *reference.depth;
+  const int width = ref_depth.width();
+  const int height = ref_depth.height();
+  std::vector<int> counts(static_cast<size_t>(width) * height, 0);
+  const double max_error_sq = options.max_reprojection_error * options.max_reprojection_error;
+
+  for (const CameraDepthMap& source : sources) {
+    // Reference camera frame -> source camera frame, and back.
+    const Eigen::Matrix3d R_rs = source.camera.R * reference.camera.R.transpose();
+    const Eigen::Vector3d t_rs = source.camera.t - R_rs * reference.camera.t;
+    const Eigen::Matrix3d R_sr = R_rs.transpose();
+    const Eigen::Vector3d t_sr = -R_sr * t_rs;
+    const Eigen::Matrix3d ref_K_inv = reference.camera.K.inverse();
+    const Eigen::Matrix3d src_K_inv = source.camera.K.inverse();
+    for (int r = 0; r < height; ++r) {
+      for (int c = 0; c < width; ++c) {
+        const double d = ref_depth.at(r, c);
+        if (!(d > 0.0)) continue;
+        const Eigen::Vector3d in_source = R_rs * (d * (ref_K_inv * Eigen::Vector3d(c, r, 1.0))) + t_rs;
+        if (!(in_source.z() > 0.0)) continue;
+        const Eigen::Vector3d q = source.camera.K * in_source;
+        const double x = q.x() / q.z();
+        const double y = q.y() / q.z();
+        const double d_src = SampleDepth(*source.depth, x, y);
+        if (!(d_src > 0.0)) continue;
+        const Eigen::Vector3d back = R_sr * (d_src * (src_K_inv * Eigen::Vector3d(x, y, 1.0))) + t_sr;
+        if (!(back.z() > 0.0)) continue;
+        const Eigen::Vector3d p = reference.camera.K * back;
+        const double dx = p.x() / p.z() - c;
+        const double dy = p.y() / p.z() - r;
+        if (dx * dx + dy * dy > max_error_sq) continue;
+        if (std::abs(back.z() - d) > options.max_relative_depth_error * d) continue;
+        ++counts[static_cast<size_t>(r) * width + c];
+      }
+    }
+  }
+  return counts;
+}
+
+MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                    const ConsistencyOptions& options, size_t* num_kept) {
+  const std::vector<int> counts = CountConsistentViews(reference, sources, options);
+  MatFile filtered = *reference.depth;
+  size_t kept = 0;
+  for (int r = 0; r < filtered.height(); ++r) {
+    for (int c = 0; c < filtered.width(); ++c) {
+      float& d = filtered.at(r, c);
+      if (!(d > 0.0f)) {
+        d = 0.0f;
+        continue;
+      }
+      if (counts[static_cast<size_t>(r) * filtered.width() + c] < options.min_num_consistent) {
+        d = 0.0f;
+      } else {
+        ++kept;
+      }
+    }
+  }
+  if (num_kept != nullptr) *num_kept = kept;
+  return filtered;
+}
+
+GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  const size_t num_views = workspace.views().size();
+  std::vector<bool> has_depth(num_views, false);
+  for (size_t i = 0; i < num_views; ++i) {
+    has_depth[i] = fs::exists(workspace.DepthMapPath(workspace.view(i).name, options.input_type));
+  }
+
+  std::vector<size_t> references;
+  if (options.image_names.empty()) {
+    for (size_t i = 0; i < num_views; ++i) {
+      if (has_depth[i]) references.push_back(i);
+    }
+    if (references.empty()) {
+      throw std::runtime_error(workspace.path() + ": no " + options.input_type + " depth maps in " +
+                               workspace.StereoPath() + "/depth_maps; run the stereo step first");
+    }
+  } else {
+    for (const std::string& name : options.image_names) {
+      const size_t index = workspace.ViewIndex(name);
+      if (!has_depth[index]) {
+        throw std::runtime_error(workspace.DepthMapPath(name, options.input_type) + ": depth map does not exist");
+      }
+      references.push_back(index);
+    }
+  }
+
+  // Sources from patch-match.cfg (references it does not list get "__auto__, 20", COLMAP's default).
+  std::map<size_t, PatchMatchEntry> entries;
+  for (const PatchMatchEntry& entry : workspace.ReadPatchMatchEntries()) {
+    entries[workspace.ViewIndex(entry.reference)] = entry;
+  }
+  std::map<size_t, std::vector<size_t>> sources_of;
+  std::set<size_t> needed(references.begin(), references.end());
+  for (const size_t ref : references) {
+    PatchMatchEntry entry;
+    if (entries.count(ref)) {
+      entry = entries.at(ref);
+    } else {
+      entry.reference = workspace.view(ref).name;
+    }
+    std::vector<size_t>& sources = sources_of[ref];
+    for (const ScoredView& source : SelectSourceViews(workspace, entry).sources) {
+      if (!has_depth[source.view_index]) continue;
+      if (options.max_num_source_views > 0 && sources.size() >= static_cast<size_t>(options.max_num_source_views)) {
+        break;
+      }
+      sources.push_back(source.view_index);
+      needed.insert(source.view_index);
+    }
+  }
+
+  // Input depth maps, photometrically filtered in memory.
+  std::map<size_t, MatFile> depths;
+  std::map<size_t, size_t> num_input;
+  for (const size_t index : needed) {
+    const std::string& name = workspace.view(index).name;
+    MatFile depth = ReadMatFile(workspace.DepthMapPath(name, options.input_type), 1);
+    num_input[index] = CountValid(depth);
+    const std::string confidence_path = workspace.ConfidenceMapPath(name);
+    if (options.use_photometric_filter && options.photometric.Enabled() && fs::exists(confidence_path)) {
+      ApplyPhotometricFilter(ReadMatFile(confidence_path), options.photometric, &depth, confidence_path);
+    }
+    depths.emplace(index, std::move(depth));
+  }
+
+  GeometricFilterResult result;
+  result.views.resize(references.size());
+  std::atomic<size_t> next{0};
+  std::atomic<size_t> done{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  const auto worker = [&]() {
+    while (true) {
+      const size_t job = next++;
+      if (job >= references.size()) return;
+      try {
+        const size_t ref = references[job];
+        const View& view = workspace.view(ref);
+        const MatFile& ref_depth = depths.at(ref);
+        CameraDepthMap reference{&ref_depth, MapCamera::FromView(view, ref_depth.width(), ref_depth.height())};
+        std::vector<CameraDepthMap> sources;
+        for (const size_t s : sources_of.at(ref)) {
+          const MatFile& src_depth = depths.at(s);
+          sources.push_back({&src_depth, MapCamera::FromView(workspace.view(s), src_depth.width(), src_depth.height())});
+        }
+        GeometricFilterViewResult& view_result = result.views[job];
+        view_result.name = view.name;
+        view_result.num_sources = sources.size();
+        view_result.num_input = num_input.at(ref);
+        view_result.num_after_photometric = CountValid(ref_depth);
+        const MatFile filtered =
+            FilterDepthMapGeometrically(reference, sources, options.consistency, &view_result.num_kept);
+
+        // Normals of the input type, computed from the unfiltered input depth when missing.
+        const std::string input_normal_path = workspace.NormalMapPath(view.name, options.input_type);
+        MatFile normals;
+        if (fs::exists(input_normal_path)) {
+          normals = ReadMatFile(input_normal_path, 3);
+        } else {
+          const MatFile raw = ReadMatFile(workspace.DepthMapPath(view.name, options.input_type), 1);
+          normals = ComputeNormalMap(raw, reference.camera.K, options.normals);
+          WriteMatFile(input_normal_path, normals);
+        }
+        if (normals.width() != filtered.width() || normals.height() != filtered.height()) {
+          throw std::runtime_error(input_normal_path + ": normal map is " + std::to_string(normals.width()) + "x" +
+                                   std::to_string(normals.height()) + " but the depth map is " +
+                                   std::to_string(filtered.width()) + "x" + std::to_string(filtered.height()));
+        }
+        MaskNormalMap(filtered, &normals);
+        WriteMatFile(workspace.DepthMapPath(view.name, options.output_type), filtered);
+        WriteMatFile(workspace.NormalMapPath(view.name, options.output_type), normals);
+        if (options.verbose) {
+          std::lock_guard<std::mutex> lock(mutex);
+          const size_t finished = ++done;
+          std::cout << "Geometric filter: view " << finished << " / " << references.size() << " for " << view.name
+                    << " (" << view_result.num_sources << " sources): kept " << view_result.num_kept << " of "
+                    << view_result.num_input << " depths" << std::endl;
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        next = references.size();
+        return;
+      }
+    }
+  };
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int num_threads =
+      std::max(1, std::min(options.num_threads > 0 ? options.num_threads : hardware, static_cast<int>(references.size())));
+  std::vector<std::thread> threads;
+  for (int i = 1; i < num_threads; ++i) threads.emplace_back(worker);
+  worker();
+  for (std::thread& thread : threads) thread.join();
+  if (error) std::rethrow_exception(error);
+
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::sort(result.views.begin(), result.views.end(),
+            [&](const GeometricFilterViewResult& a, const GeometricFilterViewResult& b) {
+              return workspace.ViewIndex(a.name) < workspace.ViewIndex(b.name);
+            });
+  return result;
+}
+
+}  // namespace mvs

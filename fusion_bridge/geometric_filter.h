@@ -1,0 +1,79 @@
+// Geometric consistency filter (COLMAP's PatchMatch geometric filtering / MVSNet's depth filter): each depth
+// is back-projected, projected into a source view, the source depth there is back-projected and projected
+// back into the reference ("forward-backward"). A source view agrees when the round trip lands within
+// max_reprojection_error pixels and its depth within max_relative_depth_error of the reference depth. Pixels
+// on which fewer than min_num_consistent source views agree are removed.
+#pragma once
+
+#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/workspace.h"
+#include "fusion_bridge/map_camera.h"
+#include "fusion_bridge/normals.h"
+#include "fusion_bridge/photometric_filter.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+struct ConsistencyOptions {
+  double max_reprojection_error = 1.0;      // pixels of the reference map
+  double max_relative_depth_error = 0.01;   // |d_back - d| / d
+  int min_num_consistent = 2;               // COLMAP's filter_min_num_consistent
+
+  void Check() const;
+};
+
+struct CameraDepthMap {
+  const MatFile* depth = nullptr;  // 1 channel, <= 0 invalid
+  MapCamera camera;                // for the map's own resolution
+};
+
+// Number of source views that agree with each reference pixel (0 where the reference depth is invalid),
+// row-major, width * height entries.
+std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                      const ConsistencyOptions& options);
+
+// The reference depth with every pixel below min_num_consistent set to 0; `num_kept` gets the survivors.
+MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                    const ConsistencyOptions& options, size_t* num_kept = nullptr);
+
+struct GeometricFilterOptions {
+  ConsistencyOptions consistency;
+  // Applied in memory to every input depth map that has stereo/confidence_maps/<name>.bin, before the check.
+  bool use_photometric_filter = true;
+  PhotometricFilterOptions photometric;
+  NormalMapOptions normals;
+  std::string input_type = "photometric";  // maps read: stereo/{depth,normal}_maps/<name>.<input_type>.bin
+  std::string output_type = "geometric";   // maps written
+  // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
+  // depth maps, the first max_num_source_views of them (-1 = all).
+  int max_num_source_views = -1;
+  std::vector<std::string> image_names;  // references to filter; empty = every view with an input depth map
+  int num_threads = -1;                  // -1 = hardware concurrency
+  bool verbose = true;                   // progress on stdout, COLMAP style
+
+  void Check() const;
+};
+
+struct GeometricFilterViewResult {
+  std::string name;
+  size_t num_sources = 0;
+  size_t num_input = 0;                 // valid input depths
+  size_t num_after_photometric = 0;
+  size_t num_kept = 0;                  // valid after the geometric filter
+};
+
+struct GeometricFilterResult {
+  std::vector<GeometricFilterViewResult> views;  // in the workspace's view order
+  double seconds = 0.0;
+};
+
+// Reads the input depth maps (and normal maps; missing ones are computed from depth and written under the
+// input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
+// stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the depth was removed). Existing outputs
+// are overwritten. Errors name the file.
+GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options);
+
+}  // namespace mvs

@@ -1,0 +1,178 @@
+#include "fusion_bridge/geometric_filter.h"
+
+#include "colmap_plugin/testing/temp_dir.h"
+#include "fusion_bridge/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<MapCamera> SceneCameras(const SparseModel& model, int map_width, int map_height) {
+  std::vector<MapCamera> cameras;
+  for (const auto& [id, image] : model.images) {
+    View view;
+    const Camera& camera = model.cameras.at(image.camera_id);
+    view.width = static_cast<int>(camera.width);
+    view.height = static_cast<int>(camera.height);
+    view.K = camera.K();
+    view.R = image.R();
+    view.t = image.tvec;
+    cameras.push_back(MapCamera::FromView(view, map_width, map_height));
+  }
+  return cameras;
+}
+
+// Whether the world point projects in front of `camera` and at least `margin` pixels inside its map.
+bool SeesWithMargin(const MapCamera& camera, const Eigen::Vector3d& world, double margin) {
+  const Eigen::Vector3d p = camera.ProjectWorld(world);
+  return p.z() > 0 && p.x() >= margin && p.y() >= margin && p.x() <= camera.width - 1 - margin &&
+         p.y() <= camera.height - 1 - margin;
+}
+
+class GeometricFilterSceneTest : public ::testing::TestWithParam<int> {};
+
+// Three views of a plane, exact depth, outliers injected into the reference: every pixel that both sources see
+// survives, every outlier and every pixel that fewer than two sources see is removed.
+TEST_P(GeometricFilterSceneTest, KeepsConsistentPixelsAndRemovesOutliers) {
+  const int map_scale = GetParam();  // 1: maps at image size, 2: half size (K scaled as fusion does)
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 3;
+  scene.baseline = 2.5;  // wide, so the borders of the reference are seen by one source only
+  const SparseModel model = testing::MakePlaneSceneModel(scene);
+  const int w = scene.width / map_scale, h = scene.height / map_scale;
+  const std::vector<MapCamera> cameras = SceneCameras(model, w, h);
+  std::vector<MatFile> depths;
+  for (const MapCamera& camera : cameras) depths.push_back(testing::RenderPlaneDepth(camera, scene.plane));
+
+  const size_t ref = 1;
+  MatFile reference = depths[ref];
+  std::mt19937 random(11);
+  std::vector<std::pair<int, int>> outliers;
+  for (int k = 0; k < 200; ++k) {
+    const int r = static_cast<int>(random() % h), c = static_cast<int>(random() % w);
+    reference.at(r, c) *= (k % 2 == 0) ? 1.04f : 0.95f;  // 4-5 % off: far beyond 1 % depth error
+    outliers.emplace_back(r, c);
+  }
+  std::vector<CameraDepthMap> sources = {{&depths[0], cameras[0]}, {&depths[2], cameras[2]}};
+  ConsistencyOptions options;  // 1 px, 1 %, 2 consistent views
+  size_t kept = 0;
+  const MatFile filtered = FilterDepthMapGeometrically({&reference, cameras[ref]}, sources, options, &kept);
+
+  for (const auto& [r, c] : outliers) EXPECT_EQ(filtered.at(r, c), 0.0f) << "outlier " << c << "," << r;
+  size_t expected_kept = 0, seen_by_both = 0, seen_by_one = 0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      if (reference.at(r, c) != depths[ref].at(r, c)) continue;  // an outlier
+      const Eigen::Vector3d world = cameras[ref].BackprojectToWorld(c, r, depths[ref].at(r, c));
+      const bool inside_both = SeesWithMargin(cameras[0], world, 1.0) && SeesWithMargin(cameras[2], world, 1.0);
+      const bool outside_one = !SeesWithMargin(cameras[0], world, -1.0) || !SeesWithMargin(cameras[2], world, -1.0);
+      if (inside_both) {
+        ++seen_by_both;
+        EXPECT_EQ(filtered.at(r, c), depths[ref].at(r, c)) << "consistent pixel " << c << "," << r << " removed";
+      } else if (outside_one) {
+        ++seen_by_one;
+        EXPECT_EQ(filtered.at(r, c), 0.0f) << "pixel " << c << "," << r << " seen by one source kept";
+      }
+      if (filtered.at(r, c) > 0) ++expected_kept;
+    }
+  }
+  EXPECT_EQ(kept, expected_kept);
+  EXPECT_GT(seen_by_both, static_cast<size_t>(w * h / 4));  // the set-up covers both cases
+  EXPECT_GT(seen_by_one, static_cast<size_t>(w * h / 20));
+
+  // With one consistent view enough, the pixels seen by one source come back; outliers still go.
+  options.min_num_consistent = 1;
+  const MatFile lenient = FilterDepthMapGeometrically({&reference, cameras[ref]}, sources, options);
+  size_t lenient_kept = 0;
+  for (float d : lenient.data()) lenient_kept += d > 0;
+  EXPECT_GT(lenient_kept, kept);
+  for (const auto& [r, c] : outliers) EXPECT_EQ(lenient.at(r, c), 0.0f);
+}
+
+INSTANTIATE_TEST_SUITE_P(MapScales, GeometricFilterSceneTest, ::testing::Values(1, 2));
+
+TEST(ConsistencyOptions, RejectsBadValues) {
+  ConsistencyOptions options;
+  options.max_reprojection_error = 0;
+  EXPECT_THROW(options.Check(), std::runtime_error);
+  options = ConsistencyOptions();
+  options.min_num_consistent = -1;
+  EXPECT_THROW(options.Check(), std::runtime_error);
+  GeometricFilterOptions filter;
+  filter.output_type = "photometric";
+  EXPECT_THROW(filter.Check(), std::runtime_error);
+}
+
+// The workspace version: reads photometric maps (at half the image size), applies the confidence filter,
+// computes missing normals, writes geometric depth and normal maps beside them.
+TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
+  TempDir dir;
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 4;
+  scene.map_width = 80;
+  scene.map_height = 60;
+  testing::WritePlaneWorkspace(dir.path(), scene);
+  const Workspace workspace(dir.path());
+
+  // Outliers in view_1, and a low-confidence block in view_2.
+  const std::string depth1 = workspace.DepthMapPath("view_1.png", "photometric");
+  MatFile view1 = ReadMatFile(depth1);
+  for (int c = 10; c < 20; ++c) view1.at(30, c) *= 1.1f;
+  WriteMatFile(depth1, view1);
+  MatFile confidence(80, 60, 1, 0.9f);
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 10; ++c) confidence.at(r + 25, c + 35) = 0.05f;
+  }
+  WriteMatFile(workspace.ConfidenceMapPath("view_2.png"), confidence);
+
+  GeometricFilterOptions options;
+  options.verbose = false;
+  const GeometricFilterResult result = GeometricFilter(workspace, options);
+  ASSERT_EQ(result.views.size(), 4u);
+  for (const GeometricFilterViewResult& view : result.views) {
+    EXPECT_EQ(view.num_sources, 3u) << view.name;
+    EXPECT_GT(view.num_kept, view.num_input / 3) << view.name;
+    EXPECT_LE(view.num_kept, view.num_after_photometric) << view.name;
+    const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "geometric"), 1);
+    const MatFile normals = ReadMatFile(workspace.NormalMapPath(view.name, "geometric"), 3);
+    EXPECT_TRUE(fs::exists(workspace.NormalMapPath(view.name, "photometric"))) << view.name;
+    ASSERT_EQ(depth.width(), 80);
+    for (int r = 0; r < 60; ++r) {
+      for (int c = 0; c < 80; ++c) {
+        const float n = std::abs(normals.at(r, c, 0)) + std::abs(normals.at(r, c, 1)) + std::abs(normals.at(r, c, 2));
+        if (depth.at(r, c) > 0) {
+          EXPECT_GT(n, 0.5f);
+        } else {
+          EXPECT_EQ(n, 0.0f);
+        }
+      }
+    }
+  }
+  const MatFile filtered1 = ReadMatFile(workspace.DepthMapPath("view_1.png", "geometric"));
+  for (int c = 10; c < 20; ++c) EXPECT_EQ(filtered1.at(30, c), 0.0f);
+  const MatFile filtered2 = ReadMatFile(workspace.DepthMapPath("view_2.png", "geometric"));
+  EXPECT_EQ(filtered2.at(30, 40), 0.0f);  // low confidence
+  EXPECT_GT(result.views[2].num_input, result.views[2].num_after_photometric + 99);
+  EXPECT_EQ(CountTemporaryFiles(dir.path()), 0);
+
+  // A restricted run touches only the named view; a missing map is an error naming its file.
+  options.image_names = {"view_3.png"};
+  EXPECT_EQ(GeometricFilter(workspace, options).views.size(), 1u);
+  fs::remove(workspace.DepthMapPath("view_0.png", "photometric"));
+  options.image_names = {"view_0.png"};
+  try {
+    GeometricFilter(workspace, options);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("view_0.png.photometric.bin"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mvs

@@ -1,0 +1,120 @@
+#include "fusion_bridge/normals.h"
+
+#include "fusion_bridge/map_camera.h"
+#include "fusion_bridge/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+namespace mvs {
+namespace {
+
+MapCamera TestCamera(int width, int height, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  View view;
+  view.width = 160;
+  view.height = 120;
+  view.K << 140, 0, 80, 0, 140, 60, 0, 0, 1;
+  view.R = R;
+  return MapCamera::FromView(view, width, height);
+}
+
+Eigen::Vector3f NormalAt(const MatFile& normals, int r, int c) {
+  return Eigen::Vector3f(normals.at(r, c, 0), normals.at(r, c, 1), normals.at(r, c, 2));
+}
+
+void ExpectPlaneNormals(const MapCamera& camera, const testing::Plane& plane) {
+  const MatFile depth = testing::RenderPlaneDepth(camera, plane);
+  const MatFile normals = ComputeNormalMap(depth, camera.K);
+  ASSERT_EQ(normals.channels(), 3);
+  ASSERT_EQ(normals.width(), depth.width());
+  // The plane normal in the camera frame, oriented towards the camera (the origin).
+  Eigen::Vector3d expected = camera.R * plane.normal;
+  const Eigen::Vector3d point_on_plane = camera.BackprojectToCamera(camera.width / 2, camera.height / 2,
+                                                                    depth.at(camera.height / 2, camera.width / 2));
+  if (expected.dot(point_on_plane) > 0) expected = -expected;
+  int checked = 0;
+  for (int r = 0; r < depth.height(); ++r) {
+    for (int c = 0; c < depth.width(); ++c) {
+      ASSERT_GT(depth.at(r, c), 0.0f);
+      const Eigen::Vector3d n = NormalAt(normals, r, c).cast<double>();
+      ASSERT_NEAR(n.norm(), 1.0, 1e-5);
+      ASSERT_NEAR((n - expected).norm(), 0.0, 1e-4) << "pixel " << c << "," << r;
+      ASSERT_LT(n.dot(camera.BackprojectToCamera(c, r, depth.at(r, c))), 0.0);  // faces the camera
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, depth.width() * depth.height());
+}
+
+TEST(ComputeNormalMap, TiltedPlaneMatchesTheAnalyticNormal) {
+  testing::Plane plane;
+  plane.normal = Eigen::Vector3d(0.3, -0.2, -1.0).normalized();
+  plane.offset = -8.0;
+  ExpectPlaneNormals(TestCamera(160, 120), plane);
+}
+
+TEST(ComputeNormalMap, RotatedCameraAndSmallerMap) {
+  testing::Plane plane;
+  plane.normal = Eigen::Vector3d(-0.2, 0.4, -1.0).normalized();
+  plane.offset = -12.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2, Eigen::Vector3d(0.3, 1.0, 0.1).normalized()).toRotationMatrix();
+  ExpectPlaneNormals(TestCamera(40, 30, R), plane);  // a quarter-size map: K scaled
+}
+
+TEST(ComputeNormalMap, PlaneBehindTheNormalDirectionIsFlippedToFaceTheCamera) {
+  testing::Plane plane;
+  plane.normal = Eigen::Vector3d(0.1, 0.1, 1.0).normalized();  // points away from the camera
+  plane.offset = 9.0;
+  ExpectPlaneNormals(TestCamera(80, 60), plane);
+}
+
+TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero) {
+  const MapCamera camera = TestCamera(40, 30);
+  MatFile depth(40, 30, 1, 5.0f);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 20; c < 40; ++c) depth.at(r, c) = 10.0f;  // a second fronto-parallel plane
+  }
+  depth.at(5, 5) = 0.0f;   // a hole
+  for (int r = 10; r <= 12; ++r) {
+    for (int c = 8; c <= 10; ++c) depth.at(r, c) = 0.0f;
+  }
+  depth.at(11, 9) = 7.0f;  // an isolated pixel inside a hole
+  const MatFile normals = ComputeNormalMap(depth, camera.K);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 40; ++c) {
+      const Eigen::Vector3f n = NormalAt(normals, r, c);
+      if (depth.at(r, c) <= 0.0f || (r == 11 && c == 9)) {
+        EXPECT_EQ(n.norm(), 0.0f) << c << "," << r;
+      } else {
+        EXPECT_NEAR((n - Eigen::Vector3f(0, 0, -1)).norm(), 0.0f, 1e-5) << c << "," << r;
+      }
+    }
+  }
+}
+
+TEST(MaskNormalMap, ZeroesNormalsOfInvalidDepth) {
+  MatFile depth(4, 3, 1, 1.0f);
+  depth.at(1, 2) = 0.0f;
+  MatFile normals(4, 3, 3, 0.5f);
+  MaskNormalMap(depth, &normals);
+  EXPECT_EQ(normals.at(1, 2, 0), 0.0f);
+  EXPECT_EQ(normals.at(1, 2, 2), 0.0f);
+  EXPECT_EQ(normals.at(0, 0, 1), 0.5f);
+  MatFile wrong(3, 3, 3);
+  EXPECT_THROW(MaskNormalMap(depth, &wrong), std::runtime_error);
+}
+
+TEST(ScaleIntrinsics, FollowsFusionsPixelConvention) {
+  Eigen::Matrix3d K;
+  K << 100, 0, 50, 0, 110, 40, 0, 0, 1;
+  const Eigen::Matrix3d half = ScaleIntrinsics(K, 100, 80, 50, 40);
+  // Map pixel (c, r) is image point (2c, 2r): projecting an image point p gives p / 2 in the map.
+  const Eigen::Vector3d X(0.3, -0.2, 2.0);
+  const Eigen::Vector3d p_image = K * X;
+  const Eigen::Vector3d p_map = half * X;
+  EXPECT_NEAR(p_map.x() / p_map.z(), 0.5 * p_image.x() / p_image.z(), 1e-12);
+  EXPECT_NEAR(p_map.y() / p_map.z(), 0.5 * p_image.y() / p_image.z(), 1e-12);
+  EXPECT_THROW(ScaleIntrinsics(K, 0, 80, 50, 40), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mvs
