@@ -1,1 +1,14 @@
-# (to be filled)
+# Scores against ground truth: depth maps (per view, pooled) and point clouds (vs clouds or sampled meshes).
+add_library(mvs_evaluation
+  depth_metrics.cc
+  nearest_neighbor.cc
+  mesh_sampling.cc
+  cloud_metrics.cc)
+target_include_directories(mvs_evaluation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mvs_evaluation PUBLIC mvs_fusion_bridge mvs_view_selection mvs_colmap_formats Eigen3::Eigen
+                      PRIVATE nanoflann::nanoflann Threads::Threads)
+
+mvs_add_test(evaluation_test
+  SOURCES depth_metrics_test.cc nearest_neighbor_test.cc mesh_sampling_test.cc cloud_metrics_test.cc
+  LIBS mvs_evaluation mvs_fusion_bridge_testing
+  LABELS unit)
