@@ -30,8 +30,9 @@ CloudMetrics EvaluatePointCloud(const std::vector<Eigen::Vector3f>& points,
                                 const std::vector<Eigen::Vector3f>& gt_points, double threshold,
                                 int num_threads = -1);
 
-// Against a mesh, sampled with SampleMeshSurface (point_spacing 0 and num_samples 0 -> spacing threshold / 10,
-// fine enough that sampling adds little to the measured distances).
+// Against a mesh: accuracy is the exact distance of each point to the mesh's triangles (candidates found through
+// the samples), completeness / recall use SampleMeshSurface samples of the mesh (point_spacing 0 and
+// num_samples 0 -> spacing threshold / 4; the density sets only how finely recall is resolved).
 CloudMetrics EvaluatePointCloudAgainstMesh(const std::vector<Eigen::Vector3f>& points, const PlyData& mesh,
                                            double threshold, MeshSamplingOptions sampling = {},
                                            int num_threads = -1);

@@ -64,17 +64,18 @@ TEST(EvaluatePointCloudAgainstMesh, PointsAboveAPlaneMesh) {
   PlyData mesh;
   mesh.vertices = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
   mesh.faces = {{0, 1, 2}, {0, 2, 3}};
-  // Points 0.02 above the middle of the square: accuracy ~0.02 (sampling adds a little), precision 1.
+  // Points 0.02 above the middle of the square: accuracy exactly 0.02 (point-to-triangle), precision 1.
   std::vector<Eigen::Vector3f> points;
   for (int i = 0; i < 40; ++i) {
     for (int j = 0; j < 40; ++j) points.emplace_back(0.5f + i * 0.025f, 0.5f + j * 0.025f, 0.02f);
   }
   const CloudMetrics m = EvaluatePointCloudAgainstMesh(points, mesh, 0.05);
-  EXPECT_NEAR(m.accuracy_median, 0.02, 0.003);
+  EXPECT_NEAR(m.accuracy_median, 0.02, 1e-6);
+  EXPECT_NEAR(m.accuracy_mean, 0.02, 1e-6);
   EXPECT_DOUBLE_EQ(m.precision, 1.0);
   // The reconstruction covers [0.5, 1.475]^2 of the 2 x 2 square: recall about a quarter of the area.
   EXPECT_NEAR(m.recall, (1.075 * 1.075) / 4.0, 0.03);
-  EXPECT_GT(m.num_gt_points, 15000u);  // spacing threshold / 10 = 0.005 over area 4
+  EXPECT_NEAR(static_cast<double>(m.num_gt_points), 4.0 / (0.0125 * 0.0125), 3.0);  // spacing threshold / 4
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ double MeshSurfaceArea(const PlyData& mesh) {
   return area;
 }
 
-std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSamplingOptions& options) {
+std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSamplingOptions& options,
+                                               std::vector<int>* triangle_of_sample) {
   options.Check();
   mesh.Check("mesh");
   if (mesh.faces.empty()) throw std::runtime_error("mesh sampling: the mesh has no faces");
@@ -53,7 +54,9 @@ std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSa
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<Eigen::Vector3f> samples;
   samples.reserve(static_cast<size_t>(expected * 1.01) + 16);
-  for (const Eigen::Vector3i& face : mesh.faces) {
+  if (triangle_of_sample != nullptr) triangle_of_sample->clear();
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Eigen::Vector3i& face = mesh.faces[f];
     const double count_real = TriangleArea(mesh, face) * density;
     const size_t count = static_cast<size_t>(std::floor(count_real + uniform(random)));
     const Eigen::Vector3d a = mesh.vertices[face[0]].cast<double>();
@@ -64,6 +67,7 @@ std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSa
       const double s = std::sqrt(uniform(random));
       const double t = uniform(random);
       samples.push_back(((1.0 - s) * a + s * (1.0 - t) * b + s * t * c).cast<float>());
+      if (triangle_of_sample != nullptr) triangle_of_sample->push_back(static_cast<int>(f));
     }
   }
   return samples;

@@ -24,7 +24,9 @@ struct MeshSamplingOptions {
 // Area-uniform random samples: each triangle gets area * density samples (stochastically rounded, so small
 // triangles keep the density), placed uniformly inside it. Deterministic for a seed. Throws for a mesh without
 // faces or area.
-std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSamplingOptions& options);
+// `triangle_of_sample`, when given, receives the face index of each sample.
+std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSamplingOptions& options,
+                                               std::vector<int>* triangle_of_sample = nullptr);
 
 // Total area of the mesh's triangles.
 double MeshSurfaceArea(const PlyData& mesh);

@@ -53,6 +53,16 @@ double PointKdTree::NearestDistance(const Eigen::Vector3f& query, size_t* index)
   return std::sqrt(distance_sq);
 }
 
+std::vector<size_t> PointKdTree::KNearest(const Eigen::Vector3f& query, size_t k) const {
+  std::vector<size_t> indices(k);
+  std::vector<double> distances_sq(k);
+  nanoflann::KNNResultSet<double, size_t> result(k);
+  result.init(indices.data(), distances_sq.data());
+  impl_->tree.findNeighbors(result, query.data(), nanoflann::SearchParams());
+  indices.resize(result.size());
+  return indices;
+}
+
 std::vector<double> PointKdTree::NearestDistances(const std::vector<Eigen::Vector3f>& queries, int num_threads) const {
   std::vector<double> distances(queries.size());
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -18,6 +18,8 @@ class PointKdTree {
 
   // Euclidean distance from `query` to its nearest point, and that point's index.
   double NearestDistance(const Eigen::Vector3f& query, size_t* index = nullptr) const;
+  // Indices of the k nearest points, nearest first (fewer when the tree holds fewer).
+  std::vector<size_t> KNearest(const Eigen::Vector3f& query, size_t k) const;
   // Distances of every query, computed on `num_threads` threads (-1 = hardware concurrency).
   std::vector<double> NearestDistances(const std::vector<Eigen::Vector3f>& queries, int num_threads = -1) const;
 

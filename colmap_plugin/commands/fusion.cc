@@ -1,0 +1,78 @@
+// colmap_pointmvsnet fusion: normals (if missing), the filters, then `colmap stereo_fusion` with defaults for
+// few-view learned depth.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/fusion_options.h"
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "fuse the depth maps into a point cloud: normals, photometric + geometric filter, colmap stereo_fusion";
+
+namespace fs = std::filesystem;
+
+int RunFusion(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string workspace_path;
+  bool geometric = true;
+  FilterCommandOptions filter;
+  StereoFusionOptions fusion;
+  po::options_description options("Options");
+  options.add_options()
+      ("workspace_path", po::value<std::string>(&workspace_path)->required(),
+       "COLMAP dense workspace with stereo/depth_maps/<name>.photometric.bin")
+      ("output_path", po::value<std::string>(&fusion.output_path), "fused point cloud (default <workspace>/fused.ply)")
+      ("GeometricFilter.enable", po::value<bool>(&geometric)->default_value(geometric),
+       "1: filter into *.geometric.bin and fuse those; 0: fuse the photometric maps as they are");
+  filter.Add(&options);
+  AddStereoFusionOptions(&options, &fusion);
+  if (!ParseCommandOptions("fusion", kSummary, options, argc, argv)) return 0;
+  filter.Finish();
+  fusion.workspace_path = workspace_path;
+  if (fusion.output_path.empty()) fusion.output_path = (fs::path(workspace_path) / "fused.ply").string();
+  fusion.echo_output = false;
+  fusion.Check();
+
+  const Workspace workspace(workspace_path, /*check_images=*/false);
+  std::cout << "\n==============================================================================\n"
+            << (geometric ? "Geometric filter" : "Normal maps") << "\n"
+            << "==============================================================================\n";
+  if (geometric) {
+    PrintGeometricFilterSummary(GeometricFilter(workspace, filter.filter));
+    fusion.input_type = filter.filter.output_type;
+  } else {
+    // Fusion aborts on a missing normal map: compute the missing ones from depth.
+    fusion.input_type = filter.filter.input_type;
+    int written = 0;
+    for (const View& view : workspace.views()) {
+      const std::string depth_path = workspace.DepthMapPath(view.name, fusion.input_type);
+      const std::string normal_path = workspace.NormalMapPath(view.name, fusion.input_type);
+      if (!fs::exists(depth_path) || fs::exists(normal_path)) continue;
+      const MatFile depth = ReadMatFile(depth_path, 1);
+      const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+      WriteMatFile(normal_path, ComputeNormalMap(depth, camera.K, filter.filter.normals));
+      ++written;
+    }
+    std::cout << "Computed " << written << " missing normal maps" << std::endl;
+  }
+  const std::vector<std::string> fused = WriteWorkspaceFusionConfig(workspace, fusion.input_type);
+  std::cout << "Wrote " << workspace.FusionConfigPath() << " (" << fused.size() << " images)" << std::endl;
+
+  std::cout << "\n==============================================================================\n"
+               "Stereo fusion (colmap stereo_fusion)\n"
+               "==============================================================================\n";
+  const StereoFusionResult result = RunColmapStereoFusion(fusion);
+  std::cout << "Fused " << result.num_points << " points into " << fusion.output_path << " in " << std::fixed
+            << std::setprecision(1) << result.seconds << " s" << std::defaultfloat << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("fusion", RunFusion, kSummary);
+
+}  // namespace mvs

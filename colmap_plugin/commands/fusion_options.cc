@@ -1,0 +1,87 @@
+#include "colmap_plugin/commands/fusion_options.h"
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace mvs {
+
+namespace po = boost::program_options;
+
+namespace {
+
+// A double option whose default prints as "0.05", not "0.050000000000000003".
+po::typed_value<double>* DoubleValue(double* target) {
+  std::ostringstream text;
+  text << *target;
+  return po::value<double>(target)->default_value(*target, text.str());
+}
+
+}  // namespace
+
+void FilterCommandOptions::Add(po::options_description* options) {
+  GeometricFilterOptions& f = filter;
+  options->add_options()
+      ("GeometricFilter.max_reprojection_error",
+       DoubleValue(&f.consistency.max_reprojection_error),
+       "forward-backward reprojection error in depth-map pixels for a source view to agree")
+      ("GeometricFilter.max_relative_depth_error",
+       DoubleValue(&f.consistency.max_relative_depth_error),
+       "relative depth error |d_back - d| / d for a source view to agree")
+      ("GeometricFilter.min_num_consistent",
+       po::value<int>(&f.consistency.min_num_consistent)->default_value(f.consistency.min_num_consistent),
+       "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent)")
+      ("GeometricFilter.max_num_source_views",
+       po::value<int>(&f.max_num_source_views)->default_value(f.max_num_source_views),
+       "check at most this many sources of patch-match.cfg per view (-1 = all)")
+      ("GeometricFilter.num_threads", po::value<int>(&f.num_threads)->default_value(f.num_threads),
+       "threads (-1 = all cores)")
+      ("PhotometricFilter.enable", po::value<bool>(&f.use_photometric_filter)->default_value(f.use_photometric_filter),
+       "drop low-confidence pixels where stereo/confidence_maps/<name>.bin exists")
+      ("PhotometricFilter.min_confidence", po::value<std::string>(&min_confidence)->default_value(min_confidence),
+       "minimum confidence, one value or one per channel (e.g. 0.2,0.1)")
+      ("NormalMap.max_relative_depth_difference",
+       DoubleValue(&f.normals.max_relative_depth_difference),
+       "neighbours beyond this relative depth jump are not used for normals");
+}
+
+void FilterCommandOptions::Finish() {
+  filter.photometric.min_confidence = ParseConfidenceThresholds(min_confidence);
+  filter.Check();
+}
+
+void AddStereoFusionOptions(po::options_description* options, StereoFusionOptions* o) {
+  options->add_options()
+      ("colmap_path", po::value<std::string>(&o->colmap_path)->default_value(o->colmap_path),
+       "the colmap executable (a path, or a name on PATH)")
+      ("StereoFusion.min_num_pixels", po::value<int>(&o->min_num_pixels)->default_value(o->min_num_pixels),
+       "pixels (views) a fused point needs; COLMAP's 5 fuses nothing from 3 views")
+      ("StereoFusion.max_num_pixels", po::value<int>(&o->max_num_pixels)->default_value(o->max_num_pixels), "")
+      ("StereoFusion.max_traversal_depth",
+       po::value<int>(&o->max_traversal_depth)->default_value(o->max_traversal_depth), "")
+      ("StereoFusion.max_reproj_error", DoubleValue(&o->max_reproj_error),
+       "pixels")
+      ("StereoFusion.max_depth_error", DoubleValue(&o->max_depth_error),
+       "relative")
+      ("StereoFusion.max_normal_error", DoubleValue(&o->max_normal_error),
+       "degrees")
+      ("StereoFusion.check_num_images", po::value<int>(&o->check_num_images)->default_value(o->check_num_images), "")
+      ("StereoFusion.max_image_size", po::value<int>(&o->max_image_size)->default_value(o->max_image_size), "")
+      ("StereoFusion.num_threads", po::value<int>(&o->num_threads)->default_value(o->num_threads), "")
+      ("StereoFusion.mask_path", po::value<std::string>(&o->mask_path)->default_value(o->mask_path), "");
+}
+
+void PrintGeometricFilterSummary(const GeometricFilterResult& result) {
+  size_t input = 0, kept = 0;
+  for (const GeometricFilterViewResult& view : result.views) {
+    input += view.num_input;
+    kept += view.num_kept;
+  }
+  std::cout << "Geometric filter kept " << kept << " of " << input << " depths ("
+            << std::fixed << std::setprecision(1) << (input > 0 ? 100.0 * kept / input : 0.0) << " %) in "
+            << result.views.size() << " views" << std::defaultfloat << std::endl;
+  std::cout << "Elapsed time: " << std::fixed << std::setprecision(3) << result.seconds / 60.0 << " [minutes]"
+            << std::defaultfloat << std::endl;
+}
+
+}  // namespace mvs

@@ -1,0 +1,28 @@
+// Command-line options shared by the geometric_filter and fusion commands (--GeometricFilter.*,
+// --PhotometricFilter.*, --StereoFusion.*), with the libraries' defaults shown in --help.
+#pragma once
+
+#include "fusion_bridge/colmap_fusion.h"
+#include "fusion_bridge/geometric_filter.h"
+
+#include <boost/program_options.hpp>
+
+#include <string>
+
+namespace mvs {
+
+struct FilterCommandOptions {
+  GeometricFilterOptions filter;
+  std::string min_confidence = "0.2";  // text form of filter.photometric.min_confidence
+
+  void Add(boost::program_options::options_description* options);
+  // Parses the text options into `filter` and checks everything.
+  void Finish();
+};
+
+void AddStereoFusionOptions(boost::program_options::options_description* options, StereoFusionOptions* fusion);
+
+// "Geometric filter: view i / N ..." lines come from the library; this prints the COLMAP-style summary.
+void PrintGeometricFilterSummary(const GeometricFilterResult& result);
+
+}  // namespace mvs

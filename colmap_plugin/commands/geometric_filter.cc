@@ -1,0 +1,40 @@
+// colmap_pointmvsnet geometric_filter: photometric -> geometric depth and normal maps, plus stereo/fusion.cfg.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/fusion_options.h"
+
+#include <iostream>
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "filter stereo/depth_maps/*.photometric.bin by confidence and multi-view consistency into *.geometric.bin "
+    "(normals too) and write stereo/fusion.cfg";
+
+int RunGeometricFilter(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string workspace_path;
+  FilterCommandOptions filter;
+  po::options_description options("Options");
+  options.add_options()("workspace_path", po::value<std::string>(&workspace_path)->required(),
+                        "COLMAP dense workspace (image_undistorter output)");
+  filter.Add(&options);
+  if (!ParseCommandOptions("geometric_filter", kSummary, options, argc, argv)) return 0;
+  filter.Finish();
+
+  std::cout << "\n==============================================================================\n"
+               "Geometric filter\n"
+               "==============================================================================\n";
+  const Workspace workspace(workspace_path, /*check_images=*/false);
+  const GeometricFilterResult result = GeometricFilter(workspace, filter.filter);
+  const std::vector<std::string> fused = WriteWorkspaceFusionConfig(workspace, filter.filter.output_type);
+  std::cout << "Wrote " << workspace.FusionConfigPath() << " (" << fused.size() << " images)" << std::endl;
+  PrintGeometricFilterSummary(result);
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("geometric_filter", RunGeometricFilter, kSummary);
+
+}  // namespace mvs
