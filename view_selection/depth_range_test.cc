@@ -1,15 +1,14 @@
 #include "view_selection/depth_range.h"
 
+#include "colmap_plugin/testing/temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <random>
 
 namespace mvs {
 namespace {
-
-namespace fs = std::filesystem;
 
 TEST(DepthRangeFromDepths, FollowsThePercentileRule) {
   // Depths 1..100 shuffled: sorted index floor(100 * 0.01) = 1 -> 2, floor(100 * 0.99) = 99 -> 100.
@@ -54,17 +53,8 @@ TEST(DepthRangeOptions, RejectsBadOverrides) {
   EXPECT_THROW(options.Check(), std::runtime_error);
 }
 
-class DepthRangeWorkspaceTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / "mvs_depth_range_test";
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
-
-TEST_F(DepthRangeWorkspaceTest, UsesTheViewsPoseAndOverrides) {
+TEST(ComputeDepthRange, UsesTheViewsPoseAndOverrides) {
+  TempDir dir;
   SparseModel model;
   Camera camera;
   camera.camera_id = 1;
@@ -98,8 +88,8 @@ TEST_F(DepthRangeWorkspaceTest, UsesTheViewsPoseAndOverrides) {
     }
     model.points3D[id] = point;
   }
-  WriteSparseModelBinary(model, (dir_ / "sparse").string());
-  const Workspace workspace(dir_.string(), /*check_images=*/false);
+  WriteSparseModelBinary(model, dir / "sparse");
+  const Workspace workspace(dir.path(), /*check_images=*/false);
 
   const View& view = workspace.view(workspace.ViewIndex("seeing.png"));
   const DepthRange range = ComputeDepthRange(view, workspace.model());
@@ -117,6 +107,7 @@ TEST_F(DepthRangeWorkspaceTest, UsesTheViewsPoseAndOverrides) {
   EXPECT_THROW(ComputeDepthRanges(workspace), std::runtime_error);
   try {
     ComputeDepthRange(workspace.view(workspace.ViewIndex("blind.png")), workspace.model());
+    FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("blind.png sees only 3"), std::string::npos) << e.what();
   }

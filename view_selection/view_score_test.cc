@@ -1,23 +1,18 @@
 #include "view_selection/view_score.h"
 
+#include "colmap_plugin/testing/temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 namespace mvs {
 namespace {
-
-namespace fs = std::filesystem;
 
 // A workspace on disk whose cameras look down +z from given centres, with points seen by chosen views.
 class ViewScoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("mvs_view_score_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
     Camera camera;
     camera.camera_id = 1;
     camera.model = CameraModel::kPinhole;
@@ -26,8 +21,6 @@ class ViewScoreTest : public ::testing::Test {
     camera.params = {50, 50, 32, 24};
     model_.cameras[1] = camera;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   void AddView(uint32_t id, const std::string& name, const Eigen::Vector3d& center) {
     Image image;
     image.image_id = id;
@@ -49,16 +42,16 @@ class ViewScoreTest : public ::testing::Test {
     model_.points3D[id] = point;
   }
   Workspace Write(const std::string& patch_match_cfg = "") {
-    WriteSparseModelBinary(model_, (dir_ / "sparse").string());
-    if (!patch_match_cfg.empty()) WriteFileAtomically((dir_ / "stereo" / "patch-match.cfg").string(), patch_match_cfg);
-    return Workspace(dir_.string(), /*check_images=*/false);
+    WriteSparseModelBinary(model_, dir_ / "sparse");
+    if (!patch_match_cfg.empty()) WriteFileAtomically(dir_ / "stereo/patch-match.cfg", patch_match_cfg);
+    return Workspace(dir_.path(), /*check_images=*/false);
   }
   // A point on the z axis whose angle between the centres (0,0,0) and (1,0,0) is `theta_deg`.
   static Eigen::Vector3d PointAtAngle(double theta_deg) {
     return Eigen::Vector3d(0.0, 0.0, 1.0 / std::tan(theta_deg * M_PI / 180.0));
   }
 
-  fs::path dir_;
+  TempDir dir_;
   SparseModel model_;
 };
 

@@ -34,10 +34,10 @@ int RunFusion(int argc, char** argv) {
   filter.Finish();
   fusion.workspace_path = workspace_path;
   if (fusion.output_path.empty()) fusion.output_path = (fs::path(workspace_path) / "fused.ply").string();
-  fusion.echo_output = false;
+  fusion.echo_output = true;  // COLMAP's own progress ("Fusing image [i/N] ...")
   fusion.Check();
 
-  const Workspace workspace(workspace_path, /*check_images=*/false);
+  const Workspace workspace(workspace_path);  // fusion reads the images for colours: check they exist
   std::cout << "\n==============================================================================\n"
             << (geometric ? "Geometric filter" : "Normal maps") << "\n"
             << "==============================================================================\n";
