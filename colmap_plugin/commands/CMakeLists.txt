@@ -1,6 +1,17 @@
-# One file per command; each registers itself (command.h), so new commands need no edit here.
+# One file per command; each registers itself (command.h), so new commands need no edit here. The commands
+# are an object library so that tests can run them in-process (the registrations come along).
 file(GLOB MVS_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER MVS_COMMAND_SOURCES EXCLUDE REGEX "_test\\.cc$")
-add_executable(colmap_pointmvsnet ${MVS_COMMAND_SOURCES})
-target_include_directories(colmap_pointmvsnet PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(colmap_pointmvsnet PRIVATE mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation mvs_synthetic mvs_pointmvsnet Boost::program_options)
+list(FILTER MVS_COMMAND_SOURCES EXCLUDE REGEX "(_test|/main)\\.cc$")
+add_library(mvs_commands OBJECT ${MVS_COMMAND_SOURCES})
+target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mvs_commands PUBLIC MVS_DEFAULT_WEIGHTS_PATH="${PROJECT_SOURCE_DIR}/weights/point_mvsnet.weights")
+target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
+                      mvs_synthetic mvs_pointmvsnet Boost::program_options opencv_imgcodecs)
+
+add_executable(colmap_pointmvsnet main.cc)
+target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)
+
+file(GLOB MVS_COMMAND_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+if(MVS_COMMAND_TESTS)
+  mvs_add_test(commands_test SOURCES ${MVS_COMMAND_TESTS} LIBS mvs_commands LABELS unit)
+endif()

@@ -1,0 +1,27 @@
+// colmap_pointmvsnet patch_match_stereo: the drop-in for `colmap patch_match_stereo` (which needs CUDA).
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/stereo_options.h"
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "Point-MVSNet depth, normal and confidence maps into stereo/, then the geometric filter "
+    "(drop-in for `colmap patch_match_stereo`)";
+
+int RunPatchMatchStereo(int argc, char** argv) {
+  boost::program_options::options_description options("Options");
+  StereoCommandOptions stereo;
+  stereo.Add(&options);
+  if (!ParseCommandOptions("patch_match_stereo", kSummary, options, argc, argv)) return 0;
+  stereo.Finish();
+  const StereoReport report = RunStereo(stereo.stereo);
+  PrintStereoReport(report);
+  return report.Count(StereoViewReport::Status::kFailed) > 0 ? 2 : 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("patch_match_stereo", RunPatchMatchStereo, kSummary);
+
+}  // namespace mvs

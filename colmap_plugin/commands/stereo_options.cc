@@ -1,0 +1,74 @@
+#include "colmap_plugin/commands/stereo_options.h"
+
+#include "fusion_bridge/photometric_filter.h"
+
+#include <sstream>
+
+namespace mvs {
+
+namespace po = boost::program_options;
+
+StereoCommandOptions::StereoCommandOptions() { filter.min_confidence = "0.2,0.1"; }
+
+void StereoCommandOptions::Add(po::options_description* options, bool with_workspace) {
+  StereoOptions& s = stereo;
+  if (with_workspace) {
+    options->add_options()("workspace_path", po::value<std::string>(&s.workspace_path)->required(),
+                           "COLMAP dense workspace (from `colmap image_undistorter --output_type COLMAP`)");
+  }
+  options->add_options()
+      ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
+       "COLMAP (the only format)")
+      ("PatchMatchStereo.max_image_size", po::value<int>(&s.max_image_size)->default_value(s.max_image_size),
+       "longest image side fed to the network (-1 = full size)")
+      ("PatchMatchStereo.depth_min", po::value<double>(&s.depth_range.depth_min)->default_value(s.depth_range.depth_min),
+       "depth range override (-1 = from the sparse points of each view)")
+      ("PatchMatchStereo.depth_max", po::value<double>(&s.depth_range.depth_max)->default_value(s.depth_range.depth_max),
+       "depth range override (-1 = from the sparse points of each view)")
+      ("PatchMatchStereo.filter", po::value<bool>(&s.filter)->default_value(s.filter),
+       "drop low-confidence pixels from the photometric maps (thresholds: PhotometricFilter.min_confidence)")
+      ("PatchMatchStereo.geom_consistency", po::value<bool>(&s.geom_consistency)->default_value(s.geom_consistency),
+       "write *.geometric.bin maps with the geometric consistency filter")
+      ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
+       "network weights (empty = the shipped weights/point_mvsnet.weights)")
+      ("PointMVSNet.num_source_views", po::value<int>(&s.num_source_views)->default_value(s.num_source_views),
+       "source views per reference, best first by the MVSNet score")
+      ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),
+       "depth planes of the coarse cost volume (a multiple of 8)")
+      ("PointMVSNet.num_iterations", po::value<int>(&s.num_iterations)->default_value(s.num_iterations),
+       "PointFlow iterations (0..3: maps at 1/8, 1/8, 1/4, 1/2 of the image)")
+      ("PointMVSNet.device", po::value<std::string>(&s.device)->default_value(s.device), "auto | cpu | cuda")
+      ("PointMVSNet.num_threads", po::value<int>(&s.num_threads)->default_value(s.num_threads),
+       "threads (-1 = all cores)")
+      ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
+       "refine only where the coarse confidence is low or the depth changes sharply")
+      ("image_names", po::value<std::string>(&image_names)->default_value(""),
+       "comma-separated reference images to process (empty = all of patch-match.cfg)")
+      ("first_view", po::value<int>(&s.first_view)->default_value(s.first_view),
+       "index range [first_view, last_view) into the patch-match.cfg entries")
+      ("last_view", po::value<int>(&s.last_view)->default_value(s.last_view), "-1 = to the end")
+      ("shard", po::value<std::string>(&shard)->default_value(shard),
+       "i/n: take every n-th view starting at i (e.g. ${SLURM_ARRAY_TASK_ID}/8)")
+      ("overwrite", po::value<bool>(&s.overwrite)->default_value(s.overwrite),
+       "recompute views whose maps exist (default: skip them, so a killed run resumes)");
+  filter.Add(options);
+}
+
+void StereoCommandOptions::Finish() {
+  filter.Finish();
+  stereo.geometric = filter.filter;
+  stereo.filter = stereo.filter && filter.filter.use_photometric_filter;
+  stereo.min_confidence = filter.filter.photometric.min_confidence;
+  stereo.image_names.clear();
+  std::stringstream names(image_names);
+  std::string name;
+  while (std::getline(names, name, ',')) {
+    const size_t first = name.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    stereo.image_names.push_back(name.substr(first, name.find_last_not_of(' ') - first + 1));
+  }
+  ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
+  stereo.Check();
+}
+
+}  // namespace mvs

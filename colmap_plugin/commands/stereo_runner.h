@@ -1,0 +1,76 @@
+// The dense stereo job behind `patch_match_stereo`, `dense` and `batch`: for every reference view of a
+// workspace, Point-MVSNet depth, confidence and normal maps under COLMAP's names, then the geometric
+// filter. Views whose maps exist are skipped, so a killed run resumes; shards split one workspace across
+// machines writing into the same folder.
+#pragma once
+
+#include "fusion_bridge/geometric_filter.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "view_selection/depth_range.h"
+
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+struct StereoOptions {
+  std::string workspace_path;
+  std::string workspace_format = "COLMAP";
+  std::string weights_path;  // empty: the shipped weights (weights/point_mvsnet.weights)
+
+  // Network and inference (--PointMVSNet.*).
+  int max_image_size = -1;      // longest side fed to the network, -1 = image size
+  int num_source_views = 4;     // at most this many of the selected sources (5 views with the reference)
+  int num_depth_planes = 96;
+  int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
+  std::string device = "auto";  // auto | cpu | cuda
+  int num_threads = -1;         // -1 = all cores
+  bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
+
+  DepthRangeOptions depth_range;  // depth_min / depth_max overrides
+
+  // Filters: confidence thresholds applied to the photometric maps written (COLMAP's `filter`), and the
+  // geometric consistency filter writing *.geometric.bin (COLMAP's `geom_consistency`).
+  bool filter = true;
+  std::vector<double> min_confidence = {0.2, 0.1};  // coarse, flow (authors' code)
+  bool geom_consistency = true;
+  GeometricFilterOptions geometric;
+
+  // Which views: all entries of patch-match.cfg, or those named, or an index range, then a shard of them.
+  std::vector<std::string> image_names;
+  int first_view = 0;   // index range [first_view, last_view) into the patch-match.cfg entries
+  int last_view = -1;   // -1 = to the end
+  int shard_index = 0;  // this machine takes entries with position % shard_count == shard_index
+  int shard_count = 1;
+  bool overwrite = false;  // recompute views whose maps exist
+
+  void Check() const;  // throws std::invalid_argument naming the option
+};
+
+// "i/n" -> (i, n); throws on malformed text.
+void ParseShard(const std::string& text, int* index, int* count);
+
+struct StereoViewReport {
+  std::string name;
+  enum class Status { kDone, kSkipped, kFailed } status = Status::kDone;
+  std::string message;  // why it failed
+  double seconds = 0;
+  size_t num_valid = 0;  // depth pixels written
+};
+
+struct StereoReport {
+  std::vector<StereoViewReport> views;
+  bool geometric_filter_ran = false;
+  std::string geometric_filter_note;  // why it was deferred, when it was
+  double seconds = 0;
+  size_t Count(StereoViewReport::Status status) const;
+};
+
+// Runs the job, printing COLMAP-style progress. Per-view failures are reported, not thrown; problems of
+// the whole workspace (missing sparse/, bad patch-match.cfg, unreadable weights) throw.
+StereoReport RunStereo(const StereoOptions& options);
+
+// The summary table printed at the end (views done, skipped, failed and why).
+void PrintStereoReport(const StereoReport& report);
+
+}  // namespace mvs
