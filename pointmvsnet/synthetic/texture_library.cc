@@ -96,8 +96,23 @@ std::string TextureSplitName(TextureSplit split) {
   return "all";
 }
 
+std::string TextureGroup(const std::string& texture_name) {
+  const size_t slash = texture_name.rfind('/');
+  const std::string source = slash == std::string::npos ? "" : texture_name.substr(0, slash + 1);
+  std::string stem = slash == std::string::npos ? texture_name : texture_name.substr(slash + 1);
+  if (stem == "left" || stem == "right") return source + "left_right";
+  static const std::regex role_suffix("(_in_scene|_original|_modified|_left|_right|_cls|_disp)$", std::regex::icase);
+  static const std::regex number_suffix("[0-9]+[a-z]?$");
+  static const std::regex view_letter("([a-z])[LRAB]$");  // aloeL / aloeR, leuvenA / leuvenB
+  stem = std::regex_replace(stem, role_suffix, "");
+  stem = std::regex_replace(stem, number_suffix, "");
+  stem = std::regex_replace(stem, view_letter, "$1");
+  std::transform(stem.begin(), stem.end(), stem.begin(), ::tolower);
+  return source + stem;
+}
+
 TextureSplit SplitOfTexture(const std::string& texture_name) {
-  const uint64_t bucket = StableHash(texture_name) % 10;
+  const uint64_t bucket = StableHash(TextureGroup(texture_name)) % 10;
   if (bucket == 8) return TextureSplit::kValidation;
   if (bucket == 9) return TextureSplit::kTest;
   return TextureSplit::kTrain;

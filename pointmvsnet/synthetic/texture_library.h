@@ -19,9 +19,13 @@ enum class TextureSplit { kTrain, kValidation, kTest, kAll };
 TextureSplit TextureSplitFromName(const std::string& name);
 std::string TextureSplitName(TextureSplit split);
 
-// The split a texture belongs to, from a hash of its name only (80% train, 10% validation, 10% test), so the
+// The split a texture belongs to, from a hash of its group only (80% train, 10% validation, 10% test), so the
 // assignment does not depend on which other files are installed.
 TextureSplit SplitOfTexture(const std::string& texture_name);
+
+// Photos of one subject share a group and so a split: stereo pairs and sequences ("aloeL" / "aloeR",
+// "basketball1" / "basketball2", "motorcycle_left" / "_right", "box" / "box_in_scene") must not leak across.
+std::string TextureGroup(const std::string& texture_name);
 
 // Folders searched when none are given.
 std::vector<std::string> DefaultTextureDirs();

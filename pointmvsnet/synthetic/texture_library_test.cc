@@ -10,7 +10,8 @@ namespace {
 TEST(TextureSplitTest, DependsOnTheNameOnlyAndCoversEverySplit) {
   int counts[3] = {0, 0, 0};
   for (int i = 0; i < 2000; ++i) {
-    const std::string name = "photo/" + std::to_string(i);
+    std::string name = "photo/";
+    for (int k = i; k > 0 || name.size() == 6; k /= 26) name += static_cast<char>('a' + k % 26);
     const TextureSplit split = SplitOfTexture(name);
     EXPECT_EQ(split, SplitOfTexture(name));
     ASSERT_NE(split, TextureSplit::kAll);
@@ -22,6 +23,20 @@ TEST(TextureSplitTest, DependsOnTheNameOnlyAndCoversEverySplit) {
   EXPECT_EQ(TextureSplitFromName("validation"), TextureSplit::kValidation);
   EXPECT_EQ(TextureSplitName(TextureSplit::kTest), "test");
   EXPECT_THROW(TextureSplitFromName("training"), std::runtime_error);
+}
+
+TEST(TextureSplitTest, PhotosOfOneSubjectShareASplit) {
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"opencv/aloeL", "opencv/aloeR"},           {"opencv/leuvenA", "opencv/leuvenB"},
+      {"opencv/basketball1", "opencv/basketball2"}, {"skimage/motorcycle_left", "skimage/motorcycle_right"},
+      {"opencv/box", "opencv/box_in_scene"},      {"opencv/left", "opencv/right"},
+      {"opencv/ela_original", "opencv/ela_modified"}, {"opencv/Blender_Suzanne1", "opencv/Blender_Suzanne2"}};
+  for (const auto& [a, b] : pairs) {
+    EXPECT_EQ(TextureGroup(a), TextureGroup(b)) << a << " / " << b;
+    EXPECT_EQ(SplitOfTexture(a), SplitOfTexture(b)) << a << " / " << b;
+  }
+  EXPECT_NE(TextureGroup("wallpapers/Autumn"), TextureGroup("wallpapers/Altai"));
+  EXPECT_EQ(TextureGroup("opencv/box"), "opencv/box");
 }
 
 TEST(TextureLibraryTest, SplitsOfInstalledPhotosDoNotOverlapAndCoverAll) {

@@ -53,6 +53,46 @@ int main(int argc, char** argv) {
       }
     }
     if (errors.empty()) throw std::runtime_error("no comparable track element");
+    // Convention check without triangulation: back-project each keypoint of a track with the GT depth of its
+    // image and project into the track's other images. Keypoints are taken at image coordinate x + offset;
+    // the right convention (offset 0: COLMAP keypoints already count pixel centres as c + 0.5) gives the
+    // smallest transfer error, a half-pixel slip shows as a larger one.
+    auto gt_depth_at = [&](uint32_t image_id, double u, double v, double* out) {
+      const mvs::MatFile& depth = depths.at(image_id);
+      const int c0 = static_cast<int>(std::floor(u)), r0 = static_cast<int>(std::floor(v));
+      if (c0 < 0 || r0 < 0 || c0 + 1 >= depth.width() || r0 + 1 >= depth.height()) return false;
+      const double d[4] = {depth.at(r0, c0), depth.at(r0, c0 + 1), depth.at(r0 + 1, c0), depth.at(r0 + 1, c0 + 1)};
+      const double lo = std::min({d[0], d[1], d[2], d[3]}), hi = std::max({d[0], d[1], d[2], d[3]});
+      if (lo <= 0 || hi > 1.02 * lo) return false;
+      const double a = u - c0, b = v - r0;
+      // Inverse depth is affine on planes: interpolate it.
+      *out = 1.0 / ((1 - b) * ((1 - a) / d[0] + a / d[1]) + b * ((1 - a) / d[2] + a / d[3]));
+      return true;
+    };
+    for (const double offset : {0.0, -0.5, 0.5}) {
+      std::vector<double> transfer;
+      for (const auto& [point_id, point] : model.points3D) {
+        for (size_t i = 0; i < point.track.size(); ++i) {
+          const mvs::Image& a = model.images.at(point.track[i].image_id);
+          const Eigen::Vector2d xa = a.points2D.at(point.track[i].point2D_idx) + Eigen::Vector2d::Constant(offset);
+          double depth = 0;
+          if (!gt_depth_at(a.image_id, xa.x(), xa.y(), &depth)) continue;
+          const Eigen::Vector3d ray = model.cameras.at(a.camera_id).K().inverse() * Eigen::Vector3d(xa.x(), xa.y(), 1);
+          const Eigen::Vector3d world = a.R().transpose() * (depth * ray - a.tvec);
+          for (size_t j = 0; j < point.track.size(); ++j) {
+            if (j == i) continue;
+            const mvs::Image& b = model.images.at(point.track[j].image_id);
+            const Eigen::Vector3d p = model.cameras.at(b.camera_id).K() * (b.R() * world + b.tvec);
+            const Eigen::Vector2d xb = b.points2D.at(point.track[j].point2D_idx) + Eigen::Vector2d::Constant(offset);
+            transfer.push_back((p.hnormalized() - xb).norm());
+          }
+        }
+      }
+      if (transfer.empty()) continue;
+      std::sort(transfer.begin(), transfer.end());
+      std::printf("GT transfer error with keypoints at x%+.1f: median %.4f px, 90%% %.4f px (%zu pairs)\n", offset,
+                  transfer[transfer.size() / 2], transfer[transfer.size() * 9 / 10], transfer.size());
+    }
     auto percentile = [](std::vector<double> values, double q) {
       std::sort(values.begin(), values.end());
       return values[std::min(values.size() - 1, static_cast<size_t>(q * values.size()))];
