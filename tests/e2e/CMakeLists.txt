@@ -1,0 +1,9 @@
+add_library(mvs_e2e_support STATIC e2e_support.cc)
+target_include_directories(mvs_e2e_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mvs_e2e_support PUBLIC mvs_synthetic mvs_fusion_bridge mvs_evaluation mvs_colmap_formats)
+target_compile_definitions(mvs_e2e_support PRIVATE MVS_SOURCE_ROOT="${PROJECT_SOURCE_ROOT}")
+
+mvs_add_test(foundation_e2e_test
+  SOURCES foundation_e2e_test.cc
+  LIBS mvs_e2e_support
+  LABELS e2e)

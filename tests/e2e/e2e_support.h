@@ -1,0 +1,39 @@
+// Shared steps of the end-to-end tests: a rendered scene taken through COLMAP's own SfM into a dense
+// workspace, ground-truth depth written as stereo maps, and the ground-truth clouds to score against.
+#pragma once
+
+#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/workspace.h"
+#include "fusion_bridge/ply.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+struct E2EScene {
+  std::string scene_path;      // rendered scene (images/, sparse/ without points, gt/)
+  std::string workspace_path;  // dense workspace after COLMAP SfM + image_undistorter (with gt/)
+  double extent = 0;           // bounding-box diagonal of the scene (gt/scene_info.txt)
+  std::string sfm_log;         // what the SfM script printed
+};
+
+// Renders `kind` with `seed` and runs scripts/sparse_from_known_poses.sh on it; throws with the log on failure.
+E2EScene MakeE2EScene(const std::string& root, const std::string& kind, uint64_t seed, int num_views, int width,
+                      int height);
+
+// "key value" of gt/scene_info.txt.
+double ReadSceneInfoValue(const std::string& scene_info_path, const std::string& key);
+
+// Ground-truth depth of a view (gt/depth_maps/<name>.bin of the workspace).
+MatFile ReadGroundTruthDepth(const Workspace& workspace, const std::string& name);
+
+// The surface the cameras see: every `stride`-th pixel of every ground-truth depth map, back-projected.
+std::vector<Eigen::Vector3f> GroundTruthVisibleCloud(const Workspace& workspace, int stride);
+
+// Runs a shell command, returning its exit status and appending its output to *log.
+int RunShell(const std::string& command, std::string* log);
+
+}  // namespace mvs
