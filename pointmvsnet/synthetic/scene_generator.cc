@@ -296,16 +296,16 @@ std::function<double(double, double)> RandomHeight(Random& random) {
 std::function<double(double, double)> BuildTerrain(SceneBuilder& builder, double half_size) {
   Random& random = builder.random();
   const auto height = RandomHeight(random);
-  builder.Add(MakeHeightField(height, -half_size, half_size, -half_size, half_size, 72, 72), 0, random.Uniform(8, 20));
-  const int rocks = random.UniformInt(10, 20);
+  builder.Add(MakeHeightField(height, -half_size, half_size, -half_size, half_size, 80, 80), 0, random.Uniform(8, 20));
+  const int rocks = random.UniformInt(20, 35);
   for (int i = 0; i < rocks; ++i) {
-    const double x = random.Uniform(-0.8, 0.8) * half_size, y = random.Uniform(-0.8, 0.8) * half_size;
+    const double x = random.Uniform(-0.45, 0.45) * half_size, y = random.Uniform(-0.45, 0.45) * half_size;
     const double r = random.Uniform(1, 4);
     builder.Add(MakeSphere({x, y, height(x, y) + 0.3 * r}, r, 12, 6), builder.RandomTexture(), random.Uniform(2, 5));
   }
-  const int trees = random.UniformInt(15, 30);
+  const int trees = random.UniformInt(30, 50);
   for (int i = 0; i < trees; ++i) {
-    const double x = random.Uniform(-0.8, 0.8) * half_size, y = random.Uniform(-0.8, 0.8) * half_size;
+    const double x = random.Uniform(-0.45, 0.45) * half_size, y = random.Uniform(-0.45, 0.45) * half_size;
     const double trunk = random.Uniform(3, 6);
     const double z = height(x, y) - 0.5;
     builder.Add(MakeCylinder({x, y, z}, random.Uniform(0.15, 0.35), trunk, 8), builder.RandomTexture(), 1.5);
@@ -370,8 +370,8 @@ std::vector<CameraPose> FlightPath(int count, const std::function<double(double,
   const Eigen::Vector2d side(-forward.y(), forward.x());
   for (int i = 0; i < waypoints; ++i) {
     const double f = static_cast<double>(i) / (waypoints - 1);
-    const Eigen::Vector2d p = forward * (f - 0.5) * 0.9 * half_size + side * random.Uniform(-0.15, 0.15) * half_size;
-    const double altitude = height(p.x(), p.y()) + random.Uniform(25, 45);
+    const Eigen::Vector2d p = forward * (f - 0.5) * 0.6 * half_size + side * random.Uniform(-0.1, 0.1) * half_size;
+    const double altitude = height(p.x(), p.y()) + random.Uniform(30, 50);
     const Eigen::Vector2d look = p + forward * random.Uniform(45, 75) + side * random.Uniform(-15, 15);
     centers.emplace_back(p.x(), p.y(), altitude);
     targets.emplace_back(look.x(), look.y(), height(look.x(), look.y()));
@@ -461,7 +461,7 @@ Scene GenerateScene(const SceneOptions& options, const std::vector<std::shared_p
     const FacadeLayout facade = BuildFacade(builder);
     poses = StreetPath(n, facade, camera_random);
   } else {
-    const double half_size = 150;
+    const double half_size = 250;
     const auto height = BuildTerrain(builder, half_size);
     poses = FlightPath(n, height, half_size, camera_random);
   }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core/utility.hpp>
+
 namespace mvs {
 namespace {
 
@@ -75,6 +77,20 @@ TEST(GenerateSceneTest, SameSeedGivesIdenticalScenesAndImages) {
   options.seed = 12;
   const Scene c = GenerateScene(options, textures);
   EXPECT_FALSE(SameMesh(a.mesh, c.mesh));
+}
+
+TEST(GenerateSceneTest, ImagesDoNotDependOnTheNumberOfThreads) {
+  SceneOptions options = SmallOptions("room");
+  options.specular = 0.5;
+  const Scene scene = GenerateScene(options, NoiseTextures());
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const RenderedView single = RenderView(scene, scene.cameras[2]);
+  cv::setNumThreads(4);
+  const RenderedView several = RenderView(scene, scene.cameras[2]);
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cv::norm(single.image, several.image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(single.depth, several.depth, cv::NORM_INF), 0.0);
 }
 
 TEST(GenerateSceneTest, MoreViewsKeepTheGeometry) {
