@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -96,53 +97,82 @@ size_t CountValid(const MatFile& depth) {
 
 }  // namespace
 
-std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
-                                      const ConsistencyOptions& options) {
+namespace {
+
+// One source view's round trip, with the transforms precomputed: reference pixel -> source -> reference.
+struct SourceCheck {
+  const MatFile* depth;
+  Eigen::Matrix3d H_rs;  // K_s R_rs K_r^-1: reference pixel ray to source pixel (times depth)
+  Eigen::Vector3d h_rs;  // K_s t_rs
+  Eigen::Matrix3d R_sr_K_s_inv;  // R_sr K_s^-1: source pixel ray to the reference frame
+  Eigen::Vector3d t_sr;
+
+  SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source) : depth(source.depth) {
+    const Eigen::Matrix3d R_rs = source.camera.R * reference.camera.R.transpose();
+    const Eigen::Vector3d t_rs = source.camera.t - R_rs * reference.camera.t;
+    H_rs = source.camera.K * R_rs * reference.camera.K.inverse();
+    h_rs = source.camera.K * t_rs;
+    R_sr_K_s_inv = R_rs.transpose() * source.camera.K.inverse();
+    t_sr = -R_rs.transpose() * t_rs;
+  }
+
+  // Whether the source agrees with depth d at reference pixel (c, r); K_r maps the result back to pixels.
+  bool Agrees(int c, int r, double d, const Eigen::Matrix3d& K_r, const ConsistencyOptions& options,
+              double max_error_sq) const {
+    const Eigen::Vector3d q = d * (H_rs * Eigen::Vector3d(c, r, 1.0)) + h_rs;  // source pixel * its depth
+    if (!(q.z() > 0.0)) return false;
+    const double x = q.x() / q.z();
+    const double y = q.y() / q.z();
+    const double d_src = SampleDepth(*depth, x, y);
+    if (!(d_src > 0.0)) return false;
+    const Eigen::Vector3d back = d_src * (R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0)) + t_sr;
+    if (!(back.z() > 0.0)) return false;
+    if (std::abs(back.z() - d) > options.max_relative_depth_error * d) return false;
+    const Eigen::Vector3d p = K_r * back;
+    const double dx = p.x() / p.z() - c;
+    const double dy = p.y() / p.z() - r;
+    return dx * dx + dy * dy <= max_error_sq;
+  }
+};
+
+// Consistent-view counts, each capped at `enough` (a pixel stops checking sources once it has that many).
+std::vector<int> CountConsistentViewsUpTo(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                          const ConsistencyOptions& options, int enough) {
   options.Check();
   CheckMap(reference, "reference");
   for (const CameraDepthMap& source : sources) CheckMap(source, "source");
   const MatFile& ref_depth = *reference.depth;
   const int width = ref_depth.width();
   const int height = ref_depth.height();
-  std::vector<int> counts(static_cast<size_t>(width) * height, 0);
+  std::vector<SourceCheck> checks;
+  checks.reserve(sources.size());
+  for (const CameraDepthMap& source : sources) checks.emplace_back(reference, source);
   const double max_error_sq = options.max_reprojection_error * options.max_reprojection_error;
-
-  for (const CameraDepthMap& source : sources) {
-    // Reference camera frame -> source camera frame, and back.
-    const Eigen::Matrix3d R_rs = source.camera.R * reference.camera.R.transpose();
-    const Eigen::Vector3d t_rs = source.camera.t - R_rs * reference.camera.t;
-    const Eigen::Matrix3d R_sr = R_rs.transpose();
-    const Eigen::Vector3d t_sr = -R_sr * t_rs;
-    const Eigen::Matrix3d ref_K_inv = reference.camera.K.inverse();
-    const Eigen::Matrix3d src_K_inv = source.camera.K.inverse();
-    for (int r = 0; r < height; ++r) {
-      for (int c = 0; c < width; ++c) {
-        const double d = ref_depth.at(r, c);
-        if (!(d > 0.0)) continue;
-        const Eigen::Vector3d in_source = R_rs * (d * (ref_K_inv * Eigen::Vector3d(c, r, 1.0))) + t_rs;
-        if (!(in_source.z() > 0.0)) continue;
-        const Eigen::Vector3d q = source.camera.K * in_source;
-        const double x = q.x() / q.z();
-        const double y = q.y() / q.z();
-        const double d_src = SampleDepth(*source.depth, x, y);
-        if (!(d_src > 0.0)) continue;
-        const Eigen::Vector3d back = R_sr * (d_src * (src_K_inv * Eigen::Vector3d(x, y, 1.0))) + t_sr;
-        if (!(back.z() > 0.0)) continue;
-        const Eigen::Vector3d p = reference.camera.K * back;
-        const double dx = p.x() / p.z() - c;
-        const double dy = p.y() / p.z() - r;
-        if (dx * dx + dy * dy > max_error_sq) continue;
-        if (std::abs(back.z() - d) > options.max_relative_depth_error * d) continue;
-        ++counts[static_cast<size_t>(r) * width + c];
+  std::vector<int> counts(static_cast<size_t>(width) * height, 0);
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) {
+      const double d = ref_depth.at(r, c);
+      if (!(d > 0.0)) continue;
+      int& count = counts[static_cast<size_t>(r) * width + c];
+      for (const SourceCheck& check : checks) {
+        if (check.Agrees(c, r, d, reference.camera.K, options, max_error_sq) && ++count >= enough) break;
       }
     }
   }
   return counts;
 }
 
+}  // namespace
+
+std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                      const ConsistencyOptions& options) {
+  return CountConsistentViewsUpTo(reference, sources, options, std::numeric_limits<int>::max());
+}
+
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept) {
-  const std::vector<int> counts = CountConsistentViews(reference, sources, options);
+  const std::vector<int> counts =
+      CountConsistentViewsUpTo(reference, sources, options, std::max(1, options.min_num_consistent));
   MatFile filtered = *reference.depth;
   size_t kept = 0;
   for (int r = 0; r < filtered.height(); ++r) {
