@@ -70,8 +70,8 @@ struct GeometricFilterResult {
   double seconds = 0.0;
 };
 
-// Reads the input depth maps (and normal maps; missing ones are computed from depth and written under the
-// input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
+// Reads the input depth maps (and normal maps; missing ones, or ones older than their depth map, are computed
+// from depth and written under the input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
 // stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the depth was removed). Existing outputs
 // are overwritten. Errors name the file.
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options);
