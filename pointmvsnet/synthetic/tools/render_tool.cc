@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -39,10 +40,13 @@ int main(int argc, char** argv) {
         render.render_image = pass != 1;
         render.render_depth = pass != 2;
         const auto t0 = std::chrono::steady_clock::now();
-        const int views = std::min<int>(5, scene.cameras.size());
+        const std::clock_t c0 = std::clock();
+        const int views = static_cast<int>(scene.cameras.size());
         for (int i = 0; i < views; ++i) mvs::RenderView(scene, scene.cameras[i], render);
         const double ms = 1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / views;
-        std::printf("1 thread, %s: %.1f ms a view\n", pass == 0 ? "image + depth" : pass == 1 ? "depth only" : "image only", ms);
+        const double cpu_ms = 1000.0 * (std::clock() - c0) / CLOCKS_PER_SEC / views;
+        std::printf("1 thread, %s: %.1f ms wall, %.1f ms CPU a view\n",
+                    pass == 0 ? "image + depth" : pass == 1 ? "depth only" : "image only", ms, cpu_ms);
       }
       return 0;
     }
