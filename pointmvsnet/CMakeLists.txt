@@ -1,1 +1,25 @@
-# (to be filled)
+# mvs_pointmvsnet: the network in LibTorch. Torch stays PRIVATE: the public header depth_estimator.h and
+# training/trainer.h carry no torch types, so other libraries compile without its headers.
+add_library(mvs_pointmvsnet
+  network_config.cc
+  network/feature_net.cc
+  network/view_geometry.cc
+  network/coarse_depth.cc
+  network/point_flow.cc
+  point_mvsnet.cc
+  weights_file.cc
+  view_input.cc
+  depth_estimator.cc
+  training/trainer.cc
+  compute_peak.cc)
+target_include_directories(mvs_pointmvsnet PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mvs_pointmvsnet
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE mvs_colmap_formats ${TORCH_LIBRARIES} Threads::Threads)
+
+# The tests use the LibTorch side directly (modules, geometry), so they link torch themselves.
+mvs_add_test(pointmvsnet_test
+ SOURCES network/network_test.cc point_mvsnet_test.cc training/trainer_test.cc
+ LIBS mvs_pointmvsnet ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
+ LABELS unit)
+add_subdirectory(training)

@@ -1,0 +1,146 @@
+#include "pointmvsnet/depth_estimator.h"
+
+#include "pointmvsnet/point_mvsnet.h"
+#include "pointmvsnet/view_input.h"
+#include "pointmvsnet/weights_file.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace mvs {
+
+void DepthEstimatorOptions::Check() const {
+  network.Check();
+  if (chunk_points < 1000) throw std::invalid_argument("DepthEstimatorOptions: chunk_points must be >= 1000");
+  if (num_threads < 0) throw std::invalid_argument("DepthEstimatorOptions: num_threads must be >= 0");
+  if (max_image_size > 0 && max_image_size < 64)
+    throw std::invalid_argument("DepthEstimatorOptions: max_image_size must be >= 64 (or <= 0 for none)");
+  if (foveation_dilation < 0) throw std::invalid_argument("DepthEstimatorOptions: foveation_dilation must be >= 0");
+  if (foveation_tile_size < 1) throw std::invalid_argument("DepthEstimatorOptions: foveation_tile_size must be >= 1");
+}
+
+struct DepthEstimator::Impl {
+  DepthEstimatorOptions options;
+  PointMVSNet model{nullptr};
+  torch::Device device{torch::kCPU};
+};
+
+namespace {
+
+std::unique_ptr<DepthEstimator::Impl> MakeImpl(const DepthEstimatorOptions& options) {
+  options.Check();
+  auto impl = std::make_unique<DepthEstimator::Impl>();
+  impl->options = options;
+  const int threads = options.num_threads > 0 ? options.num_threads
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads);
+  if (options.use_cuda && torch::cuda::is_available()) impl->device = torch::Device(torch::kCUDA);
+  return impl;
+}
+
+std::vector<float> CropToVector(const torch::Tensor& map, int width, int height) {
+  const torch::Tensor cropped = map.index({0, 0, torch::indexing::Slice(0, height), torch::indexing::Slice(0, width)})
+                                    .to(torch::kCPU, torch::kFloat32)
+                                    .contiguous();
+  return std::vector<float>(cropped.data_ptr<float>(), cropped.data_ptr<float>() + cropped.numel());
+}
+
+}  // namespace
+
+DepthEstimator::DepthEstimator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DepthEstimator::~DepthEstimator() = default;
+
+std::unique_ptr<DepthEstimator> DepthEstimator::Create(const DepthEstimatorOptions& options,
+                                                       const std::string& weights_path) {
+  auto impl = MakeImpl(options);
+  const WeightsFile file = ReadWeightsFile(weights_path);
+  NetworkConfig config = options.network;
+  config.normalization = file.config.normalization;
+  config.coordinate_tiling = file.config.coordinate_tiling;
+  impl->options.network = config;
+  impl->model = PointMVSNet(config);
+  LoadModuleTensors(file, *impl->model, weights_path);
+  impl->model->to(impl->device);
+  impl->model->eval();
+  return std::unique_ptr<DepthEstimator>(new DepthEstimator(std::move(impl)));
+}
+
+std::unique_ptr<DepthEstimator> DepthEstimator::CreateRandom(const DepthEstimatorOptions& options, uint64_t seed) {
+  auto impl = MakeImpl(options);
+  impl->model = PointMVSNet(options.network);
+  impl->model->Initialize(seed);
+  impl->model->to(impl->device);
+  impl->model->eval();
+  return std::unique_ptr<DepthEstimator>(new DepthEstimator(std::move(impl)));
+}
+
+const DepthEstimatorOptions& DepthEstimator::options() const { return impl_->options; }
+
+void DepthEstimator::SaveWeights(const std::string& path) const {
+  WeightsFile file;
+  file.config = impl_->options.network;
+  file.tensors = ModuleTensors(*impl_->model);
+  WriteWeightsFile(path, file);
+}
+
+int64_t DepthEstimator::NumParameters() const {
+  int64_t count = 0;
+  for (const auto& p : impl_->model->parameters()) count += p.numel();
+  return count;
+}
+
+std::string DepthEstimator::DeviceName() const { return impl_->device.str(); }
+
+DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::vector<InputView>& sources,
+                                       double depth_min, double depth_max, const cv::Mat* roi_mask) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (sources.empty()) throw std::invalid_argument("DepthEstimator::Estimate: need at least one source view");
+  if (!(depth_min > 0) || !(depth_max > depth_min))
+    throw std::invalid_argument("DepthEstimator::Estimate: need 0 < depth_min < depth_max, got " +
+                                std::to_string(depth_min) + ", " + std::to_string(depth_max));
+  const DepthEstimatorOptions& options = impl_->options;
+  c10::InferenceMode inference_mode;
+  std::vector<PreparedView> views;
+  views.push_back(PrepareView(reference, options.max_image_size, impl_->device));
+  for (const InputView& source : sources) views.push_back(PrepareView(source, options.max_image_size, impl_->device));
+  const ModelInput input = BatchInput({views}, {depth_min}, {depth_max});
+
+  RunSettings settings;
+  settings.chunk_points = options.chunk_points;
+  settings.stage_observer = options.stage_observer;
+  if (roi_mask != nullptr) {
+    settings.foveation.mode = Foveation::Mode::kMask;
+    settings.foveation.mask = PrepareMap(*roi_mask, views[0], /*nearest=*/true) > 0.5;
+  } else if (options.foveation == FoveationMode::kAuto) {
+    settings.foveation.mode = Foveation::Mode::kAuto;
+  }
+  settings.foveation.confidence_threshold = options.foveation_confidence_threshold;
+  settings.foveation.gradient_threshold = options.foveation_gradient_threshold;
+  settings.foveation.dilation = options.foveation_dilation;
+  settings.foveation.tile_size = options.foveation_tile_size;
+  const ModelOutput output = impl_->model->forward(input, settings);
+
+  const StageOutput& last = output.final_stage();
+  DepthEstimate estimate;
+  estimate.width = static_cast<int>(std::lround(views[0].width * last.scale));
+  estimate.height = static_cast<int>(std::lround(views[0].height * last.scale));
+  const int64_t h = last.depth.size(2), w = last.depth.size(3);
+  const torch::Tensor coarse_confidence =
+      output.coarse.confidence.repeat_interleave(h / output.coarse.confidence.size(2), 2)
+          .repeat_interleave(w / output.coarse.confidence.size(3), 3);
+  estimate.depth = CropToVector(last.depth, estimate.width, estimate.height);
+  estimate.coarse_confidence = CropToVector(coarse_confidence, estimate.width, estimate.height);
+  estimate.flow_confidence = CropToVector(last.confidence, estimate.width, estimate.height);
+  for (const StageOutput& stage : output.timings) {
+    estimate.stages.push_back({stage.name, stage.seconds, stage.macs, stage.points_processed, stage.points_refined,
+                               stage.points_full});
+    estimate.points_processed += stage.points_processed;
+    estimate.points_refined += stage.points_refined;
+    estimate.points_full += stage.points_full;
+  }
+  estimate.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return estimate;
+}
+
+}  // namespace mvs

@@ -1,0 +1,101 @@
+// The interface the rest of the project calls: views in, depth and confidence maps out. No LibTorch types
+// cross this header.
+//
+// Depth map convention (COLMAP's): pixel (c, r) of a w x h map of a W x H image is image coordinate
+// (c * W / w, r * H / h); depth is the camera z of the reference view.
+#pragma once
+
+#include "pointmvsnet/network_config.h"
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+// One view: the image as cv::imread gives it (8-bit BGR or gray; float images are taken as they are),
+// its intrinsics for that image size and its world-to-camera pose.
+struct InputView {
+  cv::Mat image;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+};
+
+enum class FoveationMode {
+  kNone,  // refine every pixel
+  kAuto,  // refine where the coarse confidence is low or the coarse depth changes sharply
+};
+
+struct DepthEstimatorOptions {
+  NetworkConfig network;
+  // Longest image side fed to the network (images are scaled down, never up); <= 0: keep the size.
+  // Sides are rounded to multiples of 8 (intrinsics scaled exactly) and padded to multiples of 64.
+  int max_image_size = -1;
+  // Points (hypotheses x pixels) per PointFlow tile: bounds memory as the image grows.
+  int64_t chunk_points = 1 << 18;
+  int num_threads = 0;       // 0: std::thread::hardware_concurrency()
+  bool use_cuda = true;      // when LibTorch has a CUDA device
+  FoveationMode foveation = FoveationMode::kNone;  // a roi_mask passed to Estimate takes precedence
+  double foveation_confidence_threshold = 0.5;
+  double foveation_gradient_threshold = 1.0;  // in coarse depth intervals between neighbouring coarse pixels
+  int foveation_dilation = 1;                 // coarse pixels
+  int foveation_tile_size = 32;  // refinement tiles (pixels of each iteration) without region are skipped
+  // Called with (stage, true) before and (stage, false) after each stage (the benchmark measures memory).
+  std::function<void(const std::string&, bool)> stage_observer;
+
+  void Check() const;  // throws std::invalid_argument
+};
+
+struct StageReport {
+  std::string name;  // features, cost_volume, volume_cnn, flow_1, ...
+  double seconds = 0;
+  int64_t macs = 0;
+  int64_t points_processed = 0, points_refined = 0, points_full = 0;  // flow stages
+};
+
+struct DepthEstimate {
+  int width = 0, height = 0;  // of the maps (the last iteration's resolution, padding cropped)
+  std::vector<float> depth;              // row-major, width * height
+  std::vector<float> coarse_confidence;  // upsampled (nearest) to width x height
+  std::vector<float> flow_confidence;    // of the last iteration; pixels not refined keep the earlier one
+  std::vector<StageReport> stages;
+  double seconds = 0;  // whole Estimate call, preparation included
+  // Foveated inference: hypotheses refined / run through the network / of a full refinement.
+  int64_t points_refined = 0, points_processed = 0, points_full = 0;
+  int64_t PointsSaved() const { return points_full - points_processed; }
+
+  float DepthAt(int col, int row) const { return depth[static_cast<size_t>(row) * width + col]; }
+};
+
+class DepthEstimator {
+ public:
+  // Loads `weights_path` (the architecture comes from the file; options.network gives the schedule).
+  static std::unique_ptr<DepthEstimator> Create(const DepthEstimatorOptions& options, const std::string& weights_path);
+  // Random weights, initialised as the authors do, from `seed` (tests, benchmarks).
+  static std::unique_ptr<DepthEstimator> CreateRandom(const DepthEstimatorOptions& options, uint64_t seed);
+  ~DepthEstimator();
+
+  // Depth of `reference` between depth_min and depth_max seen from `sources` (any number >= 1).
+  // `roi_mask` (8-bit, reference image size, non-zero = refine) limits the flow iterations to a region.
+  DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                         double depth_max, const cv::Mat* roi_mask = nullptr) const;
+
+  const DepthEstimatorOptions& options() const;
+  void SaveWeights(const std::string& path) const;
+  int64_t NumParameters() const;
+  std::string DeviceName() const;
+
+  struct Impl;  // opaque: holds the LibTorch model
+
+ private:
+  explicit DepthEstimator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mvs

@@ -1,0 +1,47 @@
+// The coarse MVSNet stage (spec section 2): depth planes, the warped variance cost volume over any number
+// of views, the 3D U-Net, soft-argmin depth and its confidence.
+#pragma once
+
+#include "pointmvsnet/network/layers.h"
+#include "pointmvsnet/network/view_geometry.h"
+
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace mvs {
+
+// (B, D) plane depths between depth_min and depth_max (B), uniform in depth or in inverse depth.
+torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& depth_max, int num_planes,
+                          DepthSpacing spacing);
+
+// Variance over views of the features warped onto every plane of the reference frustum:
+// (B, C, D, h, w). features[0] is the reference; every map is at `feature_scale` of its view's input.
+// Planes are processed `plane_chunk` at a time so that only one volume is held.
+torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, const std::vector<CameraBatch>& cameras,
+                                   const torch::Tensor& planes, double feature_scale, bool visibility_aware,
+                                   int plane_chunk = 8);
+
+class VolumeUNetImpl : public torch::nn::Module {
+ public:
+  VolumeUNetImpl(int in_channels, Normalization normalization);
+  // (B, C, D, h, w) with D, h, w multiples of 8 -> cost (B, D, h, w).
+  torch::Tensor forward(const torch::Tensor& volume);
+
+ private:
+  Conv3dBlock c0_1_{nullptr}, c1_0_{nullptr}, c2_0_{nullptr}, c3_0_{nullptr}, c1_1_{nullptr}, c2_1_{nullptr},
+      c3_1_{nullptr}, c4_0_{nullptr}, c5_0_{nullptr}, c6_0_{nullptr}, c6_2_{nullptr};
+};
+TORCH_MODULE(VolumeUNet);
+
+struct CoarseDepth {
+  torch::Tensor depth;       // (B, 1, h, w)
+  torch::Tensor confidence;  // (B, 1, h, w): probability of the two planes around the expected index
+  torch::Tensor interval;    // (B, 1, h, w): the local plane spacing in depth at the estimate
+};
+
+// P = softmax(-cost) over planes, depth = sum_i d_i P_i.
+CoarseDepth RegressDepth(const torch::Tensor& cost, const torch::Tensor& planes, const torch::Tensor& depth_min,
+                         const torch::Tensor& depth_max, DepthSpacing spacing);
+
+}  // namespace mvs

@@ -1,0 +1,205 @@
+// Geometry and building blocks of the network: plane-sweep variance, projection, restricted kNN, EdgeConv.
+#include "pointmvsnet/network/coarse_depth.h"
+#include "pointmvsnet/network/point_flow.h"
+#include "pointmvsnet/network/view_geometry.h"
+#include "pointmvsnet/testing/plane_scene.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <random>
+
+namespace mvs {
+namespace {
+
+CameraBatch ToCamera(const InputView& view) {
+  CameraBatch camera;
+  auto matrix = [](const Eigen::Matrix3d& m) {
+    torch::Tensor t = torch::empty({1, 3, 3}, torch::kFloat64);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t[0][r][c] = m(r, c);
+    return t;
+  };
+  camera.K = matrix(view.K);
+  camera.R = matrix(view.R);
+  camera.t = torch::tensor({view.t.x(), view.t.y(), view.t.z()}, torch::kFloat64).view({1, 3});
+  camera.extent = torch::tensor({static_cast<float>(view.image.cols), static_cast<float>(view.image.rows)}).view({1, 2});
+  return camera;
+}
+
+torch::Tensor ToTensor(const cv::Mat& bgr) {
+  cv::Mat values;
+  bgr.convertTo(values, CV_32F, 1.0 / 255);
+  return torch::from_blob(values.data, {values.rows, values.cols, 3}, torch::kFloat32).permute({2, 0, 1}).unsqueeze(0).clone();
+}
+
+TEST(PlaneSweep, VarianceOfRawIntensitiesIsLowestAtTheTrueDepth) {
+  const double depth = 10.0;
+  const testing::PlaneScene scene = testing::RenderPlaneScene(
+      160, 128, depth, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
+  std::vector<torch::Tensor> images{ToTensor(scene.reference.image)};
+  std::vector<CameraBatch> cameras{ToCamera(scene.reference)};
+  for (const InputView& source : scene.sources) {
+    images.push_back(ToTensor(source.image));
+    cameras.push_back(ToCamera(source));
+  }
+  // 33 planes over [6, 14]: the true depth 10 is plane 16; a plane step moves the sources by ~0.7 px.
+  const int D = 33;
+  const torch::Tensor planes = DepthPlanes(torch::tensor({6.0}, torch::kFloat64), torch::tensor({14.0}, torch::kFloat64),
+                                           D, DepthSpacing::kLinear);
+  const torch::Tensor cost = WarpedVarianceVolume(images, cameras, planes, 1.0, true).mean(1);  // (1, D, h, w)
+  const torch::Tensor best = cost.argmin(1).squeeze(0);                                         // (h, w)
+  const int margin = 12;  // pixels whose sources fall outside the images have fewer views
+  const torch::Tensor inner = best.index({torch::indexing::Slice(margin, -margin), torch::indexing::Slice(margin, -margin)});
+  const double exact = (inner == 16).to(torch::kFloat32).mean().item<double>();
+  const double within_one = ((inner - 16).abs() <= 1).to(torch::kFloat32).mean().item<double>();
+  EXPECT_GT(exact, 0.9);
+  EXPECT_GT(within_one, 0.97);
+}
+
+TEST(ViewGeometry, ProjectionAndUnprojectionAgreeWithEigen) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Matrix3d K_ref, K_src;
+  K_ref << 500, 0, 321.5, 0, 510, 239.5, 0, 0, 1;
+  K_src << 620, 0, 300.2, 0, 615, 250.7, 0, 0, 1;
+  auto random_rotation = [&]() { return Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix(); };
+  InputView ref, src;
+  ref.K = K_ref;
+  ref.R = random_rotation();
+  ref.t = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 3;
+  src.K = K_src;
+  src.R = random_rotation();
+  src.t = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 3;
+  ref.image = cv::Mat(480, 640, CV_8UC3);
+  src.image = cv::Mat(480, 640, CV_8UC3);
+  const CameraBatch ref_camera = ToCamera(ref), src_camera = ToCamera(src);
+
+  const double scale = 0.25;
+  const int row0 = 7, rows = 5, col0 = 11, cols = 6;
+  const torch::Tensor rays = PixelRays(ref_camera.K, scale, row0, rows, col0, cols);  // (1, 3, 30)
+  const torch::Tensor depths = torch::rand({1, 1, rows * cols}) * 10 + 5;
+  torch::Tensor uv, z;
+  ProjectPoints(rays * depths, RelativeTransform(ref_camera, src_camera), src_camera.K, &uv, &z);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int n = r * cols + c;
+      const double d = depths[0][0][n].item<double>();
+      const Eigen::Vector3d pixel((col0 + c) / scale, (row0 + r) / scale, 1.0);
+      const Eigen::Vector3d ray = K_ref.inverse() * pixel;
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(rays[0][i][n].item<double>(), ray(i), 1e-6);
+      const Eigen::Vector3d world = ref.R.transpose() * (d * ray - ref.t);
+      const Eigen::Vector3d camera = src.R * world + src.t;
+      const Eigen::Vector3d projected = K_src * camera;
+      EXPECT_NEAR(uv[0][0][n].item<double>(), projected.x() / projected.z(), 2e-3);
+      EXPECT_NEAR(uv[0][1][n].item<double>(), projected.y() / projected.z(), 2e-3);
+      EXPECT_NEAR(z[0][0][n].item<double>(), projected.z(), 1e-4 * projected.z());
+    }
+  }
+  // Points behind the source or outside its image are not visible.
+  const torch::Tensor mask = VisibilityMask(torch::tensor({{{10.0f, -1.0f, 10.0f}, {10.0f, 10.0f, 10.0f}}}),
+                                            torch::tensor({{{1.0f, 1.0f, -1.0f}}}), src_camera.extent);
+  EXPECT_EQ(mask[0][0][0].item<float>(), 1.0f);
+  EXPECT_EQ(mask[0][0][1].item<float>(), 0.0f);
+  EXPECT_EQ(mask[0][0][2].item<float>(), 0.0f);
+}
+
+TEST(ViewGeometry, SampleMapUsesThePyramidPixelConvention) {
+  // A map at 1/4 whose value is its column: image coordinate u samples u / 4.
+  const torch::Tensor map = torch::arange(16, torch::kFloat32).view({1, 1, 1, 16}).expand({1, 1, 8, 16}).contiguous();
+  const torch::Tensor uv = torch::tensor({{{0.0f, 6.0f, 30.0f}, {4.0f, 4.0f, 8.0f}}});
+  const torch::Tensor sampled = SampleMap(map, uv, 0.25);
+  EXPECT_NEAR(sampled[0][0][0].item<float>(), 0.0f, 1e-5);
+  EXPECT_NEAR(sampled[0][0][1].item<float>(), 1.5f, 1e-5);
+  EXPECT_NEAR(sampled[0][0][2].item<float>(), 7.5f, 1e-5);
+}
+
+TEST(VarianceAccumulator, InvisibleSamplesDoNotCount) {
+  VarianceAccumulator aware(true), plain(false);
+  const torch::Tensor a = torch::tensor({{{1.0f, 2.0f}}}), b = torch::tensor({{{3.0f, 0.0f}}});
+  const torch::Tensor visible = torch::tensor({{{1.0f, 0.0f}}});
+  aware.Add(a, torch::Tensor());
+  aware.Add(b, visible);
+  plain.Add(a, torch::Tensor());
+  plain.Add(b, visible);
+  EXPECT_NEAR(aware.Variance()[0][0][0].item<float>(), 1.0f, 1e-6);  // var(1, 3)
+  EXPECT_NEAR(aware.Variance()[0][0][1].item<float>(), 0.0f, 1e-6);  // only the reference
+  EXPECT_NEAR(plain.Variance()[0][0][1].item<float>(), 1.0f, 1e-6);  // var(2, 0): the zero pollutes it
+}
+
+TEST(RestrictedKnn, EqualsBruteForceInsideTheWindow) {
+  torch::manual_seed(5);
+  const int P = 5, R = 7, C = 9, k = 16, window = 5, radius = 2;
+  const torch::Tensor coords = torch::rand({2, 3, P, R, C});
+  const torch::Tensor knn = RestrictedKnn(coords, k, window);  // (2, N, k)
+  ASSERT_EQ(knn.size(1), P * R * C);
+  ASSERT_EQ(knn.size(2), k);
+  const auto c = coords.accessor<float, 5>();
+  const auto n = knn.accessor<int64_t, 3>();
+  for (int b = 0; b < 2; ++b) {
+    for (int p = 0; p < P; ++p)
+      for (int r = 0; r < R; ++r)
+        for (int q = 0; q < C; ++q) {
+          auto distance = [&](int p2, int r2, int q2) {
+            double sum = 0;
+            for (int i = 0; i < 3; ++i) sum += std::pow(c[b][i][p][r][q] - c[b][i][p2][r2][q2], 2);
+            return sum;
+          };
+          std::vector<std::pair<double, int64_t>> brute;
+          for (int p2 = std::max(0, p - radius); p2 <= std::min(P - 1, p + radius); ++p2)
+            for (int r2 = std::max(0, r - radius); r2 <= std::min(R - 1, r + radius); ++r2)
+              for (int q2 = std::max(0, q - radius); q2 <= std::min(C - 1, q + radius); ++q2)
+                brute.push_back({distance(p2, r2, q2), (static_cast<int64_t>(p2) * R + r2) * C + q2});
+          std::sort(brute.begin(), brute.end());
+          const int64_t point = (static_cast<int64_t>(p) * R + r) * C + q;
+          std::vector<int64_t> expected, found;
+          for (int j = 0; j < k; ++j) {
+            expected.push_back(brute[j].second);
+            found.push_back(n[b][point][j]);
+          }
+          EXPECT_EQ(found, expected) << "point " << point;
+        }
+  }
+}
+
+TEST(EdgeConv, OutputDoesNotDependOnTheOrderOfNeighbours) {
+  torch::manual_seed(7);
+  for (bool with_center : {false, true}) {
+    EdgeConv edge(12, 8, with_center, Normalization::kBatchNorm);
+    InitializeWeights(*edge);
+    {
+      // Non-trivial running statistics, so that the folded eval path is exercised.
+      torch::NoGradGuard no_grad;
+      for (auto& item : edge->named_buffers()) {
+        if (item.key().find("running_mean") != std::string::npos) item.value().uniform_(-0.5, 0.5);
+        if (item.key().find("running_var") != std::string::npos) item.value().uniform_(0.5, 2.0);
+      }
+    }
+    const torch::Tensor x = torch::randn({2, 12, 50});
+    const torch::Tensor knn = torch::randint(0, 50, {2, 50, 6}, torch::kLong);
+    const torch::Tensor permuted = knn.index({torch::indexing::Slice(), torch::indexing::Slice(), torch::tensor({3, 0, 5, 1, 4, 2})});
+    for (bool training : {false, true}) {
+      edge->train(training);
+      torch::NoGradGuard no_grad;
+      const torch::Tensor a = edge->forward(x, knn), b = edge->forward(x, permuted);
+      EXPECT_EQ(a.size(1), with_center ? 16 : 8);
+      EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-5)) << "training " << training << " centre " << with_center;
+    }
+    // The folded, neighbour-by-neighbour eval path equals the plain formula with eval-mode batch norm.
+    edge->eval();
+    torch::NoGradGuard no_grad;
+    auto bn = edge->named_modules()["bn"]->as<torch::nn::BatchNorm2d>();
+    const torch::Tensor theta = edge->named_modules()["theta"]->as<torch::nn::Conv1d>()->forward(x);
+    const torch::Tensor phi = edge->named_modules()["phi"]->as<torch::nn::Conv1d>()->forward(x);
+    const torch::Tensor neighbours = phi.gather(2, knn.reshape({2, 1, -1}).expand({2, 8, 300})).view({2, 8, 50, 6});
+    torch::Tensor e = neighbours - theta.unsqueeze(3);
+    if (with_center) e = torch::cat({theta.unsqueeze(3).expand({2, 8, 50, 6}), e}, 1);
+    const torch::Tensor expected = torch::relu(bn->forward(e)).mean(3);
+    EXPECT_TRUE(torch::allclose(edge->forward(x, knn), expected, 1e-5, 1e-5));
+  }
+}
+
+}  // namespace
+}  // namespace mvs

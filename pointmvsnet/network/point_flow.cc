@@ -1,0 +1,202 @@
+#include "pointmvsnet/network/point_flow.h"
+
+#include <cmath>
+#include <limits>
+
+namespace mvs {
+
+using torch::indexing::Slice;
+
+torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
+  const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
+  const int radius = window / 2;
+  const torch::Tensor padded = torch::constant_pad_nd(coords, {radius, radius, radius, radius, radius, radius},
+                                                      std::numeric_limits<float>::infinity());
+  std::vector<torch::Tensor> distances;
+  distances.reserve(window * window * window);
+  for (int a = 0; a < window; ++a)
+    for (int b = 0; b < window; ++b)
+      for (int c = 0; c < window; ++c) {
+        const torch::Tensor candidate = padded.narrow(2, a, P).narrow(3, b, R).narrow(4, c, C);
+        distances.push_back((candidate - coords).square().sum(1));
+      }
+  const torch::Tensor all = torch::stack(distances, 1);  // (B, window^3, P, R, C)
+  const torch::Tensor offset = std::get<1>(all.topk(k, 1, /*largest=*/false, /*sorted=*/true));
+  const auto long_options = offset.options();
+  const torch::Tensor a = torch::div(offset, window * window, "floor");
+  const torch::Tensor b = torch::div(offset, window, "floor").remainder(window);
+  const torch::Tensor c = offset.remainder(window);
+  const torch::Tensor p = torch::arange(P, long_options).view({1, 1, P, 1, 1}) + a - radius;
+  const torch::Tensor r = torch::arange(R, long_options).view({1, 1, 1, R, 1}) + b - radius;
+  const torch::Tensor q = torch::arange(C, long_options).view({1, 1, 1, 1, C}) + c - radius;
+  const torch::Tensor linear = (p * R + r) * C + q;  // (B, k, P, R, C)
+  return linear.view({B, k, P * R * C}).permute({0, 2, 1}).contiguous();
+}
+
+EdgeConvImpl::EdgeConvImpl(int in, int out, bool with_center, Normalization normalization)
+    : out_(out), with_center_(with_center), normalization_(normalization) {
+  theta_ = register_module("theta", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
+  phi_ = register_module("phi", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
+  { norm_ = MakeNorm(normalization, output_channels(), 2); register_module("bn", norm_.ptr()); }
+}
+
+torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor& knn) {
+  const int64_t B = x.size(0), N = x.size(2), k = knn.size(2);
+  const torch::Tensor theta = theta_->forward(x), phi = phi_->forward(x);
+  MacCounter::Add(2 * B * N * theta_->weight.numel());
+  if (normalization_ == Normalization::kBatchNorm && !is_training()) {
+    // Eval-mode batch norm is a per-channel affine map: fold it, and walk the k neighbours one at a time
+    // so that the (C, N, k) edge tensor is never held. The centre half is constant over k, so its mean is
+    // itself.
+    auto bn = std::dynamic_pointer_cast<torch::nn::BatchNorm2dImpl>(norm_.ptr());
+    const torch::Tensor scale = bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
+    const torch::Tensor shift = bn->bias - bn->running_mean * scale;
+    const int64_t offset = with_center_ ? out_ : 0;
+    const torch::Tensor diff_scale = scale.narrow(0, offset, out_).view({1, out_, 1});
+    const torch::Tensor diff_shift = shift.narrow(0, offset, out_).view({1, out_, 1});
+    const torch::Tensor neighbour_term = phi * diff_scale;
+    const torch::Tensor centre_term = diff_shift - theta * diff_scale;
+    torch::Tensor sum = torch::zeros_like(theta);
+    for (int64_t j = 0; j < k; ++j) {
+      const torch::Tensor index = knn.select(2, j).unsqueeze(1).expand({B, out_, N});
+      sum.add_(torch::relu(neighbour_term.gather(2, index) + centre_term));
+    }
+    const torch::Tensor mean = sum / static_cast<double>(k);
+    if (!with_center_) return mean;
+    const torch::Tensor centre = torch::relu(theta * scale.narrow(0, 0, out_).view({1, out_, 1}) +
+                                             shift.narrow(0, 0, out_).view({1, out_, 1}));
+    return torch::cat({centre, mean}, 1);
+  }
+  const torch::Tensor index = knn.reshape({B, 1, N * k}).expand({B, out_, N * k});
+  const torch::Tensor neighbours = phi.gather(2, index).view({B, out_, N, k});
+  const torch::Tensor centre = theta.unsqueeze(3);
+  torch::Tensor edge = neighbours - centre;
+  if (with_center_) edge = torch::cat({centre.expand({B, out_, N, k}), edge}, 1);
+  return torch::relu(norm_.forward(edge)).mean(3);
+}
+
+PointFlowImpl::PointFlowImpl(int feature_channels, int coordinate_tiling, Normalization n) {
+  const int in = feature_channels + 3 * coordinate_tiling;
+  edge1_ = register_module("edge_conv1", EdgeConv(in, 32, false, n));
+  edge2_ = register_module("edge_conv2", EdgeConv(32, 32, true, n));
+  edge3_ = register_module("edge_conv3", EdgeConv(64, 64, true, n));
+  head_ = register_module("head", torch::nn::Sequential(Conv1dBlock(32 + 64 + 128, 64, n), Conv1dBlock(64, 64, n),
+                                                        Conv1dBlock(64, 16, n)));
+  score_ = register_module("score", torch::nn::Conv1d(torch::nn::Conv1dOptions(16, 1, 1).bias(true)));
+}
+
+void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor& hypothesis_depths, int row_begin,
+                                 int col_begin, const FlowSettings& settings, torch::Tensor* features,
+                                 torch::Tensor* coords) const {
+  const int64_t B = hypothesis_depths.size(0), P = hypothesis_depths.size(1);
+  const int rows = hypothesis_depths.size(2), cols = hypothesis_depths.size(3);
+  const CameraBatch& reference = context.cameras[0];
+  const torch::Tensor rays = PixelRays(reference.K, settings.scale, row_begin, rows, col_begin, cols);
+  const torch::Tensor points = (rays.unsqueeze(2) * hypothesis_depths.view({B, 1, P, rows * cols})).view({B, 3, -1});
+
+  // Dynamic feature fetching: every level of every view's pyramid, sampled at its own resolution.
+  const double level_scales[3] = {0.5, 0.25, 0.125};
+  std::vector<VarianceAccumulator> variances(3, VarianceAccumulator(settings.visibility_aware));
+  for (size_t v = 0; v < context.cameras.size(); ++v) {
+    torch::Tensor uv, z;
+    ProjectPoints(points, RelativeTransform(reference, context.cameras[v]), context.cameras[v].K, &uv, &z);
+    const torch::Tensor mask = VisibilityMask(uv, z, context.cameras[v].extent);
+    for (int level = 0; level < 3; ++level)
+      variances[level].Add(SampleMap(context.pyramids[v][level], uv, level_scales[level]), mask);
+  }
+  // Coordinates in the reference camera frame relative to the view's depth range: scale invariant.
+  const torch::Tensor lo = context.depth_min.to(torch::kFloat32).view({B, 1, 1});
+  const torch::Tensor hi = context.depth_max.to(torch::kFloat32).view({B, 1, 1});
+  const torch::Tensor centre = torch::cat({torch::zeros_like(lo), torch::zeros_like(lo), (lo + hi) * 0.5}, 1);
+  const torch::Tensor normalized = (points - centre) / ((hi - lo) * 0.5);
+  *coords = normalized.view({B, 3, P, rows, cols});
+  *features = torch::cat({variances[0].Variance(), variances[1].Variance(), variances[2].Variance(),
+                          normalized.repeat({1, settings.coordinate_tiling, 1})},
+                         1);
+}
+
+torch::Tensor PointFlowImpl::TileScores(const torch::Tensor& features, const torch::Tensor& coords,
+                                        const FlowSettings& settings) {
+  const torch::Tensor knn = RestrictedKnn(coords, settings.num_neighbors, settings.knn_window);
+  const torch::Tensor e1 = edge1_->forward(features, knn);
+  const torch::Tensor e2 = edge2_->forward(e1, knn);
+  const torch::Tensor e3 = edge3_->forward(e2, knn);
+  const torch::Tensor hidden = head_->forward(torch::cat({e1, e2, e3}, 1));
+  const torch::Tensor score = score_->forward(hidden);
+  MacCounter::Add(hidden.size(0) * hidden.size(2) * score_->weight.numel());
+  const auto& s = coords.sizes();
+  return score.view({s[0], s[2], s[3], s[4]});
+}
+
+FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tensor& depth,
+                                  const torch::Tensor& interval, const FlowSettings& settings) {
+  const int64_t B = depth.size(0), h = depth.size(2), w = depth.size(3);
+  const int m = settings.hypotheses_half, P = 2 * m + 1;
+  const int halo = 3 * (settings.knn_window / 2);  // three EdgeConvs, each reaching one window radius
+  const torch::Tensor step = interval * settings.step_fraction;
+  const torch::Tensor k_values = torch::arange(-m, m + 1, depth.options()).view({1, P, 1, 1});
+
+  // Tile size: whole rows when they fit the point budget, else squares; small squares when only a region
+  // of interest is refined, so that tiles without it can be skipped.
+  int64_t tile_w = w, tile_h = settings.chunk_points / (P * w) - 2 * halo;
+  if (tile_h < 8 || settings.roi.defined()) {
+    int64_t side = static_cast<int64_t>(std::sqrt(static_cast<double>(settings.chunk_points) / P)) - 2 * halo;
+    side = std::max<int64_t>(side, 8);
+    if (settings.roi.defined()) side = std::min<int64_t>(side, settings.roi_tile_size);
+    tile_w = std::min(w, side);
+    tile_h = side;
+  }
+  tile_h = std::max<int64_t>(1, std::min(h, tile_h));
+
+  FlowResult result;
+  result.step = step;
+  result.points_full = B * P * h * w;
+  std::vector<torch::Tensor> depth_rows, confidence_rows;
+  for (int64_t r0 = 0; r0 < h; r0 += tile_h) {
+    const int64_t r1 = std::min(h, r0 + tile_h);
+    std::vector<torch::Tensor> depth_tiles, confidence_tiles;
+    for (int64_t c0 = 0; c0 < w; c0 += tile_w) {
+      const int64_t c1 = std::min(w, c0 + tile_w);
+      const torch::Tensor inner_depth = depth.index({Slice(), Slice(), Slice(r0, r1), Slice(c0, c1)});
+      torch::Tensor inner_roi;
+      if (settings.roi.defined()) {
+        inner_roi = settings.roi.index({Slice(), Slice(), Slice(r0, r1), Slice(c0, c1)});
+        if (!inner_roi.any().item<bool>()) {
+          depth_tiles.push_back(inner_depth);
+          confidence_tiles.push_back(torch::zeros_like(inner_depth));
+          continue;
+        }
+        result.points_refined += P * inner_roi.sum().item<int64_t>();
+      } else {
+        result.points_refined += B * P * (r1 - r0) * (c1 - c0);
+      }
+      const int64_t R0 = std::max<int64_t>(0, r0 - halo), R1 = std::min(h, r1 + halo);
+      const int64_t C0 = std::max<int64_t>(0, c0 - halo), C1 = std::min(w, c1 + halo);
+      const auto outer = std::vector<torch::indexing::TensorIndex>{Slice(), Slice(), Slice(R0, R1), Slice(C0, C1)};
+      const torch::Tensor hypotheses = depth.index(outer) + k_values * step.index(outer);  // (B, P, rows, cols)
+      result.points_processed += hypotheses.numel();
+      torch::Tensor features, coords;
+      TileFeatures(context, hypotheses, R0, C0, settings, &features, &coords);
+      const torch::Tensor scores = TileScores(features, coords, settings)
+                                       .index({Slice(), Slice(), Slice(r0 - R0, r1 - R0), Slice(c0 - C0, c1 - C0)});
+      const torch::Tensor probability = torch::softmax(-scores, 1);
+      const torch::Tensor expected = (probability * k_values).sum(1, true);  // in steps, in [-m, m]
+      torch::Tensor refined = inner_depth + expected * step.index({Slice(), Slice(), Slice(r0, r1), Slice(c0, c1)});
+      const torch::Tensor lower = (expected + m).floor().clamp(0, P - 2).to(torch::kLong);
+      torch::Tensor confidence = probability.gather(1, lower) + probability.gather(1, lower + 1);
+      if (inner_roi.defined()) {
+        refined = torch::where(inner_roi, refined, inner_depth);
+        confidence = torch::where(inner_roi, confidence, torch::zeros_like(confidence));
+      }
+      depth_tiles.push_back(refined);
+      confidence_tiles.push_back(confidence);
+    }
+    depth_rows.push_back(torch::cat(depth_tiles, 3));
+    confidence_rows.push_back(torch::cat(confidence_tiles, 3));
+  }
+  result.depth = torch::cat(depth_rows, 2);
+  result.confidence = torch::cat(confidence_rows, 2);
+  return result;
+}
+
+}  // namespace mvs

@@ -1,0 +1,78 @@
+#include "pointmvsnet/network/view_geometry.h"
+
+namespace mvs {
+
+RelativePose RelativeTransform(const CameraBatch& reference, const CameraBatch& source) {
+  const torch::Tensor R = torch::matmul(source.R, reference.R.transpose(1, 2));
+  const torch::Tensor t = source.t.unsqueeze(2) - torch::matmul(R, reference.t.unsqueeze(2));
+  return {R.to(torch::kFloat32), t.to(torch::kFloat32)};
+}
+
+torch::Tensor PixelRays(const torch::Tensor& K, double scale, int row_begin, int rows, int col_begin, int cols) {
+  const auto options = torch::TensorOptions().dtype(torch::kFloat64).device(K.device());
+  const torch::Tensor v = torch::arange(row_begin, row_begin + rows, options) / scale;
+  const torch::Tensor u = torch::arange(col_begin, col_begin + cols, options) / scale;
+  const std::vector<torch::Tensor> grid = torch::meshgrid({v, u}, "ij");
+  const torch::Tensor pixels =
+      torch::stack({grid[1].reshape(-1), grid[0].reshape(-1), torch::ones({rows * cols}, options)}, 0);
+  return torch::matmul(torch::inverse(K), pixels.unsqueeze(0)).to(torch::kFloat32);
+}
+
+void ProjectPoints(const torch::Tensor& points, const RelativePose& pose, const torch::Tensor& K_source,
+                   torch::Tensor* uv, torch::Tensor* z) {
+  const torch::Tensor camera = torch::matmul(pose.R, points) + pose.t;
+  const torch::Tensor homogeneous = torch::matmul(K_source.to(torch::kFloat32), camera);
+  *z = homogeneous.narrow(1, 2, 1);
+  // Points behind (or on) the camera get a far-away coordinate instead of a division by ~0.
+  const torch::Tensor safe_z = torch::where(*z > 1e-12, *z, torch::full_like(*z, 1e-12));
+  *uv = homogeneous.narrow(1, 0, 2) / safe_z;
+}
+
+torch::Tensor VisibilityMask(const torch::Tensor& uv, const torch::Tensor& z, const torch::Tensor& extent) {
+  const torch::Tensor limit = (extent - 1).unsqueeze(2);  // (B, 2, 1)
+  const torch::Tensor inside = (uv >= 0).logical_and(uv <= limit).all(1, /*keepdim=*/true);
+  return inside.logical_and(z > 0).to(torch::kFloat32);
+}
+
+torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, double map_scale) {
+  const int64_t h = map.size(2), w = map.size(3);
+  const torch::Tensor x = uv.narrow(1, 0, 1) * (map_scale * 2.0 / std::max<int64_t>(w - 1, 1)) - 1.0;
+  const torch::Tensor y = uv.narrow(1, 1, 1) * (map_scale * 2.0 / std::max<int64_t>(h - 1, 1)) - 1.0;
+  // Far-away points would overflow the sampler's index arithmetic: clamp them well outside the map.
+  const torch::Tensor grid = torch::cat({x, y}, 1).clamp(-4.0, 4.0).permute({0, 2, 1}).unsqueeze(1);  // (B,1,N,2)
+  namespace F = torch::nn::functional;
+  const torch::Tensor sampled = F::grid_sample(
+      map, grid, F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(true));
+  return sampled.squeeze(2);
+}
+
+void VarianceAccumulator::Add(const torch::Tensor& features, const torch::Tensor& mask) {
+  torch::Tensor weighted = features, squares = features * features;
+  if (visibility_aware_ && mask.defined()) {
+    weighted = features * mask;
+    squares = squares * mask;
+  }
+  torch::Tensor count = visibility_aware_ && mask.defined() ? mask : torch::ones({1}, features.options());
+  if (num_views_ == 0) {
+    sum_ = weighted.clone();
+    sum_squares_ = squares;
+    count_ = count.clone();
+  } else if (!torch::GradMode::is_enabled()) {  // inference: accumulate in place, one volume less
+    sum_.add_(weighted);
+    sum_squares_.add_(squares);
+    count_ = count_.dim() == count.dim() && count_.sizes() == count.sizes() ? count_.add_(count) : count_ + count;
+  } else {
+    sum_ = sum_ + weighted;
+    sum_squares_ = sum_squares_ + squares;
+    count_ = count_ + count;
+  }
+  ++num_views_;
+}
+
+torch::Tensor VarianceAccumulator::Variance() const {
+  const torch::Tensor count = count_.clamp_min(1.0);
+  const torch::Tensor mean = sum_ / count;
+  return (sum_squares_ / count - mean * mean).clamp_min(0.0);
+}
+
+}  // namespace mvs

@@ -1,0 +1,58 @@
+// Pinhole geometry on tensors: rays of reference pixels, projection into other views, bilinear sampling
+// of feature maps at image coordinates, and the visibility-aware variance over views.
+//
+// Pixel convention (COLMAP's for depth maps): pixel (c, r) of a map at `scale` of the network input is
+// input image coordinate (c / scale, r / scale); a stride-2 convolution maps pixel i to 2i, so this holds
+// for every level of the feature pyramid.
+#pragma once
+
+#include <torch/torch.h>
+
+namespace mvs {
+
+// One pinhole camera per batch element, world-to-camera, intrinsics for the network input resolution.
+struct CameraBatch {
+  torch::Tensor K;       // (B, 3, 3) float64
+  torch::Tensor R;       // (B, 3, 3) float64
+  torch::Tensor t;       // (B, 3) float64
+  torch::Tensor extent;  // (B, 2) float32: width and height of the image content (padding excluded)
+};
+
+// x_src = R x_ref + t, computed in float64 and returned as float32: R (B, 3, 3), t (B, 3, 1).
+struct RelativePose {
+  torch::Tensor R, t;
+};
+RelativePose RelativeTransform(const CameraBatch& reference, const CameraBatch& source);
+
+// K^-1 (u, v, 1) for the pixels of rows [row_begin, row_begin + rows) x columns [col_begin, col_begin + cols)
+// of a map at `scale`: (B, 3, rows * cols) float32, row-major.
+torch::Tensor PixelRays(const torch::Tensor& K, double scale, int row_begin, int rows, int col_begin, int cols);
+
+// Points (B, 3, N) in the reference camera frame -> image coordinates (B, 2, N) of the source view and the
+// depth in that view (B, 1, N).
+void ProjectPoints(const torch::Tensor& points, const RelativePose& pose, const torch::Tensor& K_source,
+                   torch::Tensor* uv, torch::Tensor* z);
+
+// 1 where z > 0 and uv lies inside [0, extent - 1], else 0: (B, 1, N) float32.
+torch::Tensor VisibilityMask(const torch::Tensor& uv, const torch::Tensor& z, const torch::Tensor& extent);
+
+// Bilinear samples of `map` (B, C, h, w), a map at `map_scale` of the input, at image coordinates uv
+// (B, 2, N): (B, C, N); zero outside the map.
+torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, double map_scale);
+
+// Variance over views per channel, mean(f^2) - mean(f)^2, of samples weighted by a visibility mask.
+// Without visibility (the authors' form) every view counts, invisible samples as zeros.
+class VarianceAccumulator {
+ public:
+  explicit VarianceAccumulator(bool visibility_aware) : visibility_aware_(visibility_aware) {}
+  // features (B, C, ...), mask broadcastable to it (or undefined = all visible).
+  void Add(const torch::Tensor& features, const torch::Tensor& mask);
+  torch::Tensor Variance() const;
+
+ private:
+  bool visibility_aware_;
+  torch::Tensor sum_, sum_squares_, count_;
+  int num_views_ = 0;
+};
+
+}  // namespace mvs

@@ -1,0 +1,51 @@
+// Options of the Point-MVSNet network (architecture and schedule), free of LibTorch so that the rest of
+// the project can set them. The architecture fields are stored in the weights file; the schedule fields
+// (planes, iterations, steps, m, k) may change between training and inference.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+// How activations are normalised. Batch norm is used with running (eval-mode) statistics at inference,
+// which makes a pixel's result independent of the batch and of how the image is tiled; group norm needs
+// no statistics but depends on the whole tile it sees (measured in docs/benchmark.md).
+enum class Normalization { kBatchNorm, kGroupNorm };
+// How the coarse depth planes are spaced between depth_min and depth_max.
+enum class DepthSpacing { kLinear, kInverse };
+
+struct NetworkConfig {
+  // Architecture (must match the weights).
+  Normalization normalization = Normalization::kBatchNorm;
+  int coordinate_tiling = 8;  // the normalised xyz is repeated this often in the point features (24 ch)
+
+  // Coarse stage.
+  int num_depth_planes = 96;  // D, a multiple of 8
+  DepthSpacing depth_spacing = DepthSpacing::kLinear;
+  bool visibility_aware_variance = true;  // samples outside a view / behind it do not count as zeros
+
+  // PointFlow: one entry per iteration. Scales are powers of two in [1/8, 1], non-decreasing; steps are
+  // fractions of the coarse depth interval of the view.
+  std::vector<double> flow_scales = {0.125, 0.25, 0.5};
+  std::vector<double> flow_step_fractions = {1.0, 0.75, 0.15};
+  int hypotheses_half = 2;  // m: 2m+1 hypotheses along each reference ray
+  int num_neighbors = 16;   // k of the kNN graph
+  int knn_window = 5;       // the kNN searches a window of knn_window^3 (hypothesis, row, column)
+
+  int num_flow_iterations() const { return static_cast<int>(flow_scales.size()); }
+  // Throws std::invalid_argument naming the bad field.
+  void Check() const;
+
+  // key=value lines; FromText accepts what ToText writes (unknown keys are errors).
+  std::string ToText() const;
+  static NetworkConfig FromText(const std::string& text, const std::string& source_name);
+  // True when the architecture fields (those that change weight names or shapes) agree.
+  bool SameArchitecture(const NetworkConfig& other) const;
+};
+
+// The training configuration of the authors (D = 48, two iterations at 1/8 and 1/4).
+NetworkConfig TrainingNetworkConfig();
+
+}  // namespace mvs

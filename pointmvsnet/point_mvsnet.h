@@ -1,0 +1,80 @@
+// The whole Point-MVSNet model: two feature networks, the coarse stage and the PointFlow iterations
+// (LibTorch side; the rest of the project uses depth_estimator.h).
+#pragma once
+
+#include "pointmvsnet/network/coarse_depth.h"
+#include "pointmvsnet/network/feature_net.h"
+#include "pointmvsnet/network/point_flow.h"
+#include "pointmvsnet/network_config.h"
+
+#include <torch/torch.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+struct ModelInput {
+  std::vector<torch::Tensor> images;  // [view] (B, 3, H, W) normalised, H and W multiples of 64; [0] = reference
+  std::vector<CameraBatch> cameras;   // [view]
+  torch::Tensor depth_min, depth_max;  // (B) float64
+};
+
+// Which pixels the flow iterations refine (paper: foveated depth inference).
+struct Foveation {
+  enum class Mode { kNone, kMask, kAuto } mode = Mode::kNone;
+  torch::Tensor mask;                 // kMask: (B, 1, H, W) bool at the network input resolution
+  double confidence_threshold = 0.5;  // kAuto: refine where the coarse confidence is below this
+  double gradient_threshold = 1.0;    // kAuto: ... or the coarse depth changes by more intervals to a neighbour
+  int dilation = 1;                   // kAuto: grow the region by this many coarse pixels
+  int tile_size = 32;                 // refinement tiles (pixels) without region pixels are skipped
+};
+
+struct RunSettings {
+  int num_flow_iterations = -1;  // -1: all iterations of the configuration
+  int64_t chunk_points = 1 << 18;
+  Foveation foveation;
+  // Called with (stage name, true) before and (stage name, false) after each stage; stages are
+  // "features", "cost_volume", "volume_cnn", "flow_1", "flow_2", ...
+  std::function<void(const std::string&, bool)> stage_observer;
+};
+
+struct StageOutput {
+  std::string name;
+  double scale = 0;
+  torch::Tensor depth, confidence, step;  // (B, 1, h, w); step: the depth step of this stage
+  double seconds = 0;
+  int64_t macs = 0;
+  int64_t points_processed = 0, points_refined = 0, points_full = 0;  // flow stages
+};
+
+struct ModelOutput {
+  StageOutput coarse;
+  std::vector<StageOutput> flows;
+  std::vector<StageOutput> timings;  // features, cost_volume, volume_cnn, flow_1, ... (times and MACs only)
+  const StageOutput& final_stage() const { return flows.empty() ? coarse : flows.back(); }
+};
+
+class PointMVSNetImpl : public torch::nn::Module {
+ public:
+  explicit PointMVSNetImpl(const NetworkConfig& config);
+  ModelOutput forward(const ModelInput& input, const RunSettings& settings);
+
+  const NetworkConfig& config() const { return config_; }
+  // Schedule fields (planes, iterations, m, k, ...) may change after construction; architecture may not.
+  void SetSchedule(const NetworkConfig& config);
+  // Random initialisation as the authors do it, from `seed`.
+  void Initialize(uint64_t seed);
+
+ private:
+  ModelOutput ForwardNormalized(const ModelInput& input, const RunSettings& settings);
+
+  NetworkConfig config_;
+  FeatureNet coarse_features_{nullptr}, flow_features_{nullptr};
+  VolumeUNet volume_unet_{nullptr};
+  PointFlow point_flow_{nullptr};
+};
+TORCH_MODULE(PointMVSNet);
+
+}  // namespace mvs

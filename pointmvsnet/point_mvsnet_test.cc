@@ -1,0 +1,242 @@
+// The whole model through DepthEstimator: output geometry, scale, tiling and batch invariance, weights
+// files, image sizes, foveated inference.
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/point_mvsnet.h"
+#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/view_input.h"
+#include "pointmvsnet/weights_file.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+namespace mvs {
+namespace {
+
+DepthEstimatorOptions SmallOptions() {
+  DepthEstimatorOptions options;
+  options.network.num_depth_planes = 16;
+  return options;
+}
+
+testing::PlaneScene SmallScene(int width = 128, int height = 96) {
+  const testing::PlaneScene scene =
+      testing::RenderPlaneScene(width, height, 4.0, {{0.08, 0.0}, {-0.08, 0.01}, {0.0, 0.08}});
+  return testing::MoveWorld(scene, Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                            Eigen::Vector3d(0.5, -1.0, 2.0));
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("pointmvsnet_test_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+double MaxRelativeDifference(const std::vector<float>& a, const std::vector<float>& b, double scale_b = 1.0) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] * scale_b - b[i]) / std::max(1e-12, std::abs(static_cast<double>(b[i]))));
+  return worst;
+}
+
+double MaxAbsoluteDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  double worst = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
+  return worst;
+}
+
+TEST(DepthEstimator, OutputsMapsAtTheLastIterationsResolution) {
+  const auto estimator = DepthEstimator::CreateRandom(SmallOptions(), 1);
+  const testing::PlaneScene scene = SmallScene();
+  const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_EQ(estimate.width, 64);
+  EXPECT_EQ(estimate.height, 48);
+  ASSERT_EQ(estimate.depth.size(), 64u * 48u);
+  for (size_t i = 0; i < estimate.depth.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(estimate.depth[i]));
+    // Coarse depth within the range, each flow iteration moves it by at most m steps.
+    EXPECT_GT(estimate.depth[i], 2.0 - 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
+    EXPECT_LT(estimate.depth[i], 6.0 + 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
+    EXPECT_GE(estimate.coarse_confidence[i], 0.0f);
+    EXPECT_LE(estimate.coarse_confidence[i], 1.0f + 1e-5f);
+    EXPECT_GE(estimate.flow_confidence[i], 0.0f);
+    EXPECT_LE(estimate.flow_confidence[i], 1.0f + 1e-5f);
+  }
+  std::vector<std::string> names;
+  for (const StageReport& stage : estimate.stages) names.push_back(stage.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"features", "cost_volume", "volume_cnn", "flow_1", "flow_2", "flow_3"}));
+  EXPECT_GT(estimate.stages[0].macs, 0);
+  EXPECT_EQ(estimate.points_full, estimate.points_refined);
+  EXPECT_NEAR(estimator->NumParameters(), 0.70e6, 0.1e6);  // spec: about 0.70 M parameters
+}
+
+TEST(DepthEstimator, ScaledSceneGivesScaledDepth) {
+  const auto estimator = DepthEstimator::CreateRandom(SmallOptions(), 2);
+  const testing::PlaneScene scene = SmallScene();
+  const testing::PlaneScene scaled = testing::ScaleScene(scene, 1000.0);
+  const DepthEstimate a = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate b = estimator->Estimate(scaled.reference, scaled.sources, 2000.0, 6000.0);
+  EXPECT_LT(MaxRelativeDifference(a.depth, b.depth, 1000.0), 1e-4);
+  EXPECT_LT(MaxAbsoluteDifference(a.coarse_confidence, b.coarse_confidence), 1e-3);
+  EXPECT_LT(MaxAbsoluteDifference(a.flow_confidence, b.flow_confidence), 1e-3);
+}
+
+TEST(DepthEstimator, TilingDoesNotChangeTheResult) {
+  DepthEstimatorOptions whole = SmallOptions(), tiled = SmallOptions();
+  whole.chunk_points = int64_t{1} << 30;
+  tiled.chunk_points = 5 * 20 * 20;  // squares of 8 x 8 pixels plus halo at every iteration
+  const testing::PlaneScene scene = SmallScene();
+  const DepthEstimate a = DepthEstimator::CreateRandom(whole, 3)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate b = DepthEstimator::CreateRandom(tiled, 3)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_GT(b.points_processed, a.points_processed);  // the halos were recomputed, so it really tiled
+  EXPECT_LT(MaxRelativeDifference(a.depth, b.depth), 1e-5);
+  EXPECT_LT(MaxAbsoluteDifference(a.flow_confidence, b.flow_confidence), 1e-4);
+}
+
+TEST(PointMVSNet, BatchingDoesNotChangeTheResult) {
+  NetworkConfig config;
+  config.num_depth_planes = 16;
+  PointMVSNet model(config);
+  model->Initialize(4);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const testing::PlaneScene first = SmallScene(), second = testing::RenderPlaneScene(128, 96, 3.0, {{0.1, 0.0}, {0.0, -0.1}, {-0.1, 0.05}});
+  auto prepare = [](const testing::PlaneScene& scene) {
+    std::vector<PreparedView> views{PrepareView(scene.reference, -1, torch::kCPU)};
+    for (const InputView& source : scene.sources) views.push_back(PrepareView(source, -1, torch::kCPU));
+    return views;
+  };
+  RunSettings settings;
+  const torch::Tensor alone = model->forward(BatchInput({prepare(second)}, {1.5}, {5.0}), settings).final_stage().depth;
+  const torch::Tensor together =
+      model->forward(BatchInput({prepare(first), prepare(second)}, {2.0, 1.5}, {6.0, 5.0}), settings).final_stage().depth;
+  EXPECT_TRUE(torch::allclose(together[1], alone[0], 1e-5, 1e-5));
+}
+
+TEST(DepthEstimator, AnyImageSizeIsPaddedAndCroppedBack) {
+  DepthEstimatorOptions options = SmallOptions();
+  const auto estimator = DepthEstimator::CreateRandom(options, 5);
+  const testing::PlaneScene scene = SmallScene(100, 75);  // rounded to 104 x 72, padded to 128 x 128
+  const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_EQ(estimate.width, 52);
+  EXPECT_EQ(estimate.height, 36);
+  for (float d : estimate.depth) ASSERT_TRUE(std::isfinite(d));
+  // max_image_size scales the network input down; the maps follow.
+  options.max_image_size = 64;
+  const DepthEstimate small = DepthEstimator::CreateRandom(options, 5)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_EQ(small.width, 32);
+  EXPECT_EQ(small.height, 24);
+}
+
+TEST(DepthEstimator, FoveatedInferenceRefinesOnlyTheRegion) {
+  const testing::PlaneScene scene = SmallScene();
+  DepthEstimatorOptions options = SmallOptions();
+  // One iteration at 1/4: every refined pixel then sees the same coarse input as in a full run.
+  options.network.flow_scales = {0.25};
+  options.network.flow_step_fractions = {0.75};
+  options.foveation_tile_size = 8;
+  const auto estimator = DepthEstimator::CreateRandom(options, 6);
+  cv::Mat mask = cv::Mat::zeros(96, 128, CV_8U);
+  mask(cv::Rect(0, 0, 32, 32)).setTo(255);
+  const DepthEstimate full = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate foveated = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0, &mask);
+  EXPECT_GT(foveated.PointsSaved(), 0);
+  EXPECT_LT(foveated.points_refined, full.points_refined / 4);
+  options.network.flow_scales = {};
+  options.network.flow_step_fractions = {};
+  const DepthEstimate coarse = DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  ASSERT_EQ(full.width, 32);
+  ASSERT_EQ(coarse.width, 16);
+  for (int r = 0; r < full.height; ++r)
+    for (int c = 0; c < full.width; ++c) {
+      if (r < 8 && c < 8) {  // inside the mask: refined exactly as in the full run
+        EXPECT_NEAR(foveated.DepthAt(c, r), full.DepthAt(c, r), 1e-5 * full.DepthAt(c, r));
+      } else {  // outside: the coarse depth, upsampled
+        EXPECT_FLOAT_EQ(foveated.DepthAt(c, r), coarse.DepthAt(c / 2, r / 2));
+      }
+    }
+  // Automatic region: low coarse confidence or depth edges.
+  options = SmallOptions();
+  options.foveation = FoveationMode::kAuto;
+  options.foveation_confidence_threshold = 0.3;
+  const DepthEstimate automatic = DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_LE(automatic.points_refined, automatic.points_full);
+  for (float d : automatic.depth) ASSERT_TRUE(std::isfinite(d));
+}
+
+TEST(WeightsFile, RoundTripGivesTheSameDepth) {
+  const std::string path = TempPath("roundtrip.weights");
+  const auto original = DepthEstimator::CreateRandom(SmallOptions(), 8);
+  original->SaveWeights(path);
+  const auto loaded = DepthEstimator::Create(SmallOptions(), path);
+  const testing::PlaneScene scene = SmallScene();
+  const DepthEstimate a = original->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate b = loaded->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  EXPECT_EQ(a.depth, b.depth);
+  const WeightsFile file = ReadWeightsFile(path);
+  EXPECT_EQ(file.version, kWeightsFileVersion);
+  EXPECT_EQ(file.config.num_depth_planes, 16);
+  std::filesystem::remove(path);
+}
+
+TEST(WeightsFile, LoadingNamesEveryMismatch) {
+  const std::string path = TempPath("mismatch.weights");
+  NetworkConfig config;
+  PointMVSNet model(config);
+  WeightsFile file;
+  file.config = config;
+  file.tensors = ModuleTensors(*model);
+  // One tensor with the wrong shape, one missing, one unexpected.
+  file.tensors[0].second = torch::zeros({3});
+  const std::string missing = file.tensors[1].first;
+  file.tensors.erase(file.tensors.begin() + 1);
+  file.tensors.emplace_back("model/extra.weight", torch::zeros({2}));
+  WriteWeightsFile(path, file);
+  try {
+    DepthEstimator::Create(SmallOptions(), path);
+    FAIL() << "loading mismatched weights must throw";
+  } catch (const std::runtime_error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("has shape [3]"), std::string::npos) << message;
+    EXPECT_NE(message.find("missing tensor '" + missing + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find("unexpected tensor 'model/extra.weight'"), std::string::npos) << message;
+  }
+  // Not a weights file / truncated.
+  { std::ofstream(path) << "hello\n"; }
+  EXPECT_THROW(ReadWeightsFile(path), std::runtime_error);
+  file.tensors.pop_back();
+  WriteWeightsFile(path, file);
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 100);
+  try {
+    ReadWeightsFile(path);
+    FAIL() << "a truncated file must throw";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("truncated"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(NetworkConfig, TextRoundTripAndChecks) {
+  NetworkConfig config;
+  config.num_depth_planes = 48;
+  config.flow_scales = {0.125, 0.25, 0.5, 1.0};
+  config.flow_step_fractions = {1.0, 0.75, 0.15, 0.1};
+  config.depth_spacing = DepthSpacing::kInverse;
+  const NetworkConfig back = NetworkConfig::FromText(config.ToText(), "test");
+  EXPECT_EQ(back.ToText(), config.ToText());
+  NetworkConfig bad = config;
+  bad.num_depth_planes = 20;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  bad = config;
+  bad.flow_scales = {0.25, 0.125, 0.5, 1.0};
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  EXPECT_THROW(NetworkConfig::FromText("num_depth_planes=abc\n", "x.weights"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mvs

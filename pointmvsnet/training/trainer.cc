@@ -1,0 +1,225 @@
+#include "pointmvsnet/training/trainer.h"
+
+#include "pointmvsnet/network/layers.h"
+#include "pointmvsnet/point_mvsnet.h"
+#include "pointmvsnet/view_input.h"
+#include "pointmvsnet/weights_file.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace mvs {
+
+void TrainerOptions::Check() const {
+  network.Check();
+  if (!(learning_rate > 0)) throw std::invalid_argument("TrainerOptions: learning_rate must be > 0");
+  if (!(rmsprop_alpha > 0 && rmsprop_alpha < 1)) throw std::invalid_argument("TrainerOptions: rmsprop_alpha must be in (0, 1)");
+  if (weight_decay < 0) throw std::invalid_argument("TrainerOptions: weight_decay must be >= 0");
+  if (!(learning_rate_decay > 0 && learning_rate_decay <= 1))
+    throw std::invalid_argument("TrainerOptions: learning_rate_decay must be in (0, 1]");
+  if (decay_every_epochs < 1) throw std::invalid_argument("TrainerOptions: decay_every_epochs must be >= 1");
+  if (coarse_only_epochs < 0) throw std::invalid_argument("TrainerOptions: coarse_only_epochs must be >= 0");
+}
+
+struct Trainer::Impl {
+  TrainerOptions options;
+  PointMVSNet model{nullptr};
+  std::unique_ptr<torch::optim::RMSprop> optimizer;
+  std::vector<std::string> parameter_names;  // in optimiser order (decay group, then the others)
+  std::vector<torch::Tensor> parameters;
+  int epoch = 0;
+  int64_t step = 0;
+
+  void BuildOptimizer() {
+    std::vector<torch::Tensor> decay, no_decay;
+    std::vector<std::string> decay_names, no_decay_names;
+    for (const auto& item : model->named_parameters(true)) {
+      if (IsNormParameter(item.key())) {
+        no_decay.push_back(item.value());
+        no_decay_names.push_back(item.key());
+      } else {
+        decay.push_back(item.value());
+        decay_names.push_back(item.key());
+      }
+    }
+    parameter_names = decay_names;
+    parameter_names.insert(parameter_names.end(), no_decay_names.begin(), no_decay_names.end());
+    parameters = decay;
+    parameters.insert(parameters.end(), no_decay.begin(), no_decay.end());
+    auto options_for = [this](double weight_decay) {
+      auto o = std::make_unique<torch::optim::RMSpropOptions>(options.learning_rate);
+      o->alpha(options.rmsprop_alpha).weight_decay(weight_decay);
+      return o;
+    };
+    std::vector<torch::optim::OptimizerParamGroup> groups;
+    groups.emplace_back(decay, options_for(options.weight_decay));
+    groups.emplace_back(no_decay, options_for(0.0));
+    optimizer = std::make_unique<torch::optim::RMSprop>(groups, torch::optim::RMSpropOptions(options.learning_rate));
+  }
+
+  double LearningRate() const {
+    return options.learning_rate * std::pow(options.learning_rate_decay, epoch / options.decay_every_epochs);
+  }
+  void ApplyLearningRate() {
+    for (auto& group : optimizer->param_groups())
+      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(LearningRate());
+  }
+
+  // Forward and the loss of every stage.
+  std::vector<torch::Tensor> Losses(const std::vector<TrainingSample>& batch, bool train) {
+    if (batch.empty()) throw std::invalid_argument("Trainer: empty batch");
+    std::vector<std::vector<PreparedView>> samples;
+    std::vector<double> depth_min, depth_max;
+    std::vector<torch::Tensor> truths;
+    for (const TrainingSample& sample : batch) {
+      if (sample.depth.empty()) throw std::invalid_argument("Trainer: a sample has no ground-truth depth");
+      std::vector<PreparedView> views{PrepareView(sample.reference, options.max_image_size, torch::kCPU)};
+      for (const InputView& source : sample.sources)
+        views.push_back(PrepareView(source, options.max_image_size, torch::kCPU));
+      truths.push_back(PrepareMap(sample.depth, views[0], /*nearest=*/true));
+      samples.push_back(std::move(views));
+      depth_min.push_back(sample.depth_min);
+      depth_max.push_back(sample.depth_max);
+    }
+    const ModelInput input = BatchInput(samples, depth_min, depth_max);
+    const torch::Tensor truth = torch::cat(truths, 0);
+    RunSettings settings;
+    settings.num_flow_iterations = epoch < options.coarse_only_epochs && train ? 0 : -1;
+    settings.chunk_points = int64_t{1} << 40;  // one tile: the whole map takes part in the gradient
+    const ModelOutput output = model->forward(input, settings);
+    std::vector<const StageOutput*> stages{&output.coarse};
+    for (const StageOutput& flow : output.flows) stages.push_back(&flow);
+    std::vector<torch::Tensor> losses;
+    for (const StageOutput* stage : stages) {
+      const int64_t factor = static_cast<int64_t>(std::llround(1.0 / stage->scale));
+      using torch::indexing::Slice;
+      // Nearest ground truth at the stage's pixels: pixel (c, r) is input pixel (c * factor, r * factor).
+      const torch::Tensor gt = truth.index({Slice(), Slice(), Slice(0, torch::indexing::None, factor),
+                                            Slice(0, torch::indexing::None, factor)});
+      const torch::Tensor valid = gt > 0;
+      if (!valid.any().item<bool>()) {
+        losses.push_back(torch::zeros({}, truth.options()));
+        continue;
+      }
+      const torch::Tensor error = ((stage->depth - gt).abs() / stage->step).masked_select(valid);
+      losses.push_back(error.mean());
+    }
+    return losses;
+  }
+};
+
+Trainer::Trainer(const TrainerOptions& options) : impl_(std::make_unique<Impl>()) {
+  options.Check();
+  impl_->options = options;
+  torch::set_num_threads(options.num_threads > 0 ? options.num_threads
+                                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  impl_->model = PointMVSNet(options.network);
+  impl_->model->Initialize(options.seed);
+  impl_->BuildOptimizer();
+}
+
+Trainer::~Trainer() = default;
+
+void Trainer::LoadWeights(const std::string& path) {
+  const WeightsFile file = ReadWeightsFile(path);
+  if (!file.config.SameArchitecture(impl_->options.network))
+    throw std::runtime_error(path + ": the weights' architecture differs from the trainer's configuration");
+  LoadModuleTensors(file, *impl_->model, path);
+}
+
+void Trainer::SaveWeights(const std::string& path) const {
+  WeightsFile file;
+  file.config = impl_->options.network;
+  file.tensors = ModuleTensors(*impl_->model);
+  file.metadata["epoch"] = std::to_string(impl_->epoch);
+  file.metadata["step"] = std::to_string(impl_->step);
+  WriteWeightsFile(path, file);
+}
+
+void Trainer::SaveCheckpoint(const std::string& path) const {
+  WeightsFile file;
+  file.kind = "checkpoint";
+  file.config = impl_->options.network;
+  file.tensors = ModuleTensors(*impl_->model);
+  file.metadata["epoch"] = std::to_string(impl_->epoch);
+  file.metadata["step"] = std::to_string(impl_->step);
+  auto& state = impl_->optimizer->state();
+  for (size_t i = 0; i < impl_->parameters.size(); ++i) {
+    const auto found = state.find(c10::guts::to_string(impl_->parameters[i].unsafeGetTensorImpl()));
+    if (found == state.end()) continue;
+    const auto& rms = static_cast<const torch::optim::RMSpropParamState&>(*found->second);
+    const std::string prefix = "optimizer/" + impl_->parameter_names[i] + "/";
+    file.tensors.emplace_back(prefix + "square_avg", rms.square_avg());
+    file.tensors.emplace_back(prefix + "step", torch::tensor({rms.step()}, torch::kInt64));
+  }
+  WriteWeightsFile(path, file);
+}
+
+void Trainer::LoadCheckpoint(const std::string& path) {
+  const WeightsFile file = ReadWeightsFile(path);
+  if (file.kind != "checkpoint") throw std::runtime_error(path + ": not a training checkpoint (kind=" + file.kind + ")");
+  if (!file.config.SameArchitecture(impl_->options.network))
+    throw std::runtime_error(path + ": the checkpoint's architecture differs from the trainer's configuration");
+  LoadModuleTensors(file, *impl_->model, path);
+  auto& state = impl_->optimizer->state();
+  state.clear();
+  for (size_t i = 0; i < impl_->parameters.size(); ++i) {
+    const std::string prefix = "optimizer/" + impl_->parameter_names[i] + "/";
+    const torch::Tensor* square_avg = file.Find(prefix + "square_avg");
+    const torch::Tensor* step = file.Find(prefix + "step");
+    if (square_avg == nullptr || step == nullptr) continue;
+    if (square_avg->sizes() != impl_->parameters[i].sizes())
+      throw std::runtime_error(path + ": optimiser state of '" + impl_->parameter_names[i] + "' has the wrong shape");
+    auto rms = std::make_unique<torch::optim::RMSpropParamState>();
+    rms->step(step->item<int64_t>());
+    rms->square_avg(square_avg->clone());
+    state[c10::guts::to_string(impl_->parameters[i].unsafeGetTensorImpl())] = std::move(rms);
+  }
+  auto counter = [&](const char* key) {
+    const auto found = file.metadata.find(key);
+    if (found == file.metadata.end()) throw std::runtime_error(path + ": checkpoint lacks '" + key + "'");
+    return std::stoll(found->second);
+  };
+  impl_->epoch = static_cast<int>(counter("epoch"));
+  impl_->step = counter("step");
+  impl_->ApplyLearningRate();
+}
+
+void Trainer::SetEpoch(int epoch) {
+  if (epoch < 0) throw std::invalid_argument("Trainer::SetEpoch: epoch must be >= 0");
+  impl_->epoch = epoch;
+  impl_->ApplyLearningRate();
+}
+
+int Trainer::epoch() const { return impl_->epoch; }
+int64_t Trainer::step() const { return impl_->step; }
+double Trainer::learning_rate() const { return impl_->LearningRate(); }
+
+static TrainingLosses ToLosses(const std::vector<torch::Tensor>& terms) {
+  TrainingLosses losses;
+  for (const torch::Tensor& term : terms) losses.stages.push_back(term.item<double>());
+  for (double value : losses.stages) losses.total += value / losses.stages.size();
+  return losses;
+}
+
+TrainingLosses Trainer::Step(const std::vector<TrainingSample>& batch) {
+  impl_->model->train();
+  const std::vector<torch::Tensor> terms = impl_->Losses(batch, /*train=*/true);
+  const torch::Tensor total = torch::stack(terms).mean();
+  impl_->optimizer->zero_grad();
+  total.backward();
+  impl_->optimizer->step();
+  ++impl_->step;
+  return ToLosses(terms);
+}
+
+TrainingLosses Trainer::Evaluate(const std::vector<TrainingSample>& batch) const {
+  torch::NoGradGuard no_grad;
+  impl_->model->eval();
+  const TrainingLosses losses = ToLosses(impl_->Losses(batch, /*train=*/false));
+  impl_->model->train();
+  return losses;
+}
+
+}  // namespace mvs

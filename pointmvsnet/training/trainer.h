@@ -1,0 +1,70 @@
+// Training of Point-MVSNet (spec section 4): L1 per stage divided by its step, RMSprop, learning-rate
+// decay, a coarse-only phase, checkpoints that resume (weights + optimiser state). No LibTorch types here.
+#pragma once
+
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/network_config.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+struct TrainingSample {
+  InputView reference;
+  std::vector<InputView> sources;
+  double depth_min = 0, depth_max = 0;
+  cv::Mat depth;  // CV_32F ground truth at the reference image size, <= 0 where unknown
+};
+
+struct TrainerOptions {
+  NetworkConfig network = TrainingNetworkConfig();
+  double learning_rate = 5e-4;
+  double rmsprop_alpha = 0.9;
+  double weight_decay = 1e-3;  // not applied to normalisation parameters
+  double learning_rate_decay = 0.9;
+  int decay_every_epochs = 2;
+  int coarse_only_epochs = 4;  // epochs [0, coarse_only_epochs) train the coarse stage alone
+  int max_image_size = -1;
+  uint64_t seed = 0;
+  int num_threads = 0;  // 0: hardware concurrency
+
+  void Check() const;  // throws std::invalid_argument
+};
+
+struct TrainingLosses {
+  double total = 0;             // mean over the stage terms
+  std::vector<double> stages;   // coarse, flow_1, ... (each L1 / step)
+};
+
+class Trainer {
+ public:
+  explicit Trainer(const TrainerOptions& options);  // random initialisation from options.seed
+  ~Trainer();
+
+  void LoadWeights(const std::string& path);  // start from a weights file (architecture must match)
+  void SaveWeights(const std::string& path) const;
+  void SaveCheckpoint(const std::string& path) const;  // weights + optimiser state + epoch and step
+  void LoadCheckpoint(const std::string& path);
+
+  void SetEpoch(int epoch);  // sets the learning rate and the coarse-only phase
+  int epoch() const;
+  int64_t step() const;
+  double learning_rate() const;
+
+  // One optimisation step on a batch (samples of one image size); returns the losses before the step.
+  TrainingLosses Step(const std::vector<TrainingSample>& batch);
+  // Losses with inference-mode normalisation and no update.
+  TrainingLosses Evaluate(const std::vector<TrainingSample>& batch) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mvs

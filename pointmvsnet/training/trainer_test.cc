@@ -1,0 +1,68 @@
+// Smoke test of the training path: the loss falls on one rendered sample; checkpoints resume exactly.
+#include "pointmvsnet/training/trainer.h"
+#include "pointmvsnet/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <unistd.h>
+
+namespace mvs {
+namespace {
+
+TrainingSample PlaneSample() {
+  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, 4.0, {{0.1, 0.0}, {-0.1, 0.02}});
+  TrainingSample sample;
+  sample.reference = scene.reference;
+  sample.sources = scene.sources;
+  sample.depth_min = 2.5;
+  sample.depth_max = 6.0;
+  sample.depth = cv::Mat(64, 128, CV_32F, cv::Scalar(4.0f));
+  sample.depth(cv::Rect(0, 0, 8, 64)).setTo(0.0f);  // a strip without ground truth
+  return sample;
+}
+
+TrainerOptions SmallTrainer() {
+  TrainerOptions options;
+  options.network.num_depth_planes = 16;
+  options.coarse_only_epochs = 0;
+  options.seed = 11;
+  return options;
+}
+
+TEST(Trainer, LossDecreasesOnOneSample) {
+  Trainer trainer(SmallTrainer());
+  const std::vector<TrainingSample> batch{PlaneSample()};
+  const TrainingLosses before = trainer.Step(batch);
+  ASSERT_EQ(before.stages.size(), 3u);  // coarse + two flow iterations (training schedule)
+  TrainingLosses last = before;
+  for (int i = 0; i < 7; ++i) last = trainer.Step(batch);
+  EXPECT_LT(last.total, 0.8 * before.total) << "before " << before.total << " after " << last.total;
+  EXPECT_EQ(trainer.step(), 8);
+}
+
+TEST(Trainer, CheckpointResumesExactly) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("pointmvsnet_ckpt_" + std::to_string(::getpid()))).string();
+  const std::vector<TrainingSample> batch{PlaneSample()};
+  TrainerOptions options = SmallTrainer();
+  Trainer a(options);
+  a.SetEpoch(3);
+  a.Step(batch);
+  a.SaveCheckpoint(path);
+  options.seed = 99;  // different initialisation: everything must come from the checkpoint
+  Trainer b(options);
+  b.LoadCheckpoint(path);
+  EXPECT_EQ(b.epoch(), 3);
+  EXPECT_EQ(b.step(), 1);
+  EXPECT_DOUBLE_EQ(b.learning_rate(), a.learning_rate());
+  EXPECT_NEAR(a.learning_rate(), 5e-4 * 0.9, 1e-12);
+  const TrainingLosses la = a.Step(batch), lb = b.Step(batch);
+  EXPECT_NEAR(la.total, lb.total, 1e-6 * std::abs(la.total));
+  const TrainingLosses ea = a.Evaluate(batch), eb = b.Evaluate(batch);
+  EXPECT_NEAR(ea.total, eb.total, 1e-5 * std::abs(ea.total));  // the optimiser state matched too
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace mvs

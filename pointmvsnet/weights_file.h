@@ -1,0 +1,44 @@
+// The weights file: versioned, self-describing, with the network configuration stored beside the tensors.
+//
+//   PMVSNET-WEIGHTS\n version=1\n kind=<weights|checkpoint>\n
+//   [config]\n <NetworkConfig::ToText()> [metadata]\n <key=value lines> tensors=<count>\n
+//   then per tensor: "<name> <float32|int64> <ndim> <d0> <d1> ...\n" followed by the raw little-endian data.
+//
+// A checkpoint is the same file with kind=checkpoint, the optimiser state as tensors named
+// "optimizer/<parameter name>/<state>" and counters in the metadata.
+#pragma once
+
+#include "pointmvsnet/network_config.h"
+
+#include <torch/torch.h>
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mvs {
+
+constexpr int kWeightsFileVersion = 1;
+
+struct WeightsFile {
+  int version = kWeightsFileVersion;
+  std::string kind = "weights";
+  NetworkConfig config;
+  std::map<std::string, std::string> metadata;
+  std::vector<std::pair<std::string, torch::Tensor>> tensors;  // in file order
+
+  const torch::Tensor* Find(const std::string& name) const;
+};
+
+void WriteWeightsFile(const std::string& path, const WeightsFile& file);
+// Throws std::runtime_error naming `path` and the problem (not a weights file, newer version, truncated).
+WeightsFile ReadWeightsFile(const std::string& path);
+
+// The parameters and buffers of `module` as tensors "model/<name>" (CPU copies).
+std::vector<std::pair<std::string, torch::Tensor>> ModuleTensors(const torch::nn::Module& module);
+// Copies "model/<name>" tensors into `module`; every parameter and buffer must be present with its shape
+// and nothing else may be there, else one error lists every missing, unexpected and mis-shaped tensor.
+void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const std::string& path);
+
+}  // namespace mvs
