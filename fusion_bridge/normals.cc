@@ -1,7 +1,9 @@
 #include "fusion_bridge/normals.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,34 +11,11 @@
 namespace mvs {
 
 void NormalMapOptions::Check() const {
+  if (window_radius < 1 || window_radius > 10) throw std::runtime_error("normal map: window_radius must lie in [1, 10]");
   if (!(max_relative_depth_difference > 0.0)) {
     throw std::runtime_error("normal map: max_relative_depth_difference must be > 0");
   }
 }
-
-namespace {
-
-// Tangent along one image axis from the neighbours at -1 and +1; false when neither side is usable.
-bool Tangent(const Eigen::Vector3d& center, double depth, const Eigen::Vector3d* minus, double minus_depth,
-             const Eigen::Vector3d* plus, double plus_depth, double max_relative, Eigen::Vector3d* tangent) {
-  const auto usable = [&](const Eigen::Vector3d* p, double d) {
-    return p != nullptr && d > 0.0 && std::abs(d - depth) <= max_relative * depth;
-  };
-  const bool use_minus = usable(minus, minus_depth);
-  const bool use_plus = usable(plus, plus_depth);
-  if (use_minus && use_plus) {
-    *tangent = *plus - *minus;
-  } else if (use_plus) {
-    *tangent = *plus - center;
-  } else if (use_minus) {
-    *tangent = center - *minus;
-  } else {
-    return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const NormalMapOptions& options) {
   options.Check();
@@ -56,29 +35,43 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
     }
   }
   MatFile normals(width, height, 3, 0.0f);
-  const double max_relative = options.max_relative_depth_difference;
+  const int radius = options.window_radius;
   for (int r = 0; r < height; ++r) {
     for (int c = 0; c < width; ++c) {
       const double d = depth.at(r, c);
       if (!(d > 0.0)) continue;
       const Eigen::Vector3d& center = points[static_cast<size_t>(r) * width + c];
-      const auto point = [&](int rr, int cc) -> const Eigen::Vector3d* {
-        if (rr < 0 || rr >= height || cc < 0 || cc >= width) return nullptr;
-        return &points[static_cast<size_t>(rr) * width + cc];
-      };
-      const auto depth_at = [&](int rr, int cc) {
-        return (rr < 0 || rr >= height || cc < 0 || cc >= width) ? 0.0 : static_cast<double>(depth.at(rr, cc));
-      };
-      Eigen::Vector3d du, dv;
-      if (!Tangent(center, d, point(r, c - 1), depth_at(r, c - 1), point(r, c + 1), depth_at(r, c + 1),
-                   max_relative, &du) ||
-          !Tangent(center, d, point(r - 1, c), depth_at(r - 1, c), point(r + 1, c), depth_at(r + 1, c),
-                   max_relative, &dv)) {
-        continue;
+      const double max_difference = options.max_relative_depth_difference * d;
+      // Moments of the usable window points (relative to the centre, for precision) and of their pixel offsets.
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+      double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
+      int count = 0;
+      for (int rr = std::max(0, r - radius); rr <= std::min(height - 1, r + radius); ++rr) {
+        for (int cc = std::max(0, c - radius); cc <= std::min(width - 1, c + radius); ++cc) {
+          const double dn = depth.at(rr, cc);
+          if (!(dn > 0.0) || std::abs(dn - d) > max_difference) continue;
+          const Eigen::Vector3d p = points[static_cast<size_t>(rr) * width + cc] - center;
+          sum += p;
+          sum_outer += p * p.transpose();
+          const double u = cc - c, v = rr - r;
+          su += u, sv += v, suu += u * u, svv += v * v, suv += u * v;
+          ++count;
+        }
       }
-      Eigen::Vector3d n = du.cross(dv);
+      if (count < 3) continue;
+      // The usable pixels must not lie on one image line (then the plane through them is undetermined).
+      const double cuu = suu / count - (su / count) * (su / count);
+      const double cvv = svv / count - (sv / count) * (sv / count);
+      const double cuv = suv / count - (su / count) * (sv / count);
+      if (cuu * cvv - cuv * cuv < 1e-6) continue;
+      const Eigen::Vector3d mean = sum / count;
+      const Eigen::Matrix3d covariance = sum_outer / count - mean * mean.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(covariance);
+      Eigen::Vector3d n = solver.eigenvectors().col(0);  // smallest eigenvalue: the plane normal
       const double norm = n.norm();
-      if (!(norm > 0.0) || !std::isfinite(norm)) continue;
+      if (!(norm > 0.0) || !n.allFinite()) continue;
       n /= norm;
       if (n.dot(center) > 0.0) n = -n;  // face the camera: the ray to the point is `center`
       for (int k = 0; k < 3; ++k) normals.at(r, c, k) = static_cast<float>(n[k]);

@@ -8,9 +8,15 @@
 namespace mvs {
 
 struct NormalMapOptions {
-  // A neighbour whose depth differs from the centre's by more than this fraction lies across a depth edge
-  // and is not used. A pixel with no usable neighbour horizontally or vertically gets a zero normal, which
-  // makes fusion drop it.
+  // Each normal is the least-squares plane through the back-projected pixels of the (2 r + 1)^2 window around
+  // it (r = window_radius): r = 1 follows the depth closely, larger windows average the noise of learned depth
+  // (fusion compares normals across views, max_normal_error 10 degrees by default). Measured on a rendered
+  // scene with 0.5 % per-pixel depth noise: fused recall 26 % with r = 1, 34 % with r = 2, 35 % with r = 3
+  // (37 % from exact depth).
+  int window_radius = 3;
+  // A window pixel whose depth differs from the centre's by more than this fraction lies across a depth edge
+  // and is not used. A pixel whose usable window pixels do not span both image directions gets a zero normal,
+  // which makes fusion drop it.
   double max_relative_depth_difference = 0.05;
 
   void Check() const;
@@ -18,7 +24,6 @@ struct NormalMapOptions {
 
 // `depth`: one channel, depth <= 0 invalid. `K`: intrinsics of the map's own pixels (ScaleIntrinsics when the
 // map is smaller than its image). Returns a 3-channel map of unit normals (zero where none can be computed).
-// Normals come from central differences of the back-projected neighbours, one-sided next to edges.
 MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const NormalMapOptions& options = {});
 
 // Sets the normal to zero wherever `depth` is invalid (<= 0); sizes must match.

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 namespace mvs {
 namespace {
 
@@ -89,6 +93,38 @@ TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero)
       }
     }
   }
+}
+
+// Median angle (degrees) between the normals of a noisy plane depth map and the true normal.
+double MedianNormalErrorDeg(int window_radius, double noise) {
+  const MapCamera camera = TestCamera(160, 120);
+  testing::Plane plane;
+  MatFile depth = testing::RenderPlaneDepth(camera, plane);
+  std::mt19937 random(4);
+  std::normal_distribution<float> gaussian(0.0f, static_cast<float>(noise));
+  for (float& d : depth.data()) d *= 1.0f + gaussian(random);
+  NormalMapOptions options;
+  options.window_radius = window_radius;
+  const MatFile normals = ComputeNormalMap(depth, camera.K, options);
+  const Eigen::Vector3d truth = plane.normal;  // faces the camera at the origin already
+  std::vector<double> errors;
+  for (int r = 0; r < depth.height(); ++r) {
+    for (int c = 0; c < depth.width(); ++c) {
+      const double cosine = std::clamp(NormalAt(normals, r, c).cast<double>().dot(truth), -1.0, 1.0);
+      errors.push_back(std::acos(cosine) * 180.0 / M_PI);
+    }
+  }
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return errors[errors.size() / 2];
+}
+
+TEST(ComputeNormalMap, LargerWindowsAverageDepthNoise) {
+  const double small = MedianNormalErrorDeg(1, 0.002);
+  const double large = MedianNormalErrorDeg(3, 0.002);
+  EXPECT_LT(large, small / 3.0) << "r = 1: " << small << " deg, r = 3: " << large << " deg";
+  EXPECT_LT(large, 10.0);  // within fusion's default max_normal_error
+  EXPECT_THROW(ComputeNormalMap(MatFile(4, 4, 1, 1.0f), Eigen::Matrix3d::Identity(), NormalMapOptions{0, 0.05}),
+               std::runtime_error);
 }
 
 TEST(MaskNormalMap, ZeroesNormalsOfInvalidDepth) {
