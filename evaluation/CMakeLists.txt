@@ -14,3 +14,9 @@ mvs_add_test(evaluation_test
           cloud_metrics_test.cc
   LIBS mvs_evaluation mvs_fusion_bridge_testing
   LABELS unit)
+
+# The classical baseline of the network figures: plane-sweep stereo with NCC (OpenCV, no LibTorch).
+target_sources(mvs_evaluation PRIVATE plane_sweep_stereo.cc)
+target_link_libraries(mvs_evaluation PUBLIC opencv_core PRIVATE opencv_imgproc)
+mvs_add_test(plane_sweep_stereo_test SOURCES plane_sweep_stereo_test.cc LIBS mvs_evaluation opencv_imgcodecs
+             LABELS unit)

@@ -6,7 +6,7 @@ add_library(mvs_commands OBJECT ${MVS_COMMAND_SOURCES})
 target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mvs_commands PUBLIC MVS_DEFAULT_WEIGHTS_PATH="${PROJECT_SOURCE_DIR}/weights/point_mvsnet.weights")
 target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
-                      mvs_synthetic mvs_pointmvsnet Boost::program_options opencv_imgcodecs)
+                      mvs_synthetic mvs_pointmvsnet mvs_training Boost::program_options opencv_imgcodecs)
 
 add_executable(colmap_pointmvsnet main.cc)
 target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)

@@ -1,0 +1,401 @@
+// colmap_pointmvsnet train: trains Point-MVSNet on synthetic scenes rendered in memory (spec section 4: L1 per
+// stage divided by its depth step, RMSprop, step decay, coarse-only epochs first, then end to end), with
+// progress, a CSV log, atomic checkpoints (weights + optimiser state) that a later run resumes, a validation
+// pass per epoch on held-out scenes and the training curve as a PNG.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/workspace.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/synthetic/scene_generator.h"
+#include "pointmvsnet/training/depth_accuracy.h"
+#include "pointmvsnet/training/trainer.h"
+#include "pointmvsnet/training/training_data.h"
+#include "pointmvsnet/training/training_log.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "train Point-MVSNet on synthetic scenes (checkpoints, resume, validation per epoch, CSV log, curve PNG)";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::atomic<bool> stop_requested{false};
+void RequestStop(int) { stop_requested = true; }
+
+std::string Text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+struct TrainCommandOptions {
+  std::string output_path;
+  int image_width = 320;
+  int image_height = 256;
+  int num_views = 3;
+  int num_depth_planes = 48;
+  int batch_size = 1;
+  int steps_per_epoch = 500;
+  int epochs = 16;
+  int coarse_only_epochs = 2;
+  double learning_rate = 5e-4;
+  double learning_rate_decay = 0.9;
+  int decay_every_epochs = 2;
+  double weight_decay = 1e-3;
+  std::string normalization = "batch_norm";
+  uint64_t seed = 1;
+  int samples_per_scene = 6;
+  std::string texture_dirs;
+  int progress_every = 10;
+  int checkpoint_every_steps = 100;
+  double checkpoint_every_minutes = 5.0;
+  int validation_samples = 16;
+  uint64_t validation_seed = 1;
+  bool resume = true;
+  std::string init_weights;
+  int max_steps = -1;
+  int num_threads = 2;
+  std::string curve_path;  // empty: <output_path>/training_curve.png
+
+  void Check() const {
+    auto fail = [](const std::string& message) { throw std::invalid_argument("train: " + message); };
+    if (output_path.empty()) fail("--output_path is empty");
+    if (image_width < 64 || image_height < 64 || image_width % 8 || image_height % 8)
+      fail("--Train.image_width and --Train.image_height must be multiples of 8, >= 64");
+    if (num_views < 2) fail("--Train.num_views must be >= 2");
+    if (batch_size < 1) fail("--Train.batch_size must be >= 1");
+    if (steps_per_epoch < 1 || epochs < 1) fail("--Train.steps_per_epoch and --Train.epochs must be >= 1");
+    if (progress_every < 1 || checkpoint_every_steps < 1) fail("--Train.progress_every and checkpoint_every_steps must be >= 1");
+    if (!(checkpoint_every_minutes > 0)) fail("--Train.checkpoint_every_minutes must be > 0");
+    if (validation_samples < 0) fail("--Train.validation_samples must be >= 0");
+    if (normalization != "batch_norm" && normalization != "group_norm")
+      fail("--Train.normalization must be batch_norm or group_norm");
+    if (num_threads < 0) fail("--Train.num_threads must be >= 0");
+  }
+};
+
+struct Paths {
+  std::string checkpoint, weights, log, curve, info;
+};
+
+// Mean of the losses (and time) since the last report.
+struct RunningLosses {
+  int count = 0, flow_count = 0;
+  double total = 0, coarse = 0, flow1 = 0, flow2 = 0, seconds = 0, data_seconds = 0;
+  void Add(const TrainingLosses& losses, double step_seconds, double sample_seconds) {
+    ++count;
+    total += losses.total;
+    coarse += losses.stages.at(0);
+    if (losses.stages.size() >= 3) {
+      ++flow_count;
+      flow1 += losses.stages[1];
+      flow2 += losses.stages[2];
+    }
+    seconds += step_seconds;
+    data_seconds += sample_seconds;
+  }
+};
+
+NetworkConfig Network(const TrainCommandOptions& options) {
+  NetworkConfig network = TrainingNetworkConfig();
+  network.num_depth_planes = options.num_depth_planes;
+  network.normalization = options.normalization == "group_norm" ? Normalization::kGroupNorm : Normalization::kBatchNorm;
+  return network;
+}
+
+// Depth accuracy of the current weights on `samples` (inference-mode normalisation), with the flow iterations
+// that training runs now (none in the coarse-only phase).
+DepthMetrics MeasureAccuracy(const std::string& weights_path, const NetworkConfig& network, bool coarse_only,
+                             int num_threads, const std::vector<TrainingSample>& samples) {
+  DepthEstimatorOptions options;
+  options.network = network;
+  if (coarse_only) {
+    options.network.flow_scales.clear();
+    options.network.flow_step_fractions.clear();
+  }
+  options.num_threads = num_threads;
+  options.use_cuda = false;
+  const std::unique_ptr<DepthEstimator> estimator = DepthEstimator::Create(options, weights_path);
+  DepthAccuracyMeter meter;
+  for (const TrainingSample& sample : samples) {
+    const DepthEstimate estimate = estimator->Estimate(sample.reference, sample.sources, sample.depth_min, sample.depth_max);
+    meter.Add(estimate.width, estimate.height, estimate.depth, sample.depth, sample.depth_min, sample.depth_max);
+  }
+  return meter.Metrics();
+}
+
+void FillAccuracy(const DepthMetrics& metrics, TrainingLogRow* row) {
+  row->range_error = metrics.mean_range_error;
+  row->within_0_5 = metrics.accurate_fraction_relative.at(0);
+  row->within_1 = metrics.accurate_fraction_relative.at(1);
+  row->within_2 = metrics.accurate_fraction_relative.at(2);
+}
+
+// Keeps the log rows a checkpoint has seen, so a resumed run does not log steps twice.
+double TrimLog(const std::string& path, int64_t step) {
+  if (!std::filesystem::exists(path)) return 0;
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(path);
+  const std::string temp = path + ".trim";
+  std::filesystem::remove(temp);
+  double hours = 0;
+  for (const TrainingLogRow& row : rows) {
+    if (row.step > step) continue;
+    AppendTrainingLog(temp, row);
+    hours = std::max(hours, row.hours);
+  }
+  if (std::filesystem::exists(temp)) std::filesystem::rename(temp, path);
+  else std::filesystem::remove(path);
+  return hours;
+}
+
+std::string DataDescription(const TrainCommandOptions& options, const TrainingDataOptions& data) {
+  std::ostringstream out;
+  out << "data=synthetic scenes rendered in memory (pointmvsnet/training/training_data.h): kinds";
+  for (const std::string& kind : data.kinds) out << " " << kind;
+  out << "; " << data.width << "x" << data.height << ", " << data.num_views << " views, sources by the geometric "
+      << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
+  return out.str();
+}
+
+int RunTrain(int argc, char** argv) {
+  namespace po = boost::program_options;
+  TrainCommandOptions o;
+  po::options_description options("Options");
+  options.add_options()
+      ("output_path", po::value<std::string>(&o.output_path)->required(),
+       "folder of the checkpoint, the exported weights, the CSV log and the curve")
+      ("Train.image_width", po::value<int>(&o.image_width)->default_value(o.image_width), "training image width")
+      ("Train.image_height", po::value<int>(&o.image_height)->default_value(o.image_height), "training image height")
+      ("Train.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per sample (reference + sources)")
+      ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
+       "coarse depth planes D (multiple of 8)")
+      ("Train.batch_size", po::value<int>(&o.batch_size)->default_value(o.batch_size), "samples per step")
+      ("Train.steps_per_epoch", po::value<int>(&o.steps_per_epoch)->default_value(o.steps_per_epoch), "steps per epoch")
+      ("Train.epochs", po::value<int>(&o.epochs)->default_value(o.epochs), "epochs in all (a resumed run continues to this)")
+      ("Train.coarse_only_epochs", po::value<int>(&o.coarse_only_epochs)->default_value(o.coarse_only_epochs),
+       "first epochs that train the coarse stage alone")
+      ("Train.learning_rate", po::value<double>(&o.learning_rate)->default_value(o.learning_rate, Text(o.learning_rate)),
+       "RMSprop learning rate")
+      ("Train.learning_rate_decay",
+       po::value<double>(&o.learning_rate_decay)->default_value(o.learning_rate_decay, Text(o.learning_rate_decay)),
+       "learning-rate factor every decay_every_epochs")
+      ("Train.decay_every_epochs", po::value<int>(&o.decay_every_epochs)->default_value(o.decay_every_epochs),
+       "epochs between learning-rate decays")
+      ("Train.weight_decay", po::value<double>(&o.weight_decay)->default_value(o.weight_decay, Text(o.weight_decay)),
+       "L2 weight decay (not on normalisation parameters)")
+      ("Train.normalization", po::value<std::string>(&o.normalization)->default_value(o.normalization),
+       "batch_norm | group_norm (architecture; must match a checkpoint)")
+      ("Train.seed", po::value<uint64_t>(&o.seed)->default_value(o.seed), "initialisation and training-scene seed")
+      ("Train.samples_per_scene", po::value<int>(&o.samples_per_scene)->default_value(o.samples_per_scene),
+       "reference views drawn from one rendered scene")
+      ("Train.texture_dirs", po::value<std::string>(&o.texture_dirs)->default_value(o.texture_dirs, "\"\""),
+       "comma-separated photo folders (empty = the Debian packages' folders)")
+      ("Train.progress_every", po::value<int>(&o.progress_every)->default_value(o.progress_every),
+       "steps between progress lines and log rows")
+      ("Train.checkpoint_every_steps", po::value<int>(&o.checkpoint_every_steps)->default_value(o.checkpoint_every_steps),
+       "steps between checkpoints")
+      ("Train.checkpoint_every_minutes",
+       po::value<double>(&o.checkpoint_every_minutes)->default_value(o.checkpoint_every_minutes, Text(o.checkpoint_every_minutes)),
+       "minutes between checkpoints (whichever comes first)")
+      ("Train.validation_samples", po::value<int>(&o.validation_samples)->default_value(o.validation_samples),
+       "held-out validation samples scored at the end of every epoch (0 = none)")
+      ("Train.validation_seed", po::value<uint64_t>(&o.validation_seed)->default_value(o.validation_seed),
+       "base seed of the validation scenes")
+      ("Train.resume", po::value<bool>(&o.resume)->default_value(o.resume),
+       "continue from <output_path>/checkpoint.pmvs when it exists")
+      ("Train.init_weights", po::value<std::string>(&o.init_weights)->default_value(o.init_weights, "\"\""),
+       "weights to start a fresh run from (ignored when resuming)")
+      ("Train.max_steps", po::value<int>(&o.max_steps)->default_value(o.max_steps),
+       "stop this run after this many steps (-1 = run to the last epoch)")
+      ("Train.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads (0 = all cores)")
+      ("Train.curve_path", po::value<std::string>(&o.curve_path)->default_value(o.curve_path, "\"\""),
+       "training curve PNG (empty = <output_path>/training_curve.png)");
+  if (!ParseCommandOptions("train", kSummary, options, argc, argv)) return 0;
+  o.Check();
+
+  std::filesystem::create_directories(o.output_path);
+  Paths paths;
+  paths.checkpoint = o.output_path + "/checkpoint.pmvs";
+  paths.weights = o.output_path + "/point_mvsnet.weights";
+  paths.log = o.output_path + "/training_log.csv";
+  paths.info = o.output_path + "/point_mvsnet.weights.txt";
+  paths.curve = o.curve_path.empty() ? o.output_path + "/training_curve.png" : o.curve_path;
+
+  TrainerOptions trainer_options;
+  trainer_options.network = Network(o);
+  trainer_options.learning_rate = o.learning_rate;
+  trainer_options.learning_rate_decay = o.learning_rate_decay;
+  trainer_options.decay_every_epochs = o.decay_every_epochs;
+  trainer_options.weight_decay = o.weight_decay;
+  trainer_options.coarse_only_epochs = o.coarse_only_epochs;
+  trainer_options.seed = o.seed;
+  trainer_options.num_threads = o.num_threads;
+  Trainer trainer(trainer_options);
+
+  double hours_before = 0;
+  if (o.resume && std::filesystem::exists(paths.checkpoint)) {
+    trainer.LoadCheckpoint(paths.checkpoint);
+    hours_before = TrimLog(paths.log, trainer.step());
+    std::printf("Resuming from %s at step %lld (epoch %d, %.2f h trained)\n", paths.checkpoint.c_str(),
+                static_cast<long long>(trainer.step()), trainer.epoch(), hours_before);
+  } else {
+    if (std::filesystem::exists(paths.log)) std::filesystem::remove(paths.log);  // a fresh run, a fresh log
+    if (!o.init_weights.empty()) {
+      trainer.LoadWeights(o.init_weights);
+      std::printf("Starting from the weights %s\n", o.init_weights.c_str());
+    }
+  }
+
+  TrainingDataOptions data;
+  data.width = o.image_width;
+  data.height = o.image_height;
+  data.num_views = o.num_views;
+  data.samples_per_scene = o.samples_per_scene;
+  data.texture_dirs = o.texture_dirs;
+  data.kinds = SceneKinds();
+  const auto library = std::make_shared<const TextureLibrary>(TextureDirsFromList(o.texture_dirs));
+  TrainingSampleGenerator train_data(data, DataSplit::kTrain, o.seed, library);
+
+  std::vector<TrainingSample> validation;
+  if (o.validation_samples > 0) {
+    TrainingDataOptions validation_options = data;
+    validation_options.samples_per_scene = 2;
+    TrainingSampleGenerator validation_data(validation_options, DataSplit::kValidation, o.validation_seed, library);
+    for (int i = 0; i < o.validation_samples; ++i) validation.push_back(validation_data.Sample(i));
+    std::printf("Rendered %d validation samples (held-out scenes and photos)\n", o.validation_samples);
+  }
+
+  std::signal(SIGINT, RequestStop);
+  std::signal(SIGTERM, RequestStop);
+  const int64_t last_step = static_cast<int64_t>(o.epochs) * o.steps_per_epoch;
+  const auto session_start = std::chrono::steady_clock::now();
+  auto hours_now = [&] {
+    return hours_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count() / 3600;
+  };
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  int64_t checkpoint_step = trainer.step();
+
+  auto save = [&](const char* why) {
+    trainer.SaveCheckpoint(paths.checkpoint);
+    trainer.SaveWeights(paths.weights);
+    std::ostringstream info;
+    info << "Point-MVSNet weights trained here by `colmap_pointmvsnet train` (docs/training.md)\n"
+         << "step=" << trainer.step() << "\nepoch=" << trainer.epoch() << "\nhours=" << hours_now() << "\n"
+         << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
+         << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
+         << "\nnormalization=" << o.normalization << "\ncoarse_only_epochs=" << o.coarse_only_epochs << "\n"
+         << DataDescription(o, train_data.options());
+    WriteFileAtomically(paths.info, info.str());
+    if (std::filesystem::exists(paths.log)) PlotTrainingCurve(ReadTrainingLog(paths.log), paths.curve);
+    last_checkpoint = std::chrono::steady_clock::now();
+    checkpoint_step = trainer.step();
+    std::printf("Checkpoint (%s) at step %lld: %s, %s\n", why, static_cast<long long>(trainer.step()),
+                paths.checkpoint.c_str(), paths.weights.c_str());
+    std::fflush(stdout);
+  };
+
+  auto validate = [&] {
+    if (validation.empty()) return;
+    const auto start = std::chrono::steady_clock::now();
+    TrainingLogRow row;
+    row.phase = "validation";
+    row.step = trainer.step();
+    row.epoch = trainer.epoch();
+    row.learning_rate = trainer.learning_rate();
+    RunningLosses sum;
+    for (const TrainingSample& sample : validation) sum.Add(trainer.Evaluate({sample}), 0, 0);
+    row.loss = sum.total / sum.count;
+    row.loss_coarse = sum.coarse / sum.count;
+    row.loss_flow1 = sum.flow_count ? sum.flow1 / sum.flow_count : kNaN;
+    row.loss_flow2 = sum.flow_count ? sum.flow2 / sum.flow_count : kNaN;
+    trainer.SaveWeights(paths.weights);
+    const bool coarse_only = trainer.epoch() < o.coarse_only_epochs;
+    FillAccuracy(MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, validation), &row);
+    row.hours = hours_now();
+    AppendTrainingLog(paths.log, row);
+    std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (coarse %.4f, flow %.4f / %.4f), "
+                "range error %.4f, within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f [%s] in %.1fs\n",
+                trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, row.loss_coarse,
+                row.loss_flow1, row.loss_flow2, row.range_error, row.within_0_5, row.within_1, row.within_2,
+                coarse_only ? "coarse" : "final stage",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fflush(stdout);
+  };
+
+  std::printf("Training to step %lld (%d epochs x %d steps, batch %d, %dx%d, %d views, D=%d, lr %g), step %lld now\n",
+              static_cast<long long>(last_step), o.epochs, o.steps_per_epoch, o.batch_size, o.image_width,
+              o.image_height, o.num_views, o.num_depth_planes, trainer.learning_rate(),
+              static_cast<long long>(trainer.step()));
+  std::fflush(stdout);
+  RunningLosses running;
+  int steps_this_run = 0;
+  std::vector<TrainingSample> batch;
+  while (trainer.step() < last_step && !stop_requested && (o.max_steps < 0 || steps_this_run < o.max_steps)) {
+    const int epoch = static_cast<int>(trainer.step() / o.steps_per_epoch);
+    if (epoch != trainer.epoch()) trainer.SetEpoch(epoch);
+    const auto data_start = std::chrono::steady_clock::now();
+    batch.clear();
+    for (int b = 0; b < o.batch_size; ++b) batch.push_back(train_data.Sample(trainer.step() * o.batch_size + b));
+    const auto step_start = std::chrono::steady_clock::now();
+    const TrainingLosses losses = trainer.Step(batch);
+    const auto step_end = std::chrono::steady_clock::now();
+    running.Add(losses, std::chrono::duration<double>(step_end - step_start).count(),
+                std::chrono::duration<double>(step_start - data_start).count());
+    ++steps_this_run;
+    const int64_t step = trainer.step();
+
+    if (step % o.progress_every == 0) {
+      TrainingLogRow row;
+      row.phase = "train";
+      row.step = step;
+      row.epoch = trainer.epoch();
+      row.learning_rate = trainer.learning_rate();
+      row.seconds_per_step = (running.seconds + running.data_seconds) / running.count;
+      row.loss = running.total / running.count;
+      row.loss_coarse = running.coarse / running.count;
+      row.loss_flow1 = running.flow_count ? running.flow1 / running.flow_count : kNaN;
+      row.loss_flow2 = running.flow_count ? running.flow2 / running.flow_count : kNaN;
+      // Accuracy of the current weights on this step's first sample (a noisy but honest figure).
+      trainer.SaveWeights(paths.weights + ".progress");
+      FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network, epoch < o.coarse_only_epochs,
+                                   o.num_threads, {batch.front()}),
+                   &row);
+      std::filesystem::remove(paths.weights + ".progress");
+      row.hours = hours_now();
+      AppendTrainingLog(paths.log, row);
+      std::printf("Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (coarse %.4f, flow %.4f / %.4f), "
+                  "within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f, %.2fs a step + %.2fs data\n",
+                  static_cast<long long>(step), static_cast<long long>(last_step), trainer.epoch(), row.learning_rate,
+                  row.loss, row.loss_coarse, row.loss_flow1, row.loss_flow2, row.within_0_5, row.within_1,
+                  row.within_2, running.seconds / running.count, running.data_seconds / running.count);
+      std::fflush(stdout);
+      running = RunningLosses();
+    }
+    if (step % o.steps_per_epoch == 0) {
+      validate();
+      save("end of epoch");
+    } else if (step - checkpoint_step >= o.checkpoint_every_steps ||
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+                   60 * o.checkpoint_every_minutes) {
+      save("periodic");
+    }
+  }
+  if (trainer.step() != checkpoint_step) save(stop_requested ? "stopped" : "end of run");
+  std::printf("Trained to step %lld; %.2f h in all\n", static_cast<long long>(trainer.step()), hours_now());
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("train", RunTrain, kSummary);
+
+}  // namespace mvs

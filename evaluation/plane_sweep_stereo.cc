@@ -1,0 +1,157 @@
+#include "evaluation/plane_sweep_stereo.h"
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace mvs {
+namespace {
+
+cv::Mat Gray32(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("PlaneSweepStereo: empty image");
+  cv::Mat gray;
+  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4) cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+  else gray = image;
+  cv::Mat result;
+  gray.convertTo(result, CV_32F);
+  return result;
+}
+
+cv::Mat BoxMean(const cv::Mat& image, int radius) {
+  cv::Mat mean;
+  cv::boxFilter(image, mean, CV_32F, cv::Size(2 * radius + 1, 2 * radius + 1), cv::Point(-1, -1), true,
+                cv::BORDER_REFLECT);
+  return mean;
+}
+
+}  // namespace
+
+void PlaneSweepOptions::Check() const {
+  if (num_planes < 2) throw std::invalid_argument("PlaneSweepOptions: num_planes must be >= 2");
+  if (window_radius < 1) throw std::invalid_argument("PlaneSweepOptions: window_radius must be >= 1");
+  if (min_texture_sigma < 0) throw std::invalid_argument("PlaneSweepOptions: min_texture_sigma must be >= 0");
+  if (!(confidence_temperature > 0)) throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be > 0");
+}
+
+std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options) {
+  if (!(depth_min > 0 && depth_max > depth_min))
+    throw std::invalid_argument("PlaneSweepStereo: the depth range must satisfy 0 < min < max");
+  std::vector<double> depths(options.num_planes);
+  for (int i = 0; i < options.num_planes; ++i) {
+    const double f = static_cast<double>(i) / (options.num_planes - 1);
+    depths[i] = options.inverse_depth ? 1.0 / (1.0 / depth_min + f * (1.0 / depth_max - 1.0 / depth_min))
+                                      : depth_min + f * (depth_max - depth_min);
+  }
+  return depths;
+}
+
+PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
+                                  double depth_min, double depth_max, const PlaneSweepOptions& options) {
+  options.Check();
+  if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
+  const std::vector<double> depths = PlaneSweepDepths(depth_min, depth_max, options);
+  const int radius = options.window_radius;
+  const cv::Mat ref = Gray32(reference.image);
+  const cv::Size size = ref.size();
+  const cv::Mat ref_mean = BoxMean(ref, radius);
+  cv::Mat ref_var = BoxMean(ref.mul(ref), radius) - ref_mean.mul(ref_mean);
+  cv::max(ref_var, 0.0, ref_var);
+
+  std::vector<cv::Mat> source_gray;
+  for (const PlaneSweepView& source : sources) source_gray.push_back(Gray32(source.image));
+  const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
+
+  // cost[d]: mean NCC over the sources that see the whole window at plane d (-1 where none does).
+  const int planes = static_cast<int>(depths.size());
+  std::vector<cv::Mat> ncc_of_plane(planes);
+  const Eigen::Matrix3d K_ref_inv = reference.K.inverse();
+  for (int d = 0; d < planes; ++d) {
+    cv::Mat sum = cv::Mat::zeros(size, CV_32F), count = cv::Mat::zeros(size, CV_32F);
+    for (size_t s = 0; s < sources.size(); ++s) {
+      const PlaneSweepView& source = sources[s];
+      // X_src = R_rel X_ref + t_rel; on the plane z_ref = depth: X_src = (R_rel + t_rel [0 0 1] / depth) X_ref.
+      const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
+      const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
+      const Eigen::Matrix3d H =
+          source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) * K_ref_inv;  // ref pixel -> source pixel
+      cv::Mat M(3, 3, CV_64F);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
+      cv::Mat warped, seen;
+      cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                          cv::BORDER_CONSTANT, 0);
+      cv::warpPerspective(cv::Mat::ones(source_gray[s].size(), CV_32F), seen, M, size,
+                          cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
+      // Points behind the source camera map through the homography too: mask them out.
+      const Eigen::Vector3d third = H.row(2).transpose();
+      for (int r = 0; r < size.height; ++r) {
+        float* row = seen.ptr<float>(r);
+        for (int c = 0; c < size.width; ++c)
+          if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
+      }
+      const cv::Mat window_seen = BoxMean(seen, radius);
+      const cv::Mat src_mean = BoxMean(warped, radius);
+      cv::Mat src_var = BoxMean(warped.mul(warped), radius) - src_mean.mul(src_mean);
+      cv::max(src_var, 0.0, src_var);
+      const cv::Mat covariance = BoxMean(ref.mul(warped), radius) - ref_mean.mul(src_mean);
+      cv::Mat denominator;
+      cv::sqrt(ref_var.mul(src_var) + 1e-3f, denominator);
+      const cv::Mat ncc = covariance / denominator;
+      const cv::Mat full = window_seen > 0.999f;  // every pixel of the window inside the source image
+      cv::add(sum, ncc, sum, full);
+      cv::add(count, ones_of_size, count, full);
+    }
+    cv::Mat mean = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
+    cv::Mat any = count > 0;
+    cv::Mat divided = sum / cv::max(count, 1.0f);
+    divided.copyTo(mean, any);
+    ncc_of_plane[d] = mean;
+  }
+
+  PlaneSweepResult result;
+  result.depth = cv::Mat::zeros(size, CV_32F);
+  result.confidence = cv::Mat::zeros(size, CV_32F);
+  result.best_ncc = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
+  const float min_variance = static_cast<float>(options.min_texture_sigma * options.min_texture_sigma);
+  const double temperature = options.confidence_temperature;
+  std::vector<float> curve(planes);
+  for (int r = 0; r < size.height; ++r) {
+    for (int c = 0; c < size.width; ++c) {
+      int best = -1;
+      float best_value = -std::numeric_limits<float>::infinity();
+      for (int d = 0; d < planes; ++d) {
+        curve[d] = ncc_of_plane[d].at<float>(r, c);
+        if (curve[d] > best_value) best_value = curve[d], best = d;
+      }
+      result.best_ncc.at<float>(r, c) = best_value;
+      if (best_value <= -1.0f || best_value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
+      double mass = 0, total = 0;
+      for (int d = 0; d < planes; ++d) {
+        const double w = std::exp((curve[d] - best_value) / temperature);
+        total += w;
+        if (std::abs(d - best) <= 1) mass += w;
+      }
+      result.confidence.at<float>(r, c) = static_cast<float>(mass / total);
+      // Parabola through the winner and its neighbours, in plane-index units.
+      double offset = 0;
+      if (best > 0 && best < planes - 1) {
+        const double a = curve[best - 1], b = curve[best], n = curve[best + 1];
+        const double curvature = a - 2 * b + n;
+        if (curvature < 0) offset = std::clamp(0.5 * (a - n) / curvature, -0.5, 0.5);
+      }
+      const double position = best + offset;
+      const int lo = std::clamp(static_cast<int>(std::floor(position)), 0, planes - 2);
+      const double f = position - lo;
+      result.depth.at<float>(r, c) = static_cast<float>(
+          options.inverse_depth ? 1.0 / ((1 - f) / depths[lo] + f / depths[lo + 1]) : (1 - f) * depths[lo] + f * depths[lo + 1]);
+    }
+  }
+  return result;
+}
+
+}  // namespace mvs

@@ -1,0 +1,89 @@
+// Plane sweep finds the depth of a textured fronto-parallel plane, off the planes' grid too, and gives no depth
+// where nothing is textured.
+#include "evaluation/plane_sweep_stereo.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace mvs {
+namespace {
+
+cv::Mat Texture(int width, int height) {
+  cv::Mat photo = cv::imread("/usr/share/doc/opencv-doc/examples/data/baboon.jpg");
+  if (photo.empty()) {  // procedural fallback: smoothed noise
+    photo = cv::Mat(256, 256, CV_8UC3);
+    cv::randu(photo, 0, 255);
+    cv::GaussianBlur(photo, photo, cv::Size(0, 0), 1.5);
+  }
+  cv::Mat texture;
+  cv::resize(photo, texture, cv::Size(2 * width, 2 * height), 0, 0, cv::INTER_AREA);
+  return texture;
+}
+
+// Views of the plane z = depth (reference frame) textured with `texture`, sources shifted by `baselines`.
+std::vector<PlaneSweepView> PlaneViews(const cv::Mat& texture, int width, int height, double depth,
+                                       const std::vector<Eigen::Vector3d>& baselines) {
+  Eigen::Matrix3d K;
+  K << 1.1 * width, 0, width / 2.0 - 0.3, 0, 1.1 * width, height / 2.0 + 0.2, 0, 0, 1;
+  Eigen::Matrix3d texture_to_reference = Eigen::Matrix3d::Identity();
+  texture_to_reference(0, 2) = -width / 2.0;
+  texture_to_reference(1, 2) = -height / 2.0;
+  std::vector<PlaneSweepView> views;
+  for (const Eigen::Vector3d& t : baselines) {
+    const Eigen::Matrix3d H = K * (Eigen::Matrix3d::Identity() + t * Eigen::RowVector3d(0, 0, 1) / depth) *
+                              K.inverse() * texture_to_reference;
+    cv::Mat M(3, 3, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
+    PlaneSweepView view;
+    cv::warpPerspective(texture, view.image, M, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    view.K = K;
+    view.t = t;
+    views.push_back(view);
+  }
+  return views;
+}
+
+TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
+  const int width = 96, height = 72;
+  const double depth = 4.37;  // between planes of the sweep
+  const std::vector<PlaneSweepView> views =
+      PlaneViews(Texture(width, height), width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
+  PlaneSweepOptions options;
+  options.num_planes = 32;
+  const PlaneSweepResult result = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options);
+  ASSERT_EQ(result.depth.size(), cv::Size(width, height));
+  const double plane_step = 3.0 / 31;
+  int good = 0, total = 0;
+  for (int r = 8; r < height - 8; ++r)
+    for (int c = 12; c < width - 12; ++c) {
+      ++total;
+      if (std::abs(result.depth.at<float>(r, c) - depth) < 0.5 * plane_step) ++good;
+    }
+  EXPECT_GT(good, 0.9 * total);
+  EXPECT_GT(cv::mean(result.confidence)[0], 0.3);
+  // The sub-plane fit beats the plane grid: the median error is under a third of a step.
+  std::vector<float> errors;
+  for (int r = 8; r < height - 8; ++r)
+    for (int c = 12; c < width - 12; ++c) errors.push_back(std::abs(result.depth.at<float>(r, c) - depth));
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  EXPECT_LT(errors[errors.size() / 2], plane_step / 3);
+}
+
+TEST(PlaneSweepStereo, FlatImagesGetNoDepthAndBadInputThrows) {
+  PlaneSweepView flat;
+  flat.image = cv::Mat(40, 50, CV_8UC3, cv::Scalar(128, 128, 128));
+  flat.K << 50, 0, 25, 0, 50, 20, 0, 0, 1;
+  PlaneSweepView source = flat;
+  source.t = Eigen::Vector3d(0.2, 0, 0);
+  const PlaneSweepResult result = PlaneSweepStereo(flat, {source}, 1.0, 3.0);
+  EXPECT_EQ(cv::countNonZero(result.depth), 0);
+  EXPECT_THROW(PlaneSweepStereo(flat, {}, 1.0, 3.0), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepStereo(flat, {source}, 3.0, 1.0), std::invalid_argument);
+  EXPECT_EQ(PlaneSweepDepths(1.0, 2.0, PlaneSweepOptions{}).size(), 48u);
+}
+
+}  // namespace
+}  // namespace mvs

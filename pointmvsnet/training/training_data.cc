@@ -1,0 +1,239 @@
+#include "pointmvsnet/training/training_data.h"
+
+#include "pointmvsnet/synthetic/random.h"
+#include "pointmvsnet/synthetic/renderer.h"
+#include "pointmvsnet/synthetic/scene_generator.h"
+#include "view_selection/depth_range.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace mvs {
+namespace {
+
+// Random streams of one scene, apart from the generator's own.
+enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103 };
+
+InputView ToInputView(const SceneCamera& pixel_centre_camera, const cv::Mat& image) {
+  InputView view;
+  view.image = image;
+  view.K = pixel_centre_camera.K();
+  view.R = pixel_centre_camera.R;
+  view.t = pixel_centre_camera.t;
+  return view;
+}
+
+double ValidFraction(const cv::Mat& depth) {
+  return static_cast<double>(cv::countNonZero(depth > 0)) / static_cast<double>(depth.total());
+}
+
+}  // namespace
+
+DataSplit DataSplitFromName(const std::string& name) {
+  if (name == "train") return DataSplit::kTrain;
+  if (name == "validation") return DataSplit::kValidation;
+  if (name == "test") return DataSplit::kTest;
+  throw std::invalid_argument("unknown data split '" + name + "' (train | validation | test)");
+}
+
+std::string DataSplitName(DataSplit split) {
+  switch (split) {
+    case DataSplit::kTrain: return "train";
+    case DataSplit::kValidation: return "validation";
+    case DataSplit::kTest: return "test";
+  }
+  return "?";
+}
+
+void TrainingDataOptions::Check() const {
+  auto fail = [](const std::string& message) { throw std::invalid_argument("TrainingDataOptions: " + message); };
+  if (width < 16 || height < 16) fail("width and height must be >= 16");
+  if (num_views < 2) fail("num_views must be >= 2 (a reference and a source)");
+  if (samples_per_scene < 1) fail("samples_per_scene must be >= 1");
+  if (ring_views < num_views || path_views < num_views) fail("ring_views and path_views must be >= num_views");
+  if (num_lightings < 1) fail("num_lightings must be >= 1");
+  if (max_specular < 0 || max_noise_sigma < 0 || max_blur_sigma < 0) fail("specular, noise and blur must be >= 0");
+  if (exposure_variation < 0 || exposure_variation >= 1) fail("exposure_variation must be in [0, 1)");
+  if (supersampling < 1) fail("supersampling must be >= 1");
+  if (num_textures < 1) fail("num_textures must be >= 1");
+  if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) fail("min_valid_fraction must be in [0, 1]");
+  if (score_stride < 1) fail("score_stride must be >= 1");
+  const std::vector<std::string> known = SceneKinds();
+  for (const std::string& kind : kinds)
+    if (std::find(known.begin(), known.end(), kind) == known.end()) fail("unknown scene kind '" + kind + "'");
+  view_score.Check();
+}
+
+uint64_t SceneSeed(DataSplit split, uint64_t base_seed, int64_t index) {
+  if (base_seed >= (uint64_t{1} << 24)) throw std::invalid_argument("SceneSeed: base seed must be < 2^24");
+  if (index < 0 || index >= (int64_t{1} << 32)) throw std::invalid_argument("SceneSeed: index out of range");
+  return (static_cast<uint64_t>(split) + 1) << 60 | base_seed << 32 | static_cast<uint64_t>(index);
+}
+
+SceneCamera PixelCentreCamera(const SceneCamera& camera) {
+  SceneCamera shifted = camera;
+  shifted.cx -= 0.5;
+  shifted.cy -= 0.5;
+  return shifted;
+}
+
+double GeometricViewScore(const SceneCamera& reference, const cv::Mat& reference_depth, const SceneCamera& candidate,
+                          const cv::Mat& candidate_depth, int stride, const ViewScoreOptions& options) {
+  const Eigen::Matrix3d K_inv = reference.K().inverse();
+  const Eigen::Matrix3d K_candidate = candidate.K();
+  const Eigen::Vector3d reference_center = reference.Center(), candidate_center = candidate.Center();
+  double score = 0;
+  for (int r = stride / 2; r < reference_depth.rows; r += stride) {
+    for (int c = stride / 2; c < reference_depth.cols; c += stride) {
+      const float depth = reference_depth.at<float>(r, c);
+      if (!(depth > 0)) continue;
+      const Eigen::Vector3d point =
+          reference.R.transpose() * (depth * (K_inv * Eigen::Vector3d(c, r, 1.0)) - reference.t);
+      const Eigen::Vector3d in_candidate = candidate.R * point + candidate.t;
+      if (!(in_candidate.z() > 0)) continue;
+      const Eigen::Vector3d projected = K_candidate * in_candidate;
+      const int u = static_cast<int>(std::lround(projected.x() / projected.z()));
+      const int v = static_cast<int>(std::lround(projected.y() / projected.z()));
+      if (u < 0 || v < 0 || u >= candidate_depth.cols || v >= candidate_depth.rows) continue;
+      const float seen = candidate_depth.at<float>(v, u);
+      if (!(seen > 0) || std::abs(seen - in_candidate.z()) > 0.01 * in_candidate.z()) continue;  // occluded
+      const Eigen::Vector3d a = (reference_center - point).normalized(), b = (candidate_center - point).normalized();
+      const double theta = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
+      score += TriangulationAngleWeight(theta, options);
+    }
+  }
+  return score;
+}
+
+TrainingSampleGenerator::TrainingSampleGenerator(const TrainingDataOptions& options, DataSplit split,
+                                                 uint64_t base_seed, std::shared_ptr<const TextureLibrary> library)
+    : options_(options), split_(split), base_seed_(base_seed), library_(std::move(library)) {
+  options_.Check();
+  if (options_.kinds.empty()) options_.kinds = SceneKinds();
+  SceneSeed(split, base_seed, 0);  // validates the seed
+  if (!library_) library_ = std::make_shared<TextureLibrary>(TextureDirsFromList(options_.texture_dirs));
+}
+
+const TrainingSampleGenerator::CachedScene& TrainingSampleGenerator::SceneAt(int64_t scene_index) {
+  if (cached_.index == scene_index) return cached_;
+  SceneOptions scene;
+  scene.kind = options_.kinds[scene_index % options_.kinds.size()];
+  scene.seed = SceneSeed(split_, base_seed_, scene_index);
+  scene.num_views = scene.kind == "object_ring" ? options_.ring_views : options_.path_views;
+  scene.width = options_.width;
+  scene.height = options_.height;
+  scene.supersampling = options_.supersampling;
+  scene.texture_split = split_ == DataSplit::kTrain ? "train" : split_ == DataSplit::kValidation ? "validation" : "test";
+  scene.texture_dirs = options_.texture_dirs;
+  scene.num_textures = options_.num_textures;
+  scene.exposure_variation = options_.exposure_variation;
+  // Per-scene look: field of view, shininess, sensor noise and focus vary so that no single look dominates.
+  Random look(MixSeed(scene.seed, kSceneLook));
+  scene.fov_deg = look.Uniform(45.0, 65.0);
+  scene.specular = look.Bernoulli(0.4) ? look.Uniform(0.0, options_.max_specular) : 0.0;
+  scene.noise_sigma = look.Uniform(0.0, options_.max_noise_sigma);
+  scene.blur_sigma = look.Bernoulli(0.3) ? look.Uniform(0.0, options_.max_blur_sigma) : 0.0;
+  scene.Check();
+
+  cached_ = CachedScene();
+  cached_.scene = GenerateScene(scene, *library_);
+  RenderOptions depth_only = RenderOptions::FromScene(scene);
+  depth_only.render_image = false;
+  for (const SceneCamera& camera : cached_.scene.cameras)
+    cached_.depths.push_back(RenderView(cached_.scene, PixelCentreCamera(camera), depth_only).depth);
+  cached_.index = scene_index;
+  return cached_;
+}
+
+TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) {
+  if (index < 0) throw std::invalid_argument("TrainingSampleGenerator::Sample: negative index");
+  const int64_t scene_index = index / options_.samples_per_scene;
+  const CachedScene& cached = SceneAt(scene_index);
+  const Scene& scene = cached.scene;
+  const int num_cameras = static_cast<int>(scene.cameras.size());
+  const int num_sources = options_.num_views - 1;
+  Random random(MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
+
+  // Draw references until one has enough ground truth and enough overlapping sources.
+  int reference = -1;
+  std::vector<std::pair<double, int>> ranked;
+  for (int attempt = 0; attempt < 4 * num_cameras && reference < 0; ++attempt) {
+    const int candidate = random.UniformInt(0, num_cameras - 1);
+    if (ValidFraction(cached.depths[candidate]) < options_.min_valid_fraction) continue;
+    ranked.clear();
+    const SceneCamera ref_camera = PixelCentreCamera(scene.cameras[candidate]);
+    for (int j = 0; j < num_cameras; ++j) {
+      if (j == candidate) continue;
+      const double score = GeometricViewScore(ref_camera, cached.depths[candidate], PixelCentreCamera(scene.cameras[j]),
+                                              cached.depths[j], options_.score_stride, options_.view_score);
+      if (score > 0) ranked.emplace_back(score, j);
+    }
+    if (static_cast<int>(ranked.size()) < num_sources) continue;
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
+    reference = candidate;
+  }
+  if (reference < 0)
+    throw std::runtime_error("TrainingSampleGenerator: scene " + std::to_string(scene.options.seed) + " (" +
+                             scene.options.kind + ") has no view with enough ground truth and overlapping sources");
+
+  // Object rings are seen under several lightings, like DTU's seven; each sample picks one for all its views.
+  Scene lit = scene;
+  if (scene.options.kind == "object_ring" && options_.num_lightings > 1) {
+    Random light(MixSeed(scene.options.seed, kLightingOfSample));
+    std::vector<Lighting> lightings;
+    for (int l = 0; l < options_.num_lightings; ++l) {
+      const double azimuth = light.Uniform(0, 2 * M_PI), elevation = light.Uniform(0.35, 1.35);
+      Lighting lighting = scene.lighting;
+      lighting.direction = Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                           std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const float ambient = static_cast<float>(light.Uniform(0.25, 0.55));
+      lighting.ambient = Eigen::Vector3f::Constant(ambient);
+      lighting.diffuse = Eigen::Vector3f::Constant(static_cast<float>(light.Uniform(0.45, 0.9)));
+      lightings.push_back(lighting);
+    }
+    lit.lighting = lightings[random.UniformInt(0, options_.num_lightings - 1)];
+  }
+
+  RenderOptions image_only = RenderOptions::FromScene(scene.options);
+  image_only.render_depth = false;
+  auto view_of = [&](int camera) {
+    const cv::Mat image = RenderView(lit, scene.cameras[camera], image_only).image;
+    return ToInputView(PixelCentreCamera(scene.cameras[camera]), image);
+  };
+
+  TrainingSample sample;
+  sample.reference = view_of(reference);
+  for (int s = 0; s < num_sources; ++s) sample.sources.push_back(view_of(ranked[s].second));
+  sample.depth = cached.depths[reference].clone();
+  std::vector<double> depths;
+  depths.reserve(sample.depth.total());
+  for (int r = 0; r < sample.depth.rows; ++r)
+    for (int c = 0; c < sample.depth.cols; ++c) depths.push_back(sample.depth.at<float>(r, c));
+  const DepthRange range = DepthRangeFromDepths(std::move(depths), scene.cameras[reference].name);
+  sample.depth_min = range.min;
+  sample.depth_max = range.max;
+
+  if (info != nullptr) {
+    info->kind = scene.options.kind;
+    info->scene_seed = scene.options.seed;
+    info->reference = reference;
+    info->sources.clear();
+    info->source_scores.clear();
+    for (int s = 0; s < num_sources; ++s) {
+      info->sources.push_back(ranked[s].second);
+      info->source_scores.push_back(ranked[s].first);
+    }
+    info->texture_names.clear();
+    for (const auto& texture : scene.textures) info->texture_names.push_back(texture->name);
+    info->valid_fraction = ValidFraction(sample.depth);
+  }
+  return sample;
+}
+
+}  // namespace mvs

@@ -1,0 +1,107 @@
+// Training samples rendered in memory from synthetic scenes (mvs_synthetic): a reference view, source views
+// picked by MVSNet's view score computed from the scene's geometry, exact ground-truth depth and a depth range
+// from the ground truth's percentiles widened as COLMAP widens its sparse ranges.
+//
+// Splits are disjoint by scene seed and by photo: training scenes use the training photos, validation and
+// test scenes the held-out photos of their split and seeds no training scene has.
+//
+// Pixel convention of the samples: network pixel (c, r) is the centre of image pixel (c, r), i.e. the
+// renderer's image coordinate (c + 0.5, r + 0.5). The intrinsics of every InputView carry that half-pixel
+// shift and the ground-truth depth is rendered with it, so image, cameras and depth agree exactly.
+#pragma once
+
+#include "pointmvsnet/synthetic/scene.h"
+#include "pointmvsnet/synthetic/texture_library.h"
+#include "pointmvsnet/training/trainer.h"
+#include "view_selection/view_score.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+enum class DataSplit { kTrain, kValidation, kTest };
+
+DataSplit DataSplitFromName(const std::string& name);  // train | validation | test
+std::string DataSplitName(DataSplit split);
+
+struct TrainingDataOptions {
+  int width = 160;                 // sample image size (multiples of 8 keep the network's grid exact)
+  int height = 128;
+  int num_views = 3;               // reference + sources
+  int samples_per_scene = 6;       // references drawn from one scene before the next scene is generated
+  std::vector<std::string> kinds;  // scene kinds in rotation; empty = SceneKinds()
+  int ring_views = 49;             // object_ring cameras (DTU's 49 positions)
+  int path_views = 24;             // cameras of room / facade / terrain paths
+  int num_lightings = 7;           // object_ring: lightings a reference is rendered under (DTU has 7)
+  double max_specular = 0.6;       // per-scene specular strength drawn in [0, max] for some scenes
+  double max_noise_sigma = 3.0;    // per-scene image noise (8-bit units) drawn in [0, max]
+  double max_blur_sigma = 0.8;     // per-scene blur drawn in [0, max] for some scenes
+  double exposure_variation = 0.2;
+  int supersampling = 2;
+  int num_textures = 8;
+  std::string texture_dirs;        // comma-separated; empty = the Debian packages' folders
+  double min_valid_fraction = 0.5; // references with less ground truth are skipped
+  int score_stride = 4;            // pixels between the surface points that score a view pair
+  ViewScoreOptions view_score;
+
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+// Seed of scene `index` of a split: the split and the base seed occupy the high bits, so no two splits
+// (and no two base seeds below 2^24) share a scene.
+uint64_t SceneSeed(DataSplit split, uint64_t base_seed, int64_t index);
+
+// What a sample was made of (for logs and tests).
+struct SampleInfo {
+  std::string kind;
+  uint64_t scene_seed = 0;
+  int reference = 0;
+  std::vector<int> sources;          // camera indices, best score first
+  std::vector<double> source_scores;
+  std::vector<std::string> texture_names;
+  double valid_fraction = 0;         // pixels of the reference with ground truth
+};
+
+// MVSNet's pair score from geometry: surface points of the reference's ground-truth depth (every `stride`
+// pixels) that `candidate` sees (in its image and not occluded: its own depth agrees within 1 %), each
+// weighted by G(triangulation angle). `depths` are depth maps of the cameras rendered with `cameras`.
+double GeometricViewScore(const SceneCamera& reference, const cv::Mat& reference_depth, const SceneCamera& candidate,
+                          const cv::Mat& candidate_depth, int stride, const ViewScoreOptions& options = {});
+
+// The camera whose integer pixel coordinates are the centres of `camera`'s pixels (cx, cy shifted by -0.5).
+SceneCamera PixelCentreCamera(const SceneCamera& camera);
+
+class TrainingSampleGenerator {
+ public:
+  // `library` may be shared between generators (photos are decoded once); nullptr opens options.texture_dirs.
+  TrainingSampleGenerator(const TrainingDataOptions& options, DataSplit split, uint64_t base_seed,
+                          std::shared_ptr<const TextureLibrary> library = nullptr);
+
+  // Sample `index` of this split's sequence; the same options, split, seed and index give the same sample.
+  // Consecutive indices share a scene (samples_per_scene), so sequential access renders each scene once.
+  TrainingSample Sample(int64_t index, SampleInfo* info = nullptr);
+
+  const TrainingDataOptions& options() const { return options_; }
+  DataSplit split() const { return split_; }
+
+ private:
+  struct CachedScene {
+    int64_t index = -1;
+    Scene scene;
+    std::vector<cv::Mat> depths;  // every camera, pixel-centre convention
+  };
+  const CachedScene& SceneAt(int64_t scene_index);
+
+  TrainingDataOptions options_;
+  DataSplit split_;
+  uint64_t base_seed_;
+  std::shared_ptr<const TextureLibrary> library_;
+  CachedScene cached_;
+};
+
+}  // namespace mvs

@@ -1,0 +1,112 @@
+// Training samples: determinism, split separation (seeds and photos), source choice by the geometric score.
+#include "pointmvsnet/training/training_data.h"
+
+#include "pointmvsnet/synthetic/renderer.h"
+#include "pointmvsnet/synthetic/texture_library.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace mvs {
+namespace {
+
+TrainingDataOptions SmallOptions() {
+  TrainingDataOptions options;
+  options.width = 64;
+  options.height = 48;
+  options.ring_views = 12;
+  options.path_views = 16;
+  options.samples_per_scene = 2;
+  options.num_textures = 3;
+  options.supersampling = 1;
+  return options;
+}
+
+std::shared_ptr<const TextureLibrary> Library() {
+  static const auto library = std::make_shared<const TextureLibrary>();
+  return library;
+}
+
+TEST(TrainingData, SceneSeedsOfSplitsNeverMeet) {
+  std::set<uint64_t> seen;
+  for (DataSplit split : {DataSplit::kTrain, DataSplit::kValidation, DataSplit::kTest})
+    for (uint64_t base : {0u, 1u, 7u})
+      for (int64_t index : {0, 1, 2, 100000})
+        EXPECT_TRUE(seen.insert(SceneSeed(split, base, index)).second);
+  EXPECT_THROW(SceneSeed(DataSplit::kTrain, uint64_t{1} << 24, 0), std::invalid_argument);
+  EXPECT_EQ(DataSplitFromName(DataSplitName(DataSplit::kValidation)), DataSplit::kValidation);
+  EXPECT_THROW(DataSplitFromName("dev"), std::invalid_argument);
+}
+
+TEST(TrainingData, SamplesAreDeterministicWithGroundTruthAndRankedSources) {
+  TrainingSampleGenerator a(SmallOptions(), DataSplit::kTrain, 3, Library());
+  TrainingSampleGenerator b(SmallOptions(), DataSplit::kTrain, 3, Library());
+  for (int64_t index : {0, 1, 2}) {  // 0 and 1 share a scene; 2 is the next kind
+    SampleInfo info;
+    const TrainingSample s = a.Sample(index, &info);
+    const TrainingSample t = b.Sample(index);
+    ASSERT_EQ(s.sources.size(), 2u);
+    EXPECT_EQ(cv::norm(s.reference.image, t.reference.image, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(s.depth, t.depth, cv::NORM_INF), 0.0);
+    EXPECT_EQ(s.reference.image.size(), cv::Size(64, 48));
+    EXPECT_EQ(s.depth.size(), cv::Size(64, 48));
+    EXPECT_GE(info.valid_fraction, 0.5);
+    for (size_t i = 0; i < info.sources.size(); ++i) {
+      EXPECT_NE(info.sources[i], info.reference);
+      EXPECT_GT(info.source_scores[i], 0.0);
+      if (i > 0) EXPECT_GE(info.source_scores[i - 1], info.source_scores[i]);
+    }
+    // COLMAP's widened percentile range holds nearly all of the ground truth.
+    int inside = 0, valid = 0;
+    for (int r = 0; r < s.depth.rows; ++r)
+      for (int c = 0; c < s.depth.cols; ++c) {
+        const float d = s.depth.at<float>(r, c);
+        if (d <= 0) continue;
+        ++valid;
+        if (d >= s.depth_min && d <= s.depth_max) ++inside;
+      }
+    EXPECT_GE(inside, 0.98 * valid);
+    EXPECT_GT(s.depth_min, 0.0);
+    EXPECT_EQ(info.kind, index < 2 ? "object_ring" : "room");
+  }
+}
+
+TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
+  TrainingSampleGenerator train(SmallOptions(), DataSplit::kTrain, 1, Library());
+  TrainingSampleGenerator test(SmallOptions(), DataSplit::kTest, 1, Library());
+  SampleInfo train_info, test_info;
+  train.Sample(0, &train_info);
+  test.Sample(0, &test_info);
+  EXPECT_NE(train_info.scene_seed, test_info.scene_seed);
+  for (const std::string& name : train_info.texture_names) EXPECT_EQ(SplitOfTexture(name), TextureSplit::kTrain) << name;
+  for (const std::string& name : test_info.texture_names) EXPECT_EQ(SplitOfTexture(name), TextureSplit::kTest) << name;
+}
+
+TEST(TrainingData, GeometricScoreFavoursSmallBaselinesAndSeesOcclusion) {
+  // A fronto-parallel wall at depth 4 filling the reference view.
+  SceneCamera reference = SceneCamera::LookAt({0, -4, 1}, {0, 0, 1});
+  reference.width = 64;
+  reference.height = 48;
+  reference.fx = reference.fy = 60;
+  reference.cx = 32;
+  reference.cy = 24;
+  cv::Mat wall(48, 64, CV_32F, cv::Scalar(4.0f));
+  auto camera_at = [&](double x) {
+    SceneCamera camera = SceneCamera::LookAt({x, -4, 1}, {x, 0, 1});
+    camera.width = 64, camera.height = 48, camera.fx = camera.fy = 60, camera.cx = 32, camera.cy = 24;
+    return camera;
+  };
+  // theta0 = 5 deg at depth 4 is a baseline of about 0.35; 2.0 is far beyond it.
+  const double good = GeometricViewScore(reference, wall, camera_at(0.35), wall, 2);
+  const double wide = GeometricViewScore(reference, wall, camera_at(2.0), wall, 2);
+  EXPECT_GT(good, 2 * wide);
+  EXPECT_GT(wide, 0);
+  // The candidate's depth says something nearer hides the wall: nothing is shared.
+  cv::Mat occluder(48, 64, CV_32F, cv::Scalar(2.0f));
+  EXPECT_EQ(GeometricViewScore(reference, wall, camera_at(0.35), occluder, 2), 0.0);
+  EXPECT_DOUBLE_EQ(PixelCentreCamera(reference).cx, 31.5);
+}
+
+}  // namespace
+}  // namespace mvs
