@@ -59,7 +59,14 @@ Eigen::Matrix<double, 3, 4> View::P() const {
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  if (target.has_parent_path()) {
+    std::error_code error;
+    fs::create_directories(target.parent_path(), error);
+    if (error) {
+      throw std::runtime_error(path + ": cannot write: cannot create the folder " + target.parent_path().string() +
+                               " (" + error.message() + ")");
+    }
+  }
   // Unique per process and call, so concurrent writers (shards on one folder) never share a temporary.
   static std::atomic<int> counter{0};
   const std::string temporary =

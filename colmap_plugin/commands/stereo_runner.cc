@@ -190,6 +190,16 @@ StereoReport RunStereo(const StereoOptions& options) {
     throw std::runtime_error(workspace.StereoPath() + ": missing stereo/ folder; is this a dense workspace "
                              "written by `colmap image_undistorter --output_type COLMAP`?");
   }
+  // Fail before any network work when the outputs cannot be written.
+  for (const char* folder : {"depth_maps", "normal_maps", "confidence_maps"}) {
+    const fs::path path = fs::path(workspace.StereoPath()) / folder;
+    std::error_code error;
+    fs::create_directories(path, error);
+    if (error || !fs::is_directory(path)) {
+      throw std::runtime_error(path.string() + ": cannot create the output folder (" +
+                               (error ? error.message() : std::string("a file is in the way")) + ")");
+    }
+  }
   const std::vector<PatchMatchEntry> all_entries = workspace.ReadPatchMatchEntries();
   const std::vector<PatchMatchEntry> entries = SelectEntries(all_entries, options, workspace);
 

@@ -7,3 +7,9 @@ mvs_add_test(foundation_e2e_test
   SOURCES foundation_e2e_test.cc
   LIBS mvs_e2e_support
   LABELS e2e)
+
+mvs_add_test(stereo_command_test
+  SOURCES stereo_command_test.cc
+  LIBS mvs_e2e_support mvs_commands
+  LABELS e2e)
+add_dependencies(stereo_command_test colmap_pointmvsnet)

@@ -5,6 +5,7 @@
 #include "pointmvsnet/synthetic/scene_generator.h"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,79 @@ std::vector<Eigen::Vector3f> GroundTruthVisibleCloud(const Workspace& workspace,
     }
   }
   return cloud;
+}
+
+}  // namespace mvs
+
+namespace mvs {
+
+std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorkspaceOptions& options) {
+  SceneOptions scene_options;
+  scene_options.kind = options.kind;
+  scene_options.seed = options.seed;
+  scene_options.num_views = options.num_views;
+  scene_options.width = options.width;
+  scene_options.height = options.height;
+  const Scene scene = GenerateScene(scene_options);
+  const std::string scene_path = (fs::path(root) / "scene").string();
+  const std::string workspace = (fs::path(root) / "dense").string();
+  WriteSceneFolder(scene, scene_path);
+  fs::create_directories(workspace + "/stereo");
+  fs::copy(scene_path + "/images", workspace + "/images", fs::copy_options::recursive);
+  fs::copy(scene_path + "/gt", workspace + "/gt", fs::copy_options::recursive);
+
+  SparseModel model = SceneSparseModel(scene);
+  WriteSparseModelBinary(model, workspace + "/sparse");
+  const Workspace cameras_only(workspace, /*check_images=*/false);
+  std::vector<MatFile> depths;
+  for (const View& view : cameras_only.views()) depths.push_back(ReadGroundTruthDepth(cameras_only, view.name));
+  uint64_t next_id = 1;
+  for (size_t v = 0; v < cameras_only.views().size(); ++v) {
+    const View& view = cameras_only.view(v);
+    const MapCamera camera = MapCamera::FromView(view, depths[v].width(), depths[v].height());
+    for (int r = options.point_stride / 2; r < depths[v].height(); r += options.point_stride) {
+      for (int c = options.point_stride / 2; c < depths[v].width(); c += options.point_stride) {
+        const float d = depths[v].at(r, c);
+        if (d <= 0) continue;
+        const Eigen::Vector3d world = camera.BackprojectToWorld(c, r, d);
+        Point3D point;
+        point.point3D_id = next_id;
+        point.xyz = world;
+        for (size_t o = 0; o < cameras_only.views().size(); ++o) {
+          const View& other = cameras_only.view(o);
+          const MapCamera other_camera = MapCamera::FromView(other, depths[o].width(), depths[o].height());
+          const Eigen::Vector3d p = other_camera.ProjectWorld(world);
+          const int oc = static_cast<int>(std::lround(p.x())), orow = static_cast<int>(std::lround(p.y()));
+          if (p.z() <= 0 || oc < 0 || orow < 0 || oc >= depths[o].width() || orow >= depths[o].height()) continue;
+          const float od = depths[o].at(orow, oc);
+          if (od <= 0 || std::abs(od - p.z()) > 0.01 * p.z()) continue;  // occluded there
+          Image& image = model.images.at(other.image_id);
+          point.track.push_back({other.image_id, static_cast<uint32_t>(image.points2D.size())});
+          image.points2D.emplace_back(p.x() + 0.5, p.y() + 0.5);
+          image.point3D_ids.push_back(static_cast<int64_t>(next_id));
+        }
+        if (point.track.size() >= 2) {
+          model.points3D[next_id] = point;
+        } else if (!point.track.empty()) {
+          // Keep the model consistent: drop the lone observation again.
+          Image& image = model.images.at(point.track[0].image_id);
+          image.points2D.pop_back();
+          image.point3D_ids.pop_back();
+        }
+        ++next_id;
+      }
+    }
+  }
+  WriteSparseModelBinary(model, workspace + "/sparse");
+  std::vector<PatchMatchEntry> entries;
+  for (const View& view : cameras_only.views()) {
+    PatchMatchEntry entry;
+    entry.reference = view.name;
+    entry.auto_count = options.auto_count;
+    entries.push_back(entry);
+  }
+  WritePatchMatchConfig(workspace + "/stereo/patch-match.cfg", entries);
+  return workspace;
 }
 
 }  // namespace mvs

@@ -37,3 +37,21 @@ std::vector<Eigen::Vector3f> GroundTruthVisibleCloud(const Workspace& workspace,
 int RunShell(const std::string& command, std::string* log);
 
 }  // namespace mvs
+
+namespace mvs {
+
+// A dense workspace made without COLMAP, for fast command tests: a rendered scene's images, its exact
+// cameras, and sparse points sampled from the ground-truth depth (each with the track of every view that
+// sees it unoccluded), stereo/patch-match.cfg with "__auto__, N". gt/ is copied in as well.
+struct SyntheticWorkspaceOptions {
+  std::string kind = "object_ring";
+  uint64_t seed = 5;
+  int num_views = 5;
+  int width = 128;
+  int height = 96;
+  int point_stride = 8;  // a sparse point every point_stride pixels of every view
+  int auto_count = 4;
+};
+std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorkspaceOptions& options = {});
+
+}  // namespace mvs

@@ -1,0 +1,262 @@
+// The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
+// with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
+// corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
+#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/workspace.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "tests/e2e/e2e_support.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <unistd.h>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+DepthEstimatorOptions SmallNetwork() {
+  DepthEstimatorOptions options;
+  options.network.num_depth_planes = 16;
+  options.network.flow_scales = {0.125, 0.25};
+  options.network.flow_step_fractions = {1.0, 0.5};
+  return options;
+}
+
+StereoOptions SmallStereo(const std::string& workspace, const std::string& weights) {
+  StereoOptions options;
+  options.workspace_path = workspace;
+  options.weights_path = weights;
+  options.num_depth_planes = 16;
+  options.num_iterations = 2;
+  options.num_source_views = 2;
+  options.geometric.verbose = false;
+  return options;
+}
+
+// Maps of every view, as bytes, to compare runs exactly.
+std::map<std::string, std::string> MapBytes(const std::string& workspace_path) {
+  std::map<std::string, std::string> bytes;
+  for (const auto& entry : fs::recursive_directory_iterator(workspace_path + "/stereo")) {
+    if (entry.is_regular_file() && entry.path().extension() == ".bin") {
+      bytes[fs::relative(entry.path(), workspace_path).string()] = ReadFileBytes(entry.path().string());
+    }
+  }
+  return bytes;
+}
+
+class StereoCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new TempDir();
+    SmallNetwork().Check();
+    weights_ = *root_ / "random.weights";
+    DepthEstimator::CreateRandom(SmallNetwork(), 42)->SaveWeights(weights_);
+    template_workspace_ = MakeSyntheticWorkspace(*root_ / "template");
+  }
+  static void TearDownTestSuite() { delete root_; }
+
+  // A fresh copy of the template workspace.
+  std::string CopyWorkspace(const std::string& name) {
+    const std::string path = *root_ / name;
+    fs::remove_all(path);
+    fs::copy(template_workspace_, path, fs::copy_options::recursive);
+    return path;
+  }
+
+  static TempDir* root_;
+  static std::string weights_;
+  static std::string template_workspace_;
+};
+
+TempDir* StereoCommand::root_ = nullptr;
+std::string StereoCommand::weights_;
+std::string StereoCommand::template_workspace_;
+
+TEST_F(StereoCommand, WritesColmapMapsForEveryView) {
+  const std::string workspace_path = CopyWorkspace("full");
+  const StereoReport report = RunStereo(SmallStereo(workspace_path, weights_));
+  ASSERT_EQ(report.Count(StereoViewReport::Status::kDone), 5u);
+  EXPECT_TRUE(report.geometric_filter_ran);
+  const Workspace workspace(workspace_path);
+  for (const View& view : workspace.views()) {
+    const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "photometric"), 1);
+    // Two iterations end at 1/4 of the image.
+    EXPECT_EQ(depth.width(), view.width / 4);
+    EXPECT_EQ(depth.height(), view.height / 4);
+    EXPECT_EQ(ReadMatFile(workspace.NormalMapPath(view.name, "photometric"), 3).width(), depth.width());
+    EXPECT_EQ(ReadMatFile(workspace.ConfidenceMapPath(view.name), 2).width(), depth.width());
+    EXPECT_TRUE(fs::exists(workspace.DepthMapPath(view.name, "geometric")));
+    EXPECT_TRUE(fs::exists(workspace.NormalMapPath(view.name, "geometric")));
+  }
+  EXPECT_EQ(ReadFusionConfig(workspace.FusionConfigPath()).size(), 5u);
+  EXPECT_EQ(CountTemporaryFiles(workspace_path), 0);
+  // A second run skips every view and changes nothing.
+  const auto before = MapBytes(workspace_path);
+  const StereoReport again = RunStereo(SmallStereo(workspace_path, weights_));
+  EXPECT_EQ(again.Count(StereoViewReport::Status::kSkipped), 5u);
+  EXPECT_EQ(MapBytes(workspace_path), before);
+}
+
+TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
+  const std::string reference_path = CopyWorkspace("uninterrupted");
+  RunStereo(SmallStereo(reference_path, weights_));
+  const auto expected = MapBytes(reference_path);
+
+  const std::string workspace_path = CopyWorkspace("killed");
+  const std::string command = kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                              " --PointMVSNet.weights_path " + weights_ +
+                              " --PointMVSNet.num_depth_planes 16 --PointMVSNet.num_iterations 2"
+                              " --PointMVSNet.num_source_views 2";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    setpgid(0, 0);
+    execl("/bin/sh", "sh", "-c", (command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it once the first view's maps are there and before the last view is done.
+  const Workspace workspace(workspace_path);
+  const std::string first = workspace.DepthMapPath(workspace.view(0).name, "photometric");
+  const std::string last = workspace.DepthMapPath(workspace.view(4).name, "photometric");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(first) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(-child, SIGKILL);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  ASSERT_TRUE(fs::exists(first));
+  ASSERT_FALSE(fs::exists(last)) << "the run finished before it could be killed";
+
+  const StereoReport resumed = RunStereo(SmallStereo(workspace_path, weights_));
+  EXPECT_GE(resumed.Count(StereoViewReport::Status::kSkipped), 1u);
+  EXPECT_GE(resumed.Count(StereoViewReport::Status::kDone), 1u);
+  // Leftover temporaries of the killed writer are not maps; the maps equal the uninterrupted run's.
+  EXPECT_EQ(MapBytes(workspace_path), expected);
+}
+
+TEST_F(StereoCommand, ShardsTogetherEqualOneRun) {
+  const std::string reference_path = CopyWorkspace("one_run");
+  RunStereo(SmallStereo(reference_path, weights_));
+  const std::string workspace_path = CopyWorkspace("sharded");
+  StereoOptions shard0 = SmallStereo(workspace_path, weights_);
+  shard0.shard_index = 0;
+  shard0.shard_count = 2;
+  const StereoReport first = RunStereo(shard0);
+  EXPECT_EQ(first.Count(StereoViewReport::Status::kDone), 3u);
+  EXPECT_FALSE(first.geometric_filter_ran);  // deferred: shard 1 has not run yet
+  EXPECT_NE(first.geometric_filter_note.find("geometric_filter"), std::string::npos);
+  StereoOptions shard1 = shard0;
+  shard1.shard_index = 1;
+  const StereoReport second = RunStereo(shard1);
+  EXPECT_EQ(second.Count(StereoViewReport::Status::kDone), 2u);
+  EXPECT_TRUE(second.geometric_filter_ran);
+  // Shard 1 filtered its own views; the photometric maps of all views equal the single run's.
+  const auto expected = MapBytes(reference_path);
+  const auto got = MapBytes(workspace_path);
+  for (const auto& [name, bytes] : expected) {
+    if (name.find(".photometric.bin") != std::string::npos || name.find("confidence_maps") != std::string::npos) {
+      EXPECT_EQ(got.at(name), bytes) << name;
+    }
+  }
+}
+
+TEST_F(StereoCommand, EmptyWorkspaceAndMissingStereoFolder) {
+  const std::string empty = *root_ / "empty";
+  fs::create_directories(empty);
+  EXPECT_NE(ErrorOf([&] { RunStereo(SmallStereo(empty, weights_)); }).find("missing sparse/ folder"),
+            std::string::npos);
+  const std::string workspace_path = CopyWorkspace("no_stereo");
+  fs::remove_all(workspace_path + "/stereo");
+  const std::string error = ErrorOf([&] { RunStereo(SmallStereo(workspace_path, weights_)); });
+  EXPECT_NE(error.find("missing stereo/ folder"), std::string::npos) << error;
+}
+
+TEST_F(StereoCommand, ViewsWithoutSourcesOrDepthRangeFailAloneOthersAreProcessed) {
+  const std::string workspace_path = CopyWorkspace("bad_views");
+  SparseModel model = ReadSparseModel(workspace_path + "/sparse");
+  // View 4 keeps no observations at all (no shared points: no sources); view 2 keeps 3 (no depth range).
+  auto strip = [&](uint32_t image_id, size_t keep) {
+    Image& image = model.images.at(image_id);
+    for (size_t i = keep; i < image.point3D_ids.size(); ++i) {
+      if (image.point3D_ids[i] == kInvalidPoint3DId) continue;
+      auto& track = model.points3D.at(image.point3D_ids[i]).track;
+      track.erase(std::remove_if(track.begin(), track.end(), [&](const TrackElement& e) {
+                    return e.image_id == image_id && e.point2D_idx == i;
+                  }), track.end());
+      image.point3D_ids[i] = kInvalidPoint3DId;
+    }
+  };
+  strip(4, 0);
+  strip(2, 3);
+  WriteSparseModelBinary(model, workspace_path + "/sparse");
+  const StereoReport report = RunStereo(SmallStereo(workspace_path, weights_));
+  EXPECT_EQ(report.Count(StereoViewReport::Status::kDone), 3u);
+  ASSERT_EQ(report.Count(StereoViewReport::Status::kFailed), 2u);
+  const Workspace workspace(workspace_path);
+  for (const auto& view : report.views) {
+    if (view.name == workspace.view(3).name) EXPECT_NE(view.message.find("no source views"), std::string::npos) << view.message;
+    if (view.name == workspace.view(1).name) {
+      EXPECT_NE(view.message.find(view.name), std::string::npos) << view.message;
+      EXPECT_NE(view.message.find("3"), std::string::npos) << view.message;
+    }
+  }
+  EXPECT_FALSE(fs::exists(workspace.DepthMapPath(workspace.view(3).name, "photometric")));
+  EXPECT_TRUE(fs::exists(workspace.DepthMapPath(workspace.view(0).name, "photometric")));
+}
+
+TEST_F(StereoCommand, CorruptOrMismatchedWeightsAreClearErrors) {
+  const std::string workspace_path = CopyWorkspace("bad_weights");
+  const std::string corrupt = *root_ / "corrupt.weights";
+  const std::string bytes = ReadFileBytes(weights_);
+  WriteFileBytes(corrupt, bytes.substr(0, bytes.size() / 2));
+  std::string error = ErrorOf([&] { RunStereo(SmallStereo(workspace_path, corrupt)); });
+  EXPECT_NE(error.find("corrupt.weights"), std::string::npos) << error;
+  EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
+
+  // The configuration in the file says 4 coordinate copies; the tensors were made for 8.
+  std::string mismatched = bytes;
+  const size_t at = mismatched.find("coordinate_tiling=8");
+  ASSERT_NE(at, std::string::npos);
+  mismatched.replace(at, 19, "coordinate_tiling=4");
+  WriteFileBytes(*root_ / "other_config.weights", mismatched);
+  error = ErrorOf([&] { RunStereo(SmallStereo(workspace_path, *root_ / "other_config.weights")); });
+  EXPECT_NE(error.find("other_config.weights"), std::string::npos) << error;
+  EXPECT_NE(error.find("shape"), std::string::npos) << error;
+  EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
+
+  error = ErrorOf([&] { RunStereo(SmallStereo(workspace_path, *root_ / "missing.weights")); });
+  EXPECT_NE(error.find("weights file not found"), std::string::npos) << error;
+}
+
+TEST_F(StereoCommand, UnwritableOutputFolderFailsCleanly) {
+  const std::string workspace_path = CopyWorkspace("unwritable");
+  // A file where the depth_maps folder should be (permissions do not stop root).
+  WriteFileBytes(workspace_path + "/stereo/depth_maps", "in the way");
+  const std::string error = ErrorOf([&] { RunStereo(SmallStereo(workspace_path, weights_)); });
+  EXPECT_NE(error.find("stereo/depth_maps: cannot create the output folder"), std::string::npos) << error;
+  EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
+  EXPECT_EQ(CountTemporaryFiles(workspace_path), 0);
+}
+
+}  // namespace
+}  // namespace mvs
