@@ -31,7 +31,7 @@ class SceneBuilder {
     Material material;
     material.texture = texture % static_cast<int>(scene_->textures.size());
     for (int c = 0; c < 3; ++c) material.tint[c] = static_cast<float>(random_->Uniform(0.85, 1.15));
-    material.tint *= static_cast<float>(random_->Uniform(0.9, 1.2));
+    material.tint *= static_cast<float>(random_->Uniform(0.8, 1.0));
     material.specular = static_cast<float>(scene_->options.specular * random_->Uniform(0.5, 1.0));
     material.shininess = static_cast<float>(random_->Uniform(20, 80));
     part.TransformUVs(static_cast<float>(1.0 / metres_per_photo), static_cast<float>(random_->Uniform(0, 2 * M_PI)),
@@ -420,14 +420,20 @@ Scene GenerateScene(const SceneOptions& options, const std::vector<std::shared_p
   Scene scene;
   scene.options = options;
   scene.textures = textures;
+  // Texture 0 goes on the largest surface (ground, floor, street, terrain): make it the most detailed one, so
+  // SIFT and stereo find plenty to match.
+  const auto richest = std::max_element(scene.textures.begin(), scene.textures.end(),
+                                        [](const auto& a, const auto& b) { return a->detail < b->detail; });
+  std::rotate(scene.textures.begin(), richest, richest + 1);
 
   Random lighting_random(MixSeed(options.seed, kLighting));
   const double light_azimuth = lighting_random.Uniform(0, 2 * M_PI);
   const double light_elevation = Radians(lighting_random.Uniform(25, 75));
   scene.lighting.direction = Eigen::Vector3d(std::cos(light_elevation) * std::cos(light_azimuth),
                                              std::cos(light_elevation) * std::sin(light_azimuth), std::sin(light_elevation));
-  const float ambient = static_cast<float>(lighting_random.Uniform(0.3, 0.5));
-  const float diffuse = static_cast<float>(lighting_random.Uniform(0.5, 0.85));
+  // Ambient + diffuse stays near 1 so bright photos do not clip (clipped areas have nothing to match).
+  const float ambient = static_cast<float>(lighting_random.Uniform(0.3, 0.45));
+  const float diffuse = static_cast<float>(lighting_random.Uniform(0.8, 1.0)) - ambient;
   const Eigen::Vector3f warmth(static_cast<float>(lighting_random.Uniform(0.95, 1.05)), 1.0f,
                                static_cast<float>(lighting_random.Uniform(0.9, 1.05)));
   scene.lighting.ambient = Eigen::Vector3f::Constant(ambient);

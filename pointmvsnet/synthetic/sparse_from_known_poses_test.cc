@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -41,13 +42,16 @@ TEST(SparseFromKnownPosesTest, TriangulatedPointsLieOnTheGroundTruth) {
 
   const SparseGroundTruthReport report =
       CompareSparseWithGroundTruth(model, (root / "dense" / "gt" / "depth_maps").string());
+  std::printf("points %zu, median relative depth error %.4f%%, transfer error at 0 / -0.5 / +0.5: %.3f / %.3f / %.3f px\n",
+              report.num_points, 100 * report.median_relative_depth_error, report.median_transfer_errors[0],
+              report.median_transfer_errors[1], report.median_transfer_errors[2]);
   EXPECT_GT(report.num_points, 500u);
   EXPECT_LT(report.median_relative_depth_error, 0.005);
   ASSERT_EQ(report.median_transfer_errors.size(), 3u);
   // Keypoints at their own coordinates transfer best; a half-pixel slip either way is clearly worse.
   EXPECT_LT(report.median_transfer_errors[0], 0.8 * report.median_transfer_errors[1]);
   EXPECT_LT(report.median_transfer_errors[0], 0.8 * report.median_transfer_errors[2]);
-  fs::remove_all(root);
+  if (!HasFailure()) fs::remove_all(root);  // kept for a look otherwise
 }
 
 }  // namespace

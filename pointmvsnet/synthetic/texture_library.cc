@@ -15,10 +15,7 @@ namespace mvs {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Mean gradient magnitude (8-bit units) of a small grey copy: low for gradients, flat art and blank pages.
-double DetailScore(const cv::Mat& bgr) {
+double TextureDetail(const cv::Mat& bgr) {
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   const double scale = 256.0 / std::max(grey.cols, grey.rows);
@@ -29,6 +26,8 @@ double DetailScore(const cv::Mat& bgr) {
   cv::magnitude(gx, gy, magnitude);
   return cv::mean(magnitude)[0];
 }
+
+namespace {
 
 // Names of files that are not photographs (calibration patterns, text, logos, masks, plots).
 bool IsNonPhotoName(const std::string& stem) {
@@ -192,6 +191,7 @@ std::shared_ptr<Texture> MakeTexture(const std::string& name, const cv::Mat& bgr
   auto texture = std::make_shared<Texture>();
   texture->name = name;
   texture->levels.push_back(bgr.clone());
+  texture->detail = TextureDetail(bgr);
   while (std::min(texture->levels.back().cols, texture->levels.back().rows) >= 8) {
     const cv::Mat& last = texture->levels.back();
     cv::Mat next;
@@ -245,7 +245,7 @@ std::shared_ptr<const Texture> TextureLibrary::Load(const TextureFile& file) con
   if (!image.empty() && std::min(image.cols, image.rows) >= 128) {
     const double scale = static_cast<double>(max_size_) / std::max(image.cols, image.rows);
     if (scale < 1.0) cv::resize(image, image, cv::Size(), scale, scale, cv::INTER_AREA);
-    if (DetailScore(image) >= 4.0) texture = MakeTexture(file.name, image);
+    if (TextureDetail(image) >= 4.0) texture = MakeTexture(file.name, image);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (texture) {

@@ -39,6 +39,7 @@ struct TextureFile {
 struct Texture {
   std::string name;
   std::vector<cv::Mat> levels;  // CV_8UC3, each half the size of the previous
+  double detail = 0;            // mean gradient magnitude of a 256-pixel copy (8-bit units): SIFT-friendliness
 };
 
 class TextureLibrary {
@@ -68,6 +69,9 @@ class TextureLibrary {
   mutable std::map<std::string, std::shared_ptr<const Texture>> cache_;
   mutable std::map<std::string, bool> rejected_;
 };
+
+// Mean gradient magnitude of a small grey copy (8-bit units): low for gradients, flat art and blank pages.
+double TextureDetail(const cv::Mat& bgr);
 
 // A procedural texture (multi-octave colour noise, rich in corners for SIFT), for tests and as a fallback.
 std::shared_ptr<Texture> MakeNoiseTexture(const std::string& name, int size, uint64_t seed);
