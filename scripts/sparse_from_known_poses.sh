@@ -115,7 +115,7 @@ main() {
     { tail -20 "$SFM/image_undistorter.log" >&2; die "image_undistorter failed (log: $SFM/image_undistorter.log)"; }
 
   rm -rf "$DENSE_OUT/gt"
-  cp -r "$SCENE_DIR/gt" "$DENSE_OUT/gt"
+  if [[ -d "$SCENE_DIR/gt" ]]; then cp -r "$SCENE_DIR/gt" "$DENSE_OUT/gt"; fi
 
   "$COLMAP" model_analyzer --path "$DENSE_OUT/sparse" > "$SFM/model_analyzer.log" 2>&1 || true
   POINTS=$(sed -n 's/.*Points: *\([0-9]*\).*/\1/p' "$SFM/model_analyzer.log" | head -1)
