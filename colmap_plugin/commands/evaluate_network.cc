@@ -1,0 +1,336 @@
+// colmap_pointmvsnet evaluate_network: the paper's per-iteration table on held-out data. For every test view it
+// runs the network up to each PointFlow iteration (coarse, flow_1, ...) and the classical baseline (plane-sweep
+// NCC stereo over the same source views and the same depth planes), brings every map to the final iteration's
+// resolution and scores it with the evaluation library's depth metrics: mean and median absolute error relative
+// to the depth range, the fractions of pixels within 0.5 / 1 / 2 % of the true depth, and time per view.
+// Data: synthetic test scenes (seeds and photos training never sees) and, optionally, the TUM RGB-D pairs.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/workspace.h"
+#include "evaluation/plane_sweep_stereo.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/training/depth_accuracy.h"
+#include "pointmvsnet/training/training_data.h"
+#include "view_selection/depth_range.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#ifndef MVS_DEFAULT_WEIGHTS_PATH
+#define MVS_DEFAULT_WEIGHTS_PATH "weights/point_mvsnet.weights"
+#endif
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "per-iteration accuracy table of the network against plane-sweep NCC stereo on held-out synthetic scenes "
+    "and TUM RGB-D pairs";
+
+struct EvaluateOptions {
+  std::string weights_path = MVS_DEFAULT_WEIGHTS_PATH;
+  std::string output_path;  // markdown table; empty = print only
+  int num_samples = 16;
+  uint64_t seed = 1;
+  int image_width = 384;
+  int image_height = 256;
+  int num_views = 3;
+  int num_depth_planes = 48;
+  std::string flow_scales = "0.125,0.25,0.5";
+  std::string flow_step_fractions = "1,0.75,0.15";
+  std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
+  int tum_pairs = 20;
+  int tum_max_image_size = 320;
+  int window_radius = 3;
+  int num_threads = 1;
+
+  void Check() const {
+    if (num_samples < 0 || tum_pairs < 0) throw std::invalid_argument("evaluate_network: sample counts must be >= 0");
+    if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
+      throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
+    if (num_views < 2) throw std::invalid_argument("evaluate_network: --Evaluate.num_views must be >= 2");
+    if (!std::filesystem::exists(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
+  }
+};
+
+std::vector<double> ParseList(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      values.push_back(std::stod(item));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("evaluate_network: bad number '" + item + "' in " + option);
+    }
+  }
+  return values;
+}
+
+struct EvalView {
+  std::string name;
+  InputView reference;
+  std::vector<InputView> sources;
+  double depth_min = 0, depth_max = 0;
+  cv::Mat ground_truth;  // CV_32F at the reference image size
+};
+
+struct Method {
+  std::string name;
+  DepthAccuracyMeter meter;
+  double seconds = 0;
+  int views = 0;
+  int width = 0, height = 0;
+};
+
+PlaneSweepView ToPlaneSweep(const InputView& view, const cv::Size& size) {
+  PlaneSweepView out;
+  const double sx = static_cast<double>(size.width) / view.image.cols, sy = static_cast<double>(size.height) / view.image.rows;
+  if (size == view.image.size()) out.image = view.image;
+  else cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
+  // Map pixel c of a w-wide map is image coordinate c * W / w (depth_estimator.h): scale K exactly.
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 0) = sx;
+  S(1, 1) = sy;
+  out.K = S * view.K;
+  out.R = view.R;
+  out.t = view.t;
+  return out;
+}
+
+// Nearest-neighbour resampling of a map to (width, height), as the network upsamples between iterations.
+std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, int width, int height) {
+  std::vector<float> out(static_cast<size_t>(width) * height);
+  for (int r = 0; r < height; ++r)
+    for (int c = 0; c < width; ++c)
+      out[static_cast<size_t>(r) * width + c] =
+          map[static_cast<size_t>(std::min(h - 1, r * h / height)) * w + std::min(w - 1, c * w / width)];
+  return out;
+}
+
+std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
+                             int max_image_size) {
+  const int iterations = schedule.num_flow_iterations();
+  std::vector<std::unique_ptr<DepthEstimator>> estimators;
+  std::vector<Method> methods(iterations + 2);
+  for (int k = 0; k <= iterations; ++k) {
+    DepthEstimatorOptions options;
+    options.network = schedule;
+    options.network.flow_scales.resize(k);
+    options.network.flow_step_fractions.resize(k);
+    options.max_image_size = max_image_size;
+    options.num_threads = o.num_threads;
+    options.use_cuda = false;
+    estimators.push_back(DepthEstimator::Create(options, o.weights_path));
+    methods[k].name = k == 0 ? "coarse" : "flow_" + std::to_string(k);
+  }
+  methods.back().name = "plane sweep NCC";
+  PlaneSweepOptions sweep;
+  sweep.num_planes = o.num_depth_planes;
+  sweep.window_radius = o.window_radius;
+
+  for (size_t v = 0; v < views.size(); ++v) {
+    const EvalView& view = views[v];
+    // The last iteration first: its resolution is the one every map is scored at.
+    const DepthEstimate final_estimate = estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+    const int width = final_estimate.width, height = final_estimate.height;
+    for (int k = 0; k <= iterations; ++k) {
+      const DepthEstimate estimate =
+          k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+      methods[k].meter.Add(width, height, ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height),
+                           view.ground_truth, view.depth_min, view.depth_max);
+      methods[k].seconds += estimate.seconds;
+      ++methods[k].views;
+      methods[k].width = estimate.width, methods[k].height = estimate.height;
+    }
+    // Baseline at the network's input size, then sampled at the final grid (pixel c -> input pixel c * W / w).
+    const int max_side = std::max(view.reference.image.cols, view.reference.image.rows);
+    const double scale = max_image_size > 0 && max_side > max_image_size ? static_cast<double>(max_image_size) / max_side : 1.0;
+    const cv::Size input((static_cast<int>(view.reference.image.cols * scale) / 8) * 8,
+                         (static_cast<int>(view.reference.image.rows * scale) / 8) * 8);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<PlaneSweepView> sources;
+    for (const InputView& source : view.sources) sources.push_back(ToPlaneSweep(source, input));
+    const PlaneSweepResult result =
+        PlaneSweepStereo(ToPlaneSweep(view.reference, input), sources, view.depth_min, view.depth_max, sweep);
+    Method& baseline = methods.back();
+    baseline.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::vector<float> sampled(static_cast<size_t>(width) * height);
+    for (int r = 0; r < height; ++r)
+      for (int c = 0; c < width; ++c)
+        sampled[static_cast<size_t>(r) * width + c] =
+            result.depth.at<float>(std::min(input.height - 1, r * input.height / height),
+                                   std::min(input.width - 1, c * input.width / width));
+    baseline.meter.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
+    ++baseline.views;
+    baseline.width = width, baseline.height = height;
+    std::printf("Evaluated view %zu / %zu (%s) in %.1fs\n", v + 1, views.size(), view.name.c_str(),
+                final_estimate.seconds);
+    std::fflush(stdout);
+  }
+  return methods;
+}
+
+std::string Table(const std::string& title, const std::vector<Method>& methods, const std::string& note) {
+  std::ostringstream out;
+  out << "### " << title << "\n\n" << note << "\n\n"
+      << "| stage | map | mean abs err / range | median abs err / range | within 0.5 % | within 1 % | within 2 % | "
+         "completeness | s / view |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[512];
+  for (const Method& m : methods) {
+    const DepthMetrics metrics = m.meter.Metrics();
+    std::snprintf(line, sizeof(line), "| %s | %dx%d | %.4f | %.4f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", m.name.c_str(),
+                  m.width, m.height, metrics.mean_range_error, metrics.median_range_error,
+                  metrics.accurate_fraction_relative.at(0), metrics.accurate_fraction_relative.at(1),
+                  metrics.accurate_fraction_relative.at(2), metrics.completeness, m.views ? m.seconds / m.views : 0.0);
+    out << line;
+  }
+  return out.str();
+}
+
+cv::Mat ReadTumDepth(const std::string& path) {
+  const cv::Mat png = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (png.empty() || png.type() != CV_16UC1) throw std::runtime_error(path + ": not a 16-bit depth PNG");
+  cv::Mat depth;
+  png.convertTo(depth, CV_32F, 1.0 / 1000.0);
+  return depth;
+}
+
+std::vector<EvalView> TumViews(const std::string& root, int count) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(root))
+    if (entry.is_directory() && entry.path().filename().string().rfind("rgbd_", 0) == 0)
+      names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  if (names.empty()) throw std::runtime_error(root + ": no rgbd_* samples");
+  if (static_cast<int>(names.size()) > count) names.resize(count);
+  std::vector<EvalView> views;
+  for (const std::string& name : names) {
+    const std::string dir = root + "/" + name;
+    const SparseModel model = ReadSparseModelText(dir + "/sparse");
+    std::vector<const Image*> images;
+    for (const auto& [id, image] : model.images) images.push_back(&image);
+    if (images.size() != 2) throw std::runtime_error(dir + "/sparse: expected two images");
+    std::sort(images.begin(), images.end(), [](const Image* a, const Image* b) { return a->name < b->name; });
+    auto view_of = [&](const Image& image) {
+      InputView view;
+      view.image = cv::imread(dir + "/images/" + image.name, cv::IMREAD_COLOR);
+      if (view.image.empty()) throw std::runtime_error(dir + "/images/" + image.name + ": cannot read");
+      view.K = model.cameras.at(image.camera_id).K();
+      view.R = image.R();
+      view.t = image.tvec;
+      return view;
+    };
+    EvalView view;
+    view.name = name;
+    view.reference = view_of(*images[0]);
+    view.sources = {view_of(*images[1])};
+    const std::string stem = std::filesystem::path(images[0]->name).stem().string();
+    view.ground_truth = ReadTumDepth(dir + "/gt_depth/" + stem + ".png");
+    std::vector<double> depths(view.ground_truth.begin<float>(), view.ground_truth.end<float>());
+    const DepthRange range = DepthRangeFromDepths(std::move(depths), dir + "/gt_depth/" + stem + ".png");
+    view.depth_min = range.min;
+    view.depth_max = range.max;
+    views.push_back(std::move(view));
+  }
+  return views;
+}
+
+int RunEvaluateNetwork(int argc, char** argv) {
+  namespace po = boost::program_options;
+  EvaluateOptions o;
+  po::options_description options("Options");
+  options.add_options()
+      ("weights_path", po::value<std::string>(&o.weights_path)->default_value(o.weights_path), "network weights")
+      ("output_path", po::value<std::string>(&o.output_path)->default_value(o.output_path, "\"\""),
+       "markdown file for the tables (empty = print only)")
+      ("Evaluate.num_samples", po::value<int>(&o.num_samples)->default_value(o.num_samples),
+       "synthetic test views (held-out scenes and photos)")
+      ("Evaluate.seed", po::value<uint64_t>(&o.seed)->default_value(o.seed), "base seed of the test scenes")
+      ("Evaluate.image_width", po::value<int>(&o.image_width)->default_value(o.image_width), "synthetic image width")
+      ("Evaluate.image_height", po::value<int>(&o.image_height)->default_value(o.image_height), "synthetic image height")
+      ("Evaluate.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per synthetic sample")
+      ("Evaluate.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
+       "depth planes D of the network's coarse stage and of the plane sweep")
+      ("Evaluate.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
+       "PointFlow iteration scales")
+      ("Evaluate.flow_step_fractions", po::value<std::string>(&o.flow_step_fractions)->default_value(o.flow_step_fractions),
+       "PointFlow steps (fractions of the coarse interval)")
+      ("Evaluate.tum_path", po::value<std::string>(&o.tum_path)->default_value(o.tum_path),
+       "TUM RGB-D pairs (empty = skip)")
+      ("Evaluate.tum_pairs", po::value<int>(&o.tum_pairs)->default_value(o.tum_pairs), "TUM pairs to score")
+      ("Evaluate.tum_max_image_size", po::value<int>(&o.tum_max_image_size)->default_value(o.tum_max_image_size),
+       "longest side the TUM images are scaled to")
+      ("Evaluate.window_radius", po::value<int>(&o.window_radius)->default_value(o.window_radius),
+       "plane sweep NCC window radius")
+      ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads");
+  if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
+  o.Check();
+
+  NetworkConfig schedule;
+  schedule.num_depth_planes = o.num_depth_planes;
+  schedule.flow_scales = ParseList(o.flow_scales, "--Evaluate.flow_scales");
+  schedule.flow_step_fractions = ParseList(o.flow_step_fractions, "--Evaluate.flow_step_fractions");
+  schedule.Check();
+
+  std::ostringstream report;
+  const auto start = std::chrono::steady_clock::now();
+  if (o.num_samples > 0) {
+    TrainingDataOptions data;
+    data.width = o.image_width;
+    data.height = o.image_height;
+    data.num_views = o.num_views;
+    data.samples_per_scene = 2;
+    TrainingSampleGenerator test(data, DataSplit::kTest, o.seed);
+    std::vector<EvalView> views;
+    for (int i = 0; i < o.num_samples; ++i) {
+      SampleInfo info;
+      TrainingSample sample = test.Sample(i, &info);
+      EvalView view;
+      view.name = info.kind + " " + std::to_string(info.scene_seed & 0xffffffffu) + " view " + std::to_string(info.reference);
+      view.reference = sample.reference;
+      view.sources = sample.sources;
+      view.depth_min = sample.depth_min;
+      view.depth_max = sample.depth_max;
+      view.ground_truth = sample.depth;
+      views.push_back(std::move(view));
+    }
+    std::printf("Rendered %zu synthetic test views\n", views.size());
+    const std::vector<Method> methods = Evaluate(views, o, schedule, -1);
+    std::ostringstream note;
+    note << views.size() << " held-out synthetic views (test split: scene seeds and photos training never sees; kinds "
+         << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
+         << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles x0.75 / x1.25. "
+         << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
+    report << Table("Synthetic test scenes", methods, note.str()) << "\n";
+  }
+  if (!o.tum_path.empty() && o.tum_pairs > 0) {
+    const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs);
+    std::printf("Read %zu TUM RGB-D pairs\n", views.size());
+    const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size);
+    std::ostringstream note;
+    note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
+         << " px, one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25.";
+    report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n";
+  }
+  std::printf("\n%s", report.str().c_str());
+  if (!o.output_path.empty()) WriteFileAtomically(o.output_path, report.str());
+  std::printf("Elapsed time: %.3f [minutes]\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60);
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("evaluate_network", RunEvaluateNetwork, kSummary);
+
+}  // namespace mvs

@@ -1,0 +1,77 @@
+// The train command: a run stopped part-way and resumed from its checkpoint ends exactly where an
+// uninterrupted run ends (step count, optimiser state, data order), and log rows written after the last
+// checkpoint (a kill between the two) are dropped on resume rather than duplicated.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/training/training_log.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace mvs {
+namespace {
+
+int RunTrain(const std::string& output, int max_steps) {
+  std::vector<std::string> args = {"train", "--output_path", output, "--Train.image_width", "128",
+                                   "--Train.image_height", "64", "--Train.num_depth_planes", "16",
+                                   "--Train.steps_per_epoch", "2", "--Train.epochs", "3",
+                                   "--Train.coarse_only_epochs", "1", "--Train.progress_every", "1",
+                                   "--Train.checkpoint_every_steps", "1", "--Train.validation_samples", "1",
+                                   "--Train.samples_per_scene", "8", "--Train.num_threads", "1",
+                                   "--Train.max_steps", std::to_string(max_steps)};
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  return CommandRegistry().at("train").run(static_cast<int>(argv.size()), argv.data());
+}
+
+const TrainingLogRow* TrainRowAt(const std::vector<TrainingLogRow>& rows, int64_t step) {
+  const TrainingLogRow* found = nullptr;
+  for (const TrainingLogRow& row : rows)
+    if (row.phase == "train" && row.step == step) {
+      EXPECT_EQ(found, nullptr) << "step " << step << " logged twice";
+      found = &row;
+    }
+  return found;
+}
+
+TEST(TrainCommand, ResumedRunMatchesAnUninterruptedOne) {
+  TempDir dir;
+  const std::string resumed = dir / "resumed", straight = dir / "straight";
+  ASSERT_EQ(RunTrain(resumed, 3), 0);  // epoch 0 coarse only, then one end-to-end step
+  {
+    TrainingLogRow stale;  // as if the run was killed after logging step 99 but before its checkpoint
+    stale.phase = "train";
+    stale.step = 99;
+    AppendTrainingLog(resumed + "/training_log.csv", stale);
+  }
+  ASSERT_EQ(RunTrain(resumed, 2), 0);
+  ASSERT_EQ(RunTrain(straight, 5), 0);
+
+  const std::vector<TrainingLogRow> a = ReadTrainingLog(resumed + "/training_log.csv");
+  const std::vector<TrainingLogRow> b = ReadTrainingLog(straight + "/training_log.csv");
+  for (const TrainingLogRow& row : a) EXPECT_NE(row.step, 99);
+  for (int64_t step = 1; step <= 5; ++step) {
+    const TrainingLogRow* x = TrainRowAt(a, step);
+    const TrainingLogRow* y = TrainRowAt(b, step);
+    ASSERT_NE(x, nullptr) << step;
+    ASSERT_NE(y, nullptr) << step;
+    EXPECT_NEAR(x->loss, y->loss, 1e-4 * std::abs(y->loss)) << "step " << step;
+    EXPECT_EQ(std::isnan(x->loss_flow1), step <= 2) << "coarse-only epoch, then end to end";
+  }
+  int validations = 0;
+  for (const TrainingLogRow& row : a) validations += row.phase == "validation";
+  EXPECT_EQ(validations, 2);  // after steps 2 and 4
+  std::ifstream info(resumed + "/point_mvsnet.weights.txt");
+  const std::string text((std::istreambuf_iterator<char>(info)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("step=5\n"), std::string::npos) << text;
+  EXPECT_TRUE(std::filesystem::exists(resumed + "/checkpoint.pmvs"));
+  EXPECT_TRUE(std::filesystem::exists(resumed + "/training_curve.png"));
+}
+
+}  // namespace
+}  // namespace mvs
