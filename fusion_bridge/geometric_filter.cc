@@ -288,13 +288,11 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         const MatFile filtered =
             FilterDepthMapGeometrically(reference, sources, options.consistency, &view_result.num_kept);
 
-        // Normals of the input type, computed from the unfiltered input depth when missing or older than the
-        // depth map (a stale normal map from an earlier depth map would misplace fused normals).
+        // Normals of the input type, computed from the unfiltered input depth when missing (or when asked to).
         const std::string input_depth_path = workspace.DepthMapPath(view.name, options.input_type);
         const std::string input_normal_path = workspace.NormalMapPath(view.name, options.input_type);
         MatFile normals;
-        if (fs::exists(input_normal_path) &&
-            fs::last_write_time(input_normal_path) >= fs::last_write_time(input_depth_path)) {
+        if (!options.recompute_normals && fs::exists(input_normal_path)) {
           normals = ReadMatFile(input_normal_path, 3);
         } else {
           const MatFile raw = ReadMatFile(input_depth_path, 1);

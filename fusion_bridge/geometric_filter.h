@@ -45,6 +45,9 @@ struct GeometricFilterOptions {
   bool use_photometric_filter = true;
   PhotometricFilterOptions photometric;
   NormalMapOptions normals;
+  // Compute the input normal maps from depth even where they exist (after the depth maps were replaced; a
+  // stale normal map would give fusion wrong normals).
+  bool recompute_normals = false;
   std::string input_type = "photometric";  // maps read: stereo/{depth,normal}_maps/<name>.<input_type>.bin
   std::string output_type = "geometric";   // maps written
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
@@ -70,8 +73,8 @@ struct GeometricFilterResult {
   double seconds = 0.0;
 };
 
-// Reads the input depth maps (and normal maps; missing ones, or ones older than their depth map, are computed
-// from depth and written under the input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
+// Reads the input depth maps (and normal maps; missing ones, or all with recompute_normals, are computed from
+// depth and written under the input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
 // stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the depth was removed). Existing outputs
 // are overwritten. Errors name the file.
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options);

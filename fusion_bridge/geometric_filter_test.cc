@@ -161,16 +161,19 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   EXPECT_GT(result.views[2].num_input, result.views[2].num_after_photometric + 99);
   EXPECT_EQ(CountTemporaryFiles(dir.path()), 0);
 
-  // A new depth map makes its (now stale) photometric normal map be recomputed: a fronto-parallel plane.
+  // Existing normal maps are kept; recompute_normals replaces them (here after a new, fronto-parallel depth).
   const std::string normal3 = workspace.NormalMapPath("view_3.png", "photometric");
   const MatFile old_normals = ReadMatFile(normal3);
+  EXPECT_GT(std::abs(old_normals.at(30, 40, 2) + 1.0f), 1e-3);  // the tilted plane's normal
   WriteMatFile(workspace.DepthMapPath("view_3.png", "photometric"), MatFile(80, 60, 1, 5.0f));
   options.image_names = {"view_3.png"};
   options.use_photometric_filter = false;
   GeometricFilter(workspace, options);
-  const MatFile new_normals = ReadMatFile(normal3);
-  EXPECT_NEAR(new_normals.at(30, 40, 2), -1.0f, 1e-5);
-  EXPECT_GT(std::abs(old_normals.at(30, 40, 2) + 1.0f), 1e-3);  // the tilted plane's normal before
+  EXPECT_EQ(ReadMatFile(normal3).data(), old_normals.data());
+  options.recompute_normals = true;
+  GeometricFilter(workspace, options);
+  EXPECT_NEAR(ReadMatFile(normal3).at(30, 40, 2), -1.0f, 1e-5);
+  options.recompute_normals = false;
 
   // A restricted run touches only the named view; a missing map is an error naming its file.
   options.image_names = {"view_3.png"};

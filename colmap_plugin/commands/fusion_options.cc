@@ -40,6 +40,8 @@ void FilterCommandOptions::Add(po::options_description* options) {
        "drop low-confidence pixels where stereo/confidence_maps/<name>.bin exists")
       ("PhotometricFilter.min_confidence", po::value<std::string>(&min_confidence)->default_value(min_confidence),
        "minimum confidence, one value or one per channel (e.g. 0.2,0.1)")
+      ("NormalMap.recompute", po::value<bool>(&f.recompute_normals)->default_value(f.recompute_normals),
+       "compute the input normal maps from depth even where they exist")
       ("NormalMap.window_radius", po::value<int>(&f.normals.window_radius)->default_value(f.normals.window_radius),
        "normals are plane fits over (2 r + 1)^2 pixels; larger averages more depth noise")
       ("NormalMap.max_relative_depth_difference",
