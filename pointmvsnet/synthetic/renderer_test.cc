@@ -126,7 +126,9 @@ TEST(RenderViewTest, NearestSurfaceWinsAndClippingKeepsGeometryBehindTheCameraOu
       const float d = view.depth.at<float>(r, c);
       ASSERT_GT(d, 0.0f);
       ASSERT_LE(d, 4.0f + 1e-4f);
-      if (c >= 62) EXPECT_NEAR(d, 120.0 / (c - 32), 1e-4);
+      if (c >= 62) {
+        EXPECT_NEAR(d, 120.0 / (c - 32), 1e-4);
+      }
     }
   }
 }
