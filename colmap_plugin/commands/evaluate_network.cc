@@ -8,6 +8,7 @@
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
 #include "evaluation/plane_sweep_stereo.h"
+#include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/training_data.h"
@@ -51,6 +52,7 @@ struct EvaluateOptions {
   int tum_pairs = 20;
   int tum_max_image_size = 320;
   int window_radius = 3;
+  double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   int num_threads = 1;
 
   void Check() const {
@@ -121,7 +123,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
                              int max_image_size) {
   const int iterations = schedule.num_flow_iterations();
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
-  std::vector<Method> methods(iterations + 2);
+  // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
+  std::vector<Method> methods(iterations + 4);
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -133,7 +136,14 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     estimators.push_back(DepthEstimator::Create(options, o.weights_path));
     methods[k].name = k == 0 ? "coarse" : "flow_" + std::to_string(k);
   }
-  methods.back().name = "plane sweep NCC";
+  Method& baseline = methods[iterations + 1];
+  Method& filtered_network = methods[iterations + 2];
+  Method& filtered_baseline = methods[iterations + 3];
+  baseline.name = "plane sweep NCC";
+  filtered_network.name = methods[iterations].name + ", filtered";
+  filtered_baseline.name = "plane sweep NCC, filtered";
+  PhotometricFilterOptions filter;
+  filter.min_confidence = {o.min_confidence};
   PlaneSweepOptions sweep;
   sweep.num_planes = o.num_depth_planes;
   sweep.window_radius = o.window_radius;
@@ -162,8 +172,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     for (const InputView& source : view.sources) sources.push_back(ToPlaneSweep(source, input));
     const PlaneSweepResult result =
         PlaneSweepStereo(ToPlaneSweep(view.reference, input), sources, view.depth_min, view.depth_max, sweep);
-    Method& baseline = methods.back();
-    baseline.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    baseline.seconds += sweep_seconds;
     std::vector<float> sampled(static_cast<size_t>(width) * height);
     for (int r = 0; r < height; ++r)
       for (int c = 0; c < width; ++c)
@@ -173,6 +183,28 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     baseline.meter.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
     ++baseline.views;
     baseline.width = width, baseline.height = height;
+
+    // The same photometric filter on both: network (coarse and flow confidence), baseline (its cost-curve confidence).
+    MatFile network_depth = DepthVectorToMatFile(width, height, final_estimate.depth);
+    const bool has_flow = !final_estimate.flow_confidence.empty();
+    MatFile network_confidence(width, height, has_flow ? 2 : 1);
+    for (int r = 0; r < height; ++r)
+      for (int c = 0; c < width; ++c) {
+        const size_t i = static_cast<size_t>(r) * width + c;
+        network_confidence.at(r, c, 0) = final_estimate.coarse_confidence[i];
+        if (has_flow) network_confidence.at(r, c, 1) = final_estimate.flow_confidence[i];
+      }
+    ApplyPhotometricFilter(network_confidence, filter, &network_depth, view.name + " network confidence");
+    filtered_network.meter.Add(width, height, network_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
+    filtered_network.seconds += final_estimate.seconds;
+    ++filtered_network.views;
+    filtered_network.width = width, filtered_network.height = height;
+    MatFile baseline_depth = DepthVectorToMatFile(width, height, sampled);
+    ApplyPhotometricFilter(DepthMatToMatFile(result.confidence), filter, &baseline_depth, view.name + " sweep confidence");
+    filtered_baseline.meter.Add(width, height, baseline_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
+    filtered_baseline.seconds += sweep_seconds;
+    ++filtered_baseline.views;
+    filtered_baseline.width = width, filtered_baseline.height = height;
     std::printf("Evaluated view %zu / %zu (%s) in %.1fs\n", v + 1, views.size(), view.name.c_str(),
                 final_estimate.seconds);
     std::fflush(stdout);
@@ -272,6 +304,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "longest side the TUM images are scaled to")
       ("Evaluate.window_radius", po::value<int>(&o.window_radius)->default_value(o.window_radius),
        "plane sweep NCC window radius")
+      ("Evaluate.min_confidence", po::value<double>(&o.min_confidence)->default_value(o.min_confidence, "0.2"),
+       "photometric filter threshold applied to both methods for the filtered rows")
       ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads");
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   o.Check();
