@@ -13,5 +13,5 @@ target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)
 
 file(GLOB MVS_COMMAND_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(MVS_COMMAND_TESTS)
-  mvs_add_test(commands_test SOURCES ${MVS_COMMAND_TESTS} LIBS mvs_commands LABELS unit)
+  mvs_add_test(commands_test SOURCES ${MVS_COMMAND_TESTS} LIBS mvs_commands mvs_fusion_bridge_testing LABELS unit)
 endif()

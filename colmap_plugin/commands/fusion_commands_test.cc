@@ -1,0 +1,82 @@
+// The geometric_filter, fusion, evaluate_depth and evaluate_cloud commands, run in-process on an analytic
+// workspace (a textured plane seen by four PINHOLE views, exact depth maps).
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/testing/temp_dir.h"
+#include "fusion_bridge/ply.h"
+#include "fusion_bridge/subprocess.h"
+#include "fusion_bridge/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunCommand(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  return CommandRegistry().at(args[0]).run(static_cast<int>(argv.size()), argv.data());
+}
+
+class FusionCommandsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::PlaneSceneOptions scene;
+    scene.num_views = 4;
+    scene.map_width = 80;
+    scene.map_height = 60;
+    testing::WritePlaneWorkspace(dir_.path(), scene);
+    // Ground truth beside the workspace, in the renderer's layout (gt/depth_maps/<name>.bin).
+    for (int i = 0; i < 4; ++i) {
+      const std::string name = "view_" + std::to_string(i) + ".png";
+      fs::create_directories(dir_ / "gt/depth_maps");
+      fs::copy_file(dir_ / ("stereo/depth_maps/" + name + ".photometric.bin"), dir_ / ("gt/depth_maps/" + name + ".bin"));
+    }
+  }
+  TempDir dir_;
+};
+
+TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
+  EXPECT_EQ(RunCommand({"geometric_filter", "--help"}), 0);
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.min_num_consistent", "2",
+                 "--PhotometricFilter.min_confidence", "0.2,0.1"}),
+            0);
+  for (int i = 0; i < 4; ++i) {
+    const std::string name = "view_" + std::to_string(i) + ".png";
+    EXPECT_TRUE(fs::exists(dir_ / ("stereo/depth_maps/" + name + ".geometric.bin"))) << name;
+    EXPECT_TRUE(fs::exists(dir_ / ("stereo/normal_maps/" + name + ".geometric.bin"))) << name;
+  }
+  EXPECT_EQ(ReadFusionConfig(dir_ / "stereo/fusion.cfg").size(), 4u);
+  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.max_reprojection_error", "0"}),
+               std::runtime_error);
+  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--PhotometricFilter.min_confidence", "x"}),
+               std::runtime_error);
+}
+
+TEST_F(FusionCommandsTest, FusionThenEvaluation) {
+  if (!RunSubprocess({"sh", "-c", "command -v colmap"}).Succeeded()) GTEST_SKIP() << "colmap is not on PATH";
+  const std::string fused = dir_ / "out/fused.ply";
+  ASSERT_EQ(RunCommand({"fusion", "--workspace_path", dir_.path(), "--output_path", fused, "--StereoFusion.min_num_pixels", "2"}),
+            0);
+  const PlyData cloud = ReadPly(fused);
+  EXPECT_GT(cloud.vertices.size(), 300u);
+
+  EXPECT_EQ(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type",
+                 "geometric"}),
+            0);
+  EXPECT_THROW(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type", "x"}),
+               std::runtime_error);
+  // Against itself as ground truth: every distance is 0.
+  EXPECT_EQ(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_cloud_path", fused, "--threshold", "0.01"}), 0);
+  EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--threshold", "0.01"}), std::runtime_error);
+  EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_mesh_path", fused, "--threshold", "0.01"}),
+               std::runtime_error);  // a cloud has no faces
+}
+
+}  // namespace
+}  // namespace mvs
