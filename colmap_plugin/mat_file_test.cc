@@ -11,15 +11,6 @@
 namespace mvs {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(MatFile, WritesColmapLayoutExactly) {
   TempDir dir;
   MatFile mat(3, 2, 2);

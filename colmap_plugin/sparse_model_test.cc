@@ -85,15 +85,6 @@ void ExpectModelsEqual(const SparseModel& a, const SparseModel& b) {
   }
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(SparseModel, BinaryRoundTripIsExact) {
   TempDir dir;
   const SparseModel model = MakeModel();

@@ -11,15 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 // A minimal dense workspace: 3 PINHOLE views, 2 points, placeholder image files.
 SparseModel MakeWorkspace(const std::string& root) {
   SparseModel model;

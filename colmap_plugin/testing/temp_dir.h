@@ -1,7 +1,9 @@
 // A fresh temporary folder per test, removed afterwards (test-only helper).
 #pragma once
 
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 #include <string>
@@ -47,6 +49,16 @@ inline int CountTemporaryFiles(const std::string& dir) {
     if (entry.path().filename().string().find(".tmp") != std::string::npos) ++count;
   }
   return count;
+}
+
+// The message of the exception `f` throws, or "" when it throws none.
+inline std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace mvs

@@ -24,15 +24,6 @@ namespace fs = std::filesystem;
 
 const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 DepthEstimatorOptions SmallNetwork() {
   DepthEstimatorOptions options;
   options.network.num_depth_planes = 16;
