@@ -9,6 +9,7 @@
 # Environment: COLMAP (default: colmap), NUM_THREADS (default: -1 = all cores), SIFT_MAX_NUM_FEATURES
 # (default 8192, COLMAP's; fewer makes exhaustive matching much faster).
 # Needs: colmap (3.8 checked), sqlite3. The database and the triangulated model stay in DENSE_OUT/sfm/.
+# Image names must not contain spaces (the known-pose model is rewritten with awk).
 set -euo pipefail
 
 # All in a function: bash then reads the whole file before running, so editing it mid-run is harmless.
@@ -26,6 +27,7 @@ main() {
   export QT_QPA_PLATFORM=${QT_QPA_PLATFORM:-offscreen}
 
   die() { echo "ERROR: $*" >&2; exit 1; }
+  [[ "$(realpath -m "$SCENE_DIR")" != "$(realpath -m "$DENSE_OUT")" ]] || die "DENSE_OUT must differ from SCENE_DIR"
   command -v "$COLMAP" > /dev/null || die "colmap not found (set COLMAP=/path/to/colmap)"
   command -v sqlite3 > /dev/null || die "sqlite3 not found (apt-get install sqlite3)"
   [[ -d "$SCENE_DIR/images" ]] || die "$SCENE_DIR/images: no such folder (expected a rendered scene)"
