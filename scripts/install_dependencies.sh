@@ -9,7 +9,7 @@ packages=(
   libtorch-dev libopenblas0-pthread       # LibTorch 1.13 CPU; OpenBLAS instead of the ATLAS fallback (3x)
   libopencv-dev libeigen3-dev libceres-dev libboost-program-options-dev libgtest-dev libnanoflann-dev
   sqlite3                                 # reads COLMAP's database ids in the SfM script
-  python3-skimage opencv-doc              # photographs used as textures by the renderer
+  python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
   xvfb                                    # headless display for COLMAP's Qt parts
 )
 
