@@ -35,6 +35,7 @@ std::unique_ptr<DepthEstimator::Impl> MakeImpl(const DepthEstimatorOptions& opti
   const int threads = options.num_threads > 0 ? options.num_threads
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
+  KeepFreedMemory();
   if (options.use_cuda && torch::cuda::is_available()) impl->device = torch::Device(torch::kCUDA);
   return impl;
 }

@@ -1,9 +1,21 @@
 #include "pointmvsnet/point_mvsnet.h"
 
+#include <malloc.h>
+
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
 namespace mvs {
+
+// Large tensors are allocated and freed many times per view. glibc would hand each one back to the kernel
+// and fault it in again on the next allocation (measured 10x slower element-wise ops on a VM); keeping freed
+// memory in the heap makes re-allocation free. The process keeps its peak, which the chunking bounds.
+void KeepFreedMemory() {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+}
+
 namespace {
 
 namespace F = torch::nn::functional;

@@ -15,6 +15,10 @@
 
 namespace mvs {
 
+// Makes glibc keep freed memory for reuse instead of returning (and re-faulting) every large tensor;
+// called by DepthEstimator and Trainer. Affects the whole process.
+void KeepFreedMemory();
+
 struct ModelInput {
   std::vector<torch::Tensor> images;  // [view] (B, 3, H, W) normalised, H and W multiples of 64; [0] = reference
   std::vector<CameraBatch> cameras;   // [view]

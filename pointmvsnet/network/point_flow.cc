@@ -10,18 +10,20 @@ using torch::indexing::Slice;
 torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
   const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
   const int radius = window / 2;
+  // Candidates outside the grid sit at infinity, so they are never chosen (Check() ensures k fits a corner).
   const torch::Tensor padded = torch::constant_pad_nd(coords, {radius, radius, radius, radius, radius, radius},
                                                       std::numeric_limits<float>::infinity());
-  std::vector<torch::Tensor> distances;
-  distances.reserve(window * window * window);
-  for (int a = 0; a < window; ++a)
-    for (int b = 0; b < window; ++b)
-      for (int c = 0; c < window; ++c) {
-        const torch::Tensor candidate = padded.narrow(2, a, P).narrow(3, b, R).narrow(4, c, C);
-        distances.push_back((candidate - coords).square().sum(1));
-      }
-  const torch::Tensor all = torch::stack(distances, 1);  // (B, window^3, P, R, C)
-  const torch::Tensor offset = std::get<1>(all.topk(k, 1, /*largest=*/false, /*sorted=*/true));
+  // (B, 3, P, R, C, window, window, window) view of every point's window; distances laid out
+  // (B, P, R, C, window^3) so that topk runs along contiguous memory.
+  const torch::Tensor windows = padded.unfold(2, window, 1).unfold(3, window, 1).unfold(4, window, 1);
+  torch::Tensor distances;
+  for (int i = 0; i < 3; ++i) {
+    const torch::Tensor difference =
+        windows.select(1, i).reshape({B, P, R, C, window * window * window}) - coords.select(1, i).unsqueeze(4);
+    distances = i == 0 ? difference.square() : distances.addcmul_(difference, difference);
+  }
+  const torch::Tensor offset =
+      std::get<1>(distances.topk(k, 4, /*largest=*/false, /*sorted=*/true)).permute({0, 4, 1, 2, 3});  // (B,k,P,R,C)
   const auto long_options = offset.options();
   const torch::Tensor a = torch::div(offset, window * window, "floor");
   const torch::Tensor b = torch::div(offset, window, "floor").remainder(window);
@@ -54,14 +56,16 @@ torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
     const int64_t offset = with_center_ ? out_ : 0;
     const torch::Tensor diff_scale = scale.narrow(0, offset, out_).view({1, out_, 1});
     const torch::Tensor diff_shift = shift.narrow(0, offset, out_).view({1, out_, 1});
-    const torch::Tensor neighbour_term = phi * diff_scale;
-    const torch::Tensor centre_term = diff_shift - theta * diff_scale;
-    torch::Tensor sum = torch::zeros_like(theta);
+    // Point-major layout (B N, C): gathering a neighbour copies one contiguous row.
+    const torch::Tensor neighbour_term = (phi * diff_scale).permute({0, 2, 1}).reshape({B * N, out_});
+    const torch::Tensor centre_term = (diff_shift - theta * diff_scale).permute({0, 2, 1}).reshape({B * N, out_});
+    const torch::Tensor global = (knn + torch::arange(B, knn.options()).view({B, 1, 1}) * N).reshape({B * N, k});
+    torch::Tensor sum = torch::zeros_like(centre_term);
     for (int64_t j = 0; j < k; ++j) {
-      const torch::Tensor index = knn.select(2, j).unsqueeze(1).expand({B, out_, N});
-      sum.add_(torch::relu(neighbour_term.gather(2, index) + centre_term));
+      torch::Tensor edge = neighbour_term.index_select(0, global.select(1, j));
+      sum.add_(edge.add_(centre_term).relu_());
     }
-    const torch::Tensor mean = sum / static_cast<double>(k);
+    const torch::Tensor mean = sum.div_(static_cast<double>(k)).view({B, N, out_}).permute({0, 2, 1});
     if (!with_center_) return mean;
     const torch::Tensor centre = torch::relu(theta * scale.narrow(0, 0, out_).view({1, out_, 1}) +
                                              shift.narrow(0, 0, out_).view({1, out_, 1}));

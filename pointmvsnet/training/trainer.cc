@@ -114,6 +114,7 @@ Trainer::Trainer(const TrainerOptions& options) : impl_(std::make_unique<Impl>()
   impl_->options = options;
   torch::set_num_threads(options.num_threads > 0 ? options.num_threads
                                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  KeepFreedMemory();
   impl_->model = PointMVSNet(options.network);
   impl_->model->Initialize(options.seed);
   impl_->BuildOptimizer();

@@ -1,0 +1,166 @@
+// colmap_pointmvsnet benchmark_network: time, peak memory, multiply-accumulates and achieved GFLOP/s of each
+// stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane scene,
+// against this CPU's peak measured with a large matrix product in the same run.
+#include "colmap_plugin/commands/command.h"
+#include "pointmvsnet/compute_peak.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/testing/plane_scene.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary =
+    "benchmark the network per stage (time, peak memory, MACs, GFLOP/s vs a matmul peak) at given image sizes";
+
+struct BenchmarkOptions {
+  std::string sizes = "640x480,1280x960";
+  int num_views = 5;
+  int num_depth_planes = 96;
+  int num_iterations = 3;
+  int64_t chunk_points = 1 << 18;
+  int num_threads = 0;
+  std::string weights_path;  // empty: random weights (the cost does not depend on the values)
+  std::string markdown_path;  // also write the tables here
+  bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
+
+  std::vector<std::pair<int, int>> Sizes() const {
+    std::vector<std::pair<int, int>> result;
+    std::stringstream in(sizes);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      int w = 0, h = 0;
+      if (std::sscanf(item.c_str(), "%dx%d", &w, &h) != 2 || w < 64 || h < 64)
+        throw std::invalid_argument("benchmark_network: bad size '" + item + "' (want WxH, each >= 64)");
+      result.emplace_back(w, h);
+    }
+    return result;
+  }
+  void Check() const {
+    Sizes();
+    if (num_views < 2) throw std::invalid_argument("benchmark_network: --Benchmark.num_views must be >= 2");
+    if (num_iterations < 0 || num_iterations > 4)
+      throw std::invalid_argument("benchmark_network: --Benchmark.num_iterations must be in [0, 4]");
+  }
+};
+
+// Peak resident memory since the last reset (Linux: VmHWM, reset through /proc/self/clear_refs).
+int64_t ReadKilobytes(const std::string& key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind(key + ":", 0) == 0) return std::stoll(line.substr(key.size() + 1));
+  return -1;
+}
+void ResetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+int RunBenchmarkNetwork(int argc, char** argv) {
+  namespace po = boost::program_options;
+  BenchmarkOptions options;
+  po::options_description description("Benchmark");
+  description.add_options()
+      ("Benchmark.sizes", po::value(&options.sizes)->default_value(options.sizes), "image sizes WxH, comma separated")
+      ("Benchmark.num_views", po::value(&options.num_views)->default_value(options.num_views), "reference + sources")
+      ("Benchmark.num_depth_planes", po::value(&options.num_depth_planes)->default_value(options.num_depth_planes), "D")
+      ("Benchmark.num_iterations", po::value(&options.num_iterations)->default_value(options.num_iterations),
+       "PointFlow iterations of the test schedule (1/8, 1/4, 1/2, 1)")
+      ("Benchmark.chunk_points", po::value(&options.chunk_points)->default_value(options.chunk_points),
+       "points per PointFlow tile")
+      ("Benchmark.num_threads", po::value(&options.num_threads)->default_value(options.num_threads), "0: all cores")
+      ("Benchmark.weights_path", po::value(&options.weights_path)->default_value(""), "weights file (empty: random)")
+      ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
+      ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
+       "estimate each size once before the measured run (reports both)");
+  if (!ParseCommandOptions("benchmark_network", kSummary, description, argc, argv)) return 0;
+  options.Check();
+
+  const ComputePeak peak = MeasureMatmulPeak(2048, 5, options.num_threads);
+  std::ostringstream report;
+  report << "Matmul peak: " << peak.gflops << " GFLOP/s (float32 " << peak.matrix_size << "^2, " << peak.num_threads
+         << " threads)\n";
+  std::cout << report.str() << std::flush;
+
+  DepthEstimatorOptions estimator_options;
+  estimator_options.network.num_depth_planes = options.num_depth_planes;
+  const std::vector<double> scales = {0.125, 0.25, 0.5, 1.0}, steps = {1.0, 0.75, 0.15, 0.1};
+  estimator_options.network.flow_scales.assign(scales.begin(), scales.begin() + options.num_iterations);
+  estimator_options.network.flow_step_fractions.assign(steps.begin(), steps.begin() + options.num_iterations);
+  estimator_options.chunk_points = options.chunk_points;
+  estimator_options.num_threads = options.num_threads;
+  std::map<std::string, int64_t> stage_peak_kb, stage_start_kb;
+  estimator_options.stage_observer = [&](const std::string& stage, bool begin) {
+    if (begin) {
+      ResetPeakMemory();
+      stage_start_kb[stage] = ReadKilobytes("VmRSS");
+    } else {
+      stage_peak_kb[stage] = ReadKilobytes("VmHWM");
+    }
+  };
+  const auto estimator = options.weights_path.empty() ? DepthEstimator::CreateRandom(estimator_options, 1)
+                                                      : DepthEstimator::Create(estimator_options, options.weights_path);
+
+  for (const auto& [width, height] : options.Sizes()) {
+    std::vector<Eigen::Vector2d> baselines;
+    for (int v = 1; v < options.num_views; ++v)
+      baselines.emplace_back(0.05 * std::cos(v * 2.0), 0.05 * std::sin(v * 2.0));
+    const testing::PlaneScene scene = testing::RenderPlaneScene(width, height, 10.0, baselines);
+    std::cout << "\nRunning " << width << "x" << height << ", " << options.num_views << " views, "
+              << options.num_depth_planes << " planes, " << options.num_iterations << " iterations..." << std::endl;
+    std::string cold;
+    if (options.warmup) {
+      const DepthEstimate first = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      char text[160];
+      std::snprintf(text, sizeof(text), "\nWarm-up (first) Estimate call: %.2f s (memory touched for the first time).\n",
+                    first.seconds);
+      cold = text;
+    }
+    ResetPeakMemory();
+    const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+    const int64_t whole_peak_kb = ReadKilobytes("VmHWM");
+
+    std::ostringstream table;
+    table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
+          << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
+          << ")\n\n| stage | seconds | peak RSS (MB) | GMAC | GFLOP/s | % of matmul peak |\n|---|---:|---:|---:|---:|---:|\n";
+    double total_seconds = 0, total_macs = 0;
+    char line[256];
+    for (const StageReport& stage : estimate.stages) {
+      const double gflops = 2.0 * stage.macs / stage.seconds / 1e9;
+      std::snprintf(line, sizeof(line), "| %s | %.2f | %.0f | %.2f | %.1f | %.0f%% |\n", stage.name.c_str(),
+                    stage.seconds, stage_peak_kb[stage.name] / 1024.0, stage.macs / 1e9, gflops,
+                    100.0 * gflops / peak.gflops);
+      table << line;
+      total_seconds += stage.seconds;
+      total_macs += stage.macs;
+    }
+    const double gflops = 2.0 * total_macs / total_seconds / 1e9;
+    std::snprintf(line, sizeof(line), "| **network** | **%.2f** | **%.0f** | **%.2f** | **%.1f** | **%.0f%%** |\n",
+                  total_seconds, whole_peak_kb / 1024.0, total_macs / 1e9, gflops, 100.0 * gflops / peak.gflops);
+    table << line;
+    std::snprintf(line, sizeof(line), "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB.\n",
+                  estimate.seconds, whole_peak_kb / 1024.0);
+    table << line << cold;
+    std::cout << table.str() << std::flush;
+    report << table.str();
+  }
+  if (!options.markdown_path.empty()) {
+    std::ofstream out(options.markdown_path);
+    out << report.str();
+    if (!out) throw std::runtime_error(options.markdown_path + ": cannot write");
+  }
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("benchmark_network", RunBenchmarkNetwork, kSummary);
+
+}  // namespace mvs
