@@ -47,7 +47,7 @@ size_t ApplyPhotometricFilter(const MatFile& confidence, const PhotometricFilter
   options.Check();
   if (confidence.empty()) throw std::runtime_error(confidence_name + ": empty confidence map");
   const size_t channels = static_cast<size_t>(confidence.channels());
-  if (options.min_confidence.size() != 1 && options.min_confidence.size() != channels) {
+  if (options.min_confidence.size() != 1 && options.min_confidence.size() < channels) {
     throw std::runtime_error(confidence_name + ": has " + std::to_string(channels) + " channel(s) but " +
                              std::to_string(options.min_confidence.size()) + " confidence thresholds were given");
   }

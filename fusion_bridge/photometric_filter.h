@@ -9,10 +9,11 @@
 namespace mvs {
 
 struct PhotometricFilterOptions {
-  // Minimum confidence for channel k of the confidence map (e.g. coarse probability, flow probability).
-  // One value applies to every channel; otherwise there must be one per channel. A pixel is kept when every
-  // channel reaches its threshold. All zeros disables the filter.
-  std::vector<double> min_confidence = {0.2};
+  // Minimum confidence for channel k of the confidence map: Point-MVSNet's maps hold the coarse probability and
+  // the PointFlow probability (authors' code: 0.2 and 0.1). One value applies to every channel; a map with fewer
+  // channels than values uses the first ones (a 1-channel map: the first); more channels than values (other
+  // than one value) is an error. A pixel is kept when every channel reaches its threshold. All zeros disables.
+  std::vector<double> min_confidence = {0.2, 0.1};
 
   void Check() const;
   bool Enabled() const;

@@ -30,8 +30,12 @@ TEST(PhotometricFilter, OneThresholdPerChannel) {
   EXPECT_EQ(ApplyPhotometricFilter(confidence, options, &depth), 1u);
   EXPECT_EQ(depth.at(0, 0), 0.0f);
   EXPECT_EQ(depth.at(0, 1), 1.0f);
-  options.min_confidence = {0.2, 0.1, 0.1};
-  EXPECT_THROW(ApplyPhotometricFilter(confidence, options, &depth, "c.bin"), std::runtime_error);
+  MatFile three_channels(2, 1, 3, 1.0f);
+  EXPECT_THROW(ApplyPhotometricFilter(three_channels, options, &depth, "c.bin"), std::runtime_error);
+  // A 1-channel map with the default two thresholds uses the first (0.2).
+  MatFile one_channel(2, 1, 1, 0.15f);
+  MatFile depth2(2, 1, 1, 1.0f);
+  EXPECT_EQ(ApplyPhotometricFilter(one_channel, PhotometricFilterOptions(), &depth2), 2u);
 }
 
 TEST(PhotometricFilter, ReadsALowerResolutionConfidenceAtTheSameImagePoint) {
