@@ -151,36 +151,47 @@ const TrainingSampleGenerator::CachedScene& TrainingSampleGenerator::SceneAt(int
 
 TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) {
   if (index < 0) throw std::invalid_argument("TrainingSampleGenerator::Sample: negative index");
-  const int64_t scene_index = index / options_.samples_per_scene;
-  const CachedScene& cached = SceneAt(scene_index);
-  const Scene& scene = cached.scene;
-  const int num_cameras = static_cast<int>(scene.cameras.size());
-  const int num_sources = options_.num_views - 1;
-  Random random(MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
-
-  // Draw references until one has enough ground truth and enough overlapping sources.
+  // A scene without a usable reference (rare: a path looking past everything) is replaced by another scene of
+  // the same kind (when the number of kinds divides 2^28), deterministically: scene index + k * 2^28.
+  const int64_t first_scene = index / options_.samples_per_scene;
   int reference = -1;
   std::vector<std::pair<double, int>> ranked;
-  for (int attempt = 0; attempt < 4 * num_cameras && reference < 0; ++attempt) {
-    const int candidate = random.UniformInt(0, num_cameras - 1);
-    if (ValidFraction(cached.depths[candidate]) < options_.min_valid_fraction) continue;
-    ranked.clear();
-    const SceneCamera ref_camera = PixelCentreCamera(scene.cameras[candidate]);
-    for (int j = 0; j < num_cameras; ++j) {
-      if (j == candidate) continue;
-      const double score = GeometricViewScore(ref_camera, cached.depths[candidate], PixelCentreCamera(scene.cameras[j]),
-                                              cached.depths[j], options_.score_stride, options_.view_score);
-      if (score > 0) ranked.emplace_back(score, j);
+  const CachedScene* found = nullptr;
+  Random chosen(0);  // the reference stream, continued for the lighting below
+  for (int64_t replacement = 0; replacement < 8 && reference < 0; ++replacement) {
+    const CachedScene& cached = SceneAt(first_scene + (replacement << 28));
+    found = &cached;
+    const Scene& scene = cached.scene;
+    const int num_cameras = static_cast<int>(scene.cameras.size());
+    Random random(MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
+    // Draw references until one has enough ground truth and enough overlapping sources.
+    for (int attempt = 0; attempt < 4 * num_cameras && reference < 0; ++attempt) {
+      const int candidate = random.UniformInt(0, num_cameras - 1);
+      if (ValidFraction(cached.depths[candidate]) < options_.min_valid_fraction) continue;
+      ranked.clear();
+      const SceneCamera ref_camera = PixelCentreCamera(scene.cameras[candidate]);
+      for (int j = 0; j < num_cameras; ++j) {
+        if (j == candidate) continue;
+        const double score = GeometricViewScore(ref_camera, cached.depths[candidate],
+                                                PixelCentreCamera(scene.cameras[j]), cached.depths[j],
+                                                options_.score_stride, options_.view_score);
+        if (score > 0) ranked.emplace_back(score, j);
+      }
+      if (static_cast<int>(ranked.size()) < options_.num_views - 1) continue;
+      std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first > b.first : a.second < b.second;
+      });
+      reference = candidate;
     }
-    if (static_cast<int>(ranked.size()) < num_sources) continue;
-    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
-      return a.first != b.first ? a.first > b.first : a.second < b.second;
-    });
-    reference = candidate;
+    chosen = random;
   }
   if (reference < 0)
-    throw std::runtime_error("TrainingSampleGenerator: scene " + std::to_string(scene.options.seed) + " (" +
-                             scene.options.kind + ") has no view with enough ground truth and overlapping sources");
+    throw std::runtime_error("TrainingSampleGenerator: sample " + std::to_string(index) +
+                             ": no scene with a view with enough ground truth and overlapping sources");
+  const CachedScene& cached = *found;
+  const Scene& scene = cached.scene;
+  const int num_sources = options_.num_views - 1;
+  Random& random = chosen;
 
   // Object rings are seen under several lightings, like DTU's seven; each sample picks one for all its views.
   Scene lit = scene;
