@@ -2,7 +2,7 @@
 
 #include "colmap_plugin/testing/temp_dir.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "fusion_bridge/ply.h"
+#include "colmap_plugin/ply.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 

@@ -2,7 +2,7 @@
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/testing/temp_dir.h"
-#include "fusion_bridge/ply.h"
+#include "colmap_plugin/ply.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 

@@ -1,5 +1,6 @@
 #include "pointmvsnet/synthetic/triangle_mesh.h"
 
+#include "colmap_plugin/ply.h"
 #include "colmap_plugin/workspace.h"
 
 #include <cmath>
@@ -179,18 +180,10 @@ TriangleMesh MakeHeightField(const std::function<double(double, double)>& height
 }
 
 void WriteMeshPly(const TriangleMesh& mesh, const std::string& path) {
-  std::string header = "ply\nformat binary_little_endian 1.0\ncomment synthetic scene mesh, world coordinates\n";
-  header += "element vertex " + std::to_string(mesh.vertices.size()) + "\nproperty float x\nproperty float y\nproperty float z\n";
-  header += "element face " + std::to_string(mesh.faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
-  std::string bytes = header;
-  bytes.reserve(header.size() + mesh.vertices.size() * 12 + mesh.faces.size() * 13);
-  static_assert(sizeof(float) == 4 && sizeof(int) == 4, "PLY writer assumes 32-bit float and int");
-  for (const auto& v : mesh.vertices) bytes.append(reinterpret_cast<const char*>(v.data()), 12);
-  for (const auto& f : mesh.faces) {
-    bytes.push_back(static_cast<char>(3));
-    bytes.append(reinterpret_cast<const char*>(f.data()), 12);
-  }
-  WriteFileAtomically(path, bytes);
+  PlyData ply;
+  ply.vertices = mesh.vertices;
+  ply.faces = mesh.faces;
+  WritePly(path, ply);
 }
 
 }  // namespace mvs

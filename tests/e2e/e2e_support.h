@@ -4,7 +4,7 @@
 
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
-#include "fusion_bridge/ply.h"
+#include "colmap_plugin/ply.h"
 
 #include <Eigen/Core>
 

@@ -6,7 +6,7 @@
 #include "evaluation/cloud_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "fusion_bridge/ply.h"
+#include "colmap_plugin/ply.h"
 #include "tests/e2e/e2e_support.h"
 
 #include <gtest/gtest.h>
@@ -150,6 +150,7 @@ TEST_F(FoundationE2E, GeometricFilterRemovesOutliersFromNoisyDepth) {
   filter.verbose = false;
   filter.consistency.max_relative_depth_error = 0.05;  // 2 % noise on both sides of the comparison
   filter.consistency.max_reprojection_error = 2.0;
+  filter.recompute_normals = true;  // from the noisy depth, not the previous test's exact maps
   GeometricFilter(workspace, filter);
   size_t outliers_before = 0, outliers_after = 0, inliers_before = 0, inliers_after = 0;
   for (size_t v = 0; v < workspace.views().size(); ++v) {

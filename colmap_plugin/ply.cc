@@ -1,4 +1,4 @@
-#include "fusion_bridge/ply.h"
+#include "colmap_plugin/ply.h"
 
 #include "colmap_plugin/workspace.h"
 
