@@ -1,0 +1,90 @@
+// colmap_pointmvsnet render_point_cloud: a picture (PNG) of a point cloud seen through one of the
+// workspace's cameras, with a z-buffer and small splats, to look at fused.ply without a viewer.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/ply.h"
+#include "colmap_plugin/workspace.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+namespace mvs {
+namespace {
+
+constexpr const char* kSummary = "draw a point cloud (PLY) through a workspace camera into a PNG";
+
+int RunRenderPointCloud(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string input_path, workspace_path, image_name, output_path;
+  double scale = 1.0, orbit_deg = 0.0;
+  int splat_radius = 1;
+  po::options_description options("Options");
+  options.add_options()
+      ("input_path", po::value<std::string>(&input_path)->required(), "point cloud (PLY with colours)")
+      ("workspace_path", po::value<std::string>(&workspace_path)->required(), "workspace whose camera to use")
+      ("image_name", po::value<std::string>(&image_name)->default_value(""), "camera (empty = the first view)")
+      ("output_path", po::value<std::string>(&output_path)->required(), "PNG to write")
+      ("scale", po::value<double>(&scale)->default_value(scale), "image size relative to the camera's")
+      ("orbit_deg", po::value<double>(&orbit_deg)->default_value(orbit_deg),
+       "turn the camera about the cloud's centre (vertical axis of the camera) to see it from aside")
+      ("splat_radius", po::value<int>(&splat_radius)->default_value(splat_radius), "pixels per point");
+  if (!ParseCommandOptions("render_point_cloud", kSummary, options, argc, argv)) return 0;
+  if (!(scale > 0) || splat_radius < 0) throw std::runtime_error("render_point_cloud: bad --scale or --splat_radius");
+  const Workspace workspace(workspace_path, /*check_images=*/false);
+  const View& view = workspace.view(image_name.empty() ? 0 : workspace.ViewIndex(image_name));
+  const PlyData cloud = ReadPly(input_path);
+  if (cloud.vertices.empty()) throw std::runtime_error(input_path + ": the point cloud is empty");
+
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& v : cloud.vertices) centre += v.cast<double>();
+  centre /= static_cast<double>(cloud.vertices.size());
+  // Orbit: rotate the world about the cloud centre around the camera's vertical axis.
+  const Eigen::Vector3d axis = view.R.transpose() * Eigen::Vector3d(0, 1, 0);
+  const Eigen::Matrix3d orbit = Eigen::AngleAxisd(orbit_deg * M_PI / 180.0, axis).toRotationMatrix();
+  const int width = static_cast<int>(std::lround(view.width * scale));
+  const int height = static_cast<int>(std::lround(view.height * scale));
+  Eigen::Matrix3d K = view.K;
+  K.row(0) *= scale;
+  K.row(1) *= scale;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat zbuffer(height, width, CV_32F, cv::Scalar(std::numeric_limits<float>::max()));
+  size_t drawn = 0;
+  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
+    const Eigen::Vector3d world = centre + orbit * (cloud.vertices[i].cast<double>() - centre);
+    const Eigen::Vector3d x = view.R * world + view.t;
+    if (x.z() <= 0) continue;
+    const Eigen::Vector3d p = K * x;
+    const int c = static_cast<int>(std::lround(p.x() / p.z())), r = static_cast<int>(std::lround(p.y() / p.z()));
+    const cv::Vec3b colour = cloud.colors.empty() ? cv::Vec3b(80, 80, 80)
+                                                  : cv::Vec3b(cloud.colors[i][2], cloud.colors[i][1], cloud.colors[i][0]);
+    bool any = false;
+    for (int dr = -splat_radius; dr <= splat_radius; ++dr) {
+      for (int dc = -splat_radius; dc <= splat_radius; ++dc) {
+        const int rr = r + dr, cc = c + dc;
+        if (rr < 0 || cc < 0 || rr >= height || cc >= width) continue;
+        if (x.z() < zbuffer.at<float>(rr, cc)) {
+          zbuffer.at<float>(rr, cc) = static_cast<float>(x.z());
+          image.at<cv::Vec3b>(rr, cc) = colour;
+          any = true;
+        }
+      }
+    }
+    drawn += any;
+  }
+  std::filesystem::path out(output_path);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  if (!cv::imwrite(output_path, image)) throw std::runtime_error(output_path + ": cannot write the image");
+  std::cout << "Drew " << drawn << " of " << cloud.vertices.size() << " points through camera " << view.name
+            << " into " << output_path << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+MVS_REGISTER_COMMAND("render_point_cloud", RunRenderPointCloud, kSummary);
+
+}  // namespace mvs
