@@ -6,6 +6,10 @@
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/testing/plane_scene.h"
 
+#include <malloc.h>
+
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -13,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace mvs {
@@ -62,6 +67,35 @@ int64_t ReadKilobytes(const std::string& key) {
 }
 void ResetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
+// The network keeps freed memory in the heap (KeepFreedMemory), so resident memory only grows; a stage's
+// own peak is the heap's bytes in use, sampled every 2 ms by a background thread.
+class HeapPeakSampler {
+ public:
+  HeapPeakSampler() : thread_([this] {
+      while (!stop_) {
+        const int64_t used = InUse();
+        int64_t peak = peak_.load();
+        while (used > peak && !peak_.compare_exchange_weak(peak, used)) {}
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }) {}
+  ~HeapPeakSampler() {
+    stop_ = true;
+    thread_.join();
+  }
+  static int64_t InUse() {
+    const struct mallinfo2 info = mallinfo2();
+    return static_cast<int64_t>(info.uordblks + info.hblkhd);
+  }
+  void Reset() { peak_ = InUse(); }
+  int64_t Peak() const { return std::max(peak_.load(), InUse()); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<int64_t> peak_{0};
+  std::thread thread_;
+};
+
 int RunBenchmarkNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
   BenchmarkOptions options;
@@ -95,14 +129,11 @@ int RunBenchmarkNetwork(int argc, char** argv) {
   estimator_options.network.flow_step_fractions.assign(steps.begin(), steps.begin() + options.num_iterations);
   estimator_options.chunk_points = options.chunk_points;
   estimator_options.num_threads = options.num_threads;
-  std::map<std::string, int64_t> stage_peak_kb, stage_start_kb;
+  std::map<std::string, int64_t> stage_peak_bytes;
+  HeapPeakSampler sampler;
   estimator_options.stage_observer = [&](const std::string& stage, bool begin) {
-    if (begin) {
-      ResetPeakMemory();
-      stage_start_kb[stage] = ReadKilobytes("VmRSS");
-    } else {
-      stage_peak_kb[stage] = ReadKilobytes("VmHWM");
-    }
+    if (begin) sampler.Reset();
+    else stage_peak_bytes[stage] = sampler.Peak();
   };
   const auto estimator = options.weights_path.empty() ? DepthEstimator::CreateRandom(estimator_options, 1)
                                                       : DepthEstimator::Create(estimator_options, options.weights_path);
@@ -129,20 +160,20 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     std::ostringstream table;
     table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
           << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
-          << ")\n\n| stage | seconds | peak RSS (MB) | GMAC | GFLOP/s | % of matmul peak |\n|---|---:|---:|---:|---:|---:|\n";
+          << ")\n\n| stage | seconds | peak heap in use (MB) | GMAC | GFLOP/s | % of matmul peak |\n|---|---:|---:|---:|---:|---:|\n";
     double total_seconds = 0, total_macs = 0;
     char line[256];
     for (const StageReport& stage : estimate.stages) {
       const double gflops = 2.0 * stage.macs / stage.seconds / 1e9;
       std::snprintf(line, sizeof(line), "| %s | %.2f | %.0f | %.2f | %.1f | %.0f%% |\n", stage.name.c_str(),
-                    stage.seconds, stage_peak_kb[stage.name] / 1024.0, stage.macs / 1e9, gflops,
+                    stage.seconds, stage_peak_bytes[stage.name] / 1048576.0, stage.macs / 1e9, gflops,
                     100.0 * gflops / peak.gflops);
       table << line;
       total_seconds += stage.seconds;
       total_macs += stage.macs;
     }
     const double gflops = 2.0 * total_macs / total_seconds / 1e9;
-    std::snprintf(line, sizeof(line), "| **network** | **%.2f** | **%.0f** | **%.2f** | **%.1f** | **%.0f%%** |\n",
+    std::snprintf(line, sizeof(line), "| **network** (peak RSS) | **%.2f** | **%.0f** | **%.2f** | **%.1f** | **%.0f%%** |\n",
                   total_seconds, whole_peak_kb / 1024.0, total_macs / 1e9, gflops, 100.0 * gflops / peak.gflops);
     table << line;
     std::snprintf(line, sizeof(line), "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB.\n",
