@@ -39,14 +39,14 @@ std::string Text(double value) {
 
 struct TrainCommandOptions {
   std::string output_path;
-  int image_width = 320;
-  int image_height = 256;
+  int image_width = 192;  // defaults: the settings of the shipped run (docs/training.md)
+  int image_height = 128;
   int num_views = 3;
   int num_depth_planes = 48;
   int batch_size = 1;
-  int steps_per_epoch = 500;
-  int epochs = 16;
-  int coarse_only_epochs = 2;
+  int steps_per_epoch = 200;
+  int epochs = 40;
+  int coarse_only_epochs = 3;
   double learning_rate = 5e-4;
   double learning_rate_decay = 0.9;
   int decay_every_epochs = 2;
@@ -56,14 +56,14 @@ struct TrainCommandOptions {
   int samples_per_scene = 6;
   std::string texture_dirs;
   int progress_every = 10;
-  int checkpoint_every_steps = 100;
+  int checkpoint_every_steps = 50;
   double checkpoint_every_minutes = 5.0;
-  int validation_samples = 16;
+  int validation_samples = 12;
   uint64_t validation_seed = 1;
   bool resume = true;
   std::string init_weights;
   int max_steps = -1;
-  int num_threads = 2;
+  int num_threads = 1;
   std::string curve_path;  // empty: <output_path>/training_curve.png
 
   void Check() const {
