@@ -1,5 +1,6 @@
 #include "pointmvsnet/network/point_flow.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,7 +8,46 @@ namespace mvs {
 
 using torch::indexing::Slice;
 
+namespace {
+
+// The same search in one pass per point on the CPU: the window's distances stay in a small local array
+// instead of a (N, window^3) tensor written and read back several times.
+torch::Tensor RestrictedKnnCpu(const torch::Tensor& coords_in, int k, int window) {
+  const torch::Tensor coords = coords_in.contiguous();
+  const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
+  const int64_t N = P * R * C;
+  const int radius = window / 2;
+  torch::Tensor result = torch::empty({B, N, k}, coords.options().dtype(torch::kLong));
+  const float* data = coords.data_ptr<float>();
+  int64_t* out = result.data_ptr<int64_t>();
+  at::parallel_for(0, B * N, 1024, [&](int64_t begin, int64_t end) {
+    std::vector<std::pair<float, int64_t>> candidates;
+    candidates.reserve(window * window * window);
+    for (int64_t flat = begin; flat < end; ++flat) {
+      const int64_t b = flat / N, n = flat % N;
+      const int64_t p = n / (R * C), r = (n / C) % R, q = n % C;
+      const float* x = data + b * 3 * N;
+      const float cx = x[n], cy = x[N + n], cz = x[2 * N + n];
+      candidates.clear();
+      for (int64_t p2 = std::max<int64_t>(0, p - radius); p2 <= std::min<int64_t>(P - 1, p + radius); ++p2)
+        for (int64_t r2 = std::max<int64_t>(0, r - radius); r2 <= std::min<int64_t>(R - 1, r + radius); ++r2)
+          for (int64_t q2 = std::max<int64_t>(0, q - radius); q2 <= std::min<int64_t>(C - 1, q + radius); ++q2) {
+            const int64_t m = (p2 * R + r2) * C + q2;
+            const float dx = x[m] - cx, dy = x[N + m] - cy, dz = x[2 * N + m] - cz;
+            candidates.emplace_back(dx * dx + dy * dy + dz * dz, m);
+          }
+      std::partial_sort(candidates.begin(), candidates.begin() + k, candidates.end());
+      int64_t* o = out + flat * k;
+      for (int j = 0; j < k; ++j) o[j] = candidates[j].second;
+    }
+  });
+  return result;
+}
+
+}  // namespace
+
 torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
+  if (coords.is_cpu() && coords.scalar_type() == torch::kFloat32) return RestrictedKnnCpu(coords, k, window);
   const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
   const int radius = window / 2;
   // Candidates outside the grid sit at infinity, so they are never chosen (Check() ensures k fits a corner).
@@ -35,6 +75,39 @@ torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
   return linear.view({B, k, P * R * C}).permute({0, 2, 1}).contiguous();
 }
 
+namespace {
+
+// mean_j relu(rows[index[n, j]] + centre[n]) for every point n, in one pass: rows (M, C), centre (M, C),
+// index (M, k), all contiguous. LibTorch would need ~3k passes over (M, C) tensors for the same result,
+// which is memory-bound; here the k neighbour rows of a point are mostly in cache.
+torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index) {
+  const int64_t M = centre.size(0), C = centre.size(1), k = index.size(1);
+  torch::Tensor out = torch::empty_like(centre);
+  const float* row_data = rows.data_ptr<float>();
+  const float* centre_data = centre.data_ptr<float>();
+  const int64_t* index_data = index.data_ptr<int64_t>();
+  float* out_data = out.data_ptr<float>();
+  const float inverse_k = 1.0f / static_cast<float>(k);
+  at::parallel_for(0, M, 2048, [&](int64_t begin, int64_t end) {
+    for (int64_t n = begin; n < end; ++n) {
+      const float* b = centre_data + n * C;
+      float* o = out_data + n * C;
+      for (int64_t c = 0; c < C; ++c) o[c] = 0.0f;
+      for (int64_t j = 0; j < k; ++j) {
+        const float* r = row_data + index_data[n * k + j] * C;
+        for (int64_t c = 0; c < C; ++c) {
+          const float v = r[c] + b[c];
+          o[c] += v > 0.0f ? v : 0.0f;
+        }
+      }
+      for (int64_t c = 0; c < C; ++c) o[c] *= inverse_k;
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
 EdgeConvImpl::EdgeConvImpl(int in, int out, bool with_center, Normalization normalization)
     : out_(out), with_center_(with_center), normalization_(normalization) {
   theta_ = register_module("theta", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
@@ -60,12 +133,18 @@ torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
     const torch::Tensor neighbour_term = (phi * diff_scale).permute({0, 2, 1}).reshape({B * N, out_});
     const torch::Tensor centre_term = (diff_shift - theta * diff_scale).permute({0, 2, 1}).reshape({B * N, out_});
     const torch::Tensor global = (knn + torch::arange(B, knn.options()).view({B, 1, 1}) * N).reshape({B * N, k});
-    torch::Tensor sum = torch::zeros_like(centre_term);
-    for (int64_t j = 0; j < k; ++j) {
-      torch::Tensor edge = neighbour_term.index_select(0, global.select(1, j));
-      sum.add_(edge.add_(centre_term).relu_());
+    torch::Tensor sum;
+    if (neighbour_term.is_cpu()) {
+      sum = GatherReluMean(neighbour_term.contiguous(), centre_term.contiguous(), global.contiguous());
+    } else {
+      sum = torch::zeros_like(centre_term);
+      for (int64_t j = 0; j < k; ++j) {
+        torch::Tensor edge = neighbour_term.index_select(0, global.select(1, j));
+        sum.add_(edge.add_(centre_term).relu_());
+      }
+      sum.div_(static_cast<double>(k));
     }
-    const torch::Tensor mean = sum.div_(static_cast<double>(k)).view({B, N, out_}).permute({0, 2, 1});
+    const torch::Tensor mean = sum.view({B, N, out_}).permute({0, 2, 1});
     if (!with_center_) return mean;
     const torch::Tensor centre = torch::relu(theta * scale.narrow(0, 0, out_).view({1, out_, 1}) +
                                              shift.narrow(0, 0, out_).view({1, out_, 1}));
