@@ -11,7 +11,7 @@ namespace mvs {
 
 // How activations are normalised. Batch norm is used with running (eval-mode) statistics at inference,
 // which makes a pixel's result independent of the batch and of how the image is tiled; group norm needs
-// no statistics but depends on the whole tile it sees (measured in docs/benchmark.md).
+// no statistics but its result depends on the whole tile it sees, so tiled inference would differ.
 enum class Normalization { kBatchNorm, kGroupNorm };
 // How the coarse depth planes are spaced between depth_min and depth_max.
 enum class DepthSpacing { kLinear, kInverse };
