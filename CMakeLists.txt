@@ -29,13 +29,20 @@ include(GoogleTest)
 set(PROJECT_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Adds a GoogleTest executable for one library: mvs_add_test(name SOURCES ... LIBS ...)
+# WHOLE_BINARY registers the binary as one CTest test, so that a suite fixture (a COLMAP SfM run, a scene)
+# is built once, not once per test case.
 function(mvs_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "WHOLE_BINARY" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MVS_SOURCE_ROOT="${PROJECT_SOURCE_ROOT}"
                                              MVS_BINARY_ROOT="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  if(ARG_WHOLE_BINARY)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
 endfunction()
 
 # Libraries, bottom-up: formats, then geometry users, then the network, then the executable.

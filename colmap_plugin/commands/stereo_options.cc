@@ -36,7 +36,7 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),
        "depth planes of the coarse cost volume (a multiple of 8)")
       ("PointMVSNet.num_iterations", po::value<int>(&s.num_iterations)->default_value(s.num_iterations),
-       "PointFlow iterations (0..3: maps at 1/8, 1/8, 1/4, 1/2 of the image)")
+       "PointFlow iterations: 0 or 1 give maps at 1/8 of the image, 2 at 1/4, 3 at 1/2, 4 at full size")
       ("PointMVSNet.device", po::value<std::string>(&s.device)->default_value(s.device), "auto | cpu | cuda")
       ("PointMVSNet.num_threads", po::value<int>(&s.num_threads)->default_value(s.num_threads),
        "threads (-1 = all cores)")

@@ -82,8 +82,10 @@ bool OutputsExist(const Workspace& workspace, const std::string& name) {
 DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   DepthEstimatorOptions estimator;
   estimator.network.num_depth_planes = options.num_depth_planes;
-  estimator.network.flow_scales.resize(options.num_iterations);
-  estimator.network.flow_step_fractions.resize(options.num_iterations);
+  // The test schedule of the paper (1/8, 1/4, 1/2), and a fourth iteration at full resolution.
+  const std::vector<double> scales = {0.125, 0.25, 0.5, 1.0}, steps = {1.0, 0.75, 0.15, 0.1};
+  estimator.network.flow_scales.assign(scales.begin(), scales.begin() + options.num_iterations);
+  estimator.network.flow_step_fractions.assign(steps.begin(), steps.begin() + options.num_iterations);
   estimator.max_image_size = options.max_image_size;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.use_cuda = options.device != "cpu";
@@ -163,7 +165,7 @@ void StereoOptions::Check() const {
   require(max_image_size == -1 || max_image_size >= 64, "--PointMVSNet.max_image_size must be -1 or >= 64");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
-  require(num_iterations >= 0 && num_iterations <= 3, "--PointMVSNet.num_iterations must be 0..3");
+  require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   require(device == "auto" || device == "cpu" || device == "cuda", "--PointMVSNet.device must be auto, cpu or cuda");
   require(num_threads == -1 || num_threads >= 1, "--PointMVSNet.num_threads must be -1 or >= 1");
   require(first_view >= 0, "--first_view must be >= 0");

@@ -6,10 +6,12 @@ target_compile_definitions(mvs_e2e_support PRIVATE MVS_SOURCE_ROOT="${PROJECT_SO
 mvs_add_test(foundation_e2e_test
   SOURCES foundation_e2e_test.cc
   LIBS mvs_e2e_support
-  LABELS e2e)
+  LABELS e2e
+  WHOLE_BINARY)
 
 mvs_add_test(stereo_command_test
   SOURCES stereo_command_test.cc
   LIBS mvs_e2e_support mvs_commands
-  LABELS e2e)
+  LABELS e2e
+  WHOLE_BINARY)
 add_dependencies(stereo_command_test colmap_pointmvsnet)
