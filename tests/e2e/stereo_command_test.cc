@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
+#include <limits>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -247,6 +249,62 @@ TEST_F(StereoCommand, UnwritableOutputFolderFailsCleanly) {
   EXPECT_NE(error.find("stereo/depth_maps: cannot create the output folder"), std::string::npos) << error;
   EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
   EXPECT_EQ(CountTemporaryFiles(workspace_path), 0);
+}
+
+}  // namespace
+}  // namespace mvs
+
+namespace mvs {
+namespace {
+
+TEST_F(StereoCommand, BatchContinuesPastAFailingSceneAndPrintsATable) {
+  const std::string batch_root = *root_ / "batch";
+  fs::create_directories(batch_root);
+  const std::string good = CopyWorkspace("batch/scene_a");
+  const std::string bad = CopyWorkspace("batch/scene_b");
+  fs::remove_all(bad + "/images");  // a broken scene: its images are gone
+  std::string log;
+  const int status = RunShell(kBinary + " batch --root_path " + batch_root + " --PointMVSNet.weights_path " + weights_ +
+                                  " --PointMVSNet.num_depth_planes 16 --PointMVSNet.num_iterations 2"
+                                  " --PointMVSNet.num_source_views 2",
+                              &log);
+  EXPECT_EQ(status, 2) << log;
+  // Both scenes appear in the final table; the broken one with the reason.
+  const size_t table = log.find("scene ");
+  ASSERT_NE(table, std::string::npos) << log;
+  EXPECT_NE(log.find("scene_a", table), std::string::npos) << log;
+  EXPECT_NE(log.find("scene_b", table), std::string::npos) << log;
+  EXPECT_NE(log.find("missing on disk"), std::string::npos) << log;
+  // The good scene was processed although the other failed (sorted: a before b, but b failing must not stop it).
+  const Workspace workspace(good);
+  for (const View& view : workspace.views()) {
+    EXPECT_TRUE(fs::exists(workspace.DepthMapPath(view.name, "photometric"))) << view.name;
+  }
+}
+
+TEST_F(StereoCommand, ImportRejectsADepthMapOfTheWrongSizeAndWritesNothing) {
+  const std::string workspace_path = CopyWorkspace("import");
+  const std::string input = *root_ / "import_maps";
+  fs::create_directories(input);
+  const Workspace workspace(workspace_path);
+  for (const View& view : workspace.views()) {
+    const MatFile gt = ReadGroundTruthDepth(workspace, view.name);
+    WriteMatFile(input + "/" + view.name + ".bin", gt);
+  }
+  WriteMatFile(input + "/" + workspace.view(2).name + ".bin", MatFile(10, 10, 1, 1.0f));
+  std::string log;
+  EXPECT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
+  EXPECT_NE(log.find(workspace.view(2).name + ".bin: depth map is 10x10"), std::string::npos) << log;
+  EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
+  // NaN depths are refused the same way, naming the pixel.
+  std::string bytes = ReadFileBytes(workspace_path + "/gt/depth_maps/" + workspace.view(2).name + ".bin");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&bytes[bytes.size() - sizeof(float)], &nan, sizeof(float));
+  WriteFileBytes(input + "/" + workspace.view(2).name + ".bin", bytes);
+  log.clear();
+  EXPECT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
+  EXPECT_NE(log.find("non-finite value"), std::string::npos) << log;
+  EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
 }
 
 }  // namespace
