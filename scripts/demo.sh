@@ -39,4 +39,5 @@ EXTENT=$(awk '$1 == "extent" { print $2 }' "$OUT/dense/gt/scene_info.txt")
 THRESHOLD=$(awk -v e="$EXTENT" 'BEGIN { printf "%.6g", 0.005 * e }')
 echo "scene extent $EXTENT"
 $BIN evaluate_cloud --input_path "$OUT/dense/fused.ply" --gt_mesh_path "$OUT/dense/gt/mesh.ply" --threshold "$THRESHOLD"
+echo "(recall counts the whole ground-truth mesh, including surfaces no camera sees; tests/e2e scores against the seen surface)"
 echo "Fused point cloud: $OUT/dense/fused.ply"
