@@ -385,6 +385,17 @@ CameraModel CameraModelFromId(int id) { return Info(static_cast<CameraModel>(id)
 
 int CameraModelNumParams(CameraModel model) { return Info(model).num_params; }
 
+Camera Camera::Pinhole(uint32_t camera_id, uint64_t width, uint64_t height, double fx, double fy, double cx,
+                       double cy) {
+  Camera camera;
+  camera.camera_id = camera_id;
+  camera.model = CameraModel::kPinhole;
+  camera.width = width;
+  camera.height = height;
+  camera.params = {fx, fy, cx, cy};
+  return camera;
+}
+
 bool Camera::IsPinhole() const { return model == CameraModel::kPinhole || model == CameraModel::kSimplePinhole; }
 
 Eigen::Matrix3d Camera::K() const {

@@ -41,6 +41,10 @@ struct Camera {
   uint64_t height = 0;
   std::vector<double> params;  // COLMAP order, e.g. PINHOLE: fx fy cx cy.
 
+  // A PINHOLE camera (fx fy cx cy), the model of every undistorted dense workspace.
+  static Camera Pinhole(uint32_t camera_id, uint64_t width, uint64_t height, double fx, double fy, double cx,
+                        double cy);
+
   bool IsPinhole() const;
   // Intrinsic matrix of a PINHOLE / SIMPLE_PINHOLE camera; throws for others.
   Eigen::Matrix3d K() const;

@@ -12,12 +12,7 @@ namespace {
 
 SparseModel MakeModel() {
   SparseModel model;
-  Camera pinhole;
-  pinhole.camera_id = 1;
-  pinhole.model = CameraModel::kPinhole;
-  pinhole.width = 640;
-  pinhole.height = 480;
-  pinhole.params = {500.25, 501.5, 320.125, 239.875};
+  const Camera pinhole = Camera::Pinhole(1, 640, 480, 500.25, 501.5, 320.125, 239.875);
   model.cameras[1] = pinhole;
   Camera simple;
   simple.camera_id = 7;

@@ -14,12 +14,7 @@ namespace fs = std::filesystem;
 // A minimal dense workspace: 3 PINHOLE views, 2 points, placeholder image files.
 SparseModel MakeWorkspace(const std::string& root) {
   SparseModel model;
-  Camera camera;
-  camera.camera_id = 1;
-  camera.model = CameraModel::kPinhole;
-  camera.width = 64;
-  camera.height = 48;
-  camera.params = {50, 51, 32, 24};
+  const Camera camera = Camera::Pinhole(1, 64, 48, 50, 51, 32, 24);
   model.cameras[1] = camera;
   for (uint32_t id = 1; id <= 3; ++id) {
     Image image;

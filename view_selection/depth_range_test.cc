@@ -56,12 +56,7 @@ TEST(DepthRangeOptions, RejectsBadOverrides) {
 TEST(ComputeDepthRange, UsesTheViewsPoseAndOverrides) {
   TempDir dir;
   SparseModel model;
-  Camera camera;
-  camera.camera_id = 1;
-  camera.model = CameraModel::kPinhole;
-  camera.width = 64;
-  camera.height = 48;
-  camera.params = {50, 50, 32, 24};
+  const Camera camera = Camera::Pinhole(1, 64, 48, 50, 50, 32, 24);
   model.cameras[1] = camera;
   // The camera sits at z = -10 looking down +z (t = (0, 0, 10)): depth = z + 10.
   Image seeing;

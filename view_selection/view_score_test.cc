@@ -13,12 +13,7 @@ namespace {
 class ViewScoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    Camera camera;
-    camera.camera_id = 1;
-    camera.model = CameraModel::kPinhole;
-    camera.width = 64;
-    camera.height = 48;
-    camera.params = {50, 50, 32, 24};
+    const Camera camera = Camera::Pinhole(1, 64, 48, 50, 50, 32, 24);
     model_.cameras[1] = camera;
   }
   void AddView(uint32_t id, const std::string& name, const Eigen::Vector3d& center) {

@@ -46,12 +46,8 @@ cv::Vec3b TextureColor(const Eigen::Vector3d& x) {
 
 SparseModel MakePlaneSceneModel(const PlaneSceneOptions& options) {
   SparseModel model;
-  Camera camera;
-  camera.camera_id = 1;
-  camera.model = CameraModel::kPinhole;
-  camera.width = static_cast<uint64_t>(options.width);
-  camera.height = static_cast<uint64_t>(options.height);
-  camera.params = {options.focal, options.focal, options.width / 2.0, options.height / 2.0};
+  const Camera camera = Camera::Pinhole(1, options.width, options.height, options.focal, options.focal,
+                                        options.width / 2.0, options.height / 2.0);
   model.cameras[1] = camera;
 
   // The plane point straight ahead of the origin.
