@@ -10,6 +10,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -205,9 +206,22 @@ StereoReport RunStereo(const StereoOptions& options) {
   const std::vector<PatchMatchEntry> all_entries = workspace.ReadPatchMatchEntries();
   const std::vector<PatchMatchEntry> entries = SelectEntries(all_entries, options, workspace);
 
-  std::unique_ptr<DepthEstimator> estimator;  // loaded on the first view that needs it
-  const std::string weights_path = options.weights_path.empty() ? DefaultWeightsPath() : options.weights_path;
-  const DepthEstimatorOptions estimator_options = EstimatorOptions(options);
+  // The network is loaded once, before the first view, unless every view is done already; a bad weights
+  // file is a problem of the whole run, not of one view.
+  std::unique_ptr<DepthEstimator> estimator;
+  const bool needs_network = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
+    return options.overwrite || !OutputsExist(workspace, entry.reference);
+  });
+  if (needs_network) {
+    const std::string weights_path = options.weights_path.empty() ? DefaultWeightsPath() : options.weights_path;
+    if (!fs::exists(weights_path)) {
+      throw std::runtime_error(weights_path + ": weights file not found (train with `colmap_pointmvsnet train` "
+                               "or pass --PointMVSNet.weights_path)");
+    }
+    estimator = DepthEstimator::Create(EstimatorOptions(options), weights_path);
+    std::cout << "Network: " << weights_path << " (" << estimator->NumParameters() << " parameters) on "
+              << estimator->DeviceName() << std::endl;
+  }
 
   StereoReport report;
   for (size_t i = 0; i < entries.size(); ++i) {
@@ -238,15 +252,6 @@ StereoReport RunStereo(const StereoOptions& options) {
       if (range.num_points > 0) std::cout << " from " << range.num_points << " sparse points";
       std::cout << std::endl;
 
-      if (!estimator) {
-        if (!fs::exists(weights_path)) {
-          throw std::runtime_error(weights_path + ": weights file not found (train with `colmap_pointmvsnet "
-                                   "train` or pass --PointMVSNet.weights_path)");
-        }
-        estimator = DepthEstimator::Create(estimator_options, weights_path);
-        std::cout << "  Network: " << weights_path << " (" << estimator->NumParameters() << " parameters) on "
-                  << estimator->DeviceName() << std::endl;
-      }
       const InputView reference = LoadInputView(view);
       std::vector<InputView> sources;
       for (const auto& source : selection.sources) sources.push_back(LoadInputView(workspace.view(source.view_index)));
@@ -268,11 +273,6 @@ StereoReport RunStereo(const StereoOptions& options) {
       view_report.status = StereoViewReport::Status::kFailed;
       view_report.message = error.what();
       std::cout << "  FAILED: " << error.what() << std::endl;
-      // A bad weights file fails every view the same way: stop instead of repeating it N times.
-      if (!estimator && std::string(error.what()).find(weights_path) == 0) {
-        report.views.push_back(view_report);
-        throw std::runtime_error(error.what());
-      }
     }
     view_report.seconds = SecondsSince(view_start);
     std::cout << "  Elapsed time: " << std::fixed << std::setprecision(3) << SecondsSince(start) / 60.0
