@@ -114,4 +114,13 @@ NetworkConfig TrainingNetworkConfig() {
   return config;
 }
 
+void NetworkConfig::UseTestSchedule(int num_iterations) {
+  static const std::vector<double> kScales = {0.125, 0.25, 0.5, 1.0}, kSteps = {1.0, 0.75, 0.15, 0.1};
+  if (num_iterations < 0 || num_iterations > static_cast<int>(kScales.size())) {
+    throw std::invalid_argument("PointFlow iterations must be 0..4, got " + std::to_string(num_iterations));
+  }
+  flow_scales.assign(kScales.begin(), kScales.begin() + num_iterations);
+  flow_step_fractions.assign(kSteps.begin(), kSteps.begin() + num_iterations);
+}
+
 }  // namespace mvs

@@ -35,6 +35,9 @@ struct NetworkConfig {
   int knn_window = 5;       // the kNN searches a window of knn_window^3 (hypothesis, row, column)
 
   int num_flow_iterations() const { return static_cast<int>(flow_scales.size()); }
+  // The paper's test schedule cut to the first `num_iterations` (0..4) iterations: scales 1/8, 1/4, 1/2 with
+  // steps 1.0, 0.75, 0.15 of the coarse interval, and a fourth at full resolution with step 0.1.
+  void UseTestSchedule(int num_iterations);
   // Throws std::invalid_argument naming the bad field.
   void Check() const;
 

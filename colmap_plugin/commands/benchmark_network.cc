@@ -124,9 +124,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
 
   DepthEstimatorOptions estimator_options;
   estimator_options.network.num_depth_planes = options.num_depth_planes;
-  const std::vector<double> scales = {0.125, 0.25, 0.5, 1.0}, steps = {1.0, 0.75, 0.15, 0.1};
-  estimator_options.network.flow_scales.assign(scales.begin(), scales.begin() + options.num_iterations);
-  estimator_options.network.flow_step_fractions.assign(steps.begin(), steps.begin() + options.num_iterations);
+  estimator_options.network.UseTestSchedule(options.num_iterations);
   estimator_options.chunk_points = options.chunk_points;
   estimator_options.num_threads = options.num_threads;
   std::map<std::string, int64_t> stage_peak_bytes;

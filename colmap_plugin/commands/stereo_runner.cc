@@ -83,10 +83,7 @@ bool OutputsExist(const Workspace& workspace, const std::string& name) {
 DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   DepthEstimatorOptions estimator;
   estimator.network.num_depth_planes = options.num_depth_planes;
-  // The test schedule of the paper (1/8, 1/4, 1/2), and a fourth iteration at full resolution.
-  const std::vector<double> scales = {0.125, 0.25, 0.5, 1.0}, steps = {1.0, 0.75, 0.15, 0.1};
-  estimator.network.flow_scales.assign(scales.begin(), scales.begin() + options.num_iterations);
-  estimator.network.flow_step_fractions.assign(steps.begin(), steps.begin() + options.num_iterations);
+  estimator.network.UseTestSchedule(options.num_iterations);
   estimator.max_image_size = options.max_image_size;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.use_cuda = options.device != "cpu";
