@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -34,6 +35,23 @@ bool ParseCommandOptions(const std::string& command, const std::string& summary,
   }
   po::notify(vm);
   return true;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    size_t used = 0;
+    try {
+      values.push_back(std::stod(item, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw std::invalid_argument(command + ": bad number '" + item + "' in " + option);
+  }
+  return values;
 }
 
 }  // namespace mvs

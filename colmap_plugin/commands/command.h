@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace mvs {
 
@@ -33,5 +34,8 @@ struct CommandRegistrar {
 // Accepts --project_path <file.ini> like COLMAP: options may also come from an ini file.
 bool ParseCommandOptions(const std::string& command, const std::string& summary,
                          boost::program_options::options_description& options, int argc, char** argv);
+
+// "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
 
 }  // namespace mvs

@@ -5,9 +5,9 @@
 // to the depth range, the fractions of pixels within 0.5 / 1 / 2 % of the true depth, and time per view.
 // Data: synthetic test scenes (seeds and photos training never sees) and, optionally, the TUM RGB-D pairs.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/plane_sweep_estimate.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
-#include "evaluation/plane_sweep_stereo.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
@@ -50,6 +50,7 @@ struct EvaluateOptions {
   std::string flow_step_fractions = "1,0.75,0.15";
   std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
   int tum_pairs = 20;
+  std::string split = "test";  // "validation": tune settings there, report on test
   int tum_max_image_size = 320;
   int window_radius = 3;
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
@@ -60,23 +61,11 @@ struct EvaluateOptions {
     if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
       throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
     if (num_views < 2) throw std::invalid_argument("evaluate_network: --Evaluate.num_views must be >= 2");
+    if (split != "test" && split != "validation")
+      throw std::invalid_argument("evaluate_network: --Evaluate.split must be test or validation");
     if (!std::filesystem::exists(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
   }
 };
-
-std::vector<double> ParseList(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      values.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw std::invalid_argument("evaluate_network: bad number '" + item + "' in " + option);
-    }
-  }
-  return values;
-}
 
 struct EvalView {
   std::string name;
@@ -93,21 +82,6 @@ struct Method {
   int views = 0;
   int width = 0, height = 0;
 };
-
-PlaneSweepView ToPlaneSweep(const InputView& view, const cv::Size& size) {
-  PlaneSweepView out;
-  const double sx = static_cast<double>(size.width) / view.image.cols, sy = static_cast<double>(size.height) / view.image.rows;
-  if (size == view.image.size()) out.image = view.image;
-  else cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
-  // Map pixel c of a w-wide map is image coordinate c * W / w (depth_estimator.h): scale K exactly.
-  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
-  S(0, 0) = sx;
-  S(1, 1) = sy;
-  out.K = S * view.K;
-  out.R = view.R;
-  out.t = view.t;
-  return out;
-}
 
 // Nearest-neighbour resampling of a map to (width, height), as the network upsamples between iterations.
 std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, int width, int height) {
@@ -163,23 +137,12 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
       methods[k].width = estimate.width, methods[k].height = estimate.height;
     }
     // Baseline at the network's input size, then sampled at the final grid (pixel c -> input pixel c * W / w).
-    const int max_side = std::max(view.reference.image.cols, view.reference.image.rows);
-    const double scale = max_image_size > 0 && max_side > max_image_size ? static_cast<double>(max_image_size) / max_side : 1.0;
-    const cv::Size input((static_cast<int>(view.reference.image.cols * scale) / 8) * 8,
-                         (static_cast<int>(view.reference.image.rows * scale) / 8) * 8);
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<PlaneSweepView> sources;
-    for (const InputView& source : view.sources) sources.push_back(ToPlaneSweep(source, input));
-    const PlaneSweepResult result =
-        PlaneSweepStereo(ToPlaneSweep(view.reference, input), sources, view.depth_min, view.depth_max, sweep);
-    const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const DepthEstimate sweep_estimate =
+        EstimateByPlaneSweep(view.reference, view.sources, view.depth_min, view.depth_max, sweep, max_image_size);
+    const double sweep_seconds = sweep_estimate.seconds;
     baseline.seconds += sweep_seconds;
-    std::vector<float> sampled(static_cast<size_t>(width) * height);
-    for (int r = 0; r < height; ++r)
-      for (int c = 0; c < width; ++c)
-        sampled[static_cast<size_t>(r) * width + c] =
-            result.depth.at<float>(std::min(input.height - 1, r * input.height / height),
-                                   std::min(input.width - 1, c * input.width / width));
+    const std::vector<float> sampled =
+        ResampleNearest(sweep_estimate.depth, sweep_estimate.width, sweep_estimate.height, width, height);
     baseline.meter.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
     ++baseline.views;
     baseline.width = width, baseline.height = height;
@@ -200,7 +163,10 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     ++filtered_network.views;
     filtered_network.width = width, filtered_network.height = height;
     MatFile baseline_depth = DepthVectorToMatFile(width, height, sampled);
-    ApplyPhotometricFilter(DepthMatToMatFile(result.confidence), filter, &baseline_depth, view.name + " sweep confidence");
+    const std::vector<float> sampled_confidence = ResampleNearest(
+        sweep_estimate.coarse_confidence, sweep_estimate.width, sweep_estimate.height, width, height);
+    ApplyPhotometricFilter(DepthVectorToMatFile(width, height, sampled_confidence), filter, &baseline_depth,
+                           view.name + " sweep confidence");
     filtered_baseline.meter.Add(width, height, baseline_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
     filtered_baseline.seconds += sweep_seconds;
     ++filtered_baseline.views;
@@ -288,6 +254,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.num_samples", po::value<int>(&o.num_samples)->default_value(o.num_samples),
        "synthetic test views (held-out scenes and photos)")
       ("Evaluate.seed", po::value<uint64_t>(&o.seed)->default_value(o.seed), "base seed of the test scenes")
+      ("Evaluate.split", po::value<std::string>(&o.split)->default_value(o.split),
+       "synthetic split scored: test, or validation (to tune inference settings without touching the test set)")
       ("Evaluate.image_width", po::value<int>(&o.image_width)->default_value(o.image_width), "synthetic image width")
       ("Evaluate.image_height", po::value<int>(&o.image_height)->default_value(o.image_height), "synthetic image height")
       ("Evaluate.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per synthetic sample")
@@ -312,8 +280,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
 
   NetworkConfig schedule;
   schedule.num_depth_planes = o.num_depth_planes;
-  schedule.flow_scales = ParseList(o.flow_scales, "--Evaluate.flow_scales");
-  schedule.flow_step_fractions = ParseList(o.flow_step_fractions, "--Evaluate.flow_step_fractions");
+  schedule.flow_scales = ParseNumberList(o.flow_scales, "evaluate_network", "--Evaluate.flow_scales");
+  schedule.flow_step_fractions = ParseNumberList(o.flow_step_fractions, "evaluate_network", "--Evaluate.flow_step_fractions");
   schedule.Check();
 
   std::ostringstream report;
@@ -324,7 +292,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
     data.height = o.image_height;
     data.num_views = o.num_views;
     data.samples_per_scene = 2;
-    TrainingSampleGenerator test(data, DataSplit::kTest, o.seed);
+    const bool on_test = o.split == "test";
+    TrainingSampleGenerator test(data, on_test ? DataSplit::kTest : DataSplit::kValidation, o.seed);
     std::vector<EvalView> views;
     for (int i = 0; i < o.num_samples; ++i) {
       SampleInfo info;
@@ -338,14 +307,15 @@ int RunEvaluateNetwork(int argc, char** argv) {
       view.ground_truth = sample.depth;
       views.push_back(std::move(view));
     }
-    std::printf("Rendered %zu synthetic test views\n", views.size());
+    std::printf("Rendered %zu synthetic %s views\n", views.size(), o.split.c_str());
     const std::vector<Method> methods = Evaluate(views, o, schedule, -1);
     std::ostringstream note;
-    note << views.size() << " held-out synthetic views (test split: scene seeds and photos training never sees; kinds "
+    note << views.size() << " held-out synthetic views (" << o.split
+         << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles x0.75 / x1.25. "
          << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
-    report << Table("Synthetic test scenes", methods, note.str()) << "\n";
+    report << Table(on_test ? "Synthetic test scenes" : "Synthetic validation scenes", methods, note.str()) << "\n";
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {
     const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs);

@@ -19,6 +19,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
   options->add_options()
       ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
        "COLMAP (the only format)")
+      ("PatchMatchStereo.method", po::value<std::string>(&s.method)->default_value(s.method),
+       "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources and planes; no weights)")
       ("PatchMatchStereo.max_image_size", po::value<int>(&s.max_image_size)->default_value(s.max_image_size),
        "longest image side fed to the network (-1 = full size)")
       ("PatchMatchStereo.depth_min", po::value<double>(&s.depth_range.depth_min)->default_value(s.depth_range.depth_min),
@@ -29,6 +31,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "drop low-confidence pixels from the photometric maps (thresholds: PhotometricFilter.min_confidence)")
       ("PatchMatchStereo.geom_consistency", po::value<bool>(&s.geom_consistency)->default_value(s.geom_consistency),
        "write *.geometric.bin maps with the geometric consistency filter")
+      ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
+       "NCC window radius of the plane_sweep method ((2 r + 1)^2 pixels)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
        "network weights (empty = the shipped weights/point_mvsnet.weights)")
       ("PointMVSNet.num_source_views", po::value<int>(&s.num_source_views)->default_value(s.num_source_views),

@@ -1,5 +1,7 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
+#include "colmap_plugin/commands/plane_sweep_estimate.h"
+
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
 #include "fusion_bridge/colmap_fusion.h"
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -159,6 +162,9 @@ void StereoOptions::Check() const {
     if (!ok) throw std::invalid_argument(what);
   };
   require(!workspace_path.empty(), "--workspace_path is required");
+  require(method == "point_mvsnet" || method == "plane_sweep",
+          "--PatchMatchStereo.method must be point_mvsnet or plane_sweep, got '" + method + "'");
+  require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   require(max_image_size == -1 || max_image_size >= 64, "--PointMVSNet.max_image_size must be -1 or >= 64");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
@@ -205,11 +211,24 @@ StereoReport RunStereo(const StereoOptions& options) {
 
   // The network is loaded once, before the first view, unless every view is done already; a bad weights
   // file is a problem of the whole run, not of one view.
+  std::function<DepthEstimate(const InputView&, const std::vector<InputView>&, double, double)> estimate_depth;
   std::unique_ptr<DepthEstimator> estimator;
-  const bool needs_network = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
+  const bool needs_estimator = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return options.overwrite || !OutputsExist(workspace, entry.reference);
   });
-  if (needs_network) {
+  if (needs_estimator && options.method == "plane_sweep") {
+    PlaneSweepOptions sweep;
+    sweep.num_planes = options.num_depth_planes;
+    sweep.window_radius = options.plane_sweep_window_radius;
+    sweep.Check();
+    std::cout << "Method: plane-sweep NCC stereo (" << sweep.num_planes << " planes, " << 2 * sweep.window_radius + 1
+              << "x" << 2 * sweep.window_radius + 1 << " windows)" << std::endl;
+    estimate_depth = [sweep, max_image_size = options.max_image_size](const InputView& reference,
+                                                                      const std::vector<InputView>& sources,
+                                                                      double depth_min, double depth_max) {
+      return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep, max_image_size);
+    };
+  } else if (needs_estimator) {
     const std::string weights_path = options.weights_path.empty() ? DefaultWeightsPath() : options.weights_path;
     if (!fs::exists(weights_path)) {
       throw std::runtime_error(weights_path + ": weights file not found (train with `colmap_pointmvsnet train` "
@@ -218,6 +237,8 @@ StereoReport RunStereo(const StereoOptions& options) {
     estimator = DepthEstimator::Create(EstimatorOptions(options), weights_path);
     std::cout << "Network: " << weights_path << " (" << estimator->NumParameters() << " parameters) on "
               << estimator->DeviceName() << std::endl;
+    estimate_depth = [&estimator](const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                  double depth_max) { return estimator->Estimate(reference, sources, depth_min, depth_max); };
   }
 
   StereoReport report;
@@ -252,7 +273,7 @@ StereoReport RunStereo(const StereoOptions& options) {
       const InputView reference = LoadInputView(view);
       std::vector<InputView> sources;
       for (const auto& source : selection.sources) sources.push_back(LoadInputView(workspace.view(source.view_index)));
-      const DepthEstimate estimate = estimator->Estimate(reference, sources, range.min, range.max);
+      const DepthEstimate estimate = estimate_depth(reference, sources, range.min, range.max);
       for (const auto& stage : estimate.stages) {
         std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
                   << std::setprecision(3) << stage.seconds << " s" << std::defaultfloat;

@@ -12,6 +12,7 @@
 #include "pointmvsnet/training/training_log.h"
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -42,7 +43,11 @@ struct TrainCommandOptions {
   int image_width = 192;  // defaults: the settings of the shipped run (docs/training.md)
   int image_height = 128;
   int num_views = 3;
+  int min_num_views = 0;  // > 0: views per sample drawn in [min_num_views, num_views]
   int num_depth_planes = 48;
+  // PointFlow iterations trained end to end; default: the paper's training schedule (TrainingNetworkConfig).
+  std::string flow_scales = "0.125,0.25";
+  std::string flow_step_fractions = "0.75,0.375";
   int batch_size = 1;
   int steps_per_epoch = 200;
   int epochs = 40;
@@ -72,6 +77,8 @@ struct TrainCommandOptions {
     if (image_width < 64 || image_height < 64 || image_width % 8 || image_height % 8)
       fail("--Train.image_width and --Train.image_height must be multiples of 8, >= 64");
     if (num_views < 2) fail("--Train.num_views must be >= 2");
+    if (min_num_views != 0 && (min_num_views < 2 || min_num_views > num_views))
+      fail("--Train.min_num_views must be 0 or in [2, --Train.num_views]");
     if (batch_size < 1) fail("--Train.batch_size must be >= 1");
     if (steps_per_epoch < 1 || epochs < 1) fail("--Train.steps_per_epoch and --Train.epochs must be >= 1");
     if (progress_every < 1 || checkpoint_every_steps < 1) fail("--Train.progress_every and checkpoint_every_steps must be >= 1");
@@ -80,6 +87,10 @@ struct TrainCommandOptions {
     if (normalization != "batch_norm" && normalization != "group_norm")
       fail("--Train.normalization must be batch_norm or group_norm");
     if (num_threads < 0) fail("--Train.num_threads must be >= 0");
+    const size_t flows = ParseNumberList(flow_scales, "train", "--Train.flow_scales").size();
+    if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
+    if (ParseNumberList(flow_step_fractions, "train", "--Train.flow_step_fractions").size() != flows)
+      fail("--Train.flow_step_fractions needs one step per entry of --Train.flow_scales");
   }
 };
 
@@ -87,27 +98,55 @@ struct Paths {
   std::string checkpoint, weights, log, curve, info;
 };
 
-// Mean of the losses (and time) since the last report.
+// Mean of the losses (and time) since the last report, per stage (coarse, flow_1, flow_2, flow_3).
 struct RunningLosses {
-  int count = 0, flow_count = 0;
-  double total = 0, coarse = 0, flow1 = 0, flow2 = 0, seconds = 0, data_seconds = 0;
+  static constexpr int kStages = 4;
+  int count = 0;
+  double total = 0, seconds = 0, data_seconds = 0;
+  double stage_sum[kStages] = {0, 0, 0, 0};
+  int stage_count[kStages] = {0, 0, 0, 0};
   void Add(const TrainingLosses& losses, double step_seconds, double sample_seconds) {
     ++count;
     total += losses.total;
-    coarse += losses.stages.at(0);
-    if (losses.stages.size() >= 3) {
-      ++flow_count;
-      flow1 += losses.stages[1];
-      flow2 += losses.stages[2];
+    for (size_t s = 0; s < losses.stages.size() && s < kStages; ++s) {
+      stage_sum[s] += losses.stages[s];
+      ++stage_count[s];
     }
     seconds += step_seconds;
     data_seconds += sample_seconds;
   }
+  double Stage(int s) const { return stage_count[s] ? stage_sum[s] / stage_count[s] : kNaN; }
+  void Fill(TrainingLogRow* row) const {
+    row->loss = total / count;
+    row->loss_coarse = Stage(0);
+    row->loss_flow1 = Stage(1);
+    row->loss_flow2 = Stage(2);
+    row->loss_flow3 = Stage(3);
+  }
 };
+
+// " (coarse 1.2345, flow 2.3456 / 3.4567)": the stages that ran.
+std::string StageText(const TrainingLogRow& row) {
+  char text[128];
+  std::snprintf(text, sizeof(text), "coarse %.4f", row.loss_coarse);
+  std::string out = text;
+  const double flows[] = {row.loss_flow1, row.loss_flow2, row.loss_flow3};
+  bool first = true;
+  for (double flow : flows) {
+    if (std::isnan(flow)) continue;
+    std::snprintf(text, sizeof(text), "%s%.4f", first ? ", flow " : " / ", flow);
+    out += text;
+    first = false;
+  }
+  return out;
+}
 
 NetworkConfig Network(const TrainCommandOptions& options) {
   NetworkConfig network = TrainingNetworkConfig();
   network.num_depth_planes = options.num_depth_planes;
+  network.flow_scales = ParseNumberList(options.flow_scales, "train", "--Train.flow_scales");
+  network.flow_step_fractions = ParseNumberList(options.flow_step_fractions, "train", "--Train.flow_step_fractions");
+  network.Check();
   network.normalization = options.normalization == "group_norm" ? Normalization::kGroupNorm : Normalization::kBatchNorm;
   return network;
 }
@@ -161,7 +200,9 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   std::ostringstream out;
   out << "data=synthetic scenes rendered in memory (pointmvsnet/training/training_data.h): kinds";
   for (const std::string& kind : data.kinds) out << " " << kind;
-  out << "; " << data.width << "x" << data.height << ", " << data.num_views << " views, sources by the geometric "
+  out << "; " << data.width << "x" << data.height << ", ";
+  if (data.min_num_views > 0 && data.min_num_views < data.num_views) out << data.min_num_views << "-";
+  out << data.num_views << " views, sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
   return out.str();
 }
@@ -176,8 +217,14 @@ int RunTrain(int argc, char** argv) {
       ("Train.image_width", po::value<int>(&o.image_width)->default_value(o.image_width), "training image width")
       ("Train.image_height", po::value<int>(&o.image_height)->default_value(o.image_height), "training image height")
       ("Train.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per sample (reference + sources)")
+      ("Train.min_num_views", po::value<int>(&o.min_num_views)->default_value(o.min_num_views),
+       "> 0: views per sample drawn in [min_num_views, num_views] (0 = always num_views)")
       ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "coarse depth planes D (multiple of 8)")
+      ("Train.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
+       "scales of the PointFlow iterations trained end to end (1 to 3)")
+      ("Train.flow_step_fractions", po::value<std::string>(&o.flow_step_fractions)->default_value(o.flow_step_fractions),
+       "their depth steps, as fractions of the coarse interval")
       ("Train.batch_size", po::value<int>(&o.batch_size)->default_value(o.batch_size), "samples per step")
       ("Train.steps_per_epoch", po::value<int>(&o.steps_per_epoch)->default_value(o.steps_per_epoch), "steps per epoch")
       ("Train.epochs", po::value<int>(&o.epochs)->default_value(o.epochs), "epochs in all (a resumed run continues to this)")
@@ -259,6 +306,7 @@ int RunTrain(int argc, char** argv) {
   data.width = o.image_width;
   data.height = o.image_height;
   data.num_views = o.num_views;
+  data.min_num_views = o.min_num_views;
   data.samples_per_scene = o.samples_per_scene;
   data.texture_dirs = o.texture_dirs;
   data.kinds = SceneKinds();
@@ -269,6 +317,9 @@ int RunTrain(int argc, char** argv) {
   if (o.validation_samples > 0) {
     TrainingDataOptions validation_options = data;
     validation_options.samples_per_scene = 2;
+    // A fixed view count (the smallest trained), so that validation rows stay comparable along the run.
+    if (data.min_num_views > 0) validation_options.num_views = data.min_num_views;
+    validation_options.min_num_views = 0;
     TrainingSampleGenerator validation_data(validation_options, DataSplit::kValidation, o.validation_seed, library);
     for (int i = 0; i < o.validation_samples; ++i) validation.push_back(validation_data.Sample(i));
     std::printf("Rendered %d validation samples (held-out scenes and photos)\n", o.validation_samples);
@@ -292,7 +343,8 @@ int RunTrain(int argc, char** argv) {
          << "step=" << trainer.step() << "\nepoch=" << trainer.epoch() << "\nhours=" << hours_now() << "\n"
          << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
          << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
-         << "\nnormalization=" << o.normalization << "\ncoarse_only_epochs=" << o.coarse_only_epochs << "\n"
+         << "\nnormalization=" << o.normalization << "\ncoarse_only_epochs=" << o.coarse_only_epochs
+         << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions << "\n"
          << DataDescription(o, train_data.options());
     WriteFileAtomically(paths.info, info.str());
     if (std::filesystem::exists(paths.log)) PlotTrainingCurve(ReadTrainingLog(paths.log), paths.curve);
@@ -313,19 +365,16 @@ int RunTrain(int argc, char** argv) {
     row.learning_rate = trainer.learning_rate();
     RunningLosses sum;
     for (const TrainingSample& sample : validation) sum.Add(trainer.Evaluate({sample}), 0, 0);
-    row.loss = sum.total / sum.count;
-    row.loss_coarse = sum.coarse / sum.count;
-    row.loss_flow1 = sum.flow_count ? sum.flow1 / sum.flow_count : kNaN;
-    row.loss_flow2 = sum.flow_count ? sum.flow2 / sum.flow_count : kNaN;
+    sum.Fill(&row);
     trainer.SaveWeights(paths.weights);
     const bool coarse_only = trainer.epoch() < o.coarse_only_epochs;
     FillAccuracy(MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, validation), &row);
     row.hours = hours_now();
     AppendTrainingLog(paths.log, row);
-    std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (coarse %.4f, flow %.4f / %.4f), "
+    std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (%s), "
                 "range error %.4f, within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f [%s] in %.1fs\n",
-                trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, row.loss_coarse,
-                row.loss_flow1, row.loss_flow2, row.range_error, row.within_0_5, row.within_1, row.within_2,
+                trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, StageText(row).c_str(),
+                row.range_error, row.within_0_5, row.within_1, row.within_2,
                 coarse_only ? "coarse" : "final stage",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     std::fflush(stdout);
@@ -360,10 +409,7 @@ int RunTrain(int argc, char** argv) {
       row.epoch = trainer.epoch();
       row.learning_rate = trainer.learning_rate();
       row.seconds_per_step = (running.seconds + running.data_seconds) / running.count;
-      row.loss = running.total / running.count;
-      row.loss_coarse = running.coarse / running.count;
-      row.loss_flow1 = running.flow_count ? running.flow1 / running.flow_count : kNaN;
-      row.loss_flow2 = running.flow_count ? running.flow2 / running.flow_count : kNaN;
+      running.Fill(&row);
       // Accuracy of the current weights on this step's first sample (a noisy but honest figure).
       trainer.SaveWeights(paths.weights + ".progress");
       FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network, epoch < o.coarse_only_epochs,
@@ -372,10 +418,10 @@ int RunTrain(int argc, char** argv) {
       std::filesystem::remove(paths.weights + ".progress");
       row.hours = hours_now();
       AppendTrainingLog(paths.log, row);
-      std::printf("Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (coarse %.4f, flow %.4f / %.4f), "
+      std::printf("Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (%s), "
                   "within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f, %.2fs a step + %.2fs data\n",
                   static_cast<long long>(step), static_cast<long long>(last_step), trainer.epoch(), row.learning_rate,
-                  row.loss, row.loss_coarse, row.loss_flow1, row.loss_flow2, row.within_0_5, row.within_1,
+                  row.loss, StageText(row).c_str(), row.within_0_5, row.within_1,
                   row.within_2, running.seconds / running.count, running.data_seconds / running.count);
       std::fflush(stdout);
       running = RunningLosses();

@@ -16,7 +16,7 @@
 namespace mvs {
 namespace {
 
-int RunTrain(const std::string& output, int max_steps) {
+int RunTrain(const std::string& output, int max_steps, const std::vector<std::string>& extra = {}) {
   std::vector<std::string> args = {"train", "--output_path", output, "--Train.image_width", "128",
                                    "--Train.image_height", "64", "--Train.num_depth_planes", "16",
                                    "--Train.steps_per_epoch", "2", "--Train.epochs", "3",
@@ -24,6 +24,7 @@ int RunTrain(const std::string& output, int max_steps) {
                                    "--Train.checkpoint_every_steps", "1", "--Train.validation_samples", "1",
                                    "--Train.samples_per_scene", "8", "--Train.num_threads", "1",
                                    "--Train.max_steps", std::to_string(max_steps)};
+  args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   return CommandRegistry().at("train").run(static_cast<int>(argv.size()), argv.data());
@@ -71,6 +72,37 @@ TEST(TrainCommand, ResumedRunMatchesAnUninterruptedOne) {
   EXPECT_NE(text.find("step=5\n"), std::string::npos) << text;
   EXPECT_TRUE(std::filesystem::exists(resumed + "/checkpoint.pmvs"));
   EXPECT_TRUE(std::filesystem::exists(resumed + "/training_curve.png"));
+}
+
+TEST(TrainCommand, TrainsAThirdFlowIterationWithAVaryingViewCount) {
+  TempDir dir;
+  const std::string output = dir / "three_flows";
+  ASSERT_EQ(RunTrain(output, 4,
+                     {"--Train.flow_scales", "0.125,0.25,0.5", "--Train.flow_step_fractions", "1,0.75,0.15",
+                      "--Train.num_views", "4", "--Train.min_num_views", "2"}),
+            0);
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(output + "/training_log.csv");
+  const TrainingLogRow* coarse_only = TrainRowAt(rows, 2);
+  const TrainingLogRow* end_to_end = TrainRowAt(rows, 4);
+  ASSERT_NE(coarse_only, nullptr);
+  ASSERT_NE(end_to_end, nullptr);
+  EXPECT_TRUE(std::isnan(coarse_only->loss_flow3));
+  EXPECT_TRUE(std::isfinite(end_to_end->loss_flow3));
+  EXPECT_GT(end_to_end->loss_flow3, 0.0);
+  std::ifstream info(output + "/point_mvsnet.weights.txt");
+  const std::string text((std::istreambuf_iterator<char>(info)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("trained_flow_scales=0.125,0.25,0.5\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("2-4 views"), std::string::npos) << text;
+
+  // A schedule whose lists do not pair up, or that is not numbers, is an option error.
+  EXPECT_THROW(RunTrain(dir / "bad", 1, {"--Train.flow_scales", "0.125,0.25", "--Train.flow_step_fractions", "1"}),
+               std::invalid_argument);
+  try {
+    RunTrain(dir / "bad", 1, {"--Train.flow_scales", "0.125,quarter", "--Train.flow_step_fractions", "1,0.5"});
+    ADD_FAILURE() << "no error for a non-number";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("'quarter' in --Train.flow_scales"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

@@ -53,6 +53,8 @@ void TrainingDataOptions::Check() const {
   auto fail = [](const std::string& message) { throw std::invalid_argument("TrainingDataOptions: " + message); };
   if (width < 16 || height < 16) fail("width and height must be >= 16");
   if (num_views < 2) fail("num_views must be >= 2 (a reference and a source)");
+  if (min_num_views != 0 && (min_num_views < 2 || min_num_views > num_views))
+    fail("min_num_views must be 0 (= num_views) or in [2, num_views]");
   if (samples_per_scene < 1) fail("samples_per_scene must be >= 1");
   if (ring_views < num_views || path_views < num_views) fail("ring_views and path_views must be >= num_views");
   if (num_lightings < 1) fail("num_lightings must be >= 1");
@@ -190,8 +192,12 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
                              ": no scene with a view with enough ground truth and overlapping sources");
   const CachedScene& cached = *found;
   const Scene& scene = cached.scene;
-  const int num_sources = options_.num_views - 1;
   Random& random = chosen;
+  // Drawn only when the count varies, so that fixed-count sequences stay what they were.
+  const int num_views = options_.min_num_views > 0 && options_.min_num_views < options_.num_views
+                            ? random.UniformInt(options_.min_num_views, options_.num_views)
+                            : options_.num_views;
+  const int num_sources = num_views - 1;
 
   // Object rings are seen under several lightings, like DTU's seven; each sample picks one for all its views.
   Scene lit = scene;

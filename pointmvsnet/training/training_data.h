@@ -33,6 +33,9 @@ struct TrainingDataOptions {
   int width = 160;                 // sample image size (multiples of 8 keep the network's grid exact)
   int height = 128;
   int num_views = 3;               // reference + sources
+  // When > 0: each sample has between min_num_views and num_views views (drawn per sample), so that the network
+  // learns the variance cost of as many sources as the stereo command gives it (4 by default).
+  int min_num_views = 0;
   int samples_per_scene = 6;       // references drawn from one scene before the next scene is generated
   std::vector<std::string> kinds;  // scene kinds in rotation; empty = SceneKinds()
   int ring_views = 49;             // object_ring cameras (DTU's 49 positions)

@@ -72,6 +72,27 @@ TEST(TrainingData, SamplesAreDeterministicWithGroundTruthAndRankedSources) {
   }
 }
 
+TEST(TrainingData, ViewCountVariesPerSampleWithinItsBoundsAndRepeats) {
+  TrainingDataOptions options = SmallOptions();
+  options.num_views = 4;
+  options.min_num_views = 2;
+  TrainingSampleGenerator a(options, DataSplit::kTrain, 5, Library());
+  TrainingSampleGenerator b(options, DataSplit::kTrain, 5, Library());
+  std::set<size_t> counts;
+  for (int64_t index = 0; index < 8; ++index) {
+    SampleInfo info;
+    const TrainingSample s = a.Sample(index, &info);
+    ASSERT_GE(s.sources.size(), 1u);
+    ASSERT_LE(s.sources.size(), 3u);
+    EXPECT_EQ(info.sources.size(), s.sources.size());
+    EXPECT_EQ(b.Sample(index).sources.size(), s.sources.size());
+    counts.insert(s.sources.size());
+  }
+  EXPECT_GE(counts.size(), 2u);  // it does vary
+  options.min_num_views = 5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
   TrainingSampleGenerator train(SmallOptions(), DataSplit::kTrain, 1, Library());
   TrainingSampleGenerator test(SmallOptions(), DataSplit::kTest, 1, Library());

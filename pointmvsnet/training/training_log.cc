@@ -13,11 +13,16 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace mvs {
 namespace {
 
 constexpr const char* kHeader =
+    "phase,step,epoch,hours,learning_rate,seconds_per_step,loss,loss_coarse,loss_flow1,loss_flow2,loss_flow3,"
+    "range_error,within_0.5pct,within_1pct,within_2pct";
+// Logs written before the third flow iteration was trained: no loss_flow3 column (read as NaN).
+constexpr const char* kHeaderTwoFlows =
     "phase,step,epoch,hours,learning_rate,seconds_per_step,loss,loss_coarse,loss_flow1,loss_flow2,range_error,"
     "within_0.5pct,within_1pct,within_2pct";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -105,13 +110,20 @@ void AppendTrainingLog(const std::string& path, const TrainingLogRow& row) {
   if (row.phase.empty() || row.phase.find(',') != std::string::npos)
     throw std::invalid_argument(path + ": a training log row needs a phase without commas");
   const bool fresh = !std::filesystem::exists(path) || std::filesystem::file_size(path) == 0;
+  if (!fresh) {
+    std::ifstream in(path);
+    std::string header;
+    if (!std::getline(in, header) || header != kHeader)
+      throw std::runtime_error(path + ": the training log has another header; rewrite it (resuming does) before "
+                               "appending");
+  }
   std::ofstream out(path, std::ios::app);
   if (!out) throw std::runtime_error(path + ": cannot open the training log for appending");
   if (fresh) out << kHeader << "\n";
   out << row.phase << "," << row.step << "," << row.epoch << "," << Number(row.hours) << ","
       << Number(row.learning_rate) << "," << Number(row.seconds_per_step) << "," << Number(row.loss) << ","
       << Number(row.loss_coarse) << "," << Number(row.loss_flow1) << "," << Number(row.loss_flow2) << ","
-      << Number(row.range_error) << "," << Number(row.within_0_5) << "," << Number(row.within_1) << ","
+      << Number(row.loss_flow3) << "," << Number(row.range_error) << "," << Number(row.within_0_5) << "," << Number(row.within_1) << ","
       << Number(row.within_2) << "\n";
   out.flush();
   if (!out) throw std::runtime_error(path + ": writing the training log failed");
@@ -121,8 +133,10 @@ std::vector<TrainingLogRow> ReadTrainingLog(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the training log");
   std::string line;
-  if (!std::getline(in, line) || line != kHeader)
+  if (!std::getline(in, line) || (line != kHeader && line != kHeaderTwoFlows))
     throw std::runtime_error(path + ": not a training log (unexpected header)");
+  const bool has_flow3 = line == kHeader;
+  const size_t num_fields = has_flow3 ? 15 : 14;
   std::vector<TrainingLogRow> rows;
   int number = 1;
   while (std::getline(in, line)) {
@@ -132,18 +146,20 @@ std::vector<TrainingLogRow> ReadTrainingLog(const std::string& path) {
     std::stringstream split(line);
     std::string field;
     while (std::getline(split, field, ',')) fields.push_back(field);
-    if (fields.size() != 14)
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 14 fields, found " +
-                               std::to_string(fields.size()));
+    if (fields.size() != num_fields)
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " + std::to_string(num_fields) +
+                               " fields, found " + std::to_string(fields.size()));
     try {
       TrainingLogRow row;
       row.phase = fields[0];
       row.step = std::stoll(fields[1]);
       row.epoch = std::stoi(fields[2]);
-      double* targets[] = {&row.hours, &row.learning_rate, &row.seconds_per_step, &row.loss, &row.loss_coarse,
-                           &row.loss_flow1, &row.loss_flow2, &row.range_error, &row.within_0_5, &row.within_1,
-                           &row.within_2};
-      for (size_t i = 0; i < 11; ++i) *targets[i] = ParseNumber(fields[3 + i]);
+      std::vector<double*> targets = {&row.hours, &row.learning_rate, &row.seconds_per_step, &row.loss,
+                                      &row.loss_coarse, &row.loss_flow1, &row.loss_flow2};
+      if (has_flow3) targets.push_back(&row.loss_flow3);
+      else row.loss_flow3 = kNaN;
+      for (double* target : {&row.range_error, &row.within_0_5, &row.within_1, &row.within_2}) targets.push_back(target);
+      for (size_t i = 0; i < targets.size(); ++i) *targets[i] = ParseNumber(fields[3 + i]);
       rows.push_back(row);
     } catch (const std::exception&) {
       throw std::runtime_error(path + ":" + std::to_string(number) + ": malformed number in '" + line + "'");
@@ -158,7 +174,7 @@ void PlotTrainingCurve(const std::vector<TrainingLogRow>& rows, const std::strin
   double max_step = 1, min_loss = 1e9, max_loss = -1e9;
   for (const TrainingLogRow& row : rows) {
     max_step = std::max(max_step, static_cast<double>(row.step));
-    for (double loss : {row.loss, row.loss_coarse, row.loss_flow2})
+    for (double loss : {row.loss, row.loss_coarse})
       if (std::isfinite(loss) && loss > 0) {
         min_loss = std::min(min_loss, std::log10(loss));
         max_loss = std::max(max_loss, std::log10(loss));

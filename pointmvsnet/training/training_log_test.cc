@@ -49,5 +49,25 @@ TEST(TrainingLog, AppendsReadsAndPlots) {
   EXPECT_THROW(PlotTrainingCurve({}, png), std::invalid_argument);
 }
 
+TEST(TrainingLog, ReadsLogsWithoutTheThirdFlowColumnAndRefusesToAppendToThem) {
+  TempDir dir;
+  const std::string path = dir.path() + "/old.csv";
+  std::ofstream(path) << "phase,step,epoch,hours,learning_rate,seconds_per_step,loss,loss_coarse,loss_flow1,"
+                         "loss_flow2,range_error,within_0.5pct,within_1pct,within_2pct\n"
+                         "validation,200,0,0.1,0.0005,nan,8.0,4.7,nan,12.9,0.1,0.02,0.04,0.08\n";
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NEAR(rows[0].loss_flow2, 12.9, 1e-9);
+  EXPECT_TRUE(std::isnan(rows[0].loss_flow3));
+  EXPECT_NEAR(rows[0].range_error, 0.1, 1e-9);
+  EXPECT_NEAR(rows[0].within_2, 0.08, 1e-9);
+  TrainingLogRow row;
+  row.phase = "train";
+  const std::string error = ErrorOf([&] { AppendTrainingLog(path, row); });
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("header"), std::string::npos) << error;
+  EXPECT_EQ(ReadTrainingLog(path).size(), 1u);  // unchanged
+}
+
 }  // namespace
 }  // namespace mvs

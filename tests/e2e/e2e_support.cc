@@ -90,6 +90,7 @@ std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorks
   scene_options.num_views = options.num_views;
   scene_options.width = options.width;
   scene_options.height = options.height;
+  scene_options.ring_arc_deg = options.ring_arc_deg;
   const Scene scene = GenerateScene(scene_options);
   const std::string scene_path = (fs::path(root) / "scene").string();
   const std::string workspace = (fs::path(root) / "dense").string();

@@ -49,6 +49,7 @@ struct SyntheticWorkspaceOptions {
   int num_views = 5;
   int width = 128;
   int height = 96;
+  double ring_arc_deg = 360.0;  // azimuth span of the cameras (a narrower arc gives stereo-sized baselines)
   int point_stride = 8;  // a sparse point every point_stride pixels of every view
   int auto_count = 4;
 };

@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <csignal>
@@ -107,6 +109,49 @@ TEST_F(StereoCommand, WritesColmapMapsForEveryView) {
   const StereoReport again = RunStereo(SmallStereo(workspace_path, weights_));
   EXPECT_EQ(again.Count(StereoViewReport::Status::kSkipped), 5u);
   EXPECT_EQ(MapBytes(workspace_path), before);
+}
+
+TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
+  // Five views over 60 degrees of the ring: baselines a fronto-parallel sweep can match (the template's
+  // 72 degrees between views are not).
+  SyntheticWorkspaceOptions narrow;
+  narrow.ring_arc_deg = 60;
+  narrow.width = 160;
+  narrow.height = 120;
+  const std::string workspace_path = MakeSyntheticWorkspace(*root_ / "plane_sweep", narrow);
+  std::string log;
+  const int status = RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                                  " --PatchMatchStereo.method plane_sweep --PointMVSNet.num_depth_planes 96"
+                                  " --PointMVSNet.weights_path " + workspace_path + "/no_such.weights",
+                              &log);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("plane-sweep NCC"), std::string::npos) << log;
+  const Workspace workspace(workspace_path);
+  std::vector<double> errors;
+  size_t pixels = 0;
+  for (const View& view : workspace.views()) {
+    const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "photometric"), 1);
+    EXPECT_EQ(depth.width(), view.width);  // the sweep keeps the processing size
+    EXPECT_EQ(depth.height(), view.height);
+    EXPECT_TRUE(fs::exists(workspace.DepthMapPath(view.name, "geometric")));
+    const MatFile truth = ReadGroundTruthDepth(workspace, view.name);
+    for (int r = 0; r < depth.height(); ++r)
+      for (int c = 0; c < depth.width(); ++c) {
+        const float gt = truth.at(r, c);
+        if (gt <= 0) continue;
+        ++pixels;
+        if (depth.at(r, c) > 0) errors.push_back(std::abs(depth.at(r, c) - gt) / gt);
+      }
+  }
+  ASSERT_GT(errors.size(), pixels / 2) << "the sweep should keep most textured pixels";
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.03);  // measured 0.021 with 64 planes; wrong depths give 0.3-0.5
+  // A method that does not exist is an option error.
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                         " --PatchMatchStereo.method patch_match",
+                     &log),
+            1);
+  EXPECT_NE(log.find("--PatchMatchStereo.method"), std::string::npos) << log;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {

@@ -1,0 +1,57 @@
+#include "colmap_plugin/commands/plane_sweep_estimate.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+
+namespace mvs {
+
+cv::Size ProcessingSize(int width, int height, int max_image_size) {
+  const int max_side = std::max(width, height);
+  const double scale = max_image_size > 0 && max_side > max_image_size ? static_cast<double>(max_image_size) / max_side : 1.0;
+  return cv::Size((static_cast<int>(width * scale) / 8) * 8, (static_cast<int>(height * scale) / 8) * 8);
+}
+
+PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
+  PlaneSweepView out;
+  if (size == view.image.size()) out.image = view.image;
+  else cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
+  Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();
+  scale(0, 0) = static_cast<double>(size.width) / view.image.cols;
+  scale(1, 1) = static_cast<double>(size.height) / view.image.rows;
+  out.K = scale * view.K;
+  out.R = view.R;
+  out.t = view.t;
+  return out;
+}
+
+DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                   double depth_max, const PlaneSweepOptions& options, int max_image_size) {
+  const auto start = std::chrono::steady_clock::now();
+  const cv::Size size = ProcessingSize(reference.image.cols, reference.image.rows, max_image_size);
+  std::vector<PlaneSweepView> sweep_sources;
+  for (const InputView& source : sources) {
+    // Sources keep their own aspect; each is scaled by the reference's factor.
+    const double scale = static_cast<double>(size.width) / reference.image.cols;
+    sweep_sources.push_back(ToPlaneSweepView(
+        source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
+                         std::max(8, static_cast<int>(source.image.rows * scale)))));
+  }
+  const PlaneSweepResult result =
+      PlaneSweepStereo(ToPlaneSweepView(reference, size), sweep_sources, depth_min, depth_max, options);
+  DepthEstimate estimate;
+  estimate.width = size.width;
+  estimate.height = size.height;
+  estimate.depth.assign(result.depth.begin<float>(), result.depth.end<float>());
+  estimate.coarse_confidence.assign(result.confidence.begin<float>(), result.confidence.end<float>());
+  estimate.flow_confidence = estimate.coarse_confidence;
+  StageReport stage;
+  stage.name = "plane_sweep";
+  stage.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  estimate.stages.push_back(stage);
+  estimate.seconds = stage.seconds;
+  return estimate;
+}
+
+}  // namespace mvs
