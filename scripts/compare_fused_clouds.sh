@@ -47,7 +47,7 @@ TABLE="$OUT/fused_table.md"
 run() {  # name, stereo options...
   local name=$1
   shift
-  local ws="$OUT/${name// /_}"
+  local ws="$OUT/${name//[ ,]/_}"
   echo "== $name"
   copy_workspace "$ws"
   local start end
@@ -73,6 +73,9 @@ run flow_1 --PointMVSNet.num_iterations 1
 run flow_2 --PointMVSNet.num_iterations 2
 run flow_3 --PointMVSNet.num_iterations 3
 run "plane sweep NCC" --PatchMatchStereo.method plane_sweep
+# The default takes the 4 best sources; on this 20-view ring the 3rd and 4th are 36 degrees away.
+run "flow_3, 2 sources" --PointMVSNet.num_iterations 3 --PointMVSNet.num_source_views 2
+run "plane sweep NCC, 2 sources" --PatchMatchStereo.method plane_sweep --PointMVSNet.num_source_views 2
 
 echo
 echo "Scene extent $EXTENT, threshold $THRESHOLD (0.5 %); ground truth: $(awk '$1 == "ground-truth" { print $3 }' "$OUT/flow_3/evaluation.txt") seen-surface points"

@@ -44,6 +44,7 @@ struct TrainCommandOptions {
   int image_height = 128;
   int num_views = 3;
   int min_num_views = 0;  // > 0: views per sample drawn in [min_num_views, num_views]
+  int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
   int num_depth_planes = 48;
   // PointFlow iterations trained end to end; default: the paper's training schedule (TrainingNetworkConfig).
   std::string flow_scales = "0.125,0.25";
@@ -79,6 +80,8 @@ struct TrainCommandOptions {
     if (num_views < 2) fail("--Train.num_views must be >= 2");
     if (min_num_views != 0 && (min_num_views < 2 || min_num_views > num_views))
       fail("--Train.min_num_views must be 0 or in [2, --Train.num_views]");
+    if (min_num_views != 0 && min_num_views != num_views && batch_size > 1)
+      fail("--Train.min_num_views: a varying view count needs --Train.batch_size 1 (samples of a batch share N)");
     if (batch_size < 1) fail("--Train.batch_size must be >= 1");
     if (steps_per_epoch < 1 || epochs < 1) fail("--Train.steps_per_epoch and --Train.epochs must be >= 1");
     if (progress_every < 1 || checkpoint_every_steps < 1) fail("--Train.progress_every and checkpoint_every_steps must be >= 1");
@@ -219,6 +222,8 @@ int RunTrain(int argc, char** argv) {
       ("Train.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per sample (reference + sources)")
       ("Train.min_num_views", po::value<int>(&o.min_num_views)->default_value(o.min_num_views),
        "> 0: views per sample drawn in [min_num_views, num_views] (0 = always num_views)")
+      ("Train.min_ring_views", po::value<int>(&o.min_ring_views)->default_value(o.min_ring_views),
+       "> 0: cameras of an object-ring scene drawn in [min_ring_views, 49] (sparser rings, wider baselines)")
       ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "coarse depth planes D (multiple of 8)")
       ("Train.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
@@ -307,6 +312,7 @@ int RunTrain(int argc, char** argv) {
   data.height = o.image_height;
   data.num_views = o.num_views;
   data.min_num_views = o.min_num_views;
+  data.min_ring_views = o.min_ring_views;
   data.samples_per_scene = o.samples_per_scene;
   data.texture_dirs = o.texture_dirs;
   data.kinds = SceneKinds();
@@ -317,9 +323,11 @@ int RunTrain(int argc, char** argv) {
   if (o.validation_samples > 0) {
     TrainingDataOptions validation_options = data;
     validation_options.samples_per_scene = 2;
-    // A fixed view count (the smallest trained), so that validation rows stay comparable along the run.
+    // A fixed view count (the smallest trained) and the full rings, so that validation rows stay comparable
+    // along the run whatever the training data varies.
     if (data.min_num_views > 0) validation_options.num_views = data.min_num_views;
     validation_options.min_num_views = 0;
+    validation_options.min_ring_views = 0;
     TrainingSampleGenerator validation_data(validation_options, DataSplit::kValidation, o.validation_seed, library);
     for (int i = 0; i < o.validation_samples; ++i) validation.push_back(validation_data.Sample(i));
     std::printf("Rendered %d validation samples (held-out scenes and photos)\n", o.validation_samples);

@@ -16,7 +16,7 @@ namespace mvs {
 namespace {
 
 // Random streams of one scene, apart from the generator's own.
-enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103 };
+enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103, kRingDensity = 104 };
 
 InputView ToInputView(const SceneCamera& pixel_centre_camera, const cv::Mat& image) {
   InputView view;
@@ -57,6 +57,8 @@ void TrainingDataOptions::Check() const {
     fail("min_num_views must be 0 (= num_views) or in [2, num_views]");
   if (samples_per_scene < 1) fail("samples_per_scene must be >= 1");
   if (ring_views < num_views || path_views < num_views) fail("ring_views and path_views must be >= num_views");
+  if (min_ring_views != 0 && (min_ring_views < num_views || min_ring_views > ring_views))
+    fail("min_ring_views must be 0 (= ring_views) or in [num_views, ring_views]");
   if (num_lightings < 1) fail("num_lightings must be >= 1");
   if (max_specular < 0 || max_noise_sigma < 0 || max_blur_sigma < 0) fail("specular, noise and blur must be >= 0");
   if (exposure_variation < 0 || exposure_variation >= 1) fail("exposure_variation must be in [0, 1)");
@@ -126,6 +128,10 @@ const TrainingSampleGenerator::CachedScene& TrainingSampleGenerator::SceneAt(int
   scene.kind = options_.kinds[scene_index % options_.kinds.size()];
   scene.seed = SceneSeed(split_, base_seed_, scene_index);
   scene.num_views = scene.kind == "object_ring" ? options_.ring_views : options_.path_views;
+  if (scene.kind == "object_ring" && options_.min_ring_views > 0 && options_.min_ring_views < options_.ring_views) {
+    Random density(MixSeed(scene.seed, kRingDensity));  // its own stream: the other draws stay as they were
+    scene.num_views = density.UniformInt(options_.min_ring_views, options_.ring_views);
+  }
   scene.width = options_.width;
   scene.height = options_.height;
   scene.supersampling = options_.supersampling;
@@ -240,6 +246,7 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
     info->kind = scene.options.kind;
     info->scene_seed = scene.options.seed;
     info->reference = reference;
+    info->num_cameras = static_cast<int>(scene.cameras.size());
     info->sources.clear();
     info->source_scores.clear();
     for (int s = 0; s < num_sources; ++s) {

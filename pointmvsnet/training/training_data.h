@@ -39,6 +39,9 @@ struct TrainingDataOptions {
   int samples_per_scene = 6;       // references drawn from one scene before the next scene is generated
   std::vector<std::string> kinds;  // scene kinds in rotation; empty = SceneKinds()
   int ring_views = 49;             // object_ring cameras (DTU's 49 positions)
+  // When > 0: each ring scene has between min_ring_views and ring_views cameras, so that sources are also as far
+  // apart as in the sparse rings users shoot (20 views around an object: 18 degrees between neighbours).
+  int min_ring_views = 0;
   int path_views = 24;             // cameras of room / facade / terrain paths
   int num_lightings = 7;           // object_ring: lightings a reference is rendered under (DTU has 7)
   double max_specular = 0.6;       // per-scene specular strength drawn in [0, max] for some scenes
@@ -64,6 +67,7 @@ struct SampleInfo {
   std::string kind;
   uint64_t scene_seed = 0;
   int reference = 0;
+  int num_cameras = 0;               // of the scene
   std::vector<int> sources;          // camera indices, best score first
   std::vector<double> source_scores;
   std::vector<std::string> texture_names;

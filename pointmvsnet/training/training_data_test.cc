@@ -93,6 +93,26 @@ TEST(TrainingData, ViewCountVariesPerSampleWithinItsBoundsAndRepeats) {
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
+TEST(TrainingData, RingDensityVariesPerSceneWithinItsBounds) {
+  TrainingDataOptions options = SmallOptions();
+  options.kinds = {"object_ring"};
+  options.samples_per_scene = 1;
+  options.min_ring_views = 6;
+  TrainingSampleGenerator generator(options, DataSplit::kTrain, 9, Library());
+  std::set<int> counts;
+  for (int64_t index = 0; index < 6; ++index) {
+    SampleInfo info;
+    generator.Sample(index, &info);
+    EXPECT_GE(info.num_cameras, 6);
+    EXPECT_LE(info.num_cameras, 12);
+    EXPECT_LT(info.reference, info.num_cameras);
+    counts.insert(info.num_cameras);
+  }
+  EXPECT_GE(counts.size(), 2u);
+  options.min_ring_views = 2;  // fewer cameras than views per sample
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
   TrainingSampleGenerator train(SmallOptions(), DataSplit::kTrain, 1, Library());
   TrainingSampleGenerator test(SmallOptions(), DataSplit::kTest, 1, Library());
