@@ -205,7 +205,10 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   for (const std::string& kind : data.kinds) out << " " << kind;
   out << "; " << data.width << "x" << data.height << ", ";
   if (data.min_num_views > 0 && data.min_num_views < data.num_views) out << data.min_num_views << "-";
-  out << data.num_views << " views, sources by the geometric "
+  out << data.num_views << " views";
+  if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
+    out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
+  out << ", sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
   return out.str();
 }

@@ -54,12 +54,12 @@ TEST_F(RenderedSceneE2E, ShippedNetworkThroughColmapFusion) {
   const double threshold = 0.005 * scene_->extent;
   const CloudMetrics metrics = Score(workspace, fused, threshold);
   Print("network", metrics, scene_->extent);
-  // Shipped step-3752 weights measured 3870 points, median accuracy 0.05 % of the extent, precision 100 %,
-  // recall 52 % (SfM is not bit-repeatable, so the bounds leave a margin).
-  EXPECT_GT(metrics.num_points, 2500u);
+  // Shipped step-8216 weights measured 8497 points, median accuracy 0.047 % of the extent, precision 100 %,
+  // recall 72.9 % (step 3752: 3870 points, recall 52 %). SfM is not bit-repeatable, so the bounds leave a margin.
+  EXPECT_GT(metrics.num_points, 5500u);
   EXPECT_LT(metrics.accuracy_median, 0.001 * scene_->extent);
   EXPECT_GT(metrics.precision, 0.95);
-  EXPECT_GT(metrics.recall, 0.40);
+  EXPECT_GT(metrics.recall, 0.60);
 }
 
 }  // namespace
