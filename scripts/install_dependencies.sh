@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git
   colmap                                  # SfM, undistortion and stereo_fusion (the real binary, CPU)
   libtorch-dev libopenblas0-pthread       # LibTorch 1.13 CPU; OpenBLAS instead of the ATLAS fallback (3x)
+  libjemalloc2                            # allocator for long training runs (docs/training.md: 3x faster steps)
   libopencv-dev libeigen3-dev libceres-dev libboost-program-options-dev libgtest-dev libnanoflann-dev
   sqlite3                                 # reads COLMAP's database ids in the SfM script
   python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
