@@ -10,6 +10,15 @@ target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection 
 
 add_executable(colmap_pointmvsnet main.cc)
 target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)
+# jemalloc (Debian: libjemalloc2) replaces glibc's malloc when found: see docs/benchmark.md for why.
+find_library(MVS_JEMALLOC_LIBRARY NAMES jemalloc libjemalloc.so.2)
+if(MVS_JEMALLOC_LIBRARY)
+  target_link_libraries(colmap_pointmvsnet PRIVATE ${MVS_JEMALLOC_LIBRARY})
+  target_compile_definitions(colmap_pointmvsnet PRIVATE MVS_WITH_JEMALLOC)
+  message(STATUS "colmap_pointmvsnet uses jemalloc: ${MVS_JEMALLOC_LIBRARY}")
+else()
+  message(STATUS "colmap_pointmvsnet uses glibc malloc (apt install libjemalloc2 for faster runs)")
+endif()
 
 file(GLOB MVS_COMMAND_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(MVS_COMMAND_TESTS)

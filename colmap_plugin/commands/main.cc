@@ -4,6 +4,11 @@
 #include <exception>
 #include <iostream>
 
+#ifdef MVS_WITH_JEMALLOC
+// jemalloc reads this at start-up. Decay off: freed pages stay mapped, so the large tensors of every view
+// (and training step) do not page-fault again (docs/benchmark.md: 640x480 4.0 s against glibc's 5.2 s).
+extern "C" const char* malloc_conf = "dirty_decay_ms:-1,muzzy_decay_ms:-1";
+#endif
 
 namespace {
 
