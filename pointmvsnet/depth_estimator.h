@@ -73,6 +73,10 @@ struct DepthEstimate {
   float DepthAt(int col, int row) const { return depth[static_cast<size_t>(row) * width + col]; }
 };
 
+// Size the network sees for a W x H image: scaled down to max_image_size (if > 0), sides rounded to the
+// nearest multiple of 8 (the maps' grid; the plane-sweep baseline uses it too).
+cv::Size NetworkImageSize(int width, int height, int max_image_size);
+
 class DepthEstimator {
  public:
   // Loads `weights_path` (the architecture comes from the file; options.network gives the schedule).

@@ -19,8 +19,6 @@ struct PreparedView {
   int original_width = 0, original_height = 0;
 };
 
-// Size the network sees for a W x H image: scaled down to max_image_size (if > 0), sides rounded to 8.
-cv::Size NetworkImageSize(int width, int height, int max_image_size);
 PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device);
 // A per-pixel map of the reference image (depth: nearest; mask) resized and padded like its view.
 torch::Tensor PrepareMap(const cv::Mat& map, const PreparedView& view, bool nearest);

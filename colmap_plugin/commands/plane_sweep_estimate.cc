@@ -7,12 +7,6 @@
 
 namespace mvs {
 
-cv::Size ProcessingSize(int width, int height, int max_image_size) {
-  const int max_side = std::max(width, height);
-  const double scale = max_image_size > 0 && max_side > max_image_size ? static_cast<double>(max_image_size) / max_side : 1.0;
-  return cv::Size((static_cast<int>(width * scale) / 8) * 8, (static_cast<int>(height * scale) / 8) * 8);
-}
-
 PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
   PlaneSweepView out;
   if (size == view.image.size()) out.image = view.image;
@@ -29,11 +23,11 @@ PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size) {
   const auto start = std::chrono::steady_clock::now();
-  const cv::Size size = ProcessingSize(reference.image.cols, reference.image.rows, max_image_size);
+  const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
+  // Sources keep their own aspect; each is scaled by the reference's factor.
+  const double scale = static_cast<double>(size.width) / reference.image.cols;
   std::vector<PlaneSweepView> sweep_sources;
   for (const InputView& source : sources) {
-    // Sources keep their own aspect; each is scaled by the reference's factor.
-    const double scale = static_cast<double>(size.width) / reference.image.cols;
     sweep_sources.push_back(ToPlaneSweepView(
         source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
                          std::max(8, static_cast<int>(source.image.rows * scale)))));

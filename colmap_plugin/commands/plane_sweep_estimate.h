@@ -11,14 +11,10 @@
 
 namespace mvs {
 
-// The image size a view of `width` x `height` is processed at: the longest side scaled down to
-// `max_image_size` (<= 0: kept), both sides rounded down to multiples of 8, as DepthEstimator does.
-cv::Size ProcessingSize(int width, int height, int max_image_size);
-
 // `view` resized to `size`, with K scaled so that pixel c of the resized image is image coordinate c * W / w.
 PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size);
 
-// Depth of `reference` at ProcessingSize; both confidence channels carry the sweep's confidence, so a
+// Depth of `reference` at NetworkImageSize (depth_estimator.h); both confidence channels carry the sweep's confidence, so a
 // photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size);
