@@ -45,6 +45,8 @@ struct TrainCommandOptions {
   int num_views = 3;
   int min_num_views = 0;  // > 0: views per sample drawn in [min_num_views, num_views]
   int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
+  double max_far_stretch = 1.25;   // > 1.25: far depth bound stretched by a factor drawn in [1.25, max]
+  double min_near_stretch = 0.75;  // < 0.75: near bound stretched by a factor drawn in [min, 0.75]
   int num_depth_planes = 48;
   // PointFlow iterations trained end to end; default: the paper's training schedule (TrainingNetworkConfig).
   std::string flow_scales = "0.125,0.25";
@@ -208,6 +210,8 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   out << data.num_views << " views";
   if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
     out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
+  if (data.max_far_stretch > 1.25 || data.min_near_stretch < 0.75)
+    out << ", depth ranges stretched x" << data.min_near_stretch << "-0.75 / x1.25-" << data.max_far_stretch;
   out << ", sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
   return out.str();
@@ -227,6 +231,10 @@ int RunTrain(int argc, char** argv) {
        "> 0: views per sample drawn in [min_num_views, num_views] (0 = always num_views)")
       ("Train.min_ring_views", po::value<int>(&o.min_ring_views)->default_value(o.min_ring_views),
        "> 0: cameras of an object-ring scene drawn in [min_ring_views, 49] (sparser rings, wider baselines)")
+      ("Train.max_far_stretch", po::value<double>(&o.max_far_stretch)->default_value(o.max_far_stretch),
+       "> 1.25: the far depth bound of a sample is stretched by a factor drawn in [1.25, max] (loose sparse ranges)")
+      ("Train.min_near_stretch", po::value<double>(&o.min_near_stretch)->default_value(o.min_near_stretch),
+       "< 0.75: the near depth bound is stretched by a factor drawn in [min, 0.75]")
       ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "coarse depth planes D (multiple of 8)")
       ("Train.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
@@ -316,6 +324,8 @@ int RunTrain(int argc, char** argv) {
   data.num_views = o.num_views;
   data.min_num_views = o.min_num_views;
   data.min_ring_views = o.min_ring_views;
+  data.max_far_stretch = o.max_far_stretch;
+  data.min_near_stretch = o.min_near_stretch;
   data.samples_per_scene = o.samples_per_scene;
   data.texture_dirs = o.texture_dirs;
   data.kinds = SceneKinds();
@@ -331,6 +341,8 @@ int RunTrain(int argc, char** argv) {
     if (data.min_num_views > 0) validation_options.num_views = data.min_num_views;
     validation_options.min_num_views = 0;
     validation_options.min_ring_views = 0;
+    validation_options.max_far_stretch = TrainingDataOptions().max_far_stretch;
+    validation_options.min_near_stretch = TrainingDataOptions().min_near_stretch;
     TrainingSampleGenerator validation_data(validation_options, DataSplit::kValidation, o.validation_seed, library);
     for (int i = 0; i < o.validation_samples; ++i) validation.push_back(validation_data.Sample(i));
     std::printf("Rendered %d validation samples (held-out scenes and photos)\n", o.validation_samples);

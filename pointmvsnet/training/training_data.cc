@@ -16,7 +16,8 @@ namespace mvs {
 namespace {
 
 // Random streams of one scene, apart from the generator's own.
-enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103, kRingDensity = 104 };
+enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103, kRingDensity = 104,
+                      kRangeStretch = 105 };
 
 InputView ToInputView(const SceneCamera& pixel_centre_camera, const cv::Mat& image) {
   InputView view;
@@ -59,6 +60,8 @@ void TrainingDataOptions::Check() const {
   if (ring_views < num_views || path_views < num_views) fail("ring_views and path_views must be >= num_views");
   if (min_ring_views != 0 && (min_ring_views < num_views || min_ring_views > ring_views))
     fail("min_ring_views must be 0 (= ring_views) or in [num_views, ring_views]");
+  if (max_far_stretch < 1.25) fail("max_far_stretch must be >= 1.25 (COLMAP's stretch)");
+  if (min_near_stretch <= 0 || min_near_stretch > 0.75) fail("min_near_stretch must be in (0, 0.75]");
   if (num_lightings < 1) fail("num_lightings must be >= 1");
   if (max_specular < 0 || max_noise_sigma < 0 || max_blur_sigma < 0) fail("specular, noise and blur must be >= 0");
   if (exposure_variation < 0 || exposure_variation >= 1) fail("exposure_variation must be in [0, 1)");
@@ -238,7 +241,15 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   depths.reserve(sample.depth.total());
   for (int r = 0; r < sample.depth.rows; ++r)
     for (int c = 0; c < sample.depth.cols; ++c) depths.push_back(sample.depth.at<float>(r, c));
-  const DepthRange range = DepthRangeFromDepths(std::move(depths), scene.cameras[reference].name);
+  DepthRangeOptions range_options;
+  if (options_.max_far_stretch > range_options.max_stretch || options_.min_near_stretch < range_options.min_stretch) {
+    // Its own stream per sample, so that the other draws stay as they were.
+    Random stretch(MixSeed(scene.options.seed, kRangeStretch + 16 * static_cast<uint64_t>(index)));
+    range_options.max_stretch = range_options.max_stretch *
+        std::exp(stretch.Uniform(0.0, std::log(options_.max_far_stretch / range_options.max_stretch)));
+    range_options.min_stretch = stretch.Uniform(options_.min_near_stretch, range_options.min_stretch);
+  }
+  const DepthRange range = DepthRangeFromDepths(std::move(depths), scene.cameras[reference].name, range_options);
   sample.depth_min = range.min;
   sample.depth_max = range.max;
 

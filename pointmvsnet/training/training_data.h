@@ -43,6 +43,12 @@ struct TrainingDataOptions {
   // apart as in the sparse rings users shoot (20 views around an object: 18 degrees between neighbours).
   int min_ring_views = 0;
   int path_views = 24;             // cameras of room / facade / terrain paths
+  // When > 1.25: each sample's far depth bound is stretched by a factor drawn log-uniformly in [1.25, max]
+  // instead of COLMAP's fixed 1.25, and the near bound by one drawn in [min_near_stretch, 0.75]. Sparse
+  // ranges are that loose: a few badly triangulated two-view points put the 99th percentile of a view's
+  // sparse depths far behind its surface (2.8x the ground truth's on the demo ring).
+  double max_far_stretch = 1.25;
+  double min_near_stretch = 0.75;
   int num_lightings = 7;           // object_ring: lightings a reference is rendered under (DTU has 7)
   double max_specular = 0.6;       // per-scene specular strength drawn in [0, max] for some scenes
   double max_noise_sigma = 3.0;    // per-scene image noise (8-bit units) drawn in [0, max]

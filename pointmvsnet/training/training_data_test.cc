@@ -113,6 +113,35 @@ TEST(TrainingData, RingDensityVariesPerSceneWithinItsBounds) {
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
+TEST(TrainingData, DepthRangeStretchVariesPerSampleAndKeepsTheImages) {
+  TrainingDataOptions options = SmallOptions();
+  options.samples_per_scene = 3;
+  TrainingSampleGenerator fixed(options, DataSplit::kTrain, 4, Library());
+  options.max_far_stretch = 3.0;
+  options.min_near_stretch = 0.5;
+  TrainingSampleGenerator stretched(options, DataSplit::kTrain, 4, Library());
+  std::set<double> far_ratios;
+  for (int64_t index = 0; index < 4; ++index) {
+    const TrainingSample a = fixed.Sample(index);
+    const TrainingSample b = stretched.Sample(index);
+    // Same scene, views and ground truth: only the bounds move, and only outwards.
+    EXPECT_EQ(cv::norm(a.reference.image, b.reference.image, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);
+    const double near_ratio = b.depth_min / a.depth_min, far_ratio = b.depth_max / a.depth_max;
+    EXPECT_GE(near_ratio, 0.5 / 0.75 - 1e-9);
+    EXPECT_LE(near_ratio, 1.0 + 1e-9);
+    EXPECT_GE(far_ratio, 1.0 - 1e-9);
+    EXPECT_LE(far_ratio, 3.0 / 1.25 + 1e-9);
+    far_ratios.insert(far_ratio);
+  }
+  EXPECT_GE(far_ratios.size(), 3u);  // drawn per sample, not per run
+  options.max_far_stretch = 1.1;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  options.max_far_stretch = 3.0;
+  options.min_near_stretch = 0.9;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
   TrainingSampleGenerator train(SmallOptions(), DataSplit::kTrain, 1, Library());
   TrainingSampleGenerator test(SmallOptions(), DataSplit::kTest, 1, Library());
