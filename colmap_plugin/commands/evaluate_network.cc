@@ -46,6 +46,9 @@ struct EvaluateOptions {
   int image_height = 256;
   int num_views = 3;
   int num_depth_planes = 48;
+  // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
+  double max_far_stretch = 1.25;
+  double min_near_stretch = 0.75;
   std::string flow_scales = "0.125,0.25,0.5";
   std::string flow_step_fractions = "1,0.75,0.15";
   std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
@@ -261,6 +264,10 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per synthetic sample")
       ("Evaluate.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "depth planes D of the network's coarse stage and of the plane sweep")
+      ("Evaluate.max_far_stretch", po::value<double>(&o.max_far_stretch)->default_value(o.max_far_stretch),
+       "> 1.25: the far depth bound of a synthetic view is stretched by a factor drawn in [1.25, max] (loose sparse ranges)")
+      ("Evaluate.min_near_stretch", po::value<double>(&o.min_near_stretch)->default_value(o.min_near_stretch),
+       "< 0.75: the near bound is stretched by a factor drawn in [min, 0.75]")
       ("Evaluate.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
        "PointFlow iteration scales")
       ("Evaluate.flow_step_fractions", po::value<std::string>(&o.flow_step_fractions)->default_value(o.flow_step_fractions),
@@ -292,6 +299,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
     data.height = o.image_height;
     data.num_views = o.num_views;
     data.samples_per_scene = 2;
+    data.max_far_stretch = o.max_far_stretch;
+    data.min_near_stretch = o.min_near_stretch;
+    data.Check();
     const bool on_test = o.split == "test";
     TrainingSampleGenerator test(data, on_test ? DataSplit::kTest : DataSplit::kValidation, o.seed);
     std::vector<EvalView> views;
@@ -313,8 +323,12 @@ int RunEvaluateNetwork(int argc, char** argv) {
     note << views.size() << " held-out synthetic views (" << o.split
          << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
-         << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles x0.75 / x1.25. "
-         << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
+         << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles ";
+    if (data.max_far_stretch > 1.25 || data.min_near_stretch < 0.75)
+      note << "x" << data.min_near_stretch << "-0.75 / x1.25-" << data.max_far_stretch << " (drawn per view). ";
+    else
+      note << "x0.75 / x1.25. ";
+    note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
     report << Table(on_test ? "Synthetic test scenes" : "Synthetic validation scenes", methods, note.str()) << "\n";
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {

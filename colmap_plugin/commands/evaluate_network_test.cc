@@ -1,0 +1,76 @@
+// The evaluate_network command: with the shipped weights it writes the per-iteration table (coarse, every flow
+// iteration, the plane-sweep baseline, the filtered rows) for held-out synthetic views, the trained network is
+// far better than chance on them, and loose depth ranges are drawn when asked and named in the table's note.
+#include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/testing/temp_dir.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace mvs {
+namespace {
+
+int RunEvaluate(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"evaluate_network", "--Evaluate.num_samples", "2", "--Evaluate.image_width", "192",
+                                   "--Evaluate.image_height", "128", "--Evaluate.tum_pairs", "0",
+                                   "--Evaluate.split", "validation"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  return CommandRegistry().at("evaluate_network").run(static_cast<int>(argv.size()), argv.data());
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Column `column` (0 = stage name) of the table row that starts with "| <stage> |".
+double Cell(const std::string& table, const std::string& stage, int column) {
+  std::istringstream lines(table);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| " + stage + " |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream row(line.substr(1));
+    for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell);
+    return std::stod(cells.at(column));
+  }
+  ADD_FAILURE() << "no row " << stage << " in\n" << table;
+  return -1;
+}
+
+TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
+  TempDir dir;
+  const std::string tight = dir / "tight.md", loose = dir / "loose.md";
+  ASSERT_EQ(RunEvaluate({"--output_path", tight}), 0);
+  ASSERT_EQ(RunEvaluate({"--output_path", loose, "--Evaluate.max_far_stretch", "3", "--Evaluate.min_near_stretch",
+                         "0.6"}),
+            0);
+  const std::string a = ReadFile(tight), b = ReadFile(loose);
+  EXPECT_NE(a.find("x0.75 / x1.25."), std::string::npos) << a;
+  EXPECT_NE(b.find("x0.6-0.75 / x1.25-3 (drawn per view)"), std::string::npos) << b;
+  // Columns: stage, map, mean / range, median / range, within 0.5 %, 1 %, 2 %, completeness, s / view.
+  for (const std::string& stage : {"coarse", "flow_1", "flow_2", "flow_3", "plane sweep NCC", "flow_3, filtered"}) {
+    EXPECT_GE(Cell(a, stage, 6), 0.0) << stage;
+    EXPECT_LE(Cell(a, stage, 6), 1.0) << stage;
+  }
+  // Chance (a uniform draw over the depth range) puts a few % of the pixels within 2 % of the true depth; the
+  // shipped weights put most of them there, and refine the coarse map.
+  EXPECT_GT(Cell(a, "flow_3", 6), 0.4);
+  EXPECT_GT(Cell(a, "flow_3", 5), Cell(a, "coarse", 5));
+  EXPECT_LT(Cell(a, "flow_3", 3), Cell(a, "coarse", 3));
+  EXPECT_DOUBLE_EQ(Cell(a, "flow_3", 7), 1.0);  // the network answers every pixel
+  // The same views with looser ranges: other planes, other errors.
+  EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
+
+  EXPECT_THROW(RunEvaluate({"--Evaluate.max_far_stretch", "1.1"}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mvs
