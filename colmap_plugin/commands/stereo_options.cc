@@ -41,6 +41,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "depth planes of the coarse cost volume (a multiple of 8)")
       ("PointMVSNet.num_iterations", po::value<int>(&s.num_iterations)->default_value(s.num_iterations),
        "PointFlow iterations: 0 or 1 give maps at 1/8 of the image, 2 at 1/4, 3 at 1/2, 4 at full size")
+      ("PointMVSNet.flow_step_fractions", po::value<std::string>(&s.flow_step_fractions)->default_value(""),
+       "depth steps of the iterations as fractions of the coarse interval, one per iteration (empty = the paper's "
+       "test schedule 1,0.75,0.15,0.1 cut to num_iterations)")
       ("PointMVSNet.device", po::value<std::string>(&s.device)->default_value(s.device), "auto | cpu | cuda")
       ("PointMVSNet.num_threads", po::value<int>(&s.num_threads)->default_value(s.num_threads),
        "threads (-1 = all cores)")

@@ -1,5 +1,6 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
+#include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/plane_sweep_estimate.h"
 
 #include "colmap_plugin/mat_file.h"
@@ -87,6 +88,9 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   DepthEstimatorOptions estimator;
   estimator.network.num_depth_planes = options.num_depth_planes;
   estimator.network.UseTestSchedule(options.num_iterations);
+  if (!options.flow_step_fractions.empty())  // sizes checked by StereoOptions::Check
+    estimator.network.flow_step_fractions =
+        ParseNumberList(options.flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
   estimator.max_image_size = options.max_image_size;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.use_cuda = options.device != "cpu";
@@ -170,6 +174,14 @@ void StereoOptions::Check() const {
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
+  if (!flow_step_fractions.empty()) {
+    const std::vector<double> steps =
+        ParseNumberList(flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
+    require(steps.size() == static_cast<size_t>(num_iterations),
+            "--PointMVSNet.flow_step_fractions " + flow_step_fractions + ": " + std::to_string(steps.size()) +
+                " steps for --PointMVSNet.num_iterations " + std::to_string(num_iterations));
+    for (double step : steps) require(step > 0, "--PointMVSNet.flow_step_fractions must be positive");
+  }
   require(device == "auto" || device == "cpu" || device == "cuda", "--PointMVSNet.device must be auto, cpu or cuda");
   require(num_threads == -1 || num_threads >= 1, "--PointMVSNet.num_threads must be -1 or >= 1");
   require(first_view >= 0, "--first_view must be >= 0");

@@ -28,6 +28,9 @@ struct StereoOptions {
   int num_source_views = 4;     // at most this many of the selected sources (5 views with the reference)
   int num_depth_planes = 96;
   int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
+  // Comma-separated depth steps of the iterations as fractions of the coarse interval; empty = the paper's
+  // test schedule (1, 0.75, 0.15, 0.1) cut to num_iterations.
+  std::string flow_step_fractions;
   std::string device = "auto";  // auto | cpu | cuda
   int num_threads = -1;         // -1 = all cores
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply

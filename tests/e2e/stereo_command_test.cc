@@ -152,6 +152,12 @@ TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
                      &log),
             1);
   EXPECT_NE(log.find("--PatchMatchStereo.method"), std::string::npos) << log;
+  // So is a step schedule that does not fit the iterations.
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                         " --PointMVSNet.num_iterations 2 --PointMVSNet.flow_step_fractions 1,0.75,0.15",
+                     &log),
+            1);
+  EXPECT_NE(log.find("3 steps for --PointMVSNet.num_iterations 2"), std::string::npos) << log;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
