@@ -324,10 +324,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
          << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles ";
-    if (data.max_far_stretch > 1.25 || data.min_near_stretch < 0.75)
-      note << "x" << data.min_near_stretch << "-0.75 / x1.25-" << data.max_far_stretch << " (drawn per view). ";
-    else
-      note << "x0.75 / x1.25. ";
+    note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
     report << Table(on_test ? "Synthetic test scenes" : "Synthetic validation scenes", methods, note.str()) << "\n";
   }

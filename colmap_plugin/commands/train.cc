@@ -210,8 +210,7 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   out << data.num_views << " views";
   if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
     out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
-  if (data.max_far_stretch > 1.25 || data.min_near_stretch < 0.75)
-    out << ", depth ranges stretched x" << data.min_near_stretch << "-0.75 / x1.25-" << data.max_far_stretch;
+  if (data.StretchesDepthRange()) out << ", depth ranges stretched " << data.DepthRangeStretchText();
   out << ", sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
   return out.str();

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -60,8 +61,9 @@ void TrainingDataOptions::Check() const {
   if (ring_views < num_views || path_views < num_views) fail("ring_views and path_views must be >= num_views");
   if (min_ring_views != 0 && (min_ring_views < num_views || min_ring_views > ring_views))
     fail("min_ring_views must be 0 (= ring_views) or in [num_views, ring_views]");
-  if (max_far_stretch < 1.25) fail("max_far_stretch must be >= 1.25 (COLMAP's stretch)");
-  if (min_near_stretch <= 0 || min_near_stretch > 0.75) fail("min_near_stretch must be in (0, 0.75]");
+  const DepthRangeOptions colmap;
+  if (max_far_stretch < colmap.max_stretch) fail("max_far_stretch must be >= 1.25 (COLMAP's stretch)");
+  if (min_near_stretch <= 0 || min_near_stretch > colmap.min_stretch) fail("min_near_stretch must be in (0, 0.75]");
   if (num_lightings < 1) fail("num_lightings must be >= 1");
   if (max_specular < 0 || max_noise_sigma < 0 || max_blur_sigma < 0) fail("specular, noise and blur must be >= 0");
   if (exposure_variation < 0 || exposure_variation >= 1) fail("exposure_variation must be in [0, 1)");
@@ -73,6 +75,21 @@ void TrainingDataOptions::Check() const {
   for (const std::string& kind : kinds)
     if (std::find(known.begin(), known.end(), kind) == known.end()) fail("unknown scene kind '" + kind + "'");
   view_score.Check();
+}
+
+bool TrainingDataOptions::StretchesDepthRange() const {
+  const DepthRangeOptions colmap;
+  return max_far_stretch > colmap.max_stretch || min_near_stretch < colmap.min_stretch;
+}
+
+std::string TrainingDataOptions::DepthRangeStretchText() const {
+  const DepthRangeOptions colmap;
+  std::ostringstream out;
+  out << "x";
+  if (StretchesDepthRange()) out << min_near_stretch << "-";
+  out << colmap.min_stretch << " / x" << colmap.max_stretch;
+  if (StretchesDepthRange()) out << "-" << max_far_stretch;
+  return out.str();
 }
 
 uint64_t SceneSeed(DataSplit split, uint64_t base_seed, int64_t index) {
@@ -242,7 +259,7 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   for (int r = 0; r < sample.depth.rows; ++r)
     for (int c = 0; c < sample.depth.cols; ++c) depths.push_back(sample.depth.at<float>(r, c));
   DepthRangeOptions range_options;
-  if (options_.max_far_stretch > range_options.max_stretch || options_.min_near_stretch < range_options.min_stretch) {
+  if (options_.StretchesDepthRange()) {
     // Its own stream per sample, so that the other draws stay as they were.
     Random stretch(MixSeed(scene.options.seed, kRangeStretch + 16 * static_cast<uint64_t>(index)));
     range_options.max_stretch = range_options.max_stretch *

@@ -62,6 +62,10 @@ struct TrainingDataOptions {
   ViewScoreOptions view_score;
 
   void Check() const;  // throws std::invalid_argument naming the field
+  // True when the depth range is stretched per sample beyond COLMAP's fixed x0.75 / x1.25.
+  bool StretchesDepthRange() const;
+  // The stretch factors as the logs and tables print them: "x0.75 / x1.25", or "x0.6-0.75 / x1.25-3".
+  std::string DepthRangeStretchText() const;
 };
 
 // Seed of scene `index` of a split: the split and the base seed occupy the high bits, so no two splits
