@@ -16,6 +16,8 @@ void DepthEstimatorOptions::Check() const {
   if (num_threads < 0) throw std::invalid_argument("DepthEstimatorOptions: num_threads must be >= 0");
   if (max_image_size > 0 && max_image_size < 64)
     throw std::invalid_argument("DepthEstimatorOptions: max_image_size must be >= 64 (or <= 0 for none)");
+  if (coarse_max_image_size > 0 && coarse_max_image_size < 64)
+    throw std::invalid_argument("DepthEstimatorOptions: coarse_max_image_size must be >= 64 (or <= 0 for none)");
   if (foveation_dilation < 0) throw std::invalid_argument("DepthEstimatorOptions: foveation_dilation must be >= 0");
   if (foveation_tile_size < 1) throw std::invalid_argument("DepthEstimatorOptions: foveation_tile_size must be >= 1");
 }
@@ -102,13 +104,17 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
                                 std::to_string(depth_min) + ", " + std::to_string(depth_max));
   const DepthEstimatorOptions& options = impl_->options;
   c10::InferenceMode inference_mode;
+  const int coarse_downscale = CoarseDownscale(
+      NetworkImageSize(reference.image.cols, reference.image.rows, options.max_image_size), options.coarse_max_image_size);
   std::vector<PreparedView> views;
-  views.push_back(PrepareView(reference, options.max_image_size, impl_->device));
-  for (const InputView& source : sources) views.push_back(PrepareView(source, options.max_image_size, impl_->device));
+  views.push_back(PrepareView(reference, options.max_image_size, impl_->device, 64 * coarse_downscale));
+  for (const InputView& source : sources)
+    views.push_back(PrepareView(source, options.max_image_size, impl_->device, 64 * coarse_downscale));
   const ModelInput input = BatchInput({views}, {depth_min}, {depth_max});
 
   RunSettings settings;
   settings.chunk_points = options.chunk_points;
+  settings.coarse_downscale = coarse_downscale;
   settings.stage_observer = options.stage_observer;
   if (roi_mask != nullptr) {
     settings.foveation.mode = Foveation::Mode::kMask;

@@ -37,6 +37,11 @@ struct DepthEstimatorOptions {
   // Longest image side fed to the network (images are scaled down, never up); <= 0: keep the size.
   // Sides are rounded to multiples of 8 (intrinsics scaled exactly) and padded to multiples of 64.
   int max_image_size = -1;
+  // Longest image side the coarse stage sees; larger images are decimated for it by powers of 2 (the flow
+  // iterations still refine at 1/8, 1/4, 1/2 of the full size). The coarse cost volume then covers the field
+  // of view per cell it was trained with, which on large images decides its accuracy (docs/training.md,
+  // "Resolution"). <= 0: the coarse stage sees the full image (the authors' network).
+  int coarse_max_image_size = 0;
   // Points (hypotheses x pixels) per PointFlow tile: bounds memory as the image grows.
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;       // 0: std::thread::hardware_concurrency()

@@ -72,6 +72,14 @@ torch::Tensor AutomaticRegion(const torch::Tensor& depth, const torch::Tensor& c
   return region;
 }
 
+// Decimation by 2 consistent with the pixel convention (pixel i of the result is input pixel 2 i, as after a
+// stride-2 convolution): a 3x3 box centred on every second pixel, edges averaged over the pixels inside.
+torch::Tensor Decimate(torch::Tensor image, int factor) {
+  for (; factor > 1; factor /= 2)
+    image = F::avg_pool2d(image, F::AvgPool2dFuncOptions(3).stride(2).padding(1).count_include_pad(false));
+  return image;
+}
+
 }  // namespace
 
 PointMVSNetImpl::PointMVSNetImpl(const NetworkConfig& config) : config_(config) {
@@ -118,9 +126,13 @@ ModelOutput PointMVSNetImpl::forward(const ModelInput& raw_input, const RunSetti
 ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const RunSettings& settings) {
   if (input.images.size() < 2 || input.images.size() != input.cameras.size())
     throw std::invalid_argument("PointMVSNet: need a reference and at least one source view, each with a camera");
+  const int downscale = settings.coarse_downscale;
+  if (downscale < 1 || (downscale & (downscale - 1)) != 0)
+    throw std::invalid_argument("PointMVSNet: coarse_downscale must be a power of 2, got " + std::to_string(downscale));
   for (const torch::Tensor& image : input.images)
-    if (image.size(2) % 64 != 0 || image.size(3) % 64 != 0)
-      throw std::invalid_argument("PointMVSNet: image sizes must be multiples of 64 (pad them)");
+    if (image.size(2) % (64 * downscale) != 0 || image.size(3) % (64 * downscale) != 0)
+      throw std::invalid_argument("PointMVSNet: image sizes must be multiples of 64 x coarse_downscale (pad them)");
+  const double coarse_scale = 0.125 / downscale;
   ModelOutput output;
   const int num_views = static_cast<int>(input.images.size());
 
@@ -134,7 +146,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
                              ? config_.num_flow_iterations()
                              : std::min(settings.num_flow_iterations, config_.num_flow_iterations());
   for (int v = 0; v < num_views; ++v) {
-    coarse_features.push_back(coarse_features_->forward(input.images[v])[2]);
+    coarse_features.push_back(coarse_features_->forward(Decimate(input.images[v], downscale))[2]);
     if (iterations > 0) context.pyramids.push_back(flow_features_->forward(input.images[v]));
   }
   features_clock.Stop();
@@ -143,7 +155,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   const torch::Tensor planes =
       DepthPlanes(input.depth_min, input.depth_max, config_.num_depth_planes, config_.depth_spacing);
   torch::Tensor volume =
-      WarpedVarianceVolume(coarse_features, input.cameras, planes, 0.125, config_.visibility_aware_variance);
+      WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale, config_.visibility_aware_variance);
   coarse_features.clear();
   volume_clock.Stop();
 
@@ -153,7 +165,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   const CoarseDepth coarse = RegressDepth(cost, planes, input.depth_min, input.depth_max, config_.depth_spacing);
   cnn_clock.Stop();
   output.coarse.name = "coarse";
-  output.coarse.scale = 0.125;
+  output.coarse.scale = coarse_scale;
   output.coarse.depth = coarse.depth;
   output.coarse.confidence = coarse.confidence;
   output.coarse.step = coarse.interval;

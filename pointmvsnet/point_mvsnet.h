@@ -38,6 +38,10 @@ struct Foveation {
 struct RunSettings {
   int num_flow_iterations = -1;  // -1: all iterations of the configuration
   int64_t chunk_points = 1 << 18;
+  // Power of 2: the coarse stage sees the images decimated by this factor (its grid is then 1/(8 f) of the
+  // input), so on large images its cost volume keeps the field of view per cell that training gave it; the
+  // flow iterations still sample the full-resolution feature pyramid. Images must be padded to 64 f.
+  int coarse_downscale = 1;
   Foveation foveation;
   // Called with (stage name, true) before and (stage name, false) after each stage; stages are
   // "features", "cost_volume", "volume_cnn", "flow_1", "flow_2", ...

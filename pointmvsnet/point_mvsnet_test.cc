@@ -135,6 +135,50 @@ TEST(DepthEstimator, AnyImageSizeIsPaddedAndCroppedBack) {
   EXPECT_EQ(small.height, 24);
 }
 
+TEST(CoarseDownscale, SmallestPowerOfTwoUnderTheLimit) {
+  EXPECT_EQ(CoarseDownscale(cv::Size(1280, 960), 0), 1);  // no limit
+  EXPECT_EQ(CoarseDownscale(cv::Size(640, 480), 640), 1);
+  EXPECT_EQ(CoarseDownscale(cv::Size(648, 480), 640), 2);
+  EXPECT_EQ(CoarseDownscale(cv::Size(1280, 960), 640), 2);
+  EXPECT_EQ(CoarseDownscale(cv::Size(1500, 2000), 640), 4);  // the longest side decides
+}
+
+// The coarse stage on decimated images: its grid is 1/16 of the input (coarse confidence constant over 8 x 8
+// blocks of the half-resolution output), the iterations still give half-resolution maps, odd sizes are padded
+// to 128 and cropped back, and the whole stays scale invariant.
+TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
+  DepthEstimatorOptions full = SmallOptions(), limited = SmallOptions();
+  limited.coarse_max_image_size = 64;
+  const testing::PlaneScene scene = SmallScene(136, 104);  // padded to 192 x 128 for the decimated coarse stage
+  const DepthEstimate a = DepthEstimator::CreateRandom(full, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const auto estimator = DepthEstimator::CreateRandom(limited, 6);
+  const DepthEstimate b = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  ASSERT_EQ(b.width, 68);
+  ASSERT_EQ(b.height, 52);
+  ASSERT_EQ(a.width, b.width);
+  auto blocks_constant = [](const DepthEstimate& e, int block) {
+    for (int r = 0; r < e.height; ++r)
+      for (int c = 0; c < e.width; ++c)
+        if (e.coarse_confidence[r * e.width + c] != e.coarse_confidence[(r / block * block) * e.width + c / block * block])
+          return false;
+    return true;
+  };
+  EXPECT_TRUE(blocks_constant(a, 4));
+  EXPECT_FALSE(blocks_constant(a, 8));
+  EXPECT_TRUE(blocks_constant(b, 8));
+  EXPECT_GT(MaxAbsoluteDifference(a.depth, b.depth), 1e-3);  // the coarse stage really saw other images
+  for (float d : b.depth) {
+    ASSERT_TRUE(std::isfinite(d));
+    EXPECT_GT(d, 2.0 - 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
+    EXPECT_LT(d, 6.0 + 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
+  }
+  const testing::PlaneScene scaled = testing::ScaleScene(scene, 1000.0);
+  const DepthEstimate c = estimator->Estimate(scaled.reference, scaled.sources, 2000.0, 6000.0);
+  EXPECT_LT(MaxRelativeDifference(b.depth, c.depth, 1000.0), 1e-4);
+  limited.coarse_max_image_size = 32;
+  EXPECT_THROW(limited.Check(), std::invalid_argument);
+}
+
 TEST(DepthEstimator, FoveatedInferenceRefinesOnlyTheRegion) {
   const testing::PlaneScene scene = SmallScene();
   DepthEstimatorOptions options = SmallOptions();

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # The per-iteration table after COLMAP fusion (issue 4): on the end-to-end scene (the demo's: 20 views of an
-# object ring at 320x240, COLMAP CPU SfM), every stage of the network (coarse, flow_1..3) and the plane-sweep
-# NCC baseline go through the same filters (photometric + geometric) and the unchanged `colmap stereo_fusion`;
+# object ring at 320x240 unless WIDTH / HEIGHT say otherwise, COLMAP CPU SfM), every stage of the network
+# (coarse, flow_1..3) and the plane-sweep NCC baseline go through the same filters (photometric + geometric) and the unchanged `colmap stereo_fusion`;
 # each fused.ply is scored against the surface the cameras see (the ground-truth depth maps fused by COLMAP)
 # at 0.5 % of the scene extent. Prints a markdown table (also written to OUT/fused_table.md).
-# Usage: scripts/compare_fused_clouds.sh [OUT] [WEIGHTS]   (defaults: ./fused_comparison, the shipped weights)
+# Usage: [WIDTH=320 HEIGHT=240] scripts/compare_fused_clouds.sh [OUT] [WEIGHTS]
+#        (defaults: ./fused_comparison, the shipped weights; WIDTH x HEIGHT: the rendered images' size)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-fused_comparison}
 WEIGHTS=${2:-weights/point_mvsnet.weights}
+WIDTH=${WIDTH:-320}
+HEIGHT=${HEIGHT:-240}
 BIN=build/colmap_plugin/commands/colmap_pointmvsnet
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
@@ -18,7 +21,7 @@ mkdir -p "$OUT"
 
 echo "== Scene and COLMAP SfM"
 $BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.seed 11 --Scene.num_views 20 \
-  --Scene.width 320 --Scene.height 240 | tail -1
+  --Scene.width "$WIDTH" --Scene.height "$HEIGHT" | tail -1
 bash scripts/sparse_from_known_poses.sh "$OUT/scene" "$OUT/dense" > "$OUT/sfm.log" 2>&1 || { tail -20 "$OUT/sfm.log"; exit 1; }
 EXTENT=$(awk '$1 == "extent" { print $2 }' "$OUT/dense/gt/scene_info.txt")
 THRESHOLD=$(awk -v e="$EXTENT" 'BEGIN { printf "%.6g", 0.005 * e }')

@@ -42,10 +42,12 @@ struct EvaluateOptions {
   std::string output_path;  // markdown table; empty = print only
   int num_samples = 16;
   uint64_t seed = 1;
-  int image_width = 384;
-  int image_height = 256;
+  // The final resolution: maps of 384x256, coarse stage at 384x256 (docs/training.md, "Resolution").
+  int image_width = 768;
+  int image_height = 512;
   int num_views = 3;
   int num_depth_planes = 48;
+  int coarse_max_image_size = 640;  // as patch_match_stereo (DepthEstimatorOptions::coarse_max_image_size)
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
   double max_far_stretch = 1.25;
   double min_near_stretch = 0.75;
@@ -54,7 +56,7 @@ struct EvaluateOptions {
   std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
   int tum_pairs = 20;
   std::string split = "test";  // "validation": tune settings there, report on test
-  int tum_max_image_size = 320;
+  int tum_max_image_size = 640;  // the pairs' own size
   int window_radius = 3;
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   int num_threads = 1;
@@ -63,6 +65,8 @@ struct EvaluateOptions {
     if (num_samples < 0 || tum_pairs < 0) throw std::invalid_argument("evaluate_network: sample counts must be >= 0");
     if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
       throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
+    if (coarse_max_image_size != -1 && coarse_max_image_size < 64)
+      throw std::invalid_argument("evaluate_network: --Evaluate.coarse_max_image_size must be -1 or >= 64");
     if (num_views < 2) throw std::invalid_argument("evaluate_network: --Evaluate.num_views must be >= 2");
     if (split != "test" && split != "validation")
       throw std::invalid_argument("evaluate_network: --Evaluate.split must be test or validation");
@@ -86,6 +90,13 @@ struct Method {
   int width = 0, height = 0;
 };
 
+// For the table notes: the coarse stage's input size, when it is limited.
+std::string CoarseSizeText(const EvaluateOptions& o) {
+  return o.coarse_max_image_size > 0
+             ? ", coarse stage on images decimated to at most " + std::to_string(o.coarse_max_image_size) + " px"
+             : "";
+}
+
 // Nearest-neighbour resampling of a map to (width, height), as the network upsamples between iterations.
 std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, int width, int height) {
   std::vector<float> out(static_cast<size_t>(width) * height);
@@ -108,6 +119,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     options.network.flow_scales.resize(k);
     options.network.flow_step_fractions.resize(k);
     options.max_image_size = max_image_size;
+    options.coarse_max_image_size = o.coarse_max_image_size;
     options.num_threads = o.num_threads;
     options.use_cuda = false;
     estimators.push_back(DepthEstimator::Create(options, o.weights_path));
@@ -264,6 +276,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per synthetic sample")
       ("Evaluate.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "depth planes D of the network's coarse stage and of the plane sweep")
+      ("Evaluate.coarse_max_image_size",
+       po::value<int>(&o.coarse_max_image_size)->default_value(o.coarse_max_image_size),
+       "longest side the network's coarse stage sees (-1 = the full image; as --PointMVSNet.coarse_max_image_size)")
       ("Evaluate.max_far_stretch", po::value<double>(&o.max_far_stretch)->default_value(o.max_far_stretch),
        "> 1.25: the far depth bound of a synthetic view is stretched by a factor drawn in [1.25, max] (loose sparse ranges)")
       ("Evaluate.min_near_stretch", po::value<double>(&o.min_near_stretch)->default_value(o.min_near_stretch),
@@ -323,7 +338,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
     note << views.size() << " held-out synthetic views (" << o.split
          << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
-         << "geometric MVSNet score, D = " << o.num_depth_planes << ", depth range = GT 1st/99th percentiles ";
+         << "geometric MVSNet score, D = " << o.num_depth_planes << CoarseSizeText(o)
+         << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
     report << Table(on_test ? "Synthetic test scenes" : "Synthetic validation scenes", methods, note.str()) << "\n";
@@ -334,7 +350,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
     const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size);
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px, one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25.";
+         << " px" << CoarseSizeText(o) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25.";
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n";
   }
   std::printf("\n%s", report.str().c_str());

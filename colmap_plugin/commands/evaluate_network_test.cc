@@ -1,6 +1,7 @@
 // The evaluate_network command: with the shipped weights it writes the per-iteration table (coarse, every flow
 // iteration, the plane-sweep baseline, the filtered rows) for held-out synthetic views, the trained network is
-// far better than chance on them, and loose depth ranges are drawn when asked and named in the table's note.
+// far better than chance on them, loose depth ranges are drawn when asked and named in the table's note, and
+// the coarse stage's input limit changes its grid.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/testing/temp_dir.h"
 
@@ -70,6 +71,17 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
 
   EXPECT_THROW(RunEvaluate({"--Evaluate.max_far_stretch", "1.1"}), std::invalid_argument);
+
+  // The coarse stage on images decimated to at most 96 px: its map is 1/16 of the input, the last iteration's
+  // is still 1/2, and the note says so.
+  const std::string decimated = dir / "decimated.md";
+  ASSERT_EQ(RunEvaluate({"--output_path", decimated, "--Evaluate.coarse_max_image_size", "96"}), 0);
+  const std::string c = ReadFile(decimated);
+  EXPECT_NE(c.find("| coarse | 12x8 |"), std::string::npos) << c;
+  EXPECT_NE(c.find("| flow_3 | 96x64 |"), std::string::npos) << c;
+  EXPECT_NE(c.find("coarse stage on images decimated to at most 96 px"), std::string::npos) << c;
+  EXPECT_NE(a.find("| coarse | 24x16 |"), std::string::npos) << a;  // 192 px is under the default limit
+  EXPECT_THROW(RunEvaluate({"--Evaluate.coarse_max_image_size", "32"}), std::invalid_argument);
 }
 
 }  // namespace

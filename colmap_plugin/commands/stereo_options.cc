@@ -35,6 +35,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "NCC window radius of the plane_sweep method ((2 r + 1)^2 pixels)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
        "network weights (empty = the shipped weights/point_mvsnet.weights)")
+      ("PointMVSNet.coarse_max_image_size",
+       po::value<int>(&s.coarse_max_image_size)->default_value(s.coarse_max_image_size),
+       "longest side the coarse stage sees: larger images are decimated for it by powers of 2, the iterations "
+       "still refine at full size (-1 = no limit)")
       ("PointMVSNet.num_source_views", po::value<int>(&s.num_source_views)->default_value(s.num_source_views),
        "source views per reference, best first by the MVSNet score")
       ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),

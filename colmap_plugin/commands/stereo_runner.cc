@@ -92,6 +92,7 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
     estimator.network.flow_step_fractions =
         ParseNumberList(options.flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
   estimator.max_image_size = options.max_image_size;
+  estimator.coarse_max_image_size = options.coarse_max_image_size;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.use_cuda = options.device != "cpu";
   estimator.foveation = options.foveated ? FoveationMode::kAuto : FoveationMode::kNone;
@@ -171,6 +172,8 @@ void StereoOptions::Check() const {
   require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   require(max_image_size == -1 || max_image_size >= 64, "--PointMVSNet.max_image_size must be -1 or >= 64");
+  require(coarse_max_image_size == -1 || coarse_max_image_size >= 64,
+          "--PointMVSNet.coarse_max_image_size must be -1 or >= 64");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");

@@ -158,6 +158,11 @@ TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
                      &log),
             1);
   EXPECT_NE(log.find("3 steps for --PointMVSNet.num_iterations 2"), std::string::npos) << log;
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                         " --PointMVSNet.coarse_max_image_size 32",
+                     &log),
+            1);
+  EXPECT_NE(log.find("--PointMVSNet.coarse_max_image_size must be -1 or >= 64"), std::string::npos) << log;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
