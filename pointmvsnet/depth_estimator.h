@@ -81,6 +81,9 @@ struct DepthEstimate {
 // Size the network sees for a W x H image: scaled down to max_image_size (if > 0), sides rounded to the
 // nearest multiple of 8 (the maps' grid; the plane-sweep baseline uses it too).
 cv::Size NetworkImageSize(int width, int height, int max_image_size);
+// The power of 2 by which the coarse stage decimates an image of the network size `size` so that its longest
+// side is at most coarse_max_image_size (<= 0: 1, no decimation).
+int CoarseDownscale(const cv::Size& size, int coarse_max_image_size);
 
 class DepthEstimator {
  public:

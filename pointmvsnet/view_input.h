@@ -22,9 +22,7 @@ struct PreparedView {
 // Pads to multiples of `pad_multiple` (64, or 64 x the coarse stage's downscale).
 PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device,
                          int pad_multiple = 64);
-// The power of 2 by which the coarse stage decimates an image of the network size `size` so that its longest
-// side is at most coarse_max_image_size (<= 0: 1, no decimation).
-int CoarseDownscale(const cv::Size& size, int coarse_max_image_size);
+
 // A per-pixel map of the reference image (depth: nearest; mask) resized and padded like its view.
 torch::Tensor PrepareMap(const cv::Mat& map, const PreparedView& view, bool nearest);
 // Stacks samples (each [reference, sources...], same sizes) into one batch.

@@ -1,6 +1,7 @@
 // colmap_pointmvsnet benchmark_network: time, peak memory, multiply-accumulates and achieved GFLOP/s of each
 // stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane scene,
-// against this CPU's peak measured with a large matrix product in the same run.
+// against this CPU's peak measured with a large matrix product in the same run. Sizes above the coarse
+// stage's limit are run a second time with the coarse stage on the full image, and the ratio is printed.
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/compute_peak.h"
 #include "pointmvsnet/depth_estimator.h"
@@ -31,6 +32,8 @@ struct BenchmarkOptions {
   int num_views = 5;
   int num_depth_planes = 96;
   int num_iterations = 3;
+  // As patch_match_stereo; sizes it decimates are also run with the coarse stage on the full image.
+  int coarse_max_image_size = 640;
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;
   std::string weights_path;  // empty: random weights (the cost does not depend on the values)
@@ -54,6 +57,8 @@ struct BenchmarkOptions {
     if (num_views < 2) throw std::invalid_argument("benchmark_network: --Benchmark.num_views must be >= 2");
     if (num_iterations < 0 || num_iterations > 4)
       throw std::invalid_argument("benchmark_network: --Benchmark.num_iterations must be in [0, 4]");
+    if (coarse_max_image_size != -1 && coarse_max_image_size < 64)
+      throw std::invalid_argument("benchmark_network: --Benchmark.coarse_max_image_size must be -1 or >= 64");
   }
 };
 
@@ -106,6 +111,9 @@ int RunBenchmarkNetwork(int argc, char** argv) {
       ("Benchmark.num_depth_planes", po::value(&options.num_depth_planes)->default_value(options.num_depth_planes), "D")
       ("Benchmark.num_iterations", po::value(&options.num_iterations)->default_value(options.num_iterations),
        "PointFlow iterations of the test schedule (1/8, 1/4, 1/2, 1)")
+      ("Benchmark.coarse_max_image_size",
+       po::value(&options.coarse_max_image_size)->default_value(options.coarse_max_image_size),
+       "longest side the coarse stage sees (-1 = the full image); sizes above it are also run without the limit")
       ("Benchmark.chunk_points", po::value(&options.chunk_points)->default_value(options.chunk_points),
        "points per PointFlow tile")
       ("Benchmark.num_threads", po::value(&options.num_threads)->default_value(options.num_threads), "0: all cores")
@@ -133,8 +141,13 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     if (begin) sampler.Reset();
     else stage_peak_bytes[stage] = sampler.Peak();
   };
-  const auto estimator = options.weights_path.empty() ? DepthEstimator::CreateRandom(estimator_options, 1)
-                                                      : DepthEstimator::Create(estimator_options, options.weights_path);
+  auto create = [&](int coarse_max_image_size) {
+    DepthEstimatorOptions o = estimator_options;
+    o.coarse_max_image_size = coarse_max_image_size;
+    return options.weights_path.empty() ? DepthEstimator::CreateRandom(o, 1) : DepthEstimator::Create(o, options.weights_path);
+  };
+  const auto estimator = create(options.coarse_max_image_size);
+  const auto full_coarse_estimator = create(-1);  // the baseline for sizes the limit decimates
 
   for (const auto& [width, height] : options.Sizes()) {
     std::vector<Eigen::Vector2d> baselines;
@@ -160,7 +173,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
           << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
           << ")\n\n| stage | seconds | peak heap in use (MB) | GMAC | GFLOP/s | % of matmul peak |\n|---|---:|---:|---:|---:|---:|\n";
     double total_seconds = 0, total_macs = 0;
-    char line[256];
+    char line[512];
     for (const StageReport& stage : estimate.stages) {
       const double gflops = 2.0 * stage.macs / stage.seconds / 1e9;
       std::snprintf(line, sizeof(line), "| %s | %.2f | %.0f | %.2f | %.1f | %.0f%% |\n", stage.name.c_str(),
@@ -177,6 +190,22 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     std::snprintf(line, sizeof(line), "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB.\n",
                   estimate.seconds, whole_peak_kb / 1024.0);
     table << line << cold;
+    const int downscale = CoarseDownscale(NetworkImageSize(width, height, -1), options.coarse_max_image_size);
+    if (downscale > 1) {
+      // Same scene, same process: the coarse stage on the full image, as the authors run it.
+      if (options.warmup) full_coarse_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      ResetPeakMemory();
+      const DepthEstimate full = full_coarse_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      const int64_t full_peak_kb = ReadKilobytes("VmHWM");
+      std::snprintf(line, sizeof(line),
+                    "\nCoarse stage on images decimated by %d (limit %d px): %.2f s, peak RSS %.0f MB. With the coarse "
+                    "stage on the full image: %.2f s, %.0f MB. Ratio limited / full: %.2f x the time, %.2f x the "
+                    "peak RSS (a high-water mark of the process).\n",
+                    downscale, options.coarse_max_image_size, estimate.seconds, whole_peak_kb / 1024.0, full.seconds,
+                    full_peak_kb / 1024.0, estimate.seconds / full.seconds,
+                    static_cast<double>(whole_peak_kb) / std::max<int64_t>(1, full_peak_kb));
+      table << line;
+    }
     std::cout << table.str() << std::flush;
     report << table.str();
   }
