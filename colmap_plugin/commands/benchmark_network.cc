@@ -21,6 +21,9 @@
 #include <thread>
 #include <vector>
 
+// jemalloc's control interface, resolved only when the binary links jemalloc (colmap_plugin/commands/CMakeLists.txt).
+extern "C" int mallctl(const char* name, void* oldp, size_t* oldlenp, void* newp, size_t newlen) __attribute__((weak));
+
 namespace mvs {
 namespace {
 
@@ -89,6 +92,14 @@ class HeapPeakSampler {
     thread_.join();
   }
   static int64_t InUse() {
+    if (mallctl != nullptr) {  // jemalloc linked in: glibc's mallinfo2 would count nothing
+      uint64_t epoch = 1;
+      size_t size = sizeof(epoch);
+      mallctl("epoch", &epoch, &size, &epoch, size);  // refreshes the statistics
+      size_t allocated = 0;
+      size = sizeof(allocated);
+      if (mallctl("stats.allocated", &allocated, &size, nullptr, 0) == 0) return static_cast<int64_t>(allocated);
+    }
     const struct mallinfo2 info = mallinfo2();
     return static_cast<int64_t>(info.uordblks + info.hblkhd);
   }
