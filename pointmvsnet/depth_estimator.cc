@@ -107,9 +107,8 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
   const int coarse_downscale = CoarseDownscale(
       NetworkImageSize(reference.image.cols, reference.image.rows, options.max_image_size), options.coarse_max_image_size);
   std::vector<PreparedView> views;
-  views.push_back(PrepareView(reference, options.max_image_size, impl_->device, 64 * coarse_downscale));
-  for (const InputView& source : sources)
-    views.push_back(PrepareView(source, options.max_image_size, impl_->device, 64 * coarse_downscale));
+  views.push_back(PrepareView(reference, options.max_image_size, impl_->device));
+  for (const InputView& source : sources) views.push_back(PrepareView(source, options.max_image_size, impl_->device));
   const ModelInput input = BatchInput({views}, {depth_min}, {depth_max});
 
   RunSettings settings;
@@ -133,9 +132,10 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
   estimate.width = static_cast<int>(std::lround(views[0].width * last.scale));
   estimate.height = static_cast<int>(std::lround(views[0].height * last.scale));
   const int64_t h = last.depth.size(2), w = last.depth.size(3);
-  const torch::Tensor coarse_confidence =
-      output.coarse.confidence.repeat_interleave(h / output.coarse.confidence.size(2), 2)
-          .repeat_interleave(w / output.coarse.confidence.size(3), 3);
+  // Nearest upsampling; a decimated coarse stage's grid may be rounded up, and the excess is cropped below.
+  const torch::Tensor& coarse = output.coarse.confidence;
+  const torch::Tensor coarse_confidence = coarse.repeat_interleave((h + coarse.size(2) - 1) / coarse.size(2), 2)
+                                              .repeat_interleave((w + coarse.size(3) - 1) / coarse.size(3), 3);
   estimate.depth = CropToVector(last.depth, estimate.width, estimate.height);
   estimate.coarse_confidence = CropToVector(coarse_confidence, estimate.width, estimate.height);
   estimate.flow_confidence = CropToVector(last.confidence, estimate.width, estimate.height);

@@ -47,9 +47,11 @@ class StageClock {
 
 torch::Tensor UpsampleNearest(const torch::Tensor& map, int64_t h, int64_t w) {
   if (map.size(2) == h && map.size(3) == w) return map;
-  // Integer factors: repeat_interleave is exact nearest neighbour with pixel i -> i / factor.
-  const int64_t fy = h / map.size(2), fx = w / map.size(3);
-  return map.repeat_interleave(fy, 2).repeat_interleave(fx, 3);
+  // Integer factors: repeat_interleave is exact nearest neighbour with pixel i -> i / factor. A coarse grid
+  // rounded up (decimated coarse stage) covers a little more than the target, which is cropped off.
+  const int64_t fy = (h + map.size(2) - 1) / map.size(2), fx = (w + map.size(3) - 1) / map.size(3);
+  using torch::indexing::Slice;
+  return map.repeat_interleave(fy, 2).repeat_interleave(fx, 3).index({Slice(), Slice(), Slice(0, h), Slice(0, w)});
 }
 
 // Region to refine at the coarse resolution from low confidence or sharp depth changes.
@@ -72,12 +74,16 @@ torch::Tensor AutomaticRegion(const torch::Tensor& depth, const torch::Tensor& c
   return region;
 }
 
-// Decimation by 2 consistent with the pixel convention (pixel i of the result is input pixel 2 i, as after a
-// stride-2 convolution): a 3x3 box centred on every second pixel, edges averaged over the pixels inside.
-torch::Tensor Decimate(torch::Tensor image, int factor) {
+// The coarse stage's input: decimation by 2 consistent with the pixel convention (pixel i of the result is
+// input pixel 2 i, as after a stride-2 convolution: a 3x3 box centred on every second pixel, edges averaged
+// over the pixels inside), repeated, then zero padding to the multiple of 64 the feature net and the volume
+// U-Net need. Padding only this small image keeps the full image, which the iterations refine, unpadded.
+torch::Tensor CoarseInput(torch::Tensor image, int factor) {
+  if (factor == 1) return image;
   for (; factor > 1; factor /= 2)
     image = F::avg_pool2d(image, F::AvgPool2dFuncOptions(3).stride(2).padding(1).count_include_pad(false));
-  return image;
+  const int64_t h = image.size(2), w = image.size(3);
+  return torch::constant_pad_nd(image, {0, (w + 63) / 64 * 64 - w, 0, (h + 63) / 64 * 64 - h}, 0.0);
 }
 
 }  // namespace
@@ -130,8 +136,8 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   if (downscale < 1 || (downscale & (downscale - 1)) != 0)
     throw std::invalid_argument("PointMVSNet: coarse_downscale must be a power of 2, got " + std::to_string(downscale));
   for (const torch::Tensor& image : input.images)
-    if (image.size(2) % (64 * downscale) != 0 || image.size(3) % (64 * downscale) != 0)
-      throw std::invalid_argument("PointMVSNet: image sizes must be multiples of 64 x coarse_downscale (pad them)");
+    if (image.size(2) % 64 != 0 || image.size(3) % 64 != 0)
+      throw std::invalid_argument("PointMVSNet: image sizes must be multiples of 64 (pad them)");
   const double coarse_scale = 0.125 / downscale;
   ModelOutput output;
   const int num_views = static_cast<int>(input.images.size());
@@ -146,7 +152,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
                              ? config_.num_flow_iterations()
                              : std::min(settings.num_flow_iterations, config_.num_flow_iterations());
   for (int v = 0; v < num_views; ++v) {
-    coarse_features.push_back(coarse_features_->forward(Decimate(input.images[v], downscale))[2]);
+    coarse_features.push_back(coarse_features_->forward(CoarseInput(input.images[v], downscale))[2]);
     if (iterations > 0) context.pyramids.push_back(flow_features_->forward(input.images[v]));
   }
   features_clock.Stop();
@@ -162,7 +168,14 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   StageClock cnn_clock("volume_cnn", settings, &output.timings);
   const torch::Tensor cost = volume_unet_->forward(volume);
   volume = torch::Tensor();
-  const CoarseDepth coarse = RegressDepth(cost, planes, input.depth_min, input.depth_max, config_.depth_spacing);
+  CoarseDepth coarse = RegressDepth(cost, planes, input.depth_min, input.depth_max, config_.depth_spacing);
+  if (downscale > 1) {  // drop the cells of the coarse input's own padding
+    const int64_t h = (input.images[0].size(2) + 8 * downscale - 1) / (8 * downscale);
+    const int64_t w = (input.images[0].size(3) + 8 * downscale - 1) / (8 * downscale);
+    using torch::indexing::Slice;
+    for (torch::Tensor* map : {&coarse.depth, &coarse.confidence, &coarse.interval})
+      *map = map->index({Slice(), Slice(), Slice(0, h), Slice(0, w)});
+  }
   cnn_clock.Stop();
   output.coarse.name = "coarse";
   output.coarse.scale = coarse_scale;

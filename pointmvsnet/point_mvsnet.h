@@ -40,7 +40,7 @@ struct RunSettings {
   int64_t chunk_points = 1 << 18;
   // Power of 2: the coarse stage sees the images decimated by this factor (its grid is then 1/(8 f) of the
   // input), so on large images its cost volume keeps the field of view per cell that training gave it; the
-  // flow iterations still sample the full-resolution feature pyramid. Images must be padded to 64 f.
+  // flow iterations still sample the full-resolution feature pyramid.
   int coarse_downscale = 1;
   Foveation foveation;
   // Called with (stage name, true) before and (stage name, false) after each stage; stages are

@@ -144,12 +144,15 @@ TEST(CoarseDownscale, SmallestPowerOfTwoUnderTheLimit) {
 }
 
 // The coarse stage on decimated images: its grid is 1/16 of the input (coarse confidence constant over 8 x 8
-// blocks of the half-resolution output), the iterations still give half-resolution maps, odd sizes are padded
-// to 128 and cropped back, and the whole stays scale invariant.
+// blocks of the half-resolution output), the iterations still give half-resolution maps, sizes whose
+// decimation is not a multiple of 64 are padded for the coarse stage and cropped back, and the whole stays
+// scale invariant.
 TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
   DepthEstimatorOptions full = SmallOptions(), limited = SmallOptions();
   limited.coarse_max_image_size = 64;
-  const testing::PlaneScene scene = SmallScene(136, 104);  // padded to 192 x 128 for the decimated coarse stage
+  // Padded to 192 x 128; decimated to 96 x 64, padded to 128 x 64 for the coarse stage, whose 16 x 8 grid is
+  // cropped to the 12 x 8 cells of the full image.
+  const testing::PlaneScene scene = SmallScene(136, 104);
   const DepthEstimate a = DepthEstimator::CreateRandom(full, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   const auto estimator = DepthEstimator::CreateRandom(limited, 6);
   const DepthEstimate b = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);

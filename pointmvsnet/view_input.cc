@@ -10,7 +10,7 @@
 namespace mvs {
 namespace {
 
-int PaddedSize(int size, int multiple) { return (size + multiple - 1) / multiple * multiple; }
+int PaddedSize(int size) { return (size + 63) / 64 * 64; }
 
 }  // namespace
 
@@ -29,10 +29,8 @@ int CoarseDownscale(const cv::Size& size, int coarse_max_image_size) {
   return factor;
 }
 
-PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device, int pad_multiple) {
+PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device) {
   if (view.image.empty()) throw std::invalid_argument("PrepareView: empty image");
-  if (pad_multiple < 64 || pad_multiple % 64 != 0)
-    throw std::invalid_argument("PrepareView: pad_multiple must be a multiple of 64");
   cv::Mat rgb;
   const int channels = view.image.channels();
   if (channels == 3) cv::cvtColor(view.image, rgb, cv::COLOR_BGR2RGB);
@@ -50,7 +48,7 @@ PreparedView PrepareView(const InputView& view, int max_image_size, const torch:
     const bool shrink = size.width < rgb.cols;
     cv::resize(rgb, rgb, size, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
   }
-  const int Hp = PaddedSize(size.height, pad_multiple), Wp = PaddedSize(size.width, pad_multiple);
+  const int Hp = PaddedSize(size.height), Wp = PaddedSize(size.width);
   torch::Tensor image = torch::from_blob(rgb.data, {size.height, size.width, 3}, torch::kFloat32)
                             .permute({2, 0, 1})
                             .unsqueeze(0);

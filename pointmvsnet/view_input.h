@@ -1,5 +1,5 @@
 // From InputView (OpenCV/Eigen) to network tensors: resizing to multiples of 8 under max_image_size with
-// exactly scaled intrinsics, per-image normalisation, padding to multiples of 64 (or more).
+// exactly scaled intrinsics, per-image normalisation, padding to multiples of 64.
 #pragma once
 
 #include "pointmvsnet/depth_estimator.h"
@@ -19,9 +19,7 @@ struct PreparedView {
   int original_width = 0, original_height = 0;
 };
 
-// Pads to multiples of `pad_multiple` (64, or 64 x the coarse stage's downscale).
-PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device,
-                         int pad_multiple = 64);
+PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device);
 
 // A per-pixel map of the reference image (depth: nearest; mask) resized and padded like its view.
 torch::Tensor PrepareMap(const cv::Mat& map, const PreparedView& view, bool nearest);
