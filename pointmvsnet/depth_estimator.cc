@@ -132,10 +132,7 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
   estimate.width = static_cast<int>(std::lround(views[0].width * last.scale));
   estimate.height = static_cast<int>(std::lround(views[0].height * last.scale));
   const int64_t h = last.depth.size(2), w = last.depth.size(3);
-  // Nearest upsampling; a decimated coarse stage's grid may be rounded up, and the excess is cropped below.
-  const torch::Tensor& coarse = output.coarse.confidence;
-  const torch::Tensor coarse_confidence = coarse.repeat_interleave((h + coarse.size(2) - 1) / coarse.size(2), 2)
-                                              .repeat_interleave((w + coarse.size(3) - 1) / coarse.size(3), 3);
+  const torch::Tensor coarse_confidence = UpsampleNearest(output.coarse.confidence, h, w);
   estimate.depth = CropToVector(last.depth, estimate.width, estimate.height);
   estimate.coarse_confidence = CropToVector(coarse_confidence, estimate.width, estimate.height);
   estimate.flow_confidence = CropToVector(last.confidence, estimate.width, estimate.height);

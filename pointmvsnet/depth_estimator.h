@@ -32,6 +32,10 @@ enum class FoveationMode {
   kAuto,  // refine where the coarse confidence is low or the coarse depth changes sharply
 };
 
+// The commands' default for DepthEstimatorOptions::coarse_max_image_size (patch_match_stereo, evaluate_network,
+// benchmark_network): chosen on validation views, docs/training.md, "Resolution and the coarse stage".
+constexpr int kDefaultCoarseMaxImageSize = 640;
+
 struct DepthEstimatorOptions {
   NetworkConfig network;
   // Longest image side fed to the network (images are scaled down, never up); <= 0: keep the size.

@@ -8,6 +8,15 @@
 
 namespace mvs {
 
+torch::Tensor UpsampleNearest(const torch::Tensor& map, int64_t h, int64_t w) {
+  if (map.size(2) == h && map.size(3) == w) return map;
+  // Integer factors: repeat_interleave is exact nearest neighbour with pixel i -> i / factor. A coarse grid
+  // rounded up (decimated coarse stage) covers a little more than the target, which is cropped off.
+  const int64_t fy = (h + map.size(2) - 1) / map.size(2), fx = (w + map.size(3) - 1) / map.size(3);
+  using torch::indexing::Slice;
+  return map.repeat_interleave(fy, 2).repeat_interleave(fx, 3).index({Slice(), Slice(), Slice(0, h), Slice(0, w)});
+}
+
 // Large tensors are allocated and freed many times per view. glibc would hand each one back to the kernel
 // and fault it in again on the next allocation (measured 10x slower element-wise ops on a VM); keeping freed
 // memory in the heap makes re-allocation free. The process keeps its peak, which the chunking bounds.
@@ -45,14 +54,6 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
-torch::Tensor UpsampleNearest(const torch::Tensor& map, int64_t h, int64_t w) {
-  if (map.size(2) == h && map.size(3) == w) return map;
-  // Integer factors: repeat_interleave is exact nearest neighbour with pixel i -> i / factor. A coarse grid
-  // rounded up (decimated coarse stage) covers a little more than the target, which is cropped off.
-  const int64_t fy = (h + map.size(2) - 1) / map.size(2), fx = (w + map.size(3) - 1) / map.size(3);
-  using torch::indexing::Slice;
-  return map.repeat_interleave(fy, 2).repeat_interleave(fx, 3).index({Slice(), Slice(), Slice(0, h), Slice(0, w)});
-}
 
 // Region to refine at the coarse resolution from low confidence or sharp depth changes.
 torch::Tensor AutomaticRegion(const torch::Tensor& depth, const torch::Tensor& confidence,

@@ -35,6 +35,10 @@ struct Foveation {
   int tile_size = 32;                 // refinement tiles (pixels) without region pixels are skipped
 };
 
+// Nearest upsampling of a (B, C, h0, w0) map to (h, w) by integer factors (pixel i -> i / factor); a grid
+// rounded up (the decimated coarse stage's) covers a little more than (h, w), which is cropped off.
+torch::Tensor UpsampleNearest(const torch::Tensor& map, int64_t h, int64_t w);
+
 struct RunSettings {
   int num_flow_iterations = -1;  // -1: all iterations of the configuration
   int64_t chunk_points = 1 << 18;

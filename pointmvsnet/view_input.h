@@ -20,7 +20,6 @@ struct PreparedView {
 };
 
 PreparedView PrepareView(const InputView& view, int max_image_size, const torch::Device& device);
-
 // A per-pixel map of the reference image (depth: nearest; mask) resized and padded like its view.
 torch::Tensor PrepareMap(const cv::Mat& map, const PreparedView& view, bool nearest);
 // Stacks samples (each [reference, sources...], same sizes) into one batch.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The per-iteration table after COLMAP fusion (issue 4): on the end-to-end scene (the demo's: 20 views of an
 # object ring at 320x240 unless WIDTH / HEIGHT say otherwise, COLMAP CPU SfM), every stage of the network
-# (coarse, flow_1..3) and the plane-sweep NCC baseline go through the same filters (photometric + geometric) and the unchanged `colmap stereo_fusion`;
+# (coarse, flow_1..3) and the plane-sweep NCC baseline go through the same filters (photometric + geometric)
+# and the unchanged `colmap stereo_fusion`;
 # each fused.ply is scored against the surface the cameras see (the ground-truth depth maps fused by COLMAP)
 # at 0.5 % of the scene extent. Prints a markdown table (also written to OUT/fused_table.md).
 # Usage: [WIDTH=320 HEIGHT=240] scripts/compare_fused_clouds.sh [OUT] [WEIGHTS]

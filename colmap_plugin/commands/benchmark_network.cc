@@ -36,7 +36,7 @@ struct BenchmarkOptions {
   int num_depth_planes = 96;
   int num_iterations = 3;
   // As patch_match_stereo; sizes it decimates are also run with the coarse stage on the full image.
-  int coarse_max_image_size = 640;
+  int coarse_max_image_size = kDefaultCoarseMaxImageSize;
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;
   std::string weights_path;  // empty: random weights (the cost does not depend on the values)

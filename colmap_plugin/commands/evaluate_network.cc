@@ -47,7 +47,7 @@ struct EvaluateOptions {
   int image_height = 512;
   int num_views = 3;
   int num_depth_planes = 48;
-  int coarse_max_image_size = 640;  // as patch_match_stereo (DepthEstimatorOptions::coarse_max_image_size)
+  int coarse_max_image_size = kDefaultCoarseMaxImageSize;  // as patch_match_stereo
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
   double max_far_stretch = 1.25;
   double min_near_stretch = 0.75;

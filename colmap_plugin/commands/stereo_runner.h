@@ -27,7 +27,7 @@ struct StereoOptions {
   int max_image_size = -1;      // longest side fed to the network, -1 = image size
   // The coarse stage sees images decimated by powers of 2 to at most this side (-1: the full image); it was
   // trained at 320x256 and loses accuracy on much larger grids (docs/training.md, "Resolution").
-  int coarse_max_image_size = 640;
+  int coarse_max_image_size = kDefaultCoarseMaxImageSize;
   int num_source_views = 4;     // at most this many of the selected sources (5 views with the reference)
   int num_depth_planes = 96;
   int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
