@@ -48,12 +48,22 @@ void NetworkConfig::Check() const {
          "] so that a corner point of the window has enough candidates");
 }
 
+std::string DepthSpacingName(DepthSpacing spacing) {
+  return spacing == DepthSpacing::kLinear ? "linear" : "inverse";
+}
+
+DepthSpacing DepthSpacingFromName(const std::string& name) {
+  if (name == "linear") return DepthSpacing::kLinear;
+  if (name == "inverse") return DepthSpacing::kInverse;
+  throw std::invalid_argument("depth spacing must be linear or inverse, got '" + name + "'");
+}
+
 std::string NetworkConfig::ToText() const {
   std::ostringstream out;
   out << "normalization=" << (normalization == Normalization::kBatchNorm ? "batch_norm" : "group_norm") << "\n";
   out << "coordinate_tiling=" << coordinate_tiling << "\n";
   out << "num_depth_planes=" << num_depth_planes << "\n";
-  out << "depth_spacing=" << (depth_spacing == DepthSpacing::kLinear ? "linear" : "inverse") << "\n";
+  out << "depth_spacing=" << DepthSpacingName(depth_spacing) << "\n";
   out << "visibility_aware_variance=" << (visibility_aware_variance ? 1 : 0) << "\n";
   out << "flow_scales=" << JoinDoubles(flow_scales) << "\n";
   out << "flow_step_fractions=" << JoinDoubles(flow_step_fractions) << "\n";
@@ -79,11 +89,8 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
         else throw std::invalid_argument(value);
       } else if (key == "coordinate_tiling") config.coordinate_tiling = std::stoi(value);
       else if (key == "num_depth_planes") config.num_depth_planes = std::stoi(value);
-      else if (key == "depth_spacing") {
-        if (value == "linear") config.depth_spacing = DepthSpacing::kLinear;
-        else if (value == "inverse") config.depth_spacing = DepthSpacing::kInverse;
-        else throw std::invalid_argument(value);
-      } else if (key == "visibility_aware_variance") config.visibility_aware_variance = std::stoi(value) != 0;
+      else if (key == "depth_spacing") config.depth_spacing = DepthSpacingFromName(value);
+      else if (key == "visibility_aware_variance") config.visibility_aware_variance = std::stoi(value) != 0;
       else if (key == "flow_scales") config.flow_scales = SplitDoubles(value);
       else if (key == "flow_step_fractions") config.flow_step_fractions = SplitDoubles(value);
       else if (key == "hypotheses_half") config.hypotheses_half = std::stoi(value);

@@ -15,6 +15,8 @@ namespace mvs {
 enum class Normalization { kBatchNorm, kGroupNorm };
 // How the coarse depth planes are spaced between depth_min and depth_max.
 enum class DepthSpacing { kLinear, kInverse };
+std::string DepthSpacingName(DepthSpacing spacing);  // "linear" | "inverse"
+DepthSpacing DepthSpacingFromName(const std::string& name);  // throws std::invalid_argument naming the value
 
 struct NetworkConfig {
   // Architecture (must match the weights).

@@ -8,6 +8,7 @@
 #include "colmap_plugin/commands/plane_sweep_estimate.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
+#include "evaluation/covisibility.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
@@ -47,6 +48,7 @@ struct EvaluateOptions {
   int image_height = 512;
   int num_views = 3;
   int num_depth_planes = 48;
+  std::string depth_spacing = "linear";  // of the network's planes and the sweep's
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;  // as patch_match_stereo
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
   double max_far_stretch = 1.25;
@@ -80,11 +82,37 @@ struct EvalView {
   std::vector<InputView> sources;
   double depth_min = 0, depth_max = 0;
   cv::Mat ground_truth;  // CV_32F at the reference image size
+  // The ground truth where at least one source sees the surface (0 elsewhere): what stereo can measure.
+  cv::Mat seen_ground_truth;
 };
+
+// How far a source's own ground truth may disagree with a point for the source to see it: rendered depth is
+// exact (kRenderedSeenTolerance), two Kinect maps each carry about 1 % of noise.
+constexpr double kTumSeenTolerance = 0.03;
+
+// "Within" thresholds of the tables (|d - d_gt| / d_gt). The TUM ground truth registers the images only to a few
+// pixels (docs/training.md, "TUM ground truth"), which is several per cent of depth at their disparities: its
+// table adds the coarser thresholds the two-view literature reports on it.
+const std::vector<double> kSyntheticThresholds = {0.005, 0.01, 0.02};
+const std::vector<double> kTumThresholds = {0.01, 0.02, 0.05, 0.1, 0.25};
+
+// Ground truth that some source sees (evaluation/covisibility.h), with the fraction of the valid pixels it keeps
+// added to *seen and *valid.
+cv::Mat SeenGroundTruth(const InputView& reference, const cv::Mat& depth, const std::vector<InputView>& sources,
+                        const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen, size_t* valid) {
+  std::vector<DepthView> views;
+  for (size_t i = 0; i < sources.size(); ++i)
+    views.push_back(DepthView{sources[i].K, sources[i].R, sources[i].t, source_depths[i]});
+  const cv::Mat mask = SeenBySources(DepthView{reference.K, reference.R, reference.t, depth}, views, tolerance);
+  *seen += cv::countNonZero(mask);
+  *valid += cv::countNonZero(depth > 0);
+  return MaskedDepth(depth, mask);
+}
 
 struct Method {
   std::string name;
   DepthAccuracyMeter meter;
+  DepthAccuracyMeter seen_meter;  // the same maps against EvalView::seen_ground_truth
   double seconds = 0;
   int views = 0;
   int width = 0, height = 0;
@@ -108,11 +136,12 @@ std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, 
 }
 
 std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
-                             int max_image_size) {
+                             int max_image_size, const std::vector<double>& thresholds) {
   const int iterations = schedule.num_flow_iterations();
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
   std::vector<Method> methods(iterations + 4);
+  for (Method& method : methods) method.meter = method.seen_meter = DepthAccuracyMeter(thresholds);
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -135,6 +164,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
   filter.min_confidence = {o.min_confidence};
   PlaneSweepOptions sweep;
   sweep.num_planes = o.num_depth_planes;
+  sweep.inverse_depth = schedule.depth_spacing == DepthSpacing::kInverse;
   sweep.window_radius = o.window_radius;
 
   for (size_t v = 0; v < views.size(); ++v) {
@@ -145,8 +175,9 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
-      methods[k].meter.Add(width, height, ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height),
-                           view.ground_truth, view.depth_min, view.depth_max);
+      const std::vector<float> resampled = ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
+      methods[k].meter.Add(width, height, resampled, view.ground_truth, view.depth_min, view.depth_max);
+      methods[k].seen_meter.Add(width, height, resampled, view.seen_ground_truth, view.depth_min, view.depth_max);
       methods[k].seconds += estimate.seconds;
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
@@ -159,6 +190,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     const std::vector<float> sampled =
         ResampleNearest(sweep_estimate.depth, sweep_estimate.width, sweep_estimate.height, width, height);
     baseline.meter.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
+    baseline.seen_meter.Add(width, height, sampled, view.seen_ground_truth, view.depth_min, view.depth_max);
     ++baseline.views;
     baseline.width = width, baseline.height = height;
 
@@ -174,6 +206,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
       }
     ApplyPhotometricFilter(network_confidence, filter, &network_depth, view.name + " network confidence");
     filtered_network.meter.Add(width, height, network_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
+    filtered_network.seen_meter.Add(width, height, network_depth.data(), view.seen_ground_truth, view.depth_min,
+                                    view.depth_max);
     filtered_network.seconds += final_estimate.seconds;
     ++filtered_network.views;
     filtered_network.width = width, filtered_network.height = height;
@@ -183,31 +217,58 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     ApplyPhotometricFilter(DepthVectorToMatFile(width, height, sampled_confidence), filter, &baseline_depth,
                            view.name + " sweep confidence");
     filtered_baseline.meter.Add(width, height, baseline_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
+    filtered_baseline.seen_meter.Add(width, height, baseline_depth.data(), view.seen_ground_truth, view.depth_min,
+                                     view.depth_max);
     filtered_baseline.seconds += sweep_seconds;
     ++filtered_baseline.views;
     filtered_baseline.width = width, filtered_baseline.height = height;
-    std::printf("Evaluated view %zu / %zu (%s) in %.1fs\n", v + 1, views.size(), view.name.c_str(),
-                final_estimate.seconds);
+    // Per view, so that the failures can be traced to scene kinds.
+    DepthAccuracyMeter view_network(thresholds), view_baseline(thresholds);
+    view_network.Add(width, height, final_estimate.depth, view.ground_truth, view.depth_min, view.depth_max);
+    view_baseline.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
+    std::printf("Evaluated view %zu / %zu (%s) in %.1fs, within %g %%: %s %.3f, plane sweep %.3f\n", v + 1,
+                views.size(), view.name.c_str(), final_estimate.seconds, 100 * thresholds.at(1),
+                methods[iterations].name.c_str(), view_network.Metrics().accurate_fraction_relative.at(1),
+                view_baseline.Metrics().accurate_fraction_relative.at(1));
     std::fflush(stdout);
   }
   return methods;
 }
 
-std::string Table(const std::string& title, const std::vector<Method>& methods, const std::string& note) {
+// `seen_only`: each method's seen_meter, scored where a source sees the surface.
+std::string Table(const std::string& title, const std::vector<Method>& methods, const std::string& note,
+                  bool seen_only = false) {
   std::ostringstream out;
   out << "### " << title << "\n\n" << note << "\n\n"
-      << "| stage | map | mean abs err / range | median abs err / range | within 0.5 % | within 1 % | within 2 % | "
-         "completeness | s / view |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  char line[512];
+      << "| stage | map | mean abs err / range | median abs err / range | mean abs err / depth |";
+  const std::vector<double>& thresholds = methods.at(0).meter.Metrics().relative_thresholds;
+  for (double t : thresholds) out << " within " << 100 * t << " % |";
+  out << " completeness | s / view |\n|---|---|---:|---:|---:|";
+  for (size_t i = 0; i < thresholds.size(); ++i) out << "---:|";
+  out << "---:|---:|\n";
+  char cell[128];
   for (const Method& m : methods) {
-    const DepthMetrics metrics = m.meter.Metrics();
-    std::snprintf(line, sizeof(line), "| %s | %dx%d | %.4f | %.4f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", m.name.c_str(),
-                  m.width, m.height, metrics.mean_range_error, metrics.median_range_error,
-                  metrics.accurate_fraction_relative.at(0), metrics.accurate_fraction_relative.at(1),
-                  metrics.accurate_fraction_relative.at(2), metrics.completeness, m.views ? m.seconds / m.views : 0.0);
-    out << line;
+    const DepthMetrics metrics = (seen_only ? m.seen_meter : m.meter).Metrics();
+    std::snprintf(cell, sizeof(cell), "| %s | %dx%d | %.4f | %.4f | %.4f |", m.name.c_str(), m.width, m.height,
+                  metrics.mean_range_error, metrics.median_range_error, metrics.mean_relative_error);
+    out << cell;
+    for (double fraction : metrics.accurate_fraction_relative) {
+      std::snprintf(cell, sizeof(cell), " %.3f |", fraction);
+      out << cell;
+    }
+    std::snprintf(cell, sizeof(cell), " %.3f | %.2f |\n", metrics.completeness, m.views ? m.seconds / m.views : 0.0);
+    out << cell;
   }
   return out.str();
+}
+
+std::string SeenNote(size_t seen, size_t valid, double tolerance) {
+  std::ostringstream note;
+  note.precision(1);
+  note << std::fixed << "The same maps scored only where the ground truth is seen by at least one source (in its image "
+       << "and within " << 100 * tolerance << " % of its own ground truth): " << (valid ? 100.0 * seen / valid : 0.0)
+       << " % of the ground-truth pixels. The rest no stereo method measures.";
+  return note.str();
 }
 
 cv::Mat ReadTumDepth(const std::string& path) {
@@ -218,7 +279,7 @@ cv::Mat ReadTumDepth(const std::string& path) {
   return depth;
 }
 
-std::vector<EvalView> TumViews(const std::string& root, int count) {
+std::vector<EvalView> TumViews(const std::string& root, int count, size_t* seen, size_t* valid) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(root))
     if (entry.is_directory() && entry.path().filename().string().rfind("rgbd_", 0) == 0)
@@ -253,6 +314,10 @@ std::vector<EvalView> TumViews(const std::string& root, int count) {
     const DepthRange range = DepthRangeFromDepths(std::move(depths), dir + "/gt_depth/" + stem + ".png");
     view.depth_min = range.min;
     view.depth_max = range.max;
+    const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
+    view.seen_ground_truth =
+        SeenGroundTruth(view.reference, view.ground_truth, view.sources,
+                        {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance, seen, valid);
     views.push_back(std::move(view));
   }
   return views;
@@ -276,6 +341,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.num_views", po::value<int>(&o.num_views)->default_value(o.num_views), "views per synthetic sample")
       ("Evaluate.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "depth planes D of the network's coarse stage and of the plane sweep")
+      ("Evaluate.depth_spacing", po::value<std::string>(&o.depth_spacing)->default_value(o.depth_spacing),
+       "spacing of those planes: linear (in depth, as trained) or inverse (in inverse depth)")
       ("Evaluate.coarse_max_image_size",
        po::value<int>(&o.coarse_max_image_size)->default_value(o.coarse_max_image_size),
        "longest side the network's coarse stage sees (-1 = the full image; as --PointMVSNet.coarse_max_image_size)")
@@ -302,6 +369,11 @@ int RunEvaluateNetwork(int argc, char** argv) {
 
   NetworkConfig schedule;
   schedule.num_depth_planes = o.num_depth_planes;
+  try {
+    schedule.depth_spacing = DepthSpacingFromName(o.depth_spacing);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("evaluate_network: --Evaluate.depth_spacing: ") + error.what());
+  }
   schedule.flow_scales = ParseNumberList(o.flow_scales, "evaluate_network", "--Evaluate.flow_scales");
   schedule.flow_step_fractions = ParseNumberList(o.flow_step_fractions, "evaluate_network", "--Evaluate.flow_step_fractions");
   schedule.Check();
@@ -320,6 +392,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
     const bool on_test = o.split == "test";
     TrainingSampleGenerator test(data, on_test ? DataSplit::kTest : DataSplit::kValidation, o.seed);
     std::vector<EvalView> views;
+    size_t seen = 0, valid = 0;
     for (int i = 0; i < o.num_samples; ++i) {
       SampleInfo info;
       TrainingSample sample = test.Sample(i, &info);
@@ -330,28 +403,37 @@ int RunEvaluateNetwork(int argc, char** argv) {
       view.depth_min = sample.depth_min;
       view.depth_max = sample.depth_max;
       view.ground_truth = sample.depth;
+      view.seen_ground_truth = SeenGroundTruth(sample.reference, sample.depth, sample.sources, sample.source_depths,
+                                               kRenderedSeenTolerance, &seen, &valid);
       views.push_back(std::move(view));
     }
     std::printf("Rendered %zu synthetic %s views\n", views.size(), o.split.c_str());
-    const std::vector<Method> methods = Evaluate(views, o, schedule, -1);
+    const std::vector<Method> methods = Evaluate(views, o, schedule, -1, kSyntheticThresholds);
     std::ostringstream note;
     note << views.size() << " held-out synthetic views (" << o.split
          << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
-         << "geometric MVSNet score, D = " << o.num_depth_planes << CoarseSizeText(o)
+         << "geometric MVSNet score, D = " << o.num_depth_planes
+         << (schedule.depth_spacing == DepthSpacing::kInverse ? " planes in inverse depth" : "") << CoarseSizeText(o)
          << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
-    report << Table(on_test ? "Synthetic test scenes" : "Synthetic validation scenes", methods, note.str()) << "\n";
+    const std::string title = on_test ? "Synthetic test scenes" : "Synthetic validation scenes";
+    report << Table(title, methods, note.str()) << "\n"
+           << Table(title + ", pixels a source sees", methods, SeenNote(seen, valid, kRenderedSeenTolerance), true)
+           << "\n";
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {
-    const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs);
+    size_t seen = 0, valid = 0;
+    const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs, &seen, &valid);
     std::printf("Read %zu TUM RGB-D pairs\n", views.size());
-    const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size);
+    const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
          << " px" << CoarseSizeText(o) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25.";
-    report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n";
+    report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
+           << Table("TUM RGB-D pairs, pixels the source sees", methods, SeenNote(seen, valid, kTumSeenTolerance), true)
+           << "\n";
   }
   std::printf("\n%s", report.str().c_str());
   if (!o.output_path.empty()) WriteFileAtomically(o.output_path, report.str());

@@ -56,17 +56,31 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   const std::string a = ReadFile(tight), b = ReadFile(loose);
   EXPECT_NE(a.find("x0.75 / x1.25."), std::string::npos) << a;
   EXPECT_NE(b.find("x0.6-0.75 / x1.25-3 (drawn per view)"), std::string::npos) << b;
-  // Columns: stage, map, mean / range, median / range, within 0.5 %, 1 %, 2 %, completeness, s / view.
+  // Columns: stage, map, mean / range, median / range, mean / depth, within 0.5 %, 1 %, 2 %, completeness,
+  // s / view.
   for (const std::string& stage : {"coarse", "flow_1", "flow_2", "flow_3", "plane sweep NCC", "flow_3, filtered"}) {
-    EXPECT_GE(Cell(a, stage, 6), 0.0) << stage;
-    EXPECT_LE(Cell(a, stage, 6), 1.0) << stage;
+    EXPECT_GE(Cell(a, stage, 7), 0.0) << stage;
+    EXPECT_LE(Cell(a, stage, 7), 1.0) << stage;
+    EXPECT_GT(Cell(a, stage, 4), 0.0) << stage;
   }
   // Chance (a uniform draw over the depth range) puts a few % of the pixels within 2 % of the true depth; the
   // shipped weights put most of them there, and refine the coarse map.
-  EXPECT_GT(Cell(a, "flow_3", 6), 0.4);
-  EXPECT_GT(Cell(a, "flow_3", 5), Cell(a, "coarse", 5));
+  EXPECT_GT(Cell(a, "flow_3", 7), 0.4);
+  EXPECT_GT(Cell(a, "flow_3", 6), Cell(a, "coarse", 6));
   EXPECT_LT(Cell(a, "flow_3", 3), Cell(a, "coarse", 3));
-  EXPECT_DOUBLE_EQ(Cell(a, "flow_3", 7), 1.0);  // the network answers every pixel
+  EXPECT_DOUBLE_EQ(Cell(a, "flow_3", 8), 1.0);  // the network answers every pixel
+
+  // The second table scores the same maps where a source sees the surface, and says how much that is.
+  const size_t seen_table = a.find("### Synthetic validation scenes, pixels a source sees");
+  ASSERT_NE(seen_table, std::string::npos) << a;
+  const std::string seen = a.substr(seen_table);
+  const size_t share = seen.find("within 1.0 % of its own ground truth): ");
+  ASSERT_NE(share, std::string::npos) << seen;
+  const double seen_percent = std::stod(seen.substr(share + 39));
+  EXPECT_GT(seen_percent, 50.0);
+  EXPECT_LE(seen_percent, 100.0);
+  EXPECT_DOUBLE_EQ(Cell(seen, "flow_3", 8), 1.0);
+  EXPECT_NE(Cell(seen, "coarse", 2), Cell(a, "coarse", 2));  // other pixels, other errors
   // The same views with looser ranges: other planes, other errors.
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
 
@@ -82,6 +96,15 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_NE(c.find("coarse stage on images decimated to at most 96 px"), std::string::npos) << c;
   EXPECT_NE(a.find("| coarse | 24x16 |"), std::string::npos) << a;  // 192 px is under the default limit
   EXPECT_THROW(RunEvaluate({"--Evaluate.coarse_max_image_size", "32"}), std::invalid_argument);
+
+  // Planes in inverse depth (the network's and the sweep's): other planes, and the note names them.
+  const std::string inverse = dir / "inverse.md";
+  ASSERT_EQ(RunEvaluate({"--output_path", inverse, "--Evaluate.depth_spacing", "inverse"}), 0);
+  const std::string d = ReadFile(inverse);
+  EXPECT_NE(d.find("D = 48 planes in inverse depth"), std::string::npos) << d;
+  EXPECT_NE(Cell(d, "coarse", 2), Cell(a, "coarse", 2));
+  EXPECT_NE(Cell(d, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
+  EXPECT_THROW(RunEvaluate({"--Evaluate.depth_spacing", "log"}), std::invalid_argument);
 }
 
 }  // namespace

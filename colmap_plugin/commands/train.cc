@@ -47,6 +47,7 @@ struct TrainCommandOptions {
   int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
   double max_far_stretch = 1.25;   // > 1.25: far depth bound stretched by a factor drawn in [1.25, max]
   double min_near_stretch = 0.75;  // < 0.75: near bound stretched by a factor drawn in [min, 0.75]
+  bool ground_truth_seen_only = false;  // the loss counts only pixels a source sees
   int num_depth_planes = 48;
   // PointFlow iterations trained end to end; default: the paper's training schedule (TrainingNetworkConfig).
   std::string flow_scales = "0.125,0.25";
@@ -211,6 +212,7 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
     out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
   if (data.StretchesDepthRange()) out << ", depth ranges stretched " << data.DepthRangeStretchText();
+  if (data.ground_truth_seen_only) out << ", loss on the pixels a source sees";
   out << ", sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
   return out.str();
@@ -234,6 +236,9 @@ int RunTrain(int argc, char** argv) {
        "> 1.25: the far depth bound of a sample is stretched by a factor drawn in [1.25, max] (loose sparse ranges)")
       ("Train.min_near_stretch", po::value<double>(&o.min_near_stretch)->default_value(o.min_near_stretch),
        "< 0.75: the near depth bound is stretched by a factor drawn in [min, 0.75]")
+      ("Train.ground_truth_seen_only",
+       po::value<bool>(&o.ground_truth_seen_only)->default_value(o.ground_truth_seen_only),
+       "1: the loss counts only the pixels some source sees (not occluded in it, within 1 %); validation counts all")
       ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "coarse depth planes D (multiple of 8)")
       ("Train.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
@@ -325,6 +330,7 @@ int RunTrain(int argc, char** argv) {
   data.min_ring_views = o.min_ring_views;
   data.max_far_stretch = o.max_far_stretch;
   data.min_near_stretch = o.min_near_stretch;
+  data.ground_truth_seen_only = o.ground_truth_seen_only;
   data.samples_per_scene = o.samples_per_scene;
   data.texture_dirs = o.texture_dirs;
   data.kinds = SceneKinds();
@@ -342,6 +348,7 @@ int RunTrain(int argc, char** argv) {
     validation_options.min_ring_views = 0;
     validation_options.max_far_stretch = TrainingDataOptions().max_far_stretch;
     validation_options.min_near_stretch = TrainingDataOptions().min_near_stretch;
+    validation_options.ground_truth_seen_only = false;  // scored on all pixels, as evaluate_network's main table
     TrainingSampleGenerator validation_data(validation_options, DataSplit::kValidation, o.validation_seed, library);
     for (int i = 0; i < o.validation_samples; ++i) validation.push_back(validation_data.Sample(i));
     std::printf("Rendered %d validation samples (held-out scenes and photos)\n", o.validation_samples);

@@ -24,7 +24,19 @@ MatFile DepthVectorToMatFile(int width, int height, const std::vector<float>& de
   return mat;
 }
 
-DepthAccuracyMeter::DepthAccuracyMeter() : accumulator_(DepthEvaluationOptions{}) {}
+namespace {
+
+DepthEvaluationOptions WithRelativeThresholds(const std::vector<double>& thresholds) {
+  DepthEvaluationOptions options;
+  options.relative_thresholds = thresholds;
+  options.Check();
+  return options;
+}
+
+}  // namespace
+
+DepthAccuracyMeter::DepthAccuracyMeter(const std::vector<double>& relative_thresholds)
+    : accumulator_(WithRelativeThresholds(relative_thresholds)) {}
 
 void DepthAccuracyMeter::Add(int width, int height, const std::vector<float>& depth, const cv::Mat& ground_truth,
                              double depth_min, double depth_max) {

@@ -17,7 +17,9 @@ MatFile DepthVectorToMatFile(int width, int height, const std::vector<float>& de
 // Pools the pixels of many maps; each map scored within its own depth range (range-relative errors).
 class DepthAccuracyMeter {
  public:
-  DepthAccuracyMeter();
+  // The "within" fractions are taken at these |d - d_gt| / d_gt thresholds.
+  explicit DepthAccuracyMeter(
+      const std::vector<double>& relative_thresholds = DepthEvaluationOptions().relative_thresholds);
   void Add(int width, int height, const std::vector<float>& depth, const cv::Mat& ground_truth, double depth_min,
            double depth_max);
   void Add(const cv::Mat& depth, const cv::Mat& ground_truth, double depth_min, double depth_max);

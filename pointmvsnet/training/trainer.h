@@ -19,6 +19,9 @@ struct TrainingSample {
   std::vector<InputView> sources;
   double depth_min = 0, depth_max = 0;
   cv::Mat depth;  // CV_32F ground truth at the reference image size, <= 0 where unknown
+  // Ground truth of each source (same convention), where the generator has it: the evaluator uses it to tell
+  // the pixels a source sees from those no stereo method can measure. Training does not read it.
+  std::vector<cv::Mat> source_depths;
 };
 
 struct TrainerOptions {

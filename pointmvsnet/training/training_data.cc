@@ -1,5 +1,7 @@
 #include "pointmvsnet/training/training_data.h"
 
+#include "evaluation/covisibility.h"
+
 #include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
@@ -124,7 +126,7 @@ double GeometricViewScore(const SceneCamera& reference, const cv::Mat& reference
       const int v = static_cast<int>(std::lround(projected.y() / projected.z()));
       if (u < 0 || v < 0 || u >= candidate_depth.cols || v >= candidate_depth.rows) continue;
       const float seen = candidate_depth.at<float>(v, u);
-      if (!(seen > 0) || std::abs(seen - in_candidate.z()) > 0.01 * in_candidate.z()) continue;  // occluded
+      if (!(seen > 0) || std::abs(seen - in_candidate.z()) > kRenderedSeenTolerance * in_candidate.z()) continue;  // occluded
       const Eigen::Vector3d a = (reference_center - point).normalized(), b = (candidate_center - point).normalized();
       const double theta = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
       score += TriangulationAngleWeight(theta, options);
@@ -254,6 +256,7 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   sample.reference = view_of(reference);
   for (int s = 0; s < num_sources; ++s) sample.sources.push_back(view_of(ranked[s].second));
   sample.depth = cached.depths[reference].clone();
+  for (int s = 0; s < num_sources; ++s) sample.source_depths.push_back(cached.depths[ranked[s].second].clone());
   std::vector<double> depths;
   depths.reserve(sample.depth.total());
   for (int r = 0; r < sample.depth.rows; ++r)
@@ -269,6 +272,13 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   const DepthRange range = DepthRangeFromDepths(std::move(depths), scene.cameras[reference].name, range_options);
   sample.depth_min = range.min;
   sample.depth_max = range.max;
+  if (options_.ground_truth_seen_only) {
+    auto depth_view = [](const InputView& view, const cv::Mat& depth) { return DepthView{view.K, view.R, view.t, depth}; };
+    std::vector<DepthView> sources;
+    for (int s = 0; s < num_sources; ++s) sources.push_back(depth_view(sample.sources[s], sample.source_depths[s]));
+    sample.depth = MaskedDepth(sample.depth, SeenBySources(depth_view(sample.reference, sample.depth), sources,
+                                                           kRenderedSeenTolerance));
+  }
 
   if (info != nullptr) {
     info->kind = scene.options.kind;

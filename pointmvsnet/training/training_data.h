@@ -24,6 +24,10 @@
 
 namespace mvs {
 
+// How far a source's rendered depth may disagree with a reference surface point for the source to see it (the
+// view score's occlusion test and TrainingDataOptions::ground_truth_seen_only): rendered depth is exact.
+constexpr double kRenderedSeenTolerance = 0.01;
+
 enum class DataSplit { kTrain, kValidation, kTest };
 
 DataSplit DataSplitFromName(const std::string& name);  // train | validation | test
@@ -49,6 +53,10 @@ struct TrainingDataOptions {
   // sparse depths far behind its surface (2.8x the ground truth's on the demo ring).
   double max_far_stretch = 1.25;
   double min_near_stretch = 0.75;
+  // Ground truth only where a chosen source sees the surface (evaluation/covisibility.h, 1 %): the pixels
+  // no source sees carry no matching signal, only a guess from context. The depth range still comes from all
+  // of the reference's ground truth.
+  bool ground_truth_seen_only = false;
   int num_lightings = 7;           // object_ring: lightings a reference is rendered under (DTU has 7)
   double max_specular = 0.6;       // per-scene specular strength drawn in [0, max] for some scenes
   double max_noise_sigma = 3.0;    // per-scene image noise (8-bit units) drawn in [0, max]

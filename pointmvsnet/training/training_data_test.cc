@@ -1,6 +1,7 @@
 // Training samples: determinism, split separation (seeds and photos), source choice by the geometric score.
 #include "pointmvsnet/training/training_data.h"
 
+#include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/texture_library.h"
 
@@ -69,7 +70,55 @@ TEST(TrainingData, SamplesAreDeterministicWithGroundTruthAndRankedSources) {
     EXPECT_GE(inside, 0.98 * valid);
     EXPECT_GT(s.depth_min, 0.0);
     EXPECT_EQ(info.kind, index < 2 ? "object_ring" : "room");
+
+    // Each source's ground truth comes with it, in its camera's pixel convention: the sources (chosen for
+    // what they see) see most of the reference's surface, and depths 10 % off see none of it.
+    ASSERT_EQ(s.source_depths.size(), s.sources.size());
+    auto depth_view = [](const InputView& view, const cv::Mat& depth) {
+      return DepthView{view.K, view.R, view.t, depth};
+    };
+    std::vector<DepthView> sources, scaled;
+    for (size_t i = 0; i < s.sources.size(); ++i) {
+      EXPECT_EQ(s.source_depths[i].size(), cv::Size(64, 48));
+      sources.push_back(depth_view(s.sources[i], s.source_depths[i]));
+      scaled.push_back(depth_view(s.sources[i], s.source_depths[i] * 1.1));
+    }
+    const DepthView reference = depth_view(s.reference, s.depth);
+    EXPECT_GT(cv::countNonZero(SeenBySources(reference, sources, 0.01)), 0.5 * valid);
+    EXPECT_LT(cv::countNonZero(SeenBySources(reference, scaled, 0.01)), 0.02 * valid);
   }
+}
+
+TEST(TrainingData, GroundTruthSeenOnlyMasksWhatNoSourceSeesAndKeepsTheRange) {
+  TrainingDataOptions options = SmallOptions();
+  TrainingSampleGenerator all(options, DataSplit::kTrain, 3, Library());
+  options.ground_truth_seen_only = true;
+  TrainingSampleGenerator seen(options, DataSplit::kTrain, 3, Library());
+  int masked_somewhere = 0, total_kept = 0, total_dropped = 0;
+  for (int64_t index : {0, 1, 2, 3}) {
+    const TrainingSample full = all.Sample(index);
+    const TrainingSample s = seen.Sample(index);
+    EXPECT_EQ(s.depth_min, full.depth_min);
+    EXPECT_EQ(s.depth_max, full.depth_max);
+    EXPECT_EQ(cv::norm(s.reference.image, full.reference.image, cv::NORM_INF), 0.0);
+    int kept = 0, dropped = 0;
+    for (int r = 0; r < s.depth.rows; ++r)
+      for (int c = 0; c < s.depth.cols; ++c) {
+        const float d = s.depth.at<float>(r, c), f = full.depth.at<float>(r, c);
+        if (d > 0) {
+          EXPECT_EQ(d, f);
+          ++kept;
+        } else if (f > 0) {
+          ++dropped;
+        }
+      }
+    EXPECT_GT(kept, 0);
+    masked_somewhere += dropped > 0;
+    total_kept += kept;
+    total_dropped += dropped;
+  }
+  EXPECT_GT(total_kept, total_dropped);
+  EXPECT_GT(masked_somewhere, 0);  // some reference surface is occluded in or outside every source
 }
 
 TEST(TrainingData, ViewCountVariesPerSampleWithinItsBoundsAndRepeats) {
