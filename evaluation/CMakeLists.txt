@@ -21,3 +21,10 @@ target_sources(mvs_evaluation PRIVATE plane_sweep_stereo.cc)
 target_link_libraries(mvs_evaluation PUBLIC opencv_core PRIVATE opencv_imgproc)
 mvs_add_test(plane_sweep_stereo_test SOURCES plane_sweep_stereo_test.cc LIBS mvs_evaluation opencv_imgcodecs
              LABELS unit)
+
+# Registering RGB-D ground truth to its images (evaluate_network's TUM pairs): robust least squares with Ceres.
+find_package(Ceres REQUIRED)
+target_sources(mvs_evaluation PRIVATE photometric_pose_refinement.cc)
+target_link_libraries(mvs_evaluation PRIVATE Ceres::ceres)
+mvs_add_test(photometric_pose_refinement_test SOURCES photometric_pose_refinement_test.cc LIBS mvs_evaluation
+             LABELS unit)

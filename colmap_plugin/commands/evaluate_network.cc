@@ -9,6 +9,7 @@
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
 #include "evaluation/covisibility.h"
+#include "evaluation/photometric_pose_refinement.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
@@ -59,6 +60,8 @@ struct EvaluateOptions {
   int tum_pairs = 20;
   std::string split = "test";  // "validation": tune settings there, report on test
   int tum_max_image_size = 640;  // the pairs' own size
+  // The given poses register the images only to a few pixels (docs/training.md, "TUM ground truth").
+  bool tum_register_poses = true;
   int window_radius = 3;
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   int num_threads = 1;
@@ -279,7 +282,19 @@ cv::Mat ReadTumDepth(const std::string& path) {
   return depth;
 }
 
-std::vector<EvalView> TumViews(const std::string& root, int count, size_t* seen, size_t* valid) {
+// What registering the TUM source poses to the images changed (medians over the pairs), for the table note.
+struct TumRegistration {
+  std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
+};
+
+double MedianOf(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, size_t* seen, size_t* valid,
+                               TumRegistration* registration) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(root))
     if (entry.is_directory() && entry.path().filename().string().rfind("rgbd_", 0) == 0)
@@ -314,6 +329,25 @@ std::vector<EvalView> TumViews(const std::string& root, int count, size_t* seen,
     const DepthRange range = DepthRangeFromDepths(std::move(depths), dir + "/gt_depth/" + stem + ".png");
     view.depth_min = range.min;
     view.depth_max = range.max;
+    if (register_poses) {
+      cv::Mat reference_gray, source_gray;
+      cv::cvtColor(view.reference.image, reference_gray, cv::COLOR_BGR2GRAY);
+      cv::cvtColor(view.sources[0].image, source_gray, cv::COLOR_BGR2GRAY);
+      InputView& source = view.sources[0];
+      const PhotometricPoseRefinementResult refined =
+          RefineSourcePose(reference_gray, view.ground_truth, view.reference.K, view.reference.R, view.reference.t,
+                           source_gray, source.K, source.R, source.t);
+      source.R = refined.R;
+      source.t = refined.t;
+      registration->rotation_deg.push_back(refined.rotation_change_deg);
+      registration->translation_mm.push_back(1000 * refined.translation_change);
+      registration->residual_before.push_back(refined.initial_residual);
+      registration->residual_after.push_back(refined.final_residual);
+      std::printf("Registered %s: source pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey levels\n",
+                  name.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
+                  refined.initial_residual, refined.final_residual);
+      std::fflush(stdout);
+    }
     const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
     view.seen_ground_truth =
         SeenGroundTruth(view.reference, view.ground_truth, view.sources,
@@ -357,6 +391,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.tum_path", po::value<std::string>(&o.tum_path)->default_value(o.tum_path),
        "TUM RGB-D pairs (empty = skip)")
       ("Evaluate.tum_pairs", po::value<int>(&o.tum_pairs)->default_value(o.tum_pairs), "TUM pairs to score")
+      ("Evaluate.tum_register_poses", po::value<bool>(&o.tum_register_poses)->default_value(o.tum_register_poses),
+       "register each TUM source pose to the images through the reference's Kinect depth before scoring")
       ("Evaluate.tum_max_image_size", po::value<int>(&o.tum_max_image_size)->default_value(o.tum_max_image_size),
        "longest side the TUM images are scaled to")
       ("Evaluate.window_radius", po::value<int>(&o.window_radius)->default_value(o.window_radius),
@@ -425,12 +461,26 @@ int RunEvaluateNetwork(int argc, char** argv) {
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {
     size_t seen = 0, valid = 0;
-    const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs, &seen, &valid);
+    TumRegistration registration;
+    const std::vector<EvalView> views =
+        TumViews(o.tum_path, o.tum_pairs, o.tum_register_poses, &seen, &valid, &registration);
     std::printf("Read %zu TUM RGB-D pairs\n", views.size());
     const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25.";
+         << " px" << CoarseSizeText(o) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
+    if (o.tum_register_poses) {
+      char text[512];
+      std::snprintf(text, sizeof(text),
+                    "Source poses registered to the images through the Kinect depth (photometric least squares, "
+                    "evaluation/photometric_pose_refinement.h): median change %.2f deg and %.1f mm, median residual "
+                    "%.1f -> %.1f grey levels.",
+                    MedianOf(registration.rotation_deg), MedianOf(registration.translation_mm),
+                    MedianOf(registration.residual_before), MedianOf(registration.residual_after));
+      note << text;
+    } else {
+      note << "Source poses as given (not registered to the images).";
+    }
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
            << Table("TUM RGB-D pairs, pixels the source sees", methods, SeenNote(seen, valid, kTumSeenTolerance), true)
            << "\n";
