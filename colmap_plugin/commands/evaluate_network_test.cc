@@ -3,9 +3,15 @@
 // far better than chance on them, loose depth ranges are drawn when asked and named in the table's note, and
 // the coarse stage's input limit changes its grid.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/training/training_data.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
 
 #include <fstream>
 #include <sstream>
@@ -15,14 +21,20 @@
 namespace mvs {
 namespace {
 
-int RunEvaluate(const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {"evaluate_network", "--Evaluate.num_samples", "2", "--Evaluate.image_width", "192",
-                                   "--Evaluate.image_height", "128", "--Evaluate.tum_pairs", "0",
-                                   "--Evaluate.split", "validation"};
-  args.insert(args.end(), extra.begin(), extra.end());
+int RunEvaluateNetwork(std::vector<std::string> args) {
+  args.insert(args.begin(), "evaluate_network");
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   return CommandRegistry().at("evaluate_network").run(static_cast<int>(argv.size()), argv.data());
+}
+
+// Two small synthetic validation views, no TUM pairs, and `extra`.
+int RunEvaluate(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"--Evaluate.num_samples", "2", "--Evaluate.image_width", "192",
+                                   "--Evaluate.image_height", "128", "--Evaluate.tum_pairs", "0",
+                                   "--Evaluate.split", "validation"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return RunEvaluateNetwork(args);
 }
 
 std::string ReadFile(const std::string& path) {
@@ -105,6 +117,85 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_NE(Cell(d, "coarse", 2), Cell(a, "coarse", 2));
   EXPECT_NE(Cell(d, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
   EXPECT_THROW(RunEvaluate({"--Evaluate.depth_spacing", "log"}), std::invalid_argument);
+}
+
+// A pair in the TUM folder layout (images/, gt_depth/ in mm, sparse/ as COLMAP text) made from a rendered
+// facade sample, with the source pose turned by `error_deg` about its centre, as a mis-registered pose would be.
+void WriteTumStylePair(const std::string& root, double error_deg) {
+  TrainingDataOptions data;
+  data.width = 192;
+  data.height = 128;
+  data.num_views = 2;
+  data.kinds = {"facade"};
+  TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
+  const TrainingSample sample = generator.Sample(0);
+  double max_depth = 0;
+  cv::minMaxLoc(sample.depth, nullptr, &max_depth);
+  const double scale = 10.0 / max_depth;  // metres, so that millimetres fit 16 bits
+  const std::string dir = root + "/rgbd_000";
+  for (const char* sub : {"/images", "/gt_depth", "/sparse"}) std::filesystem::create_directories(dir + sub);
+  SparseModel model;
+  const Eigen::Matrix3d& K = sample.reference.K;
+  model.cameras[1] = Camera::Pinhole(1, data.width, data.height, K(0, 0), K(1, 1), K(0, 2), K(1, 2));
+  const InputView* views[2] = {&sample.reference, &sample.sources[0]};
+  const cv::Mat* depths[2] = {&sample.depth, &sample.source_depths[0]};
+  for (int i = 0; i < 2; ++i) {
+    const std::string stem = i == 0 ? "0000" : "0001";
+    ASSERT_TRUE(cv::imwrite(dir + "/images/" + stem + ".png", views[i]->image));
+    cv::Mat millimetres;
+    depths[i]->convertTo(millimetres, CV_16U, 1000.0 * scale);
+    ASSERT_TRUE(cv::imwrite(dir + "/gt_depth/" + stem + ".png", millimetres));
+    Image image;
+    image.image_id = i + 1;
+    image.camera_id = 1;
+    image.name = stem + ".png";
+    Eigen::Matrix3d R = views[i]->R;
+    Eigen::Vector3d t = scale * views[i]->t;
+    if (i == 1) {
+      const Eigen::Matrix3d turn =
+          Eigen::AngleAxisd(error_deg * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
+      R = turn * R;
+      t = turn * t;
+    }
+    image.SetPose(R, t);
+    model.images[image.image_id] = image;
+  }
+  WriteSparseModelText(model, dir + "/sparse");
+}
+
+// The number after `key` in `text`.
+double NumberAfter(const std::string& text, const std::string& key) {
+  const size_t at = text.find(key);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no '" << key << "' in\n" << text;
+    return -1;
+  }
+  return std::stod(text.substr(at + key.size()));
+}
+
+TEST(EvaluateNetworkCommand, RegistersTumSourcePosesToTheImages) {
+  TempDir dir;
+  const std::string root = dir / "tum";
+  WriteTumStylePair(root, 0.8);
+  const std::string registered = dir / "registered.md", given = dir / "given.md";
+  const std::vector<std::string> tum = {"--Evaluate.num_samples", "0", "--Evaluate.tum_path", root,
+                                        "--Evaluate.tum_pairs", "1", "--Evaluate.tum_max_image_size", "192"};
+  std::vector<std::string> args = tum;
+  args.insert(args.end(), {"--output_path", registered});
+  ASSERT_EQ(RunEvaluateNetwork(args), 0);
+  args = tum;
+  args.insert(args.end(), {"--output_path", given, "--Evaluate.tum_register_poses", "0"});
+  ASSERT_EQ(RunEvaluateNetwork(args), 0);
+  const std::string a = ReadFile(registered), b = ReadFile(given);
+  // The registration undoes the turn, and the stereo scores improve with it.
+  // (Rotation and a sideways shift trade off a little on a 192x128 pair: it turns back about as far.)
+  EXPECT_NEAR(NumberAfter(a, "median change "), 0.8, 0.3) << a;
+  EXPECT_LT(NumberAfter(a, "-> "), NumberAfter(a, "median residual "));
+  EXPECT_NE(b.find("Source poses as given"), std::string::npos) << b;
+  // Columns: stage, map, mean / range, median / range, mean / depth, within 1, 2, 5, 10, 25 %, ...
+  EXPECT_GT(Cell(a, "plane sweep NCC", 6), Cell(b, "plane sweep NCC", 6) + 0.1);
+  EXPECT_GT(Cell(a, "flow_3", 6), Cell(b, "flow_3", 6) + 0.1);
+  EXPECT_NE(a.find("### TUM RGB-D pairs, pixels the source sees"), std::string::npos);
 }
 
 }  // namespace
