@@ -334,9 +334,14 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
       cv::cvtColor(view.reference.image, reference_gray, cv::COLOR_BGR2GRAY);
       cv::cvtColor(view.sources[0].image, source_gray, cv::COLOR_BGR2GRAY);
       InputView& source = view.sources[0];
-      const PhotometricPoseRefinementResult refined =
-          RefineSourcePose(reference_gray, view.ground_truth, view.reference.K, view.reference.R, view.reference.t,
-                           source_gray, source.K, source.R, source.t);
+      PhotometricPoseRefinementResult refined;
+      try {
+        refined = RefineSourcePose(reference_gray, view.ground_truth, view.reference.K, view.reference.R,
+                                   view.reference.t, source_gray, source.K, source.R, source.t);
+      } catch (const std::invalid_argument& error) {
+        throw std::runtime_error(dir + ": cannot register the source pose (--Evaluate.tum_register_poses 0 skips "
+                                 "it): " + error.what());
+      }
       source.R = refined.R;
       source.t = refined.t;
       registration->rotation_deg.push_back(refined.rotation_change_deg);
