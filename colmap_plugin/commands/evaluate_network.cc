@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +65,7 @@ struct EvaluateOptions {
   bool tum_register_poses = true;
   int window_radius = 3;
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
+  std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) for looking at failures
   int num_threads = 1;
 
   void Check() const {
@@ -136,6 +138,59 @@ std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, 
       out[static_cast<size_t>(r) * width + c] =
           map[static_cast<size_t>(std::min(h - 1, r * h / height)) * w + std::min(w - 1, c * w / width)];
   return out;
+}
+
+// A depth map (w x h, row-major) coloured over [depth_min, depth_max] at `size`; no depth is black.
+cv::Mat DepthImage(const cv::Mat& depth, double depth_min, double depth_max, const cv::Size& size) {
+  cv::Mat scaled, coloured, resized;
+  depth.convertTo(scaled, CV_8U, 255.0 / (depth_max - depth_min), -255.0 * depth_min / (depth_max - depth_min));
+  cv::applyColorMap(scaled, coloured, cv::COLORMAP_TURBO);
+  coloured.setTo(cv::Scalar::all(0), depth <= 0);
+  cv::resize(coloured, resized, size, 0, 0, cv::INTER_NEAREST);
+  return resized;
+}
+
+// |d - d_gt| / d_gt from 1 % (black) to 5 % (white), at the ground truth's size; red where d has no depth.
+cv::Mat ErrorImage(const cv::Mat& depth, const cv::Mat& truth) {
+  cv::Mat sampled;
+  cv::resize(depth, sampled, truth.size(), 0, 0, cv::INTER_NEAREST);
+  cv::Mat image(truth.size(), CV_8UC3, cv::Scalar::all(0));
+  for (int r = 0; r < truth.rows; ++r)
+    for (int c = 0; c < truth.cols; ++c) {
+      const float t = truth.at<float>(r, c), d = sampled.at<float>(r, c);
+      if (!(t > 0)) continue;
+      if (!(d > 0)) {
+        image.at<cv::Vec3b>(r, c) = cv::Vec3b(0, 0, 255);
+        continue;
+      }
+      const double error = std::abs(d - t) / t;
+      image.at<cv::Vec3b>(r, c) = cv::Vec3b::all(static_cast<uint8_t>(std::clamp((error - 0.01) / 0.04, 0.0, 1.0) * 255));
+    }
+  return image;
+}
+
+void DumpView(const std::string& folder, size_t index, const EvalView& view, const DepthEstimate& network,
+              const DepthEstimate& sweep) {
+  std::filesystem::create_directories(folder);
+  std::string stem = std::to_string(index) + "_" + view.name;
+  std::replace(stem.begin(), stem.end(), ' ', '_');
+  const cv::Mat network_depth(network.height, network.width, CV_32F, const_cast<float*>(network.depth.data()));
+  const cv::Mat sweep_depth(sweep.height, sweep.width, CV_32F, const_cast<float*>(sweep.depth.data()));
+  const cv::Size size = view.ground_truth.size();
+  const std::vector<std::pair<std::string, cv::Mat>> images = {
+      {"image", view.reference.image},
+      {"truth", DepthImage(view.ground_truth, view.depth_min, view.depth_max, size)},
+      {"unseen", view.seen_ground_truth.empty() ? cv::Mat()
+                                                : cv::Mat((view.ground_truth > 0) & (view.seen_ground_truth <= 0))},
+      {"network", DepthImage(network_depth, view.depth_min, view.depth_max, size)},
+      {"network_error", ErrorImage(network_depth, view.ground_truth)},
+      {"sweep", DepthImage(sweep_depth, view.depth_min, view.depth_max, size)},
+      {"sweep_error", ErrorImage(sweep_depth, view.ground_truth)}};
+  for (const auto& [name, image] : images) {
+    if (image.empty()) continue;
+    const std::string path = folder + "/" + stem + "_" + name + ".png";
+    if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write");
+  }
 }
 
 std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
@@ -225,14 +280,17 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     filtered_baseline.seconds += sweep_seconds;
     ++filtered_baseline.views;
     filtered_baseline.width = width, filtered_baseline.height = height;
+    if (!o.dump_path.empty()) DumpView(o.dump_path, v, view, final_estimate, sweep_estimate);
     // Per view, so that the failures can be traced to scene kinds.
     DepthAccuracyMeter view_network(thresholds), view_baseline(thresholds);
     view_network.Add(width, height, final_estimate.depth, view.ground_truth, view.depth_min, view.depth_max);
     view_baseline.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
-    std::printf("Evaluated view %zu / %zu (%s) in %.1fs, within %g %%: %s %.3f, plane sweep %.3f\n", v + 1,
-                views.size(), view.name.c_str(), final_estimate.seconds, 100 * thresholds.at(1),
+    const int valid = cv::countNonZero(view.ground_truth > 0);
+    const double seen_share = valid ? static_cast<double>(cv::countNonZero(view.seen_ground_truth > 0)) / valid : 0.0;
+    std::printf("Evaluated view %zu / %zu (%s) in %.1fs, within %g %%: %s %.3f, plane sweep %.3f; %.1f %% seen\n",
+                v + 1, views.size(), view.name.c_str(), final_estimate.seconds, 100 * thresholds.at(1),
                 methods[iterations].name.c_str(), view_network.Metrics().accurate_fraction_relative.at(1),
-                view_baseline.Metrics().accurate_fraction_relative.at(1));
+                view_baseline.Metrics().accurate_fraction_relative.at(1), 100 * seen_share);
     std::fflush(stdout);
   }
   return methods;
@@ -404,7 +462,10 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "plane sweep NCC window radius")
       ("Evaluate.min_confidence", po::value<double>(&o.min_confidence)->default_value(o.min_confidence, "0.2"),
        "photometric filter threshold applied to both methods for the filtered rows")
-      ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads");
+      ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads")
+      ("Evaluate.dump_path", po::value<std::string>(&o.dump_path)->default_value(o.dump_path, "\"\""),
+       "folder for per-view PNGs: reference image, true / network / sweep depth (colours over the view's range) "
+       "and their errors (black: within 1 %, white: 5 % or more, red: no depth)");
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   o.Check();
 

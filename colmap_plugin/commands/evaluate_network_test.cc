@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 
@@ -61,7 +62,8 @@ double Cell(const std::string& table, const std::string& stage, int column) {
 TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   TempDir dir;
   const std::string tight = dir / "tight.md", loose = dir / "loose.md";
-  ASSERT_EQ(RunEvaluate({"--output_path", tight}), 0);
+  const std::string dump = dir / "dump";
+  ASSERT_EQ(RunEvaluate({"--output_path", tight, "--Evaluate.dump_path", dump}), 0);
   ASSERT_EQ(RunEvaluate({"--output_path", loose, "--Evaluate.max_far_stretch", "3", "--Evaluate.min_near_stretch",
                          "0.6"}),
             0);
@@ -95,6 +97,25 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_NE(Cell(seen, "coarse", 2), Cell(a, "coarse", 2));  // other pixels, other errors
   // The same views with looser ranges: other planes, other errors.
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
+
+  // The dump: per view the image, the truth, the unseen mask, both depths and both error maps, at image size.
+  std::vector<std::string> dumped;
+  for (const auto& entry : std::filesystem::directory_iterator(dump)) dumped.push_back(entry.path().string());
+  EXPECT_EQ(dumped.size(), 2u * 7u);
+  for (const std::string& path : dumped) {
+    const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(image.empty()) << path;
+    EXPECT_EQ(image.size(), cv::Size(192, 128)) << path;
+  }
+  int error_maps = 0;
+  for (const std::string& path : dumped) {
+    if (path.find("_network_error.png") == std::string::npos) continue;
+    ++error_maps;
+    cv::Mat gray;
+    cv::cvtColor(cv::imread(path), gray, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(cv::countNonZero(gray == 0), 0.2 * gray.total()) << path;  // many pixels within 1 % (black)
+  }
+  EXPECT_EQ(error_maps, 2);
 
   EXPECT_THROW(RunEvaluate({"--Evaluate.max_far_stretch", "1.1"}), std::invalid_argument);
 
