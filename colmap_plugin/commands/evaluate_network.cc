@@ -89,6 +89,7 @@ struct EvalView {
   cv::Mat ground_truth;  // CV_32F at the reference image size
   // The ground truth where at least one source sees the surface (0 elsewhere): what stereo can measure.
   cv::Mat seen_ground_truth;
+  cv::Mat sources_seeing;  // CV_8U: 0 no source sees the pixel's surface, 128 some do, 255 all do
 };
 
 // How far a source's own ground truth may disagree with a point for the source to see it: rendered depth is
@@ -101,17 +102,24 @@ constexpr double kTumSeenTolerance = 0.03;
 const std::vector<double> kSyntheticThresholds = {0.005, 0.01, 0.02};
 const std::vector<double> kTumThresholds = {0.01, 0.02, 0.05, 0.1, 0.25};
 
-// Ground truth that some source sees (evaluation/covisibility.h), with the fraction of the valid pixels it keeps
-// added to *seen and *valid.
-cv::Mat SeenGroundTruth(const InputView& reference, const cv::Mat& depth, const std::vector<InputView>& sources,
-                        const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen, size_t* valid) {
-  std::vector<DepthView> views;
-  for (size_t i = 0; i < sources.size(); ++i)
-    views.push_back(DepthView{sources[i].K, sources[i].R, sources[i].t, source_depths[i]});
-  const cv::Mat mask = SeenBySources(DepthView{reference.K, reference.R, reference.t, depth}, views, tolerance);
-  *seen += cv::countNonZero(mask);
-  *valid += cv::countNonZero(depth > 0);
-  return MaskedDepth(depth, mask);
+// Sets view->seen_ground_truth (the ground truth that some source sees, evaluation/covisibility.h) and
+// view->sources_seeing, and adds the seen and valid pixel counts to *seen and *valid.
+void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen,
+                        size_t* valid) {
+  const DepthView reference{view->reference.K, view->reference.R, view->reference.t, view->ground_truth};
+  cv::Mat some(view->ground_truth.size(), CV_8UC1, cv::Scalar(0)), all(view->ground_truth.size(), CV_8UC1, cv::Scalar(1));
+  for (size_t i = 0; i < view->sources.size(); ++i) {
+    const InputView& source = view->sources[i];
+    const cv::Mat mask = SeenBySources(reference, {DepthView{source.K, source.R, source.t, source_depths[i]}}, tolerance);
+    some |= mask;
+    all &= mask;
+  }
+  view->seen_ground_truth = MaskedDepth(view->ground_truth, some);
+  view->sources_seeing = cv::Mat(some.size(), CV_8UC1, cv::Scalar(0));
+  view->sources_seeing.setTo(128, some);
+  view->sources_seeing.setTo(255, all);
+  *seen += cv::countNonZero(some);
+  *valid += cv::countNonZero(view->ground_truth > 0);
 }
 
 struct Method {
@@ -180,8 +188,7 @@ void DumpView(const std::string& folder, size_t index, const EvalView& view, con
   const std::vector<std::pair<std::string, cv::Mat>> images = {
       {"image", view.reference.image},
       {"truth", DepthImage(view.ground_truth, view.depth_min, view.depth_max, size)},
-      {"unseen", view.seen_ground_truth.empty() ? cv::Mat()
-                                                : cv::Mat((view.ground_truth > 0) & (view.seen_ground_truth <= 0))},
+      {"sources_seeing", view.sources_seeing},
       {"network", DepthImage(network_depth, view.depth_min, view.depth_max, size)},
       {"network_error", ErrorImage(network_depth, view.ground_truth)},
       {"sweep", DepthImage(sweep_depth, view.depth_min, view.depth_max, size)},
@@ -412,9 +419,8 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
       std::fflush(stdout);
     }
     const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
-    view.seen_ground_truth =
-        SeenGroundTruth(view.reference, view.ground_truth, view.sources,
-                        {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance, seen, valid);
+    AddSeenGroundTruth(&view, {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance, seen,
+                       valid);
     views.push_back(std::move(view));
   }
   return views;
@@ -464,7 +470,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "photometric filter threshold applied to both methods for the filtered rows")
       ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads")
       ("Evaluate.dump_path", po::value<std::string>(&o.dump_path)->default_value(o.dump_path, "\"\""),
-       "folder for per-view PNGs: reference image, true / network / sweep depth (colours over the view's range) "
+       "folder for per-view PNGs: reference image, which sources see it (black none, grey some, white all), true / "
+       "network / sweep depth (colours over the view's range) "
        "and their errors (black: within 1 %, white: 5 % or more, red: no depth)");
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   o.Check();
@@ -505,8 +512,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
       view.depth_min = sample.depth_min;
       view.depth_max = sample.depth_max;
       view.ground_truth = sample.depth;
-      view.seen_ground_truth = SeenGroundTruth(sample.reference, sample.depth, sample.sources, sample.source_depths,
-                                               kRenderedSeenTolerance, &seen, &valid);
+      AddSeenGroundTruth(&view, sample.source_depths, kRenderedSeenTolerance, &seen, &valid);
       views.push_back(std::move(view));
     }
     std::printf("Rendered %zu synthetic %s views\n", views.size(), o.split.c_str());
