@@ -48,7 +48,8 @@ struct PhotometricResidual {
 
 cv::Mat ToFloatGray(const cv::Mat& image, const char* what) {
   if (image.empty() || image.channels() != 1 || (image.depth() != CV_8U && image.depth() != CV_32F))
-    throw std::invalid_argument(std::string("RefineSourcePose: the ") + what + " image must be one-channel CV_8U or CV_32F");
+    throw std::invalid_argument(std::string("RefineSourcePose: the ") + what +
+                                " image must be one-channel CV_8U or CV_32F");
   cv::Mat out;
   image.convertTo(out, CV_32F);
   return out;

@@ -107,10 +107,12 @@ const std::vector<double> kTumThresholds = {0.01, 0.02, 0.05, 0.1, 0.25};
 void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen,
                         size_t* valid) {
   const DepthView reference{view->reference.K, view->reference.R, view->reference.t, view->ground_truth};
-  cv::Mat some(view->ground_truth.size(), CV_8UC1, cv::Scalar(0)), all(view->ground_truth.size(), CV_8UC1, cv::Scalar(1));
+  const cv::Size size = view->ground_truth.size();
+  cv::Mat some(size, CV_8UC1, cv::Scalar(0)), all(size, CV_8UC1, cv::Scalar(1));
   for (size_t i = 0; i < view->sources.size(); ++i) {
     const InputView& source = view->sources[i];
-    const cv::Mat mask = SeenBySources(reference, {DepthView{source.K, source.R, source.t, source_depths[i]}}, tolerance);
+    const cv::Mat mask =
+        SeenBySources(reference, {DepthView{source.K, source.R, source.t, source_depths[i]}}, tolerance);
     some |= mask;
     all &= mask;
   }
@@ -172,7 +174,8 @@ cv::Mat ErrorImage(const cv::Mat& depth, const cv::Mat& truth) {
         continue;
       }
       const double error = std::abs(d - t) / t;
-      image.at<cv::Vec3b>(r, c) = cv::Vec3b::all(static_cast<uint8_t>(std::clamp((error - 0.01) / 0.04, 0.0, 1.0) * 255));
+      const double shade = std::clamp((error - 0.01) / 0.04, 0.0, 1.0);
+      image.at<cv::Vec3b>(r, c) = cv::Vec3b::all(static_cast<uint8_t>(shade * 255));
     }
   return image;
 }
@@ -240,7 +243,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
-      const std::vector<float> resampled = ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
+      const std::vector<float> resampled =
+          ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
       methods[k].meter.Add(width, height, resampled, view.ground_truth, view.depth_min, view.depth_max);
       methods[k].seen_meter.Add(width, height, resampled, view.seen_ground_truth, view.depth_min, view.depth_max);
       methods[k].seconds += estimate.seconds;

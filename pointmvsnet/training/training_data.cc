@@ -1,7 +1,6 @@
 #include "pointmvsnet/training/training_data.h"
 
 #include "evaluation/covisibility.h"
-
 #include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
@@ -126,7 +125,8 @@ double GeometricViewScore(const SceneCamera& reference, const cv::Mat& reference
       const int v = static_cast<int>(std::lround(projected.y() / projected.z()));
       if (u < 0 || v < 0 || u >= candidate_depth.cols || v >= candidate_depth.rows) continue;
       const float seen = candidate_depth.at<float>(v, u);
-      if (!(seen > 0) || std::abs(seen - in_candidate.z()) > kRenderedSeenTolerance * in_candidate.z()) continue;  // occluded
+      const bool occluded = std::abs(seen - in_candidate.z()) > kRenderedSeenTolerance * in_candidate.z();
+      if (!(seen > 0) || occluded) continue;
       const Eigen::Vector3d a = (reference_center - point).normalized(), b = (candidate_center - point).normalized();
       const double theta = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
       score += TriangulationAngleWeight(theta, options);
@@ -273,7 +273,9 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   sample.depth_min = range.min;
   sample.depth_max = range.max;
   if (options_.ground_truth_seen_only) {
-    auto depth_view = [](const InputView& view, const cv::Mat& depth) { return DepthView{view.K, view.R, view.t, depth}; };
+    auto depth_view = [](const InputView& view, const cv::Mat& depth) {
+      return DepthView{view.K, view.R, view.t, depth};
+    };
     std::vector<DepthView> sources;
     for (int s = 0; s < num_sources; ++s) sources.push_back(depth_view(sample.sources[s], sample.source_depths[s]));
     sample.depth = MaskedDepth(sample.depth, SeenBySources(depth_view(sample.reference, sample.depth), sources,
