@@ -2,6 +2,7 @@
 
 #include "evaluation/nearest_neighbor.h"
 #include "evaluation/point_triangle_distance.h"
+#include "evaluation/statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,14 +23,6 @@ void CheckCloud(const std::vector<Eigen::Vector3f>& points, const char* what) {
                              " non-finite point(s) of " + std::to_string(points.size()) +
                              " (NaN depths fused into points?)");
   }
-}
-
-double Median(std::vector<double> values) {
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + mid));
 }
 
 double Mean(const std::vector<double>& values) {

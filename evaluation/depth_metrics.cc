@@ -1,5 +1,7 @@
 #include "evaluation/depth_metrics.h"
 
+#include "evaluation/statistics.h"
+
 #include "view_selection/depth_range.h"
 
 #include <algorithm>
@@ -97,16 +99,6 @@ namespace {
 double Mean(const std::vector<float>& values) {
   if (values.empty()) return 0.0;
   return std::accumulate(values.begin(), values.end(), 0.0) / values.size();
-}
-
-double Median(std::vector<float> values) {
-  if (values.empty()) return 0.0;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + mid);
-  return 0.5 * (lower + upper);
 }
 
 void Fractions(const std::vector<float>& errors, const std::vector<double>& thresholds, size_t num_gt,

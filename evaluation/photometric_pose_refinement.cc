@@ -1,5 +1,7 @@
 #include "evaluation/photometric_pose_refinement.h"
 
+#include "evaluation/statistics.h"
+
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
 #include <ceres/rotation.h>
@@ -65,12 +67,6 @@ Eigen::Matrix3d RotationFromAngleAxis(const double* angle_axis) {
   const Eigen::Vector3d omega(angle_axis[0], angle_axis[1], angle_axis[2]);
   if (omega.norm() == 0) return Eigen::Matrix3d::Identity();
   return Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
 }
 
 }  // namespace

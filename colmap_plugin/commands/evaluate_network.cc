@@ -10,6 +10,7 @@
 #include "colmap_plugin/workspace.h"
 #include "evaluation/covisibility.h"
 #include "evaluation/photometric_pose_refinement.h"
+#include "evaluation/statistics.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
@@ -90,6 +91,7 @@ struct EvalView {
   // The ground truth where at least one source sees the surface (0 elsewhere): what stereo can measure.
   cv::Mat seen_ground_truth;
   cv::Mat sources_seeing;  // CV_8U: 0 no source sees the pixel's surface, 128 some do, 255 all do
+  double seen_share = 0;   // of the ground-truth pixels
 };
 
 // How far a source's own ground truth may disagree with a point for the source to see it: rendered depth is
@@ -103,16 +105,14 @@ const std::vector<double> kSyntheticThresholds = {0.005, 0.01, 0.02};
 const std::vector<double> kTumThresholds = {0.01, 0.02, 0.05, 0.1, 0.25};
 
 // Sets view->seen_ground_truth (the ground truth that some source sees, evaluation/covisibility.h) and
-// view->sources_seeing, and adds the seen and valid pixel counts to *seen and *valid.
+// view->sources_seeing and view->seen_share, and adds the seen and valid pixel counts to *seen and *valid.
 void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen,
                         size_t* valid) {
-  const DepthView reference{view->reference.K, view->reference.R, view->reference.t, view->ground_truth};
+  const DepthView reference = ToDepthView(view->reference, view->ground_truth);
   const cv::Size size = view->ground_truth.size();
   cv::Mat some(size, CV_8UC1, cv::Scalar(0)), all(size, CV_8UC1, cv::Scalar(1));
   for (size_t i = 0; i < view->sources.size(); ++i) {
-    const InputView& source = view->sources[i];
-    const cv::Mat mask =
-        SeenBySources(reference, {DepthView{source.K, source.R, source.t, source_depths[i]}}, tolerance);
+    const cv::Mat mask = SeenBySources(reference, {ToDepthView(view->sources[i], source_depths[i])}, tolerance);
     some |= mask;
     all &= mask;
   }
@@ -120,8 +120,10 @@ void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depth
   view->sources_seeing = cv::Mat(some.size(), CV_8UC1, cv::Scalar(0));
   view->sources_seeing.setTo(128, some);
   view->sources_seeing.setTo(255, all);
-  *seen += cv::countNonZero(some);
-  *valid += cv::countNonZero(view->ground_truth > 0);
+  const int num_seen = cv::countNonZero(some), num_valid = cv::countNonZero(view->ground_truth > 0);
+  view->seen_share = num_valid ? static_cast<double>(num_seen) / num_valid : 0.0;
+  *seen += num_seen;
+  *valid += num_valid;
 }
 
 struct Method {
@@ -131,6 +133,12 @@ struct Method {
   double seconds = 0;
   int views = 0;
   int width = 0, height = 0;
+
+  // Scores a w x h map of `view` in both meters.
+  void Add(int w, int h, const std::vector<float>& depth, const EvalView& view) {
+    meter.Add(w, h, depth, view.ground_truth, view.depth_min, view.depth_max);
+    seen_meter.Add(w, h, depth, view.seen_ground_truth, view.depth_min, view.depth_max);
+  }
 };
 
 // For the table notes: the coarse stage's input size, when it is limited.
@@ -245,8 +253,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
       const std::vector<float> resampled =
           ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
-      methods[k].meter.Add(width, height, resampled, view.ground_truth, view.depth_min, view.depth_max);
-      methods[k].seen_meter.Add(width, height, resampled, view.seen_ground_truth, view.depth_min, view.depth_max);
+      methods[k].Add(width, height, resampled, view);
       methods[k].seconds += estimate.seconds;
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
@@ -258,8 +265,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     baseline.seconds += sweep_seconds;
     const std::vector<float> sampled =
         ResampleNearest(sweep_estimate.depth, sweep_estimate.width, sweep_estimate.height, width, height);
-    baseline.meter.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
-    baseline.seen_meter.Add(width, height, sampled, view.seen_ground_truth, view.depth_min, view.depth_max);
+    baseline.Add(width, height, sampled, view);
     ++baseline.views;
     baseline.width = width, baseline.height = height;
 
@@ -274,9 +280,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
         if (has_flow) network_confidence.at(r, c, 1) = final_estimate.flow_confidence[i];
       }
     ApplyPhotometricFilter(network_confidence, filter, &network_depth, view.name + " network confidence");
-    filtered_network.meter.Add(width, height, network_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
-    filtered_network.seen_meter.Add(width, height, network_depth.data(), view.seen_ground_truth, view.depth_min,
-                                    view.depth_max);
+    filtered_network.Add(width, height, network_depth.data(), view);
     filtered_network.seconds += final_estimate.seconds;
     ++filtered_network.views;
     filtered_network.width = width, filtered_network.height = height;
@@ -285,9 +289,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
         sweep_estimate.coarse_confidence, sweep_estimate.width, sweep_estimate.height, width, height);
     ApplyPhotometricFilter(DepthVectorToMatFile(width, height, sampled_confidence), filter, &baseline_depth,
                            view.name + " sweep confidence");
-    filtered_baseline.meter.Add(width, height, baseline_depth.data(), view.ground_truth, view.depth_min, view.depth_max);
-    filtered_baseline.seen_meter.Add(width, height, baseline_depth.data(), view.seen_ground_truth, view.depth_min,
-                                     view.depth_max);
+    filtered_baseline.Add(width, height, baseline_depth.data(), view);
     filtered_baseline.seconds += sweep_seconds;
     ++filtered_baseline.views;
     filtered_baseline.width = width, filtered_baseline.height = height;
@@ -296,12 +298,10 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     DepthAccuracyMeter view_network(thresholds), view_baseline(thresholds);
     view_network.Add(width, height, final_estimate.depth, view.ground_truth, view.depth_min, view.depth_max);
     view_baseline.Add(width, height, sampled, view.ground_truth, view.depth_min, view.depth_max);
-    const int valid = cv::countNonZero(view.ground_truth > 0);
-    const double seen_share = valid ? static_cast<double>(cv::countNonZero(view.seen_ground_truth > 0)) / valid : 0.0;
     std::printf("Evaluated view %zu / %zu (%s) in %.1fs, within %g %%: %s %.3f, plane sweep %.3f; %.1f %% seen\n",
                 v + 1, views.size(), view.name.c_str(), final_estimate.seconds, 100 * thresholds.at(1),
                 methods[iterations].name.c_str(), view_network.Metrics().accurate_fraction_relative.at(1),
-                view_baseline.Metrics().accurate_fraction_relative.at(1), 100 * seen_share);
+                view_baseline.Metrics().accurate_fraction_relative.at(1), 100 * view.seen_share);
     std::fflush(stdout);
   }
   return methods;
@@ -355,12 +355,6 @@ cv::Mat ReadTumDepth(const std::string& path) {
 struct TumRegistration {
   std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
 };
-
-double MedianOf(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, size_t* seen, size_t* valid,
                                TumRegistration* registration) {
@@ -551,8 +545,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
                     "Source poses registered to the images through the Kinect depth (photometric least squares, "
                     "evaluation/photometric_pose_refinement.h): median change %.2f deg and %.1f mm, median residual "
                     "%.1f -> %.1f grey levels.",
-                    MedianOf(registration.rotation_deg), MedianOf(registration.translation_mm),
-                    MedianOf(registration.residual_before), MedianOf(registration.residual_after));
+                    Median(registration.rotation_deg), Median(registration.translation_mm),
+                    Median(registration.residual_before), Median(registration.residual_after));
       note << text;
     } else {
       note << "Source poses as given (not registered to the images).";

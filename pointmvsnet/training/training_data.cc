@@ -1,6 +1,5 @@
 #include "pointmvsnet/training/training_data.h"
 
-#include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
@@ -273,12 +272,9 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   sample.depth_min = range.min;
   sample.depth_max = range.max;
   if (options_.ground_truth_seen_only) {
-    auto depth_view = [](const InputView& view, const cv::Mat& depth) {
-      return DepthView{view.K, view.R, view.t, depth};
-    };
     std::vector<DepthView> sources;
-    for (int s = 0; s < num_sources; ++s) sources.push_back(depth_view(sample.sources[s], sample.source_depths[s]));
-    sample.depth = MaskedDepth(sample.depth, SeenBySources(depth_view(sample.reference, sample.depth), sources,
+    for (int s = 0; s < num_sources; ++s) sources.push_back(ToDepthView(sample.sources[s], sample.source_depths[s]));
+    sample.depth = MaskedDepth(sample.depth, SeenBySources(ToDepthView(sample.reference, sample.depth), sources,
                                                            kRenderedSeenTolerance));
   }
 

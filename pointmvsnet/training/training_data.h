@@ -10,6 +10,7 @@
 // shift and the ground-truth depth is rendered with it, so image, cameras and depth agree exactly.
 #pragma once
 
+#include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/scene.h"
 #include "pointmvsnet/synthetic/texture_library.h"
 #include "pointmvsnet/training/trainer.h"
@@ -75,6 +76,11 @@ struct TrainingDataOptions {
   // The stretch factors as the logs and tables print them: "x0.75 / x1.25", or "x0.6-0.75 / x1.25-3".
   std::string DepthRangeStretchText() const;
 };
+
+// A view's camera with a depth map, for the covisibility test (evaluation/covisibility.h).
+inline DepthView ToDepthView(const InputView& view, const cv::Mat& depth) {
+  return DepthView{view.K, view.R, view.t, depth};
+}
 
 // Seed of scene `index` of a split: the split and the base seed occupy the high bits, so no two splits
 // (and no two base seeds below 2^24) share a scene.

@@ -1,7 +1,6 @@
 // Training samples: determinism, split separation (seeds and photos), source choice by the geometric score.
 #include "pointmvsnet/training/training_data.h"
 
-#include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/texture_library.h"
 
@@ -74,16 +73,13 @@ TEST(TrainingData, SamplesAreDeterministicWithGroundTruthAndRankedSources) {
     // Each source's ground truth comes with it, in its camera's pixel convention: the sources (chosen for
     // what they see) see most of the reference's surface, and depths 10 % off see none of it.
     ASSERT_EQ(s.source_depths.size(), s.sources.size());
-    auto depth_view = [](const InputView& view, const cv::Mat& depth) {
-      return DepthView{view.K, view.R, view.t, depth};
-    };
     std::vector<DepthView> sources, scaled;
     for (size_t i = 0; i < s.sources.size(); ++i) {
       EXPECT_EQ(s.source_depths[i].size(), cv::Size(64, 48));
-      sources.push_back(depth_view(s.sources[i], s.source_depths[i]));
-      scaled.push_back(depth_view(s.sources[i], s.source_depths[i] * 1.1));
+      sources.push_back(ToDepthView(s.sources[i], s.source_depths[i]));
+      scaled.push_back(ToDepthView(s.sources[i], s.source_depths[i] * 1.1));
     }
-    const DepthView reference = depth_view(s.reference, s.depth);
+    const DepthView reference = ToDepthView(s.reference, s.depth);
     EXPECT_GT(cv::countNonZero(SeenBySources(reference, sources, 0.01)), 0.5 * valid);
     EXPECT_LT(cv::countNonZero(SeenBySources(reference, scaled, 0.01)), 0.02 * valid);
   }
