@@ -13,6 +13,8 @@ namespace mvs {
 void DepthEstimatorOptions::Check() const {
   network.Check();
   if (chunk_points < 1000) throw std::invalid_argument("DepthEstimatorOptions: chunk_points must be >= 1000");
+  if (drop_worst_sources < -1)
+    throw std::invalid_argument("DepthEstimatorOptions: drop_worst_sources must be >= 0 (or -1: as trained)");
   if (num_threads < 0) throw std::invalid_argument("DepthEstimatorOptions: num_threads must be >= 0");
   if (max_image_size > 0 && max_image_size < 64)
     throw std::invalid_argument("DepthEstimatorOptions: max_image_size must be >= 64 (or <= 0 for none)");
@@ -61,6 +63,8 @@ std::unique_ptr<DepthEstimator> DepthEstimator::Create(const DepthEstimatorOptio
   NetworkConfig config = options.network;
   config.normalization = file.config.normalization;
   config.coordinate_tiling = file.config.coordinate_tiling;
+  config.drop_worst_sources =
+      options.drop_worst_sources >= 0 ? options.drop_worst_sources : file.config.drop_worst_sources;
   impl->options.network = config;
   impl->model = PointMVSNet(config);
   LoadModuleTensors(file, *impl->model, weights_path);
@@ -71,7 +75,8 @@ std::unique_ptr<DepthEstimator> DepthEstimator::Create(const DepthEstimatorOptio
 
 std::unique_ptr<DepthEstimator> DepthEstimator::CreateRandom(const DepthEstimatorOptions& options, uint64_t seed) {
   auto impl = MakeImpl(options);
-  impl->model = PointMVSNet(options.network);
+  if (options.drop_worst_sources >= 0) impl->options.network.drop_worst_sources = options.drop_worst_sources;
+  impl->model = PointMVSNet(impl->options.network);
   impl->model->Initialize(seed);
   impl->model->to(impl->device);
   impl->model->eval();

@@ -46,6 +46,9 @@ struct DepthEstimatorOptions {
   // of view per cell it was trained with, which on large images decides its accuracy (docs/training.md,
   // "Resolution"). <= 0: the coarse stage sees the full image (the authors' network).
   int coarse_max_image_size = 0;
+  // NetworkConfig::drop_worst_sources, which the weights are trained with and are best used with (left out at
+  // inference only, it costs accuracy): -1 takes the weights file's value, >= 0 overrides it.
+  int drop_worst_sources = -1;
   // Points (hypotheses x pixels) per PointFlow tile: bounds memory as the image grows.
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;       // 0: std::thread::hardware_concurrency()

@@ -40,6 +40,7 @@ void NetworkConfig::Check() const {
   }
   for (double step : flow_step_fractions)
     if (!(step > 0)) fail("flow step fractions must be positive");
+  if (drop_worst_sources < 0) fail("drop_worst_sources must be >= 0");
   if (hypotheses_half < 1) fail("hypotheses_half (m) must be >= 1");
   if (knn_window < 3 || knn_window % 2 == 0) fail("knn_window must be odd and >= 3");
   const int min_candidates = (knn_window / 2 + 1) * (knn_window / 2 + 1) * std::min(knn_window / 2 + 1, 2 * hypotheses_half + 1);
@@ -65,6 +66,7 @@ std::string NetworkConfig::ToText() const {
   out << "num_depth_planes=" << num_depth_planes << "\n";
   out << "depth_spacing=" << DepthSpacingName(depth_spacing) << "\n";
   out << "visibility_aware_variance=" << (visibility_aware_variance ? 1 : 0) << "\n";
+  out << "drop_worst_sources=" << drop_worst_sources << "\n";
   out << "flow_scales=" << JoinDoubles(flow_scales) << "\n";
   out << "flow_step_fractions=" << JoinDoubles(flow_step_fractions) << "\n";
   out << "hypotheses_half=" << hypotheses_half << "\n";
@@ -91,6 +93,7 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
       else if (key == "num_depth_planes") config.num_depth_planes = std::stoi(value);
       else if (key == "depth_spacing") config.depth_spacing = DepthSpacingFromName(value);
       else if (key == "visibility_aware_variance") config.visibility_aware_variance = std::stoi(value) != 0;
+      else if (key == "drop_worst_sources") config.drop_worst_sources = std::stoi(value);
       else if (key == "flow_scales") config.flow_scales = SplitDoubles(value);
       else if (key == "flow_step_fractions") config.flow_step_fractions = SplitDoubles(value);
       else if (key == "hypotheses_half") config.hypotheses_half = std::stoi(value);

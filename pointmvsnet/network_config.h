@@ -27,6 +27,9 @@ struct NetworkConfig {
   int num_depth_planes = 96;  // D, a multiple of 8
   DepthSpacing depth_spacing = DepthSpacing::kLinear;
   bool visibility_aware_variance = true;  // samples outside a view / behind it do not count as zeros
+  // Per sample, this many worst-matching visible sources are left out of the variance (coarse volume and
+  // PointFlow features) so that a source occluded at the true depth does not spoil it (VarianceAccumulator).
+  int drop_worst_sources = 0;
 
   // PointFlow: one entry per iteration. Scales are powers of two in [1/8, 1], non-decreasing; steps are
   // fractions of the coarse depth interval of the view.

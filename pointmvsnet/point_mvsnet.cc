@@ -162,7 +162,8 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   const torch::Tensor planes =
       DepthPlanes(input.depth_min, input.depth_max, config_.num_depth_planes, config_.depth_spacing);
   torch::Tensor volume =
-      WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale, config_.visibility_aware_variance);
+      WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale, config_.visibility_aware_variance,
+                           config_.drop_worst_sources);
   coarse_features.clear();
   volume_clock.Stop();
 
@@ -201,6 +202,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
     flow.knn_window = config_.knn_window;
     flow.coordinate_tiling = config_.coordinate_tiling;
     flow.visibility_aware = config_.visibility_aware_variance;
+    flow.drop_worst_sources = config_.drop_worst_sources;
     flow.chunk_points = settings.chunk_points;
     flow.roi_tile_size = settings.foveation.tile_size;
     const int64_t h = static_cast<int64_t>(std::llround(H * flow.scale));

@@ -233,6 +233,31 @@ TEST(WeightsFile, RoundTripGivesTheSameDepth) {
   std::filesystem::remove(path);
 }
 
+TEST(WeightsFile, TheOcclusionHandlingTheWeightsWereTrainedWithIsTheDefault) {
+  const std::string path = TempPath("drop.weights");
+  DepthEstimatorOptions trained = SmallOptions();
+  trained.drop_worst_sources = 1;
+  DepthEstimator::CreateRandom(trained, 9)->SaveWeights(path);
+  EXPECT_EQ(ReadWeightsFile(path).config.drop_worst_sources, 1);
+  DepthEstimatorOptions as_trained = SmallOptions(), overridden = SmallOptions();
+  ASSERT_EQ(as_trained.drop_worst_sources, -1);
+  overridden.drop_worst_sources = 0;
+  const auto a = DepthEstimator::Create(as_trained, path), b = DepthEstimator::Create(overridden, path);
+  EXPECT_EQ(a->options().network.drop_worst_sources, 1);
+  EXPECT_EQ(b->options().network.drop_worst_sources, 0);
+  // Four views, so that the worst source is left out where three are visible: other maps.
+  const testing::PlaneScene scene = SmallScene();
+  ASSERT_GE(scene.sources.size(), 3u);
+  EXPECT_NE(a->Estimate(scene.reference, scene.sources, 2.0, 6.0).depth,
+            b->Estimate(scene.reference, scene.sources, 2.0, 6.0).depth);
+  std::filesystem::remove(path);
+  // Weights written before the option existed have no such key: the plain variance.
+  NetworkConfig config = NetworkConfig::FromText("num_depth_planes=16\n", "old.weights");
+  EXPECT_EQ(config.drop_worst_sources, 0);
+  config.drop_worst_sources = -1;
+  EXPECT_THROW(config.Check(), std::invalid_argument);
+}
+
 TEST(WeightsFile, LoadingNamesEveryMismatch) {
   const std::string path = TempPath("mismatch.weights");
   NetworkConfig config;

@@ -52,6 +52,7 @@ struct EvaluateOptions {
   int num_views = 3;
   int num_depth_planes = 48;
   std::string depth_spacing = "linear";  // of the network's planes and the sweep's
+  int drop_worst_sources = -1;           // DepthEstimatorOptions::drop_worst_sources (-1: as trained)
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;  // as patch_match_stereo
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
   double max_far_stretch = 1.25;
@@ -90,6 +91,8 @@ struct EvalView {
   cv::Mat ground_truth;  // CV_32F at the reference image size
   // The ground truth where at least one source sees the surface (0 elsewhere): what stereo can measure.
   cv::Mat seen_ground_truth;
+  // The ground truth where every source sees the surface: no occlusion for the cost to tolerate.
+  cv::Mat all_seen_ground_truth;
   cv::Mat sources_seeing;  // CV_8U: 0 no source sees the pixel's surface, 128 some do, 255 all do
   double seen_share = 0;   // of the ground-truth pixels
 };
@@ -104,10 +107,15 @@ constexpr double kTumSeenTolerance = 0.03;
 const std::vector<double> kSyntheticThresholds = {0.005, 0.01, 0.02};
 const std::vector<double> kTumThresholds = {0.01, 0.02, 0.05, 0.1, 0.25};
 
-// Sets view->seen_ground_truth (the ground truth that some source sees, evaluation/covisibility.h) and
-// view->sources_seeing and view->seen_share, and adds the seen and valid pixel counts to *seen and *valid.
-void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depths, double tolerance, size_t* seen,
-                        size_t* valid) {
+// Pixel counts of the seen-pixel tables.
+struct SeenCounts {
+  size_t valid = 0, seen_by_some = 0, seen_by_all = 0;
+};
+
+// Sets view->seen_ground_truth and all_seen_ground_truth (the ground truth that some / every source sees,
+// evaluation/covisibility.h), view->sources_seeing and view->seen_share, and adds the pixel counts to *counts.
+void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depths, double tolerance,
+                        SeenCounts* counts) {
   const DepthView reference = ToDepthView(view->reference, view->ground_truth);
   const cv::Size size = view->ground_truth.size();
   cv::Mat some(size, CV_8UC1, cv::Scalar(0)), all(size, CV_8UC1, cv::Scalar(1));
@@ -117,27 +125,38 @@ void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depth
     all &= mask;
   }
   view->seen_ground_truth = MaskedDepth(view->ground_truth, some);
+  view->all_seen_ground_truth = MaskedDepth(view->ground_truth, all);
   view->sources_seeing = cv::Mat(some.size(), CV_8UC1, cv::Scalar(0));
   view->sources_seeing.setTo(128, some);
   view->sources_seeing.setTo(255, all);
   const int num_seen = cv::countNonZero(some), num_valid = cv::countNonZero(view->ground_truth > 0);
   view->seen_share = num_valid ? static_cast<double>(num_seen) / num_valid : 0.0;
-  *seen += num_seen;
-  *valid += num_valid;
+  counts->seen_by_some += num_seen;
+  counts->seen_by_all += cv::countNonZero(view->all_seen_ground_truth > 0);
+  counts->valid += num_valid;
 }
+
+// Which ground truth a table scores.
+enum class PixelSet { kValid, kSeenBySome, kSeenByAll };
 
 struct Method {
   std::string name;
   DepthAccuracyMeter meter;
-  DepthAccuracyMeter seen_meter;  // the same maps against EvalView::seen_ground_truth
+  DepthAccuracyMeter seen_meter;      // the same maps against EvalView::seen_ground_truth
+  DepthAccuracyMeter all_seen_meter;  // and against EvalView::all_seen_ground_truth
   double seconds = 0;
   int views = 0;
   int width = 0, height = 0;
+  int drop_worst_sources = 0;  // the network's rows: as resolved from the weights (DepthEstimatorOptions)
 
   // Scores a w x h map of `view` in both meters.
   void Add(int w, int h, const std::vector<float>& depth, const EvalView& view) {
     meter.Add(w, h, depth, view.ground_truth, view.depth_min, view.depth_max);
     seen_meter.Add(w, h, depth, view.seen_ground_truth, view.depth_min, view.depth_max);
+    all_seen_meter.Add(w, h, depth, view.all_seen_ground_truth, view.depth_min, view.depth_max);
+  }
+  const DepthAccuracyMeter& Meter(PixelSet pixels) const {
+    return pixels == PixelSet::kValid ? meter : pixels == PixelSet::kSeenBySome ? seen_meter : all_seen_meter;
   }
 };
 
@@ -146,6 +165,14 @@ std::string CoarseSizeText(const EvaluateOptions& o) {
   return o.coarse_max_image_size > 0
              ? ", coarse stage on images decimated to at most " + std::to_string(o.coarse_max_image_size) + " px"
              : "";
+}
+
+// For the table notes: the network's occlusion handling, when it is on.
+std::string DropText(const Method& network) {
+  return network.drop_worst_sources > 0 ? ", the network's variance leaves out the " +
+                                              std::to_string(network.drop_worst_sources) +
+                                              " worst-matching source(s) per sample while two remain"
+                                        : "";
 }
 
 // Nearest-neighbour resampling of a map to (width, height), as the network upsamples between iterations.
@@ -217,7 +244,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
   std::vector<Method> methods(iterations + 4);
-  for (Method& method : methods) method.meter = method.seen_meter = DepthAccuracyMeter(thresholds);
+  for (Method& method : methods) method.meter = method.seen_meter = method.all_seen_meter = DepthAccuracyMeter(thresholds);
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -225,9 +252,11 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     options.network.flow_step_fractions.resize(k);
     options.max_image_size = max_image_size;
     options.coarse_max_image_size = o.coarse_max_image_size;
+    options.drop_worst_sources = o.drop_worst_sources;
     options.num_threads = o.num_threads;
     options.use_cuda = false;
     estimators.push_back(DepthEstimator::Create(options, o.weights_path));
+    methods[k].drop_worst_sources = estimators.back()->options().network.drop_worst_sources;
     methods[k].name = k == 0 ? "coarse" : "flow_" + std::to_string(k);
   }
   Method& baseline = methods[iterations + 1];
@@ -307,9 +336,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
   return methods;
 }
 
-// `seen_only`: each method's seen_meter, scored where a source sees the surface.
 std::string Table(const std::string& title, const std::vector<Method>& methods, const std::string& note,
-                  bool seen_only = false) {
+                  PixelSet pixels = PixelSet::kValid) {
   std::ostringstream out;
   out << "### " << title << "\n\n" << note << "\n\n"
       << "| stage | map | mean abs err / range | median abs err / range | mean abs err / depth |";
@@ -320,7 +348,7 @@ std::string Table(const std::string& title, const std::vector<Method>& methods, 
   out << "---:|---:|\n";
   char cell[128];
   for (const Method& m : methods) {
-    const DepthMetrics metrics = (seen_only ? m.seen_meter : m.meter).Metrics();
+    const DepthMetrics metrics = m.Meter(pixels).Metrics();
     std::snprintf(cell, sizeof(cell), "| %s | %dx%d | %.4f | %.4f | %.4f |", m.name.c_str(), m.width, m.height,
                   metrics.mean_range_error, metrics.median_range_error, metrics.mean_relative_error);
     out << cell;
@@ -334,12 +362,16 @@ std::string Table(const std::string& title, const std::vector<Method>& methods, 
   return out.str();
 }
 
-std::string SeenNote(size_t seen, size_t valid, double tolerance) {
+std::string SeenNote(const SeenCounts& counts, double tolerance, PixelSet pixels) {
+  const size_t seen = pixels == PixelSet::kSeenByAll ? counts.seen_by_all : counts.seen_by_some;
   std::ostringstream note;
   note.precision(1);
-  note << std::fixed << "The same maps scored only where the ground truth is seen by at least one source (in its image "
-       << "and within " << 100 * tolerance << " % of its own ground truth): " << (valid ? 100.0 * seen / valid : 0.0)
-       << " % of the ground-truth pixels. The rest no stereo method measures.";
+  note << std::fixed << "The same maps scored only where the ground truth is seen by "
+       << (pixels == PixelSet::kSeenByAll ? "every" : "at least one") << " source (in its image and within "
+       << 100 * tolerance << " % of its own ground truth): " << (counts.valid ? 100.0 * seen / counts.valid : 0.0)
+       << " % of the ground-truth pixels.";
+  note << (pixels == PixelSet::kSeenByAll ? " Here no source is occluded or out of frame."
+                                          : " The rest no stereo method measures.");
   return note.str();
 }
 
@@ -356,7 +388,7 @@ struct TumRegistration {
   std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
 };
 
-std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, size_t* seen, size_t* valid,
+std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, SeenCounts* counts,
                                TumRegistration* registration) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(root))
@@ -417,8 +449,8 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
       std::fflush(stdout);
     }
     const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
-    AddSeenGroundTruth(&view, {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance, seen,
-                       valid);
+    AddSeenGroundTruth(&view, {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance,
+                       counts);
     views.push_back(std::move(view));
   }
   return views;
@@ -444,6 +476,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "depth planes D of the network's coarse stage and of the plane sweep")
       ("Evaluate.depth_spacing", po::value<std::string>(&o.depth_spacing)->default_value(o.depth_spacing),
        "spacing of those planes: linear (in depth, as trained) or inverse (in inverse depth)")
+      ("Evaluate.drop_worst_sources", po::value<int>(&o.drop_worst_sources)->default_value(o.drop_worst_sources),
+       "per sample, this many worst-matching sources are left out of the network's variance (occluded sources; -1 = "
+       "as the weights were trained)")
       ("Evaluate.coarse_max_image_size",
        po::value<int>(&o.coarse_max_image_size)->default_value(o.coarse_max_image_size),
        "longest side the network's coarse stage sees (-1 = the full image; as --PointMVSNet.coarse_max_image_size)")
@@ -499,7 +534,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
     const bool on_test = o.split == "test";
     TrainingSampleGenerator test(data, on_test ? DataSplit::kTest : DataSplit::kValidation, o.seed);
     std::vector<EvalView> views;
-    size_t seen = 0, valid = 0;
+    SeenCounts counts;
     for (int i = 0; i < o.num_samples; ++i) {
       SampleInfo info;
       TrainingSample sample = test.Sample(i, &info);
@@ -510,7 +545,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
       view.depth_min = sample.depth_min;
       view.depth_max = sample.depth_max;
       view.ground_truth = sample.depth;
-      AddSeenGroundTruth(&view, sample.source_depths, kRenderedSeenTolerance, &seen, &valid);
+      AddSeenGroundTruth(&view, sample.source_depths, kRenderedSeenTolerance, &counts);
       views.push_back(std::move(view));
     }
     std::printf("Rendered %zu synthetic %s views\n", views.size(), o.split.c_str());
@@ -521,24 +556,28 @@ int RunEvaluateNetwork(int argc, char** argv) {
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes
          << (schedule.depth_spacing == DepthSpacing::kInverse ? " planes in inverse depth" : "") << CoarseSizeText(o)
+         << DropText(methods[0])
          << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
     const std::string title = on_test ? "Synthetic test scenes" : "Synthetic validation scenes";
     report << Table(title, methods, note.str()) << "\n"
-           << Table(title + ", pixels a source sees", methods, SeenNote(seen, valid, kRenderedSeenTolerance), true)
+           << Table(title + ", pixels a source sees", methods,
+                    SeenNote(counts, kRenderedSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
+           << "\n"
+           << Table(title + ", pixels every source sees", methods,
+                    SeenNote(counts, kRenderedSeenTolerance, PixelSet::kSeenByAll), PixelSet::kSeenByAll)
            << "\n";
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {
-    size_t seen = 0, valid = 0;
+    SeenCounts counts;
     TumRegistration registration;
-    const std::vector<EvalView> views =
-        TumViews(o.tum_path, o.tum_pairs, o.tum_register_poses, &seen, &valid, &registration);
+    const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs, o.tum_register_poses, &counts, &registration);
     std::printf("Read %zu TUM RGB-D pairs\n", views.size());
     const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
+         << " px" << CoarseSizeText(o) << DropText(methods[0]) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
     if (o.tum_register_poses) {
       char text[512];
       std::snprintf(text, sizeof(text),
@@ -552,7 +591,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       note << "Source poses as given (not registered to the images).";
     }
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
-           << Table("TUM RGB-D pairs, pixels the source sees", methods, SeenNote(seen, valid, kTumSeenTolerance), true)
+           << Table("TUM RGB-D pairs, pixels the source sees", methods,
+                    SeenNote(counts, kTumSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
            << "\n";
   }
   std::printf("\n%s", report.str().c_str());

@@ -46,6 +46,17 @@ std::string ReadFile(const std::string& path) {
 }
 
 // Column `column` (0 = stage name) of the table row that starts with "| <stage> |".
+// The share of the ground-truth pixels (%) that the note of the table at the start of `table` gives.
+double SeenShare(const std::string& table) {
+  const std::string before = "within 1.0 % of its own ground truth): ";
+  const size_t share = table.find(before);
+  if (share == std::string::npos) {
+    ADD_FAILURE() << "no seen share in\n" << table;
+    return -1;
+  }
+  return std::stod(table.substr(share + before.size()));
+}
+
 double Cell(const std::string& table, const std::string& stage, int column) {
   std::istringstream lines(table);
   for (std::string line; std::getline(lines, line);) {
@@ -88,13 +99,19 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   const size_t seen_table = a.find("### Synthetic validation scenes, pixels a source sees");
   ASSERT_NE(seen_table, std::string::npos) << a;
   const std::string seen = a.substr(seen_table);
-  const size_t share = seen.find("within 1.0 % of its own ground truth): ");
-  ASSERT_NE(share, std::string::npos) << seen;
-  const double seen_percent = std::stod(seen.substr(share + 39));
+  const double seen_percent = SeenShare(seen);
   EXPECT_GT(seen_percent, 50.0);
   EXPECT_LE(seen_percent, 100.0);
   EXPECT_DOUBLE_EQ(Cell(seen, "flow_3", 8), 1.0);
   EXPECT_NE(Cell(seen, "coarse", 2), Cell(a, "coarse", 2));  // other pixels, other errors
+  // The third table: where every source sees the surface, a subset of the second's pixels.
+  const size_t all_table = a.find("### Synthetic validation scenes, pixels every source sees");
+  ASSERT_NE(all_table, std::string::npos) << a;
+  const std::string all = a.substr(all_table);
+  const double all_percent = SeenShare(all);
+  EXPECT_GT(all_percent, 10.0);
+  EXPECT_LT(all_percent, seen_percent);
+  EXPECT_NE(Cell(all, "coarse", 2), Cell(seen, "coarse", 2));
   // The same views with looser ranges: other planes, other errors.
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
 

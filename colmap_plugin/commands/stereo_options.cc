@@ -43,6 +43,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "source views per reference, best first by the MVSNet score")
       ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),
        "depth planes of the coarse cost volume (a multiple of 8)")
+      ("PointMVSNet.drop_worst_sources",
+       po::value<int>(&s.drop_worst_sources)->default_value(s.drop_worst_sources),
+       "per sample, this many worst-matching sources are left out of the network's variance, as long as two remain "
+       "(occluded sources; -1 = as the weights were trained)")
       ("PointMVSNet.num_iterations", po::value<int>(&s.num_iterations)->default_value(s.num_iterations),
        "PointFlow iterations: 0 or 1 give maps at 1/8 of the image, 2 at 1/4, 3 at 1/2, 4 at full size")
       ("PointMVSNet.flow_step_fractions", po::value<std::string>(&s.flow_step_fractions)->default_value(""),

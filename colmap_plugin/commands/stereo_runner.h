@@ -30,6 +30,7 @@ struct StereoOptions {
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;
   int num_source_views = 4;     // at most this many of the selected sources (5 views with the reference)
   int num_depth_planes = 96;
+  int drop_worst_sources = -1;  // DepthEstimatorOptions::drop_worst_sources (-1: as the weights were trained)
   int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
   // Comma-separated depth steps of the iterations as fractions of the coarse interval; empty = the paper's
   // test schedule (1, 0.75, 0.15, 0.1) cut to num_iterations.

@@ -49,6 +49,7 @@ struct TrainCommandOptions {
   double min_near_stretch = 0.75;  // < 0.75: near bound stretched by a factor drawn in [min, 0.75]
   bool ground_truth_seen_only = false;  // the loss counts only pixels a source sees
   int num_depth_planes = 48;
+  int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
   // PointFlow iterations trained end to end; default: the paper's training schedule (TrainingNetworkConfig).
   std::string flow_scales = "0.125,0.25";
   std::string flow_step_fractions = "0.75,0.375";
@@ -150,6 +151,7 @@ std::string StageText(const TrainingLogRow& row) {
 NetworkConfig Network(const TrainCommandOptions& options) {
   NetworkConfig network = TrainingNetworkConfig();
   network.num_depth_planes = options.num_depth_planes;
+  network.drop_worst_sources = options.drop_worst_sources;
   network.flow_scales = ParseNumberList(options.flow_scales, "train", "--Train.flow_scales");
   network.flow_step_fractions = ParseNumberList(options.flow_step_fractions, "train", "--Train.flow_step_fractions");
   network.Check();
@@ -239,6 +241,8 @@ int RunTrain(int argc, char** argv) {
       ("Train.ground_truth_seen_only",
        po::value<bool>(&o.ground_truth_seen_only)->default_value(o.ground_truth_seen_only),
        "1: the loss counts only the pixels some source sees (not occluded in it, within 1 %); validation counts all")
+      ("Train.drop_worst_sources", po::value<int>(&o.drop_worst_sources)->default_value(o.drop_worst_sources),
+       "per sample, this many worst-matching sources are left out of the variance (occluded sources)")
       ("Train.num_depth_planes", po::value<int>(&o.num_depth_planes)->default_value(o.num_depth_planes),
        "coarse depth planes D (multiple of 8)")
       ("Train.flow_scales", po::value<std::string>(&o.flow_scales)->default_value(o.flow_scales),
@@ -372,6 +376,7 @@ int RunTrain(int argc, char** argv) {
          << "step=" << trainer.step() << "\nepoch=" << trainer.epoch() << "\nhours=" << hours_now() << "\n"
          << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
          << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
+         << "\ndrop_worst_sources=" << o.drop_worst_sources
          << "\nnormalization=" << o.normalization << "\ncoarse_only_epochs=" << o.coarse_only_epochs
          << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions << "\n"
          << DataDescription(o, train_data.options());

@@ -13,7 +13,7 @@ torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& d
 
 torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, const std::vector<CameraBatch>& cameras,
                                    const torch::Tensor& planes, double feature_scale, bool visibility_aware,
-                                   int plane_chunk) {
+                                   int drop_worst_sources, int plane_chunk) {
   const torch::Tensor& reference = features[0];
   const int64_t B = reference.size(0), C = reference.size(1), h = reference.size(2), w = reference.size(3);
   const int64_t D = planes.size(1);
@@ -26,7 +26,7 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
     const int64_t nd = std::min<int64_t>(plane_chunk, D - d0);
     const torch::Tensor depths = planes.narrow(1, d0, nd).to(torch::kFloat32);                 // (B, nd)
     const torch::Tensor points = (rays.unsqueeze(2) * depths.view({B, 1, nd, 1})).view({B, 3, -1});  // (B,3,nd*h*w)
-    VarianceAccumulator variance(visibility_aware);
+    VarianceAccumulator variance(visibility_aware, drop_worst_sources);
     variance.Add(reference.unsqueeze(2).expand({B, C, nd, h, w}).reshape({B, C, -1}), torch::Tensor());
     for (size_t v = 1; v < features.size(); ++v) {
       torch::Tensor uv, z;

@@ -20,7 +20,7 @@ torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& d
 // Planes are processed `plane_chunk` at a time so that only one volume is held.
 torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, const std::vector<CameraBatch>& cameras,
                                    const torch::Tensor& planes, double feature_scale, bool visibility_aware,
-                                   int plane_chunk = 8);
+                                   int drop_worst_sources = 0, int plane_chunk = 8);
 
 class VolumeUNetImpl : public torch::nn::Module {
  public:

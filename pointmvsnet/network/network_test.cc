@@ -35,20 +35,32 @@ torch::Tensor ToTensor(const cv::Mat& bgr) {
   return torch::from_blob(values.data, {values.rows, values.cols, 3}, torch::kFloat32).permute({2, 0, 1}).unsqueeze(0).clone();
 }
 
-TEST(PlaneSweep, VarianceOfRawIntensitiesIsLowestAtTheTrueDepth) {
-  const double depth = 10.0;
+// A plane at depth 10 seen by a reference and four sources, as images and cameras, with 33 planes over
+// [6, 14]: the true depth is plane 16, and a plane step moves the sources by ~0.7 px.
+struct PlaneSweepViews {
+  std::vector<torch::Tensor> images;  // [0] = reference, (1, 3, 128, 160)
+  std::vector<CameraBatch> cameras;
+  torch::Tensor planes;
+};
+
+PlaneSweepViews RenderPlaneSweepViews() {
   const testing::PlaneScene scene = testing::RenderPlaneScene(
-      160, 128, depth, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
-  std::vector<torch::Tensor> images{ToTensor(scene.reference.image)};
-  std::vector<CameraBatch> cameras{ToCamera(scene.reference)};
+      160, 128, 10.0, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
+  PlaneSweepViews views{{ToTensor(scene.reference.image)}, {ToCamera(scene.reference)}, torch::Tensor()};
   for (const InputView& source : scene.sources) {
-    images.push_back(ToTensor(source.image));
-    cameras.push_back(ToCamera(source));
+    views.images.push_back(ToTensor(source.image));
+    views.cameras.push_back(ToCamera(source));
   }
-  // 33 planes over [6, 14]: the true depth 10 is plane 16; a plane step moves the sources by ~0.7 px.
-  const int D = 33;
-  const torch::Tensor planes = DepthPlanes(torch::tensor({6.0}, torch::kFloat64), torch::tensor({14.0}, torch::kFloat64),
-                                           D, DepthSpacing::kLinear);
+  views.planes = DepthPlanes(torch::tensor({6.0}, torch::kFloat64), torch::tensor({14.0}, torch::kFloat64), 33,
+                             DepthSpacing::kLinear);
+  return views;
+}
+
+TEST(PlaneSweep, VarianceOfRawIntensitiesIsLowestAtTheTrueDepth) {
+  const PlaneSweepViews views = RenderPlaneSweepViews();
+  const std::vector<torch::Tensor>& images = views.images;
+  const std::vector<CameraBatch>& cameras = views.cameras;
+  const torch::Tensor& planes = views.planes;
   const torch::Tensor cost = WarpedVarianceVolume(images, cameras, planes, 1.0, true).mean(1);  // (1, D, h, w)
   const torch::Tensor best = cost.argmin(1).squeeze(0);                                         // (h, w)
   const int margin = 12;  // pixels whose sources fall outside the images have fewer views
@@ -127,6 +139,67 @@ TEST(VarianceAccumulator, InvisibleSamplesDoNotCount) {
   EXPECT_NEAR(aware.Variance()[0][0][0].item<float>(), 1.0f, 1e-6);  // var(1, 3)
   EXPECT_NEAR(aware.Variance()[0][0][1].item<float>(), 0.0f, 1e-6);  // only the reference
   EXPECT_NEAR(plain.Variance()[0][0][1].item<float>(), 1.0f, 1e-6);  // var(2, 0): the zero pollutes it
+}
+
+TEST(VarianceAccumulator, LeavesOutTheWorstMatchingSourceWhileTwoRemain) {
+  // Two channels, two samples. Reference (0, 0) and (0, 0); three sources.
+  const torch::Tensor reference = torch::zeros({1, 2, 2});
+  const torch::Tensor s1 = torch::tensor({{{1.0f, 1.0f}, {1.0f, 1.0f}}});
+  const torch::Tensor s2 = torch::tensor({{{-1.0f, 2.0f}, {-1.0f, 2.0f}}});
+  const torch::Tensor s3 = torch::tensor({{{9.0f, 3.0f}, {9.0f, 3.0f}}});  // sample 0: far off, as if occluded
+  const torch::Tensor all = torch::ones({1, 1, 2}), not_s3_in_1 = torch::tensor({{{1.0f, 0.0f}}});
+  VarianceAccumulator robust(true, 1), plain(true), expected_0(true), expected_1(true);
+  robust.Add(reference, torch::Tensor());
+  robust.Add(s1, all);
+  robust.Add(s2, all);
+  robust.Add(s3, not_s3_in_1);
+  plain.Add(reference, torch::Tensor());
+  plain.Add(s1, all);
+  plain.Add(s2, all);
+  plain.Add(s3, not_s3_in_1);
+  // Sample 0: s3 differs most from the reference (mean squared difference 45 against 1 and 2.5) and goes.
+  for (const torch::Tensor& f : {reference, s1, s2}) expected_0.Add(f, torch::Tensor());
+  const torch::Tensor variance = robust.Variance();
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_NEAR(variance[0][c][0].item<float>(), expected_0.Variance()[0][c][0].item<float>(), 1e-5);
+    // Sample 1: s3 is invisible there, so only two visible sources remain and both count.
+    EXPECT_NEAR(variance[0][c][1].item<float>(), plain.Variance()[0][c][1].item<float>(), 1e-5);
+  }
+  EXPECT_GT(plain.Variance()[0][0][0].item<float>(), 10 * variance[0][0][0].item<float>());
+  // Two sources: nothing is left out.
+  VarianceAccumulator two_robust(true, 1), two_plain(true);
+  for (VarianceAccumulator* a : {&two_robust, &two_plain}) {
+    a->Add(reference, torch::Tensor());
+    a->Add(s1, all);
+    a->Add(s3, all);
+  }
+  EXPECT_TRUE(torch::allclose(two_robust.Variance(), two_plain.Variance()));
+  // Without visibility the option is off (the authors' form counts every view).
+  VarianceAccumulator unaware(false, 1), unaware_plain(false);
+  for (VarianceAccumulator* a : {&unaware, &unaware_plain})
+    for (const torch::Tensor& f : {reference, s1, s2, s3}) a->Add(f, torch::Tensor());
+  EXPECT_TRUE(torch::allclose(unaware.Variance(), unaware_plain.Variance()));
+}
+
+TEST(PlaneSweep, LeavingOutTheWorstSourceToleratesAnOccludedSource) {
+  PlaneSweepViews views = RenderPlaneSweepViews();
+  std::vector<torch::Tensor>& images = views.images;
+  // An occluder in front of the plane fills the left half of source 1: another texture, not the plane's.
+  torch::manual_seed(3);
+  const int64_t half = images[1].size(3) / 2;
+  images[1].narrow(3, 0, half).copy_(torch::rand({1, 3, images[1].size(2), half}));
+  auto exact_share = [&](int drop_worst_sources) {
+    const torch::Tensor cost =
+        WarpedVarianceVolume(images, views.cameras, views.planes, 1.0, true, drop_worst_sources).mean(1);
+    // Reference pixels whose surface source 1 sees through the occluder's area (its left half, margins off).
+    const torch::Tensor best = cost.argmin(1).squeeze(0);
+    using torch::indexing::Slice;
+    const torch::Tensor occluded = best.index({Slice(12, -12), Slice(12, half - 30)});
+    return (occluded == 16).to(torch::kFloat32).mean().item<double>();
+  };
+  const double plain = exact_share(0), robust = exact_share(1);
+  EXPECT_GT(robust, 0.9);  // measured 0.96
+  EXPECT_GT(robust, plain + 0.3);  // measured 0.47 for the plain variance
 }
 
 TEST(RestrictedKnn, EqualsBruteForceInsideTheWindow) {

@@ -50,6 +50,7 @@ struct FlowSettings {
   int knn_window = 5;
   int coordinate_tiling = 8;
   bool visibility_aware = true;
+  int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
   int64_t chunk_points = 1 << 18;  // points (hypotheses x pixels) per tile, halo included
   torch::Tensor roi;               // (B, 1, h, w) bool at this iteration's resolution, or undefined = all
   int roi_tile_size = 32;          // tile side (pixels) when a region is given: tiles without it are skipped

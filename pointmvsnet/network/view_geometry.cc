@@ -47,6 +47,12 @@ torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, doubl
 }
 
 void VarianceAccumulator::Add(const torch::Tensor& features, const torch::Tensor& mask) {
+  if (drop_worst_sources_ > 0) {
+    samples_.push_back(features);
+    masks_.push_back(mask.defined() ? mask : torch::ones({1}, features.options()));
+    ++num_views_;
+    return;
+  }
   torch::Tensor weighted = features, squares = features * features;
   if (visibility_aware_ && mask.defined()) {
     weighted = features * mask;
@@ -69,7 +75,41 @@ void VarianceAccumulator::Add(const torch::Tensor& features, const torch::Tensor
   ++num_views_;
 }
 
+torch::Tensor VarianceAccumulator::VarianceWithoutWorstSources() const {
+  const torch::Tensor& reference = samples_[0];
+  std::vector<torch::Tensor> differences, visible;
+  for (size_t v = 1; v < samples_.size(); ++v) {
+    differences.push_back((samples_[v] - reference).pow(2).mean(1, /*keepdim=*/true));
+    visible.push_back(masks_[v].expand_as(differences.back()));
+  }
+  const torch::Tensor difference = torch::stack(differences);  // (S, B, 1, ...)
+  torch::Tensor mask = torch::stack(visible).clone();           // 1 where a source's sample counts
+  for (int k = 0; k < drop_worst_sources_; ++k) {
+    // The worst visible source of each sample, left out where more than two visible sources remain: with two,
+    // leaving one out would turn every sample into two-view matching, which is far more ambiguous.
+    const torch::Tensor worst = difference.masked_fill(mask <= 0, -1.0).argmax(0, /*keepdim=*/true);
+    const torch::Tensor droppable = (mask.sum(0, true) > 2.5).to(mask.dtype());
+    mask = mask - torch::zeros_like(mask).scatter_(0, worst, 1.0) * mask * droppable;
+  }
+  torch::Tensor sum = reference, sum_squares = reference * reference,
+                count = torch::ones_like(difference[0]);
+  for (size_t v = 1; v < samples_.size(); ++v) {
+    const torch::Tensor weighted = samples_[v] * mask[v - 1];
+    sum = sum + weighted;
+    sum_squares = sum_squares + weighted * samples_[v];
+    count = count + mask[v - 1];
+  }
+  const torch::Tensor mean = sum / count;
+  return (sum_squares / count - mean * mean).clamp_min(0.0);
+}
+
 torch::Tensor VarianceAccumulator::Variance() const {
+  if (drop_worst_sources_ > 0) {
+    if (samples_.size() > 3) return VarianceWithoutWorstSources();
+    VarianceAccumulator plain(visibility_aware_);  // two sources or fewer: nothing to leave out
+    for (size_t v = 0; v < samples_.size(); ++v) plain.Add(samples_[v], v == 0 ? torch::Tensor() : masks_[v]);
+    return plain.Variance();
+  }
   const torch::Tensor count = count_.clamp_min(1.0);
   const torch::Tensor mean = sum_ / count;
   return (sum_squares_ / count - mean * mean).clamp_min(0.0);

@@ -42,16 +42,27 @@ torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, doubl
 
 // Variance over views per channel, mean(f^2) - mean(f)^2, of samples weighted by a visibility mask.
 // Without visibility (the authors' form) every view counts, invisible samples as zeros.
+//
+// With `drop_worst_sources` = k > 0 (visibility-aware only), the first view added is the reference, and per
+// sample the k visible sources whose features differ most from the reference's (mean squared difference over
+// the channels) are left out, as long as two visible sources remain: a source that is occluded at the true depth
+// then no longer spoils the cost there, while a wrong depth still disagrees with the other sources. It keeps
+// every view's samples until Variance(), which costs one feature volume per view.
 class VarianceAccumulator {
  public:
-  explicit VarianceAccumulator(bool visibility_aware) : visibility_aware_(visibility_aware) {}
+  explicit VarianceAccumulator(bool visibility_aware, int drop_worst_sources = 0)
+      : visibility_aware_(visibility_aware), drop_worst_sources_(visibility_aware ? drop_worst_sources : 0) {}
   // features (B, C, ...), mask broadcastable to it (or undefined = all visible).
   void Add(const torch::Tensor& features, const torch::Tensor& mask);
   torch::Tensor Variance() const;
 
  private:
+  torch::Tensor VarianceWithoutWorstSources() const;
+
   bool visibility_aware_;
+  int drop_worst_sources_;
   torch::Tensor sum_, sum_squares_, count_;
+  std::vector<torch::Tensor> samples_, masks_;  // drop_worst_sources_ > 0 only
   int num_views_ = 0;
 };
 
