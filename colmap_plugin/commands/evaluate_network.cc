@@ -244,7 +244,8 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
   std::vector<Method> methods(iterations + 4);
-  for (Method& method : methods) method.meter = method.seen_meter = method.all_seen_meter = DepthAccuracyMeter(thresholds);
+  for (Method& method : methods)
+    method.meter = method.seen_meter = method.all_seen_meter = DepthAccuracyMeter(thresholds);
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -577,7 +578,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
     const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << DropText(methods[0]) << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
+         << " px" << CoarseSizeText(o) << DropText(methods[0])
+         << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
     if (o.tum_register_poses) {
       char text[512];
       std::snprintf(text, sizeof(text),

@@ -177,7 +177,8 @@ void StereoOptions::Check() const {
           "--PointMVSNet.coarse_max_image_size must be -1 or >= 64");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
-  require(drop_worst_sources >= -1, "--PointMVSNet.drop_worst_sources must be >= 0 (or -1: as the weights were trained)");
+  require(drop_worst_sources >= -1,
+          "--PointMVSNet.drop_worst_sources must be >= 0 (or -1: as the weights were trained)");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   if (!flow_step_fractions.empty()) {
     const std::vector<double> steps =

@@ -179,7 +179,8 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
 
   // Dynamic feature fetching: every level of every view's pyramid, sampled at its own resolution.
   const double level_scales[3] = {0.5, 0.25, 0.125};
-  std::vector<VarianceAccumulator> variances(3, VarianceAccumulator(settings.visibility_aware, settings.drop_worst_sources));
+  std::vector<VarianceAccumulator> variances(
+      3, VarianceAccumulator(settings.visibility_aware, settings.drop_worst_sources));
   for (size_t v = 0; v < context.cameras.size(); ++v) {
     torch::Tensor uv, z;
     ProjectPoints(points, RelativeTransform(reference, context.cameras[v]), context.cameras[v].K, &uv, &z);
