@@ -77,28 +77,35 @@ void VarianceAccumulator::Add(const torch::Tensor& features, const torch::Tensor
 
 torch::Tensor VarianceAccumulator::VarianceWithoutWorstSources() const {
   const torch::Tensor& reference = samples_[0];
-  std::vector<torch::Tensor> differences, visible;
-  for (size_t v = 1; v < samples_.size(); ++v) {
-    differences.push_back((samples_[v] - reference).pow(2).mean(1, /*keepdim=*/true));
-    visible.push_back(masks_[v].expand_as(differences.back()));
+  torch::Tensor mask;  // (S, B, 1, ...): 1 where a source's sample counts
+  {
+    // Which source to leave out needs no gradient; under autograd its graph would keep a volume per source.
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> differences, visible;
+    for (size_t v = 1; v < samples_.size(); ++v) {
+      differences.push_back((samples_[v] - reference).pow(2).mean(1, /*keepdim=*/true));
+      visible.push_back(masks_[v].expand_as(differences.back()));
+    }
+    const torch::Tensor difference = torch::stack(differences);
+    mask = torch::stack(visible).clone();
+    for (int k = 0; k < drop_worst_sources_; ++k) {
+      // The worst visible source of each sample, left out where more than two visible sources remain: with two,
+      // leaving one out would turn every sample into two-view matching, which is far more ambiguous.
+      const torch::Tensor worst = difference.masked_fill(mask <= 0, -1.0).argmax(0, /*keepdim=*/true);
+      const torch::Tensor droppable = (mask.sum(0, true) > 2.5).to(mask.dtype());
+      mask = mask - torch::zeros_like(mask).scatter_(0, worst, 1.0) * mask * droppable;
+    }
   }
-  const torch::Tensor difference = torch::stack(differences);  // (S, B, 1, ...)
-  torch::Tensor mask = torch::stack(visible).clone();           // 1 where a source's sample counts
-  for (int k = 0; k < drop_worst_sources_; ++k) {
-    // The worst visible source of each sample, left out where more than two visible sources remain: with two,
-    // leaving one out would turn every sample into two-view matching, which is far more ambiguous.
-    const torch::Tensor worst = difference.masked_fill(mask <= 0, -1.0).argmax(0, /*keepdim=*/true);
-    const torch::Tensor droppable = (mask.sum(0, true) > 2.5).to(mask.dtype());
-    mask = mask - torch::zeros_like(mask).scatter_(0, worst, 1.0) * mask * droppable;
-  }
-  torch::Tensor sum = reference, sum_squares = reference * reference,
-                count = torch::ones_like(difference[0]);
+  const torch::Tensor reference_mask = masks_[0].expand_as(mask[0]);  // 0 only in the padding
+  torch::Tensor sum = reference * reference_mask, sum_squares = reference * reference * reference_mask,
+                count = reference_mask;
   for (size_t v = 1; v < samples_.size(); ++v) {
     const torch::Tensor weighted = samples_[v] * mask[v - 1];
     sum = sum + weighted;
     sum_squares = sum_squares + weighted * samples_[v];
     count = count + mask[v - 1];
   }
+  count = count.clamp_min(1.0);
   const torch::Tensor mean = sum / count;
   return (sum_squares / count - mean * mean).clamp_min(0.0);
 }
@@ -107,7 +114,7 @@ torch::Tensor VarianceAccumulator::Variance() const {
   if (drop_worst_sources_ > 0) {
     if (samples_.size() > 3) return VarianceWithoutWorstSources();
     VarianceAccumulator plain(visibility_aware_);  // two sources or fewer: nothing to leave out
-    for (size_t v = 0; v < samples_.size(); ++v) plain.Add(samples_[v], v == 0 ? torch::Tensor() : masks_[v]);
+    for (size_t v = 0; v < samples_.size(); ++v) plain.Add(samples_[v], masks_[v]);
     return plain.Variance();
   }
   const torch::Tensor count = count_.clamp_min(1.0);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include <unistd.h>
@@ -40,6 +41,23 @@ TEST(Trainer, LossDecreasesOnOneSample) {
   for (int i = 0; i < 7; ++i) last = trainer.Step(batch);
   EXPECT_LT(last.total, 0.8 * before.total) << "before " << before.total << " after " << last.total;
   EXPECT_EQ(trainer.step(), 8);
+}
+
+TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {
+  // Four sources, so that the worst one is left out of the variance where three are visible.
+  const testing::PlaneScene scene =
+      testing::RenderPlaneScene(128, 64, 4.0, {{0.1, 0.0}, {-0.1, 0.02}, {0.0, 0.1}, {0.02, -0.1}});
+  TrainingSample sample = PlaneSample();
+  sample.sources = scene.sources;
+  TrainerOptions options = SmallTrainer();
+  options.network.drop_worst_sources = 1;
+  Trainer trainer(options);
+  const std::vector<TrainingSample> batch{sample};
+  const TrainingLosses before = trainer.Step(batch);
+  TrainingLosses last = before;
+  for (int i = 0; i < 7; ++i) last = trainer.Step(batch);
+  EXPECT_TRUE(std::isfinite(last.total));
+  EXPECT_LT(last.total, 0.8 * before.total) << "before " << before.total << " after " << last.total;
 }
 
 TEST(Trainer, CheckpointResumesExactly) {
