@@ -149,7 +149,7 @@ struct Method {
   int width = 0, height = 0;
   int drop_worst_sources = 0;  // the network's rows: as resolved from the weights (DepthEstimatorOptions)
 
-  // Scores a w x h map of `view` in both meters.
+  // Scores a w x h map of `view` in every meter (all, some-source-seen and every-source-seen pixels).
   void Add(int w, int h, const std::vector<float>& depth, const EvalView& view) {
     meter.Add(w, h, depth, view.ground_truth, view.depth_min, view.depth_max);
     seen_meter.Add(w, h, depth, view.seen_ground_truth, view.depth_min, view.depth_max);
