@@ -40,6 +40,9 @@ struct BenchmarkOptions {
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;
   std::string weights_path;  // empty: random weights (the cost does not depend on the values)
+  // Sources left out per sample (-1: as the weights file says; random weights: 0). When > 0, every size is also
+  // run with the plain variance (0) in the same process, the baseline of the ratio printed.
+  int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
 
@@ -58,6 +61,8 @@ struct BenchmarkOptions {
   void Check() const {
     Sizes();
     if (num_views < 2) throw std::invalid_argument("benchmark_network: --Benchmark.num_views must be >= 2");
+    if (drop_worst_sources < -1)
+      throw std::invalid_argument("benchmark_network: --Benchmark.drop_worst_sources must be >= 0 (or -1: as trained)");
     if (num_iterations < 0 || num_iterations > 4)
       throw std::invalid_argument("benchmark_network: --Benchmark.num_iterations must be in [0, 4]");
     if (coarse_max_image_size != -1 && coarse_max_image_size < 64)
@@ -129,6 +134,9 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "points per PointFlow tile")
       ("Benchmark.num_threads", po::value(&options.num_threads)->default_value(options.num_threads), "0: all cores")
       ("Benchmark.weights_path", po::value(&options.weights_path)->default_value(""), "weights file (empty: random)")
+      ("Benchmark.drop_worst_sources", po::value(&options.drop_worst_sources)->default_value(options.drop_worst_sources),
+       "worst-matching sources left out per sample (-1: as the weights file says); when > 0 the plain variance "
+       "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
        "estimate each size once before the measured run (reports both)");
@@ -152,13 +160,18 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     if (begin) sampler.Reset();
     else stage_peak_bytes[stage] = sampler.Peak();
   };
-  auto create = [&](int coarse_max_image_size) {
+  auto create = [&](int coarse_max_image_size, int drop_worst_sources) {
     DepthEstimatorOptions o = estimator_options;
     o.coarse_max_image_size = coarse_max_image_size;
+    o.drop_worst_sources = drop_worst_sources;
     return options.weights_path.empty() ? DepthEstimator::CreateRandom(o, 1) : DepthEstimator::Create(o, options.weights_path);
   };
-  const auto estimator = create(options.coarse_max_image_size);
-  const auto full_coarse_estimator = create(-1);  // the baseline for sizes the limit decimates
+  const auto estimator = create(options.coarse_max_image_size, options.drop_worst_sources);
+  // The baseline for sizes the limit decimates.
+  const auto full_coarse_estimator = create(-1, options.drop_worst_sources);
+  const int drop_worst_sources = estimator->options().network.drop_worst_sources;
+  // The baseline when sources are left out: the plain variance.
+  const auto plain_estimator = drop_worst_sources > 0 ? create(options.coarse_max_image_size, 0) : nullptr;
 
   for (const auto& [width, height] : options.Sizes()) {
     std::vector<Eigen::Vector2d> baselines;
@@ -178,6 +191,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     ResetPeakMemory();
     const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
     const int64_t whole_peak_kb = ReadKilobytes("VmHWM");
+    const std::map<std::string, int64_t> estimate_peak_bytes = stage_peak_bytes;  // the runs below overwrite it
 
     std::ostringstream table;
     table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
@@ -215,6 +229,24 @@ int RunBenchmarkNetwork(int argc, char** argv) {
                     downscale, options.coarse_max_image_size, estimate.seconds, whole_peak_kb / 1024.0, full.seconds,
                     full_peak_kb / 1024.0, estimate.seconds / full.seconds,
                     static_cast<double>(whole_peak_kb) / std::max<int64_t>(1, full_peak_kb));
+      table << line;
+    }
+    if (plain_estimator != nullptr) {
+      // Same scene, same process: every source in the variance.
+      if (options.warmup) plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      ResetPeakMemory();
+      const DepthEstimate plain = plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      const int64_t plain_peak_kb = ReadKilobytes("VmHWM");
+      int64_t dropping_heap = 0, plain_heap = 0;
+      for (const auto& [stage, bytes] : estimate_peak_bytes) dropping_heap = std::max(dropping_heap, bytes);
+      for (const auto& [stage, bytes] : stage_peak_bytes) plain_heap = std::max(plain_heap, bytes);
+      std::snprintf(line, sizeof(line),
+                    "\nThe %d worst-matching source(s) left out per sample: %.2f s, peak heap in use %.0f MB. With "
+                    "every source (plain variance): %.2f s, %.0f MB (peak RSS %.0f MB). Ratio left out / plain: "
+                    "%.2f x the time, %.2f x the peak heap.\n",
+                    drop_worst_sources, estimate.seconds, dropping_heap / 1048576.0, plain.seconds,
+                    plain_heap / 1048576.0, plain_peak_kb / 1024.0, estimate.seconds / plain.seconds,
+                    static_cast<double>(dropping_heap) / std::max<int64_t>(1, plain_heap));
       table << line;
     }
     std::cout << table.str() << std::flush;

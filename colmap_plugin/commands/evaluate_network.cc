@@ -25,6 +25,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -67,7 +69,7 @@ struct EvaluateOptions {
   bool tum_register_poses = true;
   int window_radius = 3;
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
-  std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) for looking at failures
+  std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
   int num_threads = 1;
 
   void Check() const {
@@ -215,8 +217,8 @@ cv::Mat ErrorImage(const cv::Mat& depth, const cv::Mat& truth) {
   return image;
 }
 
-void DumpView(const std::string& folder, size_t index, const EvalView& view, const DepthEstimate& network,
-              const DepthEstimate& sweep) {
+void DumpView(const std::string& folder, size_t index, const EvalView& view, const DepthEstimate& coarse,
+              const DepthEstimate& network, const DepthEstimate& sweep) {
   std::filesystem::create_directories(folder);
   std::string stem = std::to_string(index) + "_" + view.name;
   std::replace(stem.begin(), stem.end(), ' ', '_');
@@ -236,6 +238,29 @@ void DumpView(const std::string& folder, size_t index, const EvalView& view, con
     const std::string path = folder + "/" + stem + "_" + name + ".png";
     if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write");
   }
+  // The same maps as numbers (COLMAP's .bin format, each at its own resolution), for offline analysis.
+  const auto mat_of = [](const cv::Mat& image) {
+    MatFile mat(image.cols, image.rows, 1);
+    for (int r = 0; r < image.rows; ++r)
+      for (int c = 0; c < image.cols; ++c) mat.at(r, c, 0) = image.at<float>(r, c);
+    return mat;
+  };
+  const std::vector<std::pair<std::string, MatFile>> maps = {
+      {"truth", mat_of(view.ground_truth)},
+      {"seen_truth", mat_of(view.seen_ground_truth)},
+      {"all_seen_truth", mat_of(view.all_seen_ground_truth)},
+      {"coarse", DepthVectorToMatFile(coarse.width, coarse.height, coarse.depth)},
+      {"network", DepthVectorToMatFile(network.width, network.height, network.depth)},
+      {"network_coarse_confidence", DepthVectorToMatFile(network.width, network.height, network.coarse_confidence)},
+      {"network_flow_confidence", DepthVectorToMatFile(network.width, network.height, network.flow_confidence)},
+      {"sweep", DepthVectorToMatFile(sweep.width, sweep.height, sweep.depth)},
+      {"sweep_confidence", DepthVectorToMatFile(sweep.width, sweep.height, sweep.coarse_confidence)}};
+  for (const auto& [name, mat] : maps)
+    if (!mat.empty()) WriteMatFile(folder + "/" + stem + "_" + name + ".bin", mat);
+  const std::string range_path = folder + "/" + stem + "_depth_range.txt";
+  std::ofstream range(range_path);
+  range << std::setprecision(9) << view.depth_min << " " << view.depth_max << "\n";
+  if (!range) throw std::runtime_error(range_path + ": cannot write");
 }
 
 std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
@@ -278,9 +303,11 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     // The last iteration first: its resolution is the one every map is scored at.
     const DepthEstimate final_estimate = estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
     const int width = final_estimate.width, height = final_estimate.height;
+    DepthEstimate coarse_estimate;  // for the dump
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+      if (k == 0) coarse_estimate = estimate;
       const std::vector<float> resampled =
           ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
       methods[k].Add(width, height, resampled, view);
@@ -323,7 +350,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     filtered_baseline.seconds += sweep_seconds;
     ++filtered_baseline.views;
     filtered_baseline.width = width, filtered_baseline.height = height;
-    if (!o.dump_path.empty()) DumpView(o.dump_path, v, view, final_estimate, sweep_estimate);
+    if (!o.dump_path.empty()) DumpView(o.dump_path, v, view, coarse_estimate, final_estimate, sweep_estimate);
     // Per view, so that the failures can be traced to scene kinds.
     DepthAccuracyMeter view_network(thresholds), view_baseline(thresholds);
     view_network.Add(width, height, final_estimate.depth, view.ground_truth, view.depth_min, view.depth_max);
@@ -506,7 +533,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.dump_path", po::value<std::string>(&o.dump_path)->default_value(o.dump_path, "\"\""),
        "folder for per-view PNGs: reference image, which sources see it (black none, grey some, white all), true / "
        "network / sweep depth (colours over the view's range) "
-       "and their errors (black: within 1 %, white: 5 % or more, red: no depth)");
+       "and their errors (black: within 1 %, white: 5 % or more, red: no depth); the same maps as COLMAP .bin "
+       "(truth, seen truth, coarse, network, confidences, sweep) and the depth range");
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   o.Check();
 

@@ -3,6 +3,7 @@
 // far better than chance on them, loose depth ranges are drawn when asked and named in the table's note, and
 // the coarse stage's input limit changes its grid.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/testing/temp_dir.h"
 #include "pointmvsnet/training/training_data.h"
@@ -12,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include <fstream>
@@ -115,10 +117,43 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   // The same views with looser ranges: other planes, other errors.
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
 
-  // The dump: per view the image, the truth, the unseen mask, both depths and both error maps, at image size.
-  std::vector<std::string> dumped;
-  for (const auto& entry : std::filesystem::directory_iterator(dump)) dumped.push_back(entry.path().string());
+  // The dump: per view the image, the truth, the unseen mask, both depths and both error maps, at image size;
+  // the raw maps as COLMAP .bin at their own resolutions, and the depth range.
+  std::vector<std::string> dumped, raw_maps, ranges;
+  for (const auto& entry : std::filesystem::directory_iterator(dump)) {
+    const std::string path = entry.path().string(), extension = entry.path().extension().string();
+    (extension == ".png" ? dumped : extension == ".bin" ? raw_maps : ranges).push_back(path);
+  }
   EXPECT_EQ(dumped.size(), 2u * 7u);
+  EXPECT_EQ(raw_maps.size(), 2u * 9u);
+  ASSERT_EQ(ranges.size(), 2u);
+  for (const std::string& range_path : ranges) {
+    const std::string stem = range_path.substr(0, range_path.size() - std::string("_depth_range.txt").size());
+    std::ifstream range(range_path);
+    double depth_min = 0, depth_max = 0;
+    ASSERT_TRUE(range >> depth_min >> depth_max) << range_path;
+    EXPECT_GT(depth_min, 0.0);
+    EXPECT_GT(depth_max, depth_min);
+    const MatFile truth = ReadMatFile(stem + "_truth.bin", 1), network = ReadMatFile(stem + "_network.bin", 1);
+    const MatFile coarse = ReadMatFile(stem + "_coarse.bin", 1), sweep = ReadMatFile(stem + "_sweep.bin", 1);
+    EXPECT_EQ(truth.width(), 192);
+    EXPECT_EQ(network.width(), 96);  // the last iteration's resolution, 1/2
+    EXPECT_EQ(coarse.width(), 24);   // 1/8
+    EXPECT_EQ(sweep.width(), 192);
+    EXPECT_EQ(ReadMatFile(stem + "_network_flow_confidence.bin", 1).width(), 96);
+    // The numbers are the depths that were scored: most of the network's are within 2 % of the truth.
+    int within = 0, valid = 0;
+    for (int r = 0; r < network.height(); ++r)
+      for (int c = 0; c < network.width(); ++c) {
+        const float g = truth.at(2 * r, 2 * c, 0);
+        if (!(g > 0)) continue;
+        ++valid;
+        within += std::abs(network.at(r, c, 0) - g) < 0.02f * g;
+        EXPECT_GE(network.at(r, c, 0), depth_min * 0.999);
+        EXPECT_LE(network.at(r, c, 0), depth_max * 1.001);
+      }
+    EXPECT_GT(within, 0.4 * valid) << stem;
+  }
   for (const std::string& path : dumped) {
     const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(image.empty()) << path;

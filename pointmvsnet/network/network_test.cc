@@ -181,6 +181,48 @@ TEST(VarianceAccumulator, LeavesOutTheWorstMatchingSourceWhileTwoRemain) {
   EXPECT_TRUE(torch::allclose(unaware.Variance(), unaware_plain.Variance()));
 }
 
+TEST(VarianceAccumulator, StreamsAtInferenceWithTheSameValuesAsUnderAutograd) {
+  // Under autograd every view's samples are kept; at inference the worst source is tracked while streaming.
+  torch::manual_seed(11);
+  for (int num_sources = 1; num_sources <= 5; ++num_sources) {
+    const torch::Tensor reference = torch::randn({2, 4, 300});
+    const torch::Tensor padding = (torch::rand({2, 1, 300}) > 0.1).to(torch::kFloat32);
+    std::vector<torch::Tensor> sources, masks;
+    for (int s = 0; s < num_sources; ++s) {
+      // Some sources far off in places (occluded), each invisible in ~30 % of the samples.
+      sources.push_back(torch::randn({2, 4, 300}) * (1 + 4 * (torch::rand({2, 1, 300}) > 0.8).to(torch::kFloat32)));
+      masks.push_back((torch::rand({2, 1, 300}) > 0.3).to(torch::kFloat32));
+    }
+    for (const bool reference_padded : {false, true}) {
+      VarianceAccumulator stored(true, 1);
+      stored.Add(reference, reference_padded ? padding : torch::Tensor());
+      for (int s = 0; s < num_sources; ++s) stored.Add(sources[s], masks[s]);
+      const torch::Tensor expected = stored.Variance();
+      torch::NoGradGuard no_grad;
+      VarianceAccumulator streaming(true, 1);
+      streaming.Add(reference, reference_padded ? padding : torch::Tensor());
+      for (int s = 0; s < num_sources; ++s) streaming.Add(sources[s], masks[s]);
+      EXPECT_TRUE(torch::allclose(streaming.Variance(), expected, 1e-4, 1e-5))
+          << num_sources << " sources, max difference "
+          << (streaming.Variance() - expected).abs().max().item<float>();
+    }
+  }
+  // With three or more sources the streamed variance leaves a source out somewhere: it is not the plain one.
+  const torch::Tensor reference = torch::zeros({1, 2, 2});
+  const torch::Tensor s3 = torch::tensor({{{9.0f, 3.0f}, {9.0f, 3.0f}}});
+  torch::NoGradGuard no_grad;
+  VarianceAccumulator streaming(true, 1), plain(true);
+  for (VarianceAccumulator* a : {&streaming, &plain}) {
+    a->Add(reference, torch::Tensor());
+    a->Add(torch::ones({1, 2, 2}), torch::ones({1, 1, 2}));
+    a->Add(torch::full({1, 2, 2}, 2.0f), torch::ones({1, 1, 2}));
+    a->Add(s3, torch::ones({1, 1, 2}));
+  }
+  // Left out: s3; the variance of (0, 1, 2) is 2/3 in both channels.
+  EXPECT_TRUE(torch::allclose(streaming.Variance(), torch::full({1, 2, 2}, 2.0f / 3.0f), 1e-5, 1e-6));
+  EXPECT_GT(plain.Variance()[0][0][0].item<float>(), 10.0f);
+}
+
 TEST(PlaneSweep, LeavingOutTheWorstSourceToleratesAnOccludedSource) {
   PlaneSweepViews views = RenderPlaneSweepViews();
   std::vector<torch::Tensor>& images = views.images;

@@ -46,7 +46,62 @@ torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, doubl
   return sampled.squeeze(2);
 }
 
+void VarianceAccumulator::AddStreaming(const torch::Tensor& features, const torch::Tensor& mask) {
+  const torch::Tensor visible = mask.defined() ? mask : torch::ones({1}, features.options());
+  if (num_views_ == 0) {  // the reference
+    reference_ = features;
+    sum_ = features * visible;
+    sum_squares_ = features * features * visible;
+    count_ = visible.clone();
+    ++num_views_;
+    return;
+  }
+  torch::Tensor score = (features - reference_).pow(2).mean(1, /*keepdim=*/true);
+  const torch::Tensor source_visible = visible.expand_as(score);
+  score.masked_fill_(source_visible <= 0, -1.0);
+  if (num_views_ == 1) {
+    worst_ = features;
+    worst_visible_ = source_visible.clone();
+    worst_score_ = score;
+    num_visible_ = source_visible.clone();
+    ++num_views_;
+    return;
+  }
+  // The new source becomes the worst where it differs more (ties keep the earlier, as argmax does); whichever
+  // of the two is not the worst goes into the sums.
+  const torch::Tensor replace = score > worst_score_;
+  const torch::Tensor kept = torch::where(replace, worst_, features);
+  const torch::Tensor kept_visible = torch::where(replace, worst_visible_, source_visible);
+  sum_.addcmul_(kept, kept_visible);
+  sum_squares_.addcmul_(kept * kept, kept_visible);
+  count_ = count_ + kept_visible;
+  worst_ = torch::where(replace, features, worst_);
+  worst_visible_ = torch::where(replace, source_visible, worst_visible_);
+  worst_score_ = torch::where(replace, score, worst_score_);
+  num_visible_.add_(source_visible);
+  ++num_views_;
+}
+
+torch::Tensor VarianceAccumulator::StreamingVariance() const {
+  torch::Tensor sum = sum_, sum_squares = sum_squares_, count = count_;
+  if (worst_.defined()) {
+    // The worst source counts where it may not be left out: two sources or fewer in all, or at most two visible.
+    const torch::Tensor keep_worst =
+        num_views_ <= 3 ? worst_visible_ : worst_visible_ * (num_visible_ <= 2.5).to(worst_visible_.dtype());
+    sum = sum + worst_ * keep_worst;
+    sum_squares = sum_squares + worst_ * worst_ * keep_worst;
+    count = count + keep_worst;
+  }
+  count = count.clamp_min(1.0);
+  const torch::Tensor mean = sum / count;
+  return (sum_squares / count - mean * mean).clamp_min(0.0);
+}
+
 void VarianceAccumulator::Add(const torch::Tensor& features, const torch::Tensor& mask) {
+  if (streaming_) {
+    AddStreaming(features, mask);
+    return;
+  }
   if (drop_worst_sources_ > 0) {
     samples_.push_back(features);
     masks_.push_back(mask.defined() ? mask : torch::ones({1}, features.options()));
@@ -111,6 +166,7 @@ torch::Tensor VarianceAccumulator::VarianceWithoutWorstSources() const {
 }
 
 torch::Tensor VarianceAccumulator::Variance() const {
+  if (streaming_) return StreamingVariance();
   if (drop_worst_sources_ > 0) {
     if (samples_.size() > 3) return VarianceWithoutWorstSources();
     VarianceAccumulator plain(visibility_aware_);  // two sources or fewer: nothing to leave out

@@ -46,23 +46,36 @@ torch::Tensor SampleMap(const torch::Tensor& map, const torch::Tensor& uv, doubl
 // With `drop_worst_sources` = k > 0 (visibility-aware only), the first view added is the reference, and per
 // sample the k visible sources whose features differ most from the reference's (mean squared difference over
 // the channels) are left out, as long as two visible sources remain: a source that is occluded at the true depth
-// then no longer spoils the cost there, while a wrong depth still disagrees with the other sources. It keeps
-// every view's samples until Variance(), which costs one feature volume per view.
+// then no longer spoils the cost there, while a wrong depth still disagrees with the other sources. Under
+// autograd (training), and for k > 1, it keeps every view's samples until Variance(), one feature volume per
+// view; at inference with k = 1 it streams instead: the sums over the sources that are not the worst so far,
+// and the worst one's samples, four volumes whatever the view count (the same values, to rounding).
 class VarianceAccumulator {
  public:
+  // The mode (stored or streaming) is fixed here, by the grad mode at construction.
   explicit VarianceAccumulator(bool visibility_aware, int drop_worst_sources = 0)
-      : visibility_aware_(visibility_aware), drop_worst_sources_(visibility_aware ? drop_worst_sources : 0) {}
-  // features (B, C, ...), mask broadcastable to it (or undefined = all visible).
+      : visibility_aware_(visibility_aware),
+        drop_worst_sources_(visibility_aware ? drop_worst_sources : 0),
+        streaming_(drop_worst_sources_ == 1 && !torch::GradMode::is_enabled()) {}
+  // features (B, C, ...), mask broadcastable to it (or undefined = all visible). In the streaming mode the
+  // sources' features must have the reference's shape.
   void Add(const torch::Tensor& features, const torch::Tensor& mask);
   torch::Tensor Variance() const;
 
  private:
   torch::Tensor VarianceWithoutWorstSources() const;
+  void AddStreaming(const torch::Tensor& features, const torch::Tensor& mask);
+  torch::Tensor StreamingVariance() const;
 
   bool visibility_aware_;
   int drop_worst_sources_;
+  bool streaming_;
   torch::Tensor sum_, sum_squares_, count_;
-  std::vector<torch::Tensor> samples_, masks_;  // drop_worst_sources_ > 0 only
+  std::vector<torch::Tensor> samples_, masks_;  // drop_worst_sources_ > 0, not streaming
+  // Streaming: the reference's samples, and per sample the worst visible source so far (its samples, its
+  // visibility, its mean squared difference from the reference, -1 where no source is visible) and the
+  // number of visible sources.
+  torch::Tensor reference_, worst_, worst_visible_, worst_score_, num_visible_;
   int num_views_ = 0;
 };
 

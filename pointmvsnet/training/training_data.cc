@@ -178,48 +178,63 @@ const TrainingSampleGenerator::CachedScene& TrainingSampleGenerator::SceneAt(int
   return cached_;
 }
 
-TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) {
-  if (index < 0) throw std::invalid_argument("TrainingSampleGenerator::Sample: negative index");
+TrainingSampleGenerator::ReferenceDraw TrainingSampleGenerator::DrawReference(
+    int64_t index, const std::vector<std::pair<uint64_t, int>>& taken) {
   // A scene without a usable reference (rare: a path looking past everything) is replaced by another scene of
   // the same kind (when the number of kinds divides 2^28), deterministically: scene index + k * 2^28.
   const int64_t first_scene = index / options_.samples_per_scene;
-  int reference = -1;
-  std::vector<std::pair<double, int>> ranked;
-  const CachedScene* found = nullptr;
-  Random chosen(0);  // the reference stream, continued for the lighting below
-  for (int64_t replacement = 0; replacement < 8 && reference < 0; ++replacement) {
+  ReferenceDraw draw;
+  for (int64_t replacement = 0; replacement < 8 && draw.reference < 0; ++replacement) {
     const CachedScene& cached = SceneAt(first_scene + (replacement << 28));
-    found = &cached;
+    draw.scene = &cached;
     const Scene& scene = cached.scene;
     const int num_cameras = static_cast<int>(scene.cameras.size());
     Random random(MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
     // Draw references until one has enough ground truth and enough overlapping sources.
-    for (int attempt = 0; attempt < 4 * num_cameras && reference < 0; ++attempt) {
+    for (int attempt = 0; attempt < 4 * num_cameras && draw.reference < 0; ++attempt) {
       const int candidate = random.UniformInt(0, num_cameras - 1);
+      // Taken by an earlier sample of this scene: draw again (the scene's samples are distinct views; a draw
+      // that is not taken stays what it was, so the sequences without repeats are unchanged).
+      if (std::find(taken.begin(), taken.end(), std::make_pair(scene.options.seed, candidate)) != taken.end()) continue;
       if (ValidFraction(cached.depths[candidate]) < options_.min_valid_fraction) continue;
-      ranked.clear();
+      draw.ranked.clear();
       const SceneCamera ref_camera = PixelCentreCamera(scene.cameras[candidate]);
       for (int j = 0; j < num_cameras; ++j) {
         if (j == candidate) continue;
         const double score = GeometricViewScore(ref_camera, cached.depths[candidate],
                                                 PixelCentreCamera(scene.cameras[j]), cached.depths[j],
                                                 options_.score_stride, options_.view_score);
-        if (score > 0) ranked.emplace_back(score, j);
+        if (score > 0) draw.ranked.emplace_back(score, j);
       }
-      if (static_cast<int>(ranked.size()) < options_.num_views - 1) continue;
-      std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+      if (static_cast<int>(draw.ranked.size()) < options_.num_views - 1) continue;
+      std::sort(draw.ranked.begin(), draw.ranked.end(), [](const auto& a, const auto& b) {
         return a.first != b.first ? a.first > b.first : a.second < b.second;
       });
-      reference = candidate;
+      draw.reference = candidate;
     }
-    chosen = random;
+    draw.stream = random;
   }
-  if (reference < 0)
+  if (draw.reference < 0)
     throw std::runtime_error("TrainingSampleGenerator: sample " + std::to_string(index) +
                              ": no scene with a view with enough ground truth and overlapping sources");
-  const CachedScene& cached = *found;
+  return draw;
+}
+
+TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) {
+  if (index < 0) throw std::invalid_argument("TrainingSampleGenerator::Sample: negative index");
+  // The references of this scene's earlier samples, replayed (they are functions of their index).
+  std::vector<std::pair<uint64_t, int>> taken;
+  for (int64_t earlier = index - index % options_.samples_per_scene; earlier < index; ++earlier) {
+    const ReferenceDraw draw = DrawReference(earlier, taken);
+    taken.emplace_back(draw.scene->scene.options.seed, draw.reference);
+  }
+  ReferenceDraw draw = DrawReference(index, taken);
+  // SceneAt keeps one scene: the last draw's, which is this sample's.
+  const CachedScene& cached = *draw.scene;
   const Scene& scene = cached.scene;
-  Random& random = chosen;
+  const int reference = draw.reference;
+  const std::vector<std::pair<double, int>>& ranked = draw.ranked;
+  Random& random = draw.stream;  // the reference stream, continued for the view count and the lighting
   // Drawn only when the count varies, so that fixed-count sequences stay what they were.
   const int num_views = options_.min_num_views > 0 && options_.min_num_views < options_.num_views
                             ? random.UniformInt(options_.min_num_views, options_.num_views)

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "evaluation/covisibility.h"
+#include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/synthetic/scene.h"
 #include "pointmvsnet/synthetic/texture_library.h"
 #include "pointmvsnet/training/trainer.h"
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mvs {
@@ -127,6 +129,15 @@ class TrainingSampleGenerator {
     std::vector<cv::Mat> depths;  // every camera, pixel-centre convention
   };
   const CachedScene& SceneAt(int64_t scene_index);
+  struct ReferenceDraw {
+    int reference = -1;
+    std::vector<std::pair<double, int>> ranked;  // (score, camera) of the candidate sources, best first
+    const CachedScene* scene = nullptr;
+    Random stream{0};  // the reference draw's stream, continued by the sample
+  };
+  // The reference of sample `index` and its ranked sources; `taken` holds (scene seed, camera) pairs that
+  // earlier samples of the same scene use.
+  ReferenceDraw DrawReference(int64_t index, const std::vector<std::pair<uint64_t, int>>& taken);
 
   TrainingDataOptions options_;
   DataSplit split_;

@@ -187,6 +187,31 @@ TEST(TrainingData, DepthRangeStretchVariesPerSampleAndKeepsTheImages) {
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
+TEST(TrainingData, TheSamplesOfASceneAreDistinctViewsInAnyAccessOrder) {
+  // 6 draws from 12-16 cameras repeat a view more often than not (at 12 cameras with probability 0.78).
+  TrainingDataOptions options = SmallOptions();
+  options.samples_per_scene = 6;
+  TrainingSampleGenerator sequential(options, DataSplit::kValidation, 2, Library());
+  TrainingSampleGenerator backwards(options, DataSplit::kValidation, 2, Library());
+  std::vector<SampleInfo> infos(18);
+  for (int64_t index = 0; index < 18; ++index) sequential.Sample(index, &infos[index]);
+  for (int64_t scene = 0; scene < 3; ++scene) {
+    std::set<int> references;
+    for (int64_t index = 6 * scene; index < 6 * scene + 6; ++index) {
+      EXPECT_EQ(infos[index].scene_seed, infos[6 * scene].scene_seed);
+      EXPECT_TRUE(references.insert(infos[index].reference).second)
+          << "sample " << index << " repeats view " << infos[index].reference;
+    }
+  }
+  // The earlier samples of a scene are replayed, so a sample does not depend on what was drawn before it.
+  for (int64_t index = 17; index >= 0; index -= 4) {
+    SampleInfo info;
+    backwards.Sample(index, &info);
+    EXPECT_EQ(info.reference, infos[index].reference) << "sample " << index;
+    EXPECT_EQ(info.sources, infos[index].sources) << "sample " << index;
+  }
+}
+
 TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
   TrainingSampleGenerator train(SmallOptions(), DataSplit::kTrain, 1, Library());
   TrainingSampleGenerator test(SmallOptions(), DataSplit::kTest, 1, Library());
