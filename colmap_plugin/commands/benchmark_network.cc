@@ -134,7 +134,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "points per PointFlow tile")
       ("Benchmark.num_threads", po::value(&options.num_threads)->default_value(options.num_threads), "0: all cores")
       ("Benchmark.weights_path", po::value(&options.weights_path)->default_value(""), "weights file (empty: random)")
-      ("Benchmark.drop_worst_sources", po::value(&options.drop_worst_sources)->default_value(options.drop_worst_sources),
+      ("Benchmark.drop_worst_sources",
+       po::value(&options.drop_worst_sources)->default_value(options.drop_worst_sources),
        "worst-matching sources left out per sample (-1: as the weights file says); when > 0 the plain variance "
        "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
