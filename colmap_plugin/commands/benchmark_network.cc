@@ -61,12 +61,10 @@ struct BenchmarkOptions {
   void Check() const {
     Sizes();
     if (num_views < 2) throw std::invalid_argument("benchmark_network: --Benchmark.num_views must be >= 2");
-    if (drop_worst_sources < -1)
-      throw std::invalid_argument("benchmark_network: --Benchmark.drop_worst_sources must be >= 0 (or -1: as trained)");
+    CheckDropWorstSources(drop_worst_sources, "benchmark_network", "--Benchmark.drop_worst_sources");
     if (num_iterations < 0 || num_iterations > 4)
       throw std::invalid_argument("benchmark_network: --Benchmark.num_iterations must be in [0, 4]");
-    if (coarse_max_image_size != -1 && coarse_max_image_size < 64)
-      throw std::invalid_argument("benchmark_network: --Benchmark.coarse_max_image_size must be -1 or >= 64");
+    CheckImageSizeLimit(coarse_max_image_size, "benchmark_network", "--Benchmark.coarse_max_image_size");
   }
 };
 
@@ -235,18 +233,17 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     if (plain_estimator != nullptr) {
       // Same scene, same process: every source in the variance.
       if (options.warmup) plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
-      ResetPeakMemory();
+      // The heap in use, not the resident size: jemalloc keeps the pages of the runs before resident.
       const DepthEstimate plain = plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
-      const int64_t plain_peak_kb = ReadKilobytes("VmHWM");
       int64_t dropping_heap = 0, plain_heap = 0;
       for (const auto& [stage, bytes] : estimate_peak_bytes) dropping_heap = std::max(dropping_heap, bytes);
       for (const auto& [stage, bytes] : stage_peak_bytes) plain_heap = std::max(plain_heap, bytes);
       std::snprintf(line, sizeof(line),
                     "\nThe %d worst-matching source(s) left out per sample: %.2f s, peak heap in use %.0f MB. With "
-                    "every source (plain variance): %.2f s, %.0f MB (peak RSS %.0f MB). Ratio left out / plain: "
+                    "every source (plain variance): %.2f s, %.0f MB. Ratio left out / plain: "
                     "%.2f x the time, %.2f x the peak heap.\n",
                     drop_worst_sources, estimate.seconds, dropping_heap / 1048576.0, plain.seconds,
-                    plain_heap / 1048576.0, plain_peak_kb / 1024.0, estimate.seconds / plain.seconds,
+                    plain_heap / 1048576.0, estimate.seconds / plain.seconds,
                     static_cast<double>(dropping_heap) / std::max<int64_t>(1, plain_heap));
       table << line;
     }

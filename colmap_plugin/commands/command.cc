@@ -51,7 +51,21 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
     if (used == 0 || used != item.size())
       throw std::invalid_argument(command + ": bad number '" + item + "' in " + option);
   }
+  // getline yields no item after a trailing comma.
+  if (!text.empty() && text.back() == ',')
+    throw std::invalid_argument(command + ": bad number '' (a trailing comma) in " + option);
   return values;
+}
+
+void CheckImageSizeLimit(int value, const std::string& command, const std::string& option) {
+  if (value != -1 && value < 64)
+    throw std::invalid_argument(command + ": " + option + " must be -1 or >= 64, got " + std::to_string(value));
+}
+
+void CheckDropWorstSources(int value, const std::string& command, const std::string& option) {
+  if (value < -1)
+    throw std::invalid_argument(command + ": " + option +
+                                " must be >= 0 (or -1: as the weights were trained), got " + std::to_string(value));
 }
 
 }  // namespace mvs

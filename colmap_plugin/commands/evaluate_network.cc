@@ -21,12 +21,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -57,8 +59,8 @@ struct EvaluateOptions {
   int drop_worst_sources = -1;           // DepthEstimatorOptions::drop_worst_sources (-1: as trained)
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;  // as patch_match_stereo
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
-  double max_far_stretch = 1.25;
-  double min_near_stretch = 0.75;
+  double max_far_stretch = TrainingDataOptions().max_far_stretch;  // COLMAP-like ranges unless stretched
+  double min_near_stretch = TrainingDataOptions().min_near_stretch;
   std::string flow_scales = "0.125,0.25,0.5";
   std::string flow_step_fractions = "1,0.75,0.15";
   std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
@@ -76,8 +78,8 @@ struct EvaluateOptions {
     if (num_samples < 0 || tum_pairs < 0) throw std::invalid_argument("evaluate_network: sample counts must be >= 0");
     if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
       throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
-    if (coarse_max_image_size != -1 && coarse_max_image_size < 64)
-      throw std::invalid_argument("evaluate_network: --Evaluate.coarse_max_image_size must be -1 or >= 64");
+    CheckImageSizeLimit(coarse_max_image_size, "evaluate_network", "--Evaluate.coarse_max_image_size");
+    CheckDropWorstSources(drop_worst_sources, "evaluate_network", "--Evaluate.drop_worst_sources");
     if (num_views < 2) throw std::invalid_argument("evaluate_network: --Evaluate.num_views must be >= 2");
     if (split != "test" && split != "validation")
       throw std::invalid_argument("evaluate_network: --Evaluate.split must be test or validation");
@@ -140,26 +142,28 @@ void AddSeenGroundTruth(EvalView* view, const std::vector<cv::Mat>& source_depth
 
 // Which ground truth a table scores.
 enum class PixelSet { kValid, kSeenBySome, kSeenByAll };
+constexpr PixelSet kPixelSets[] = {PixelSet::kValid, PixelSet::kSeenBySome, PixelSet::kSeenByAll};
+
+const cv::Mat& GroundTruth(const EvalView& view, PixelSet pixels) {
+  return pixels == PixelSet::kValid        ? view.ground_truth
+         : pixels == PixelSet::kSeenBySome ? view.seen_ground_truth
+                                           : view.all_seen_ground_truth;
+}
 
 struct Method {
   std::string name;
-  DepthAccuracyMeter meter;
-  DepthAccuracyMeter seen_meter;      // the same maps against EvalView::seen_ground_truth
-  DepthAccuracyMeter all_seen_meter;  // and against EvalView::all_seen_ground_truth
+  std::array<DepthAccuracyMeter, std::size(kPixelSets)> meters;  // indexed by PixelSet
   double seconds = 0;
   int views = 0;
   int width = 0, height = 0;
   int drop_worst_sources = 0;  // the network's rows: as resolved from the weights (DepthEstimatorOptions)
 
-  // Scores a w x h map of `view` in every meter (all, some-source-seen and every-source-seen pixels).
+  // Scores a w x h map of `view` against the ground truth of every pixel set.
   void Add(int w, int h, const std::vector<float>& depth, const EvalView& view) {
-    meter.Add(w, h, depth, view.ground_truth, view.depth_min, view.depth_max);
-    seen_meter.Add(w, h, depth, view.seen_ground_truth, view.depth_min, view.depth_max);
-    all_seen_meter.Add(w, h, depth, view.all_seen_ground_truth, view.depth_min, view.depth_max);
+    for (const PixelSet pixels : kPixelSets)
+      meters[static_cast<size_t>(pixels)].Add(w, h, depth, GroundTruth(view, pixels), view.depth_min, view.depth_max);
   }
-  const DepthAccuracyMeter& Meter(PixelSet pixels) const {
-    return pixels == PixelSet::kValid ? meter : pixels == PixelSet::kSeenBySome ? seen_meter : all_seen_meter;
-  }
+  const DepthAccuracyMeter& Meter(PixelSet pixels) const { return meters[static_cast<size_t>(pixels)]; }
 };
 
 // For the table notes: the coarse stage's input size, when it is limited.
@@ -270,7 +274,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
   std::vector<Method> methods(iterations + 4);
   for (Method& method : methods)
-    method.meter = method.seen_meter = method.all_seen_meter = DepthAccuracyMeter(thresholds);
+    method.meters.fill(DepthAccuracyMeter(thresholds));
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -369,7 +373,7 @@ std::string Table(const std::string& title, const std::vector<Method>& methods, 
   std::ostringstream out;
   out << "### " << title << "\n\n" << note << "\n\n"
       << "| stage | map | mean abs err / range | median abs err / range | mean abs err / depth |";
-  const std::vector<double>& thresholds = methods.at(0).meter.Metrics().relative_thresholds;
+  const std::vector<double>& thresholds = methods.at(0).Meter(PixelSet::kValid).Metrics().relative_thresholds;
   for (double t : thresholds) out << " within " << 100 * t << " % |";
   out << " completeness | s / view |\n|---|---|---:|---:|---:|";
   for (size_t i = 0; i < thresholds.size(); ++i) out << "---:|";

@@ -89,8 +89,7 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   estimator.network.num_depth_planes = options.num_depth_planes;
   estimator.network.UseTestSchedule(options.num_iterations);
   if (!options.flow_step_fractions.empty())  // sizes checked by StereoOptions::Check
-    estimator.network.flow_step_fractions =
-        ParseNumberList(options.flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
+    estimator.network.flow_step_fractions = options.FlowStepFractions();
   estimator.max_image_size = options.max_image_size;
   estimator.coarse_max_image_size = options.coarse_max_image_size;
   estimator.drop_worst_sources = options.drop_worst_sources;
@@ -172,17 +171,14 @@ void StereoOptions::Check() const {
           "--PatchMatchStereo.method must be point_mvsnet or plane_sweep, got '" + method + "'");
   require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
-  require(max_image_size == -1 || max_image_size >= 64, "--PointMVSNet.max_image_size must be -1 or >= 64");
-  require(coarse_max_image_size == -1 || coarse_max_image_size >= 64,
-          "--PointMVSNet.coarse_max_image_size must be -1 or >= 64");
+  CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PointMVSNet.max_image_size");
+  CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
-  require(drop_worst_sources >= -1,
-          "--PointMVSNet.drop_worst_sources must be >= 0 (or -1: as the weights were trained)");
+  CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   if (!flow_step_fractions.empty()) {
-    const std::vector<double> steps =
-        ParseNumberList(flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
+    const std::vector<double> steps = FlowStepFractions();
     require(steps.size() == static_cast<size_t>(num_iterations),
             "--PointMVSNet.flow_step_fractions " + flow_step_fractions + ": " + std::to_string(steps.size()) +
                 " steps for --PointMVSNet.num_iterations " + std::to_string(num_iterations));
@@ -198,6 +194,10 @@ void StereoOptions::Check() const {
   photometric.min_confidence = min_confidence;
   photometric.Check();
   geometric.Check();
+}
+
+std::vector<double> StereoOptions::FlowStepFractions() const {
+  return ParseNumberList(flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
 }
 
 size_t StereoReport::Count(StereoViewReport::Status status) const {

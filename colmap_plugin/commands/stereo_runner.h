@@ -57,6 +57,8 @@ struct StereoOptions {
   bool overwrite = false;  // recompute views whose maps exist
 
   void Check() const;  // throws std::invalid_argument naming the option
+  // flow_step_fractions as numbers (empty: the schedule's); throws naming the option on a bad item.
+  std::vector<double> FlowStepFractions() const;
 };
 
 // "i/n" -> (i, n); throws on malformed text.

@@ -45,8 +45,8 @@ struct TrainCommandOptions {
   int num_views = 3;
   int min_num_views = 0;  // > 0: views per sample drawn in [min_num_views, num_views]
   int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
-  double max_far_stretch = 1.25;   // > 1.25: far depth bound stretched by a factor drawn in [1.25, max]
-  double min_near_stretch = 0.75;  // < 0.75: near bound stretched by a factor drawn in [min, 0.75]
+  double max_far_stretch = TrainingDataOptions().max_far_stretch;    // > 1.25: far bound x a draw in [1.25, max]
+  double min_near_stretch = TrainingDataOptions().min_near_stretch;  // < 0.75: near bound x a draw in [min, 0.75]
   bool ground_truth_seen_only = false;  // the loss counts only pixels a source sees
   int num_depth_planes = 48;
   int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
@@ -94,10 +94,16 @@ struct TrainCommandOptions {
     if (normalization != "batch_norm" && normalization != "group_norm")
       fail("--Train.normalization must be batch_norm or group_norm");
     if (num_threads < 0) fail("--Train.num_threads must be >= 0");
-    const size_t flows = ParseNumberList(flow_scales, "train", "--Train.flow_scales").size();
+    if (drop_worst_sources < 0) fail("--Train.drop_worst_sources must be >= 0");
+    const size_t flows = FlowScales().size();
     if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
-    if (ParseNumberList(flow_step_fractions, "train", "--Train.flow_step_fractions").size() != flows)
+    if (FlowStepFractions().size() != flows)
       fail("--Train.flow_step_fractions needs one step per entry of --Train.flow_scales");
+  }
+  // The schedule's lists as numbers; each throws naming its option on a bad item.
+  std::vector<double> FlowScales() const { return ParseNumberList(flow_scales, "train", "--Train.flow_scales"); }
+  std::vector<double> FlowStepFractions() const {
+    return ParseNumberList(flow_step_fractions, "train", "--Train.flow_step_fractions");
   }
 };
 
@@ -152,8 +158,8 @@ NetworkConfig Network(const TrainCommandOptions& options) {
   NetworkConfig network = TrainingNetworkConfig();
   network.num_depth_planes = options.num_depth_planes;
   network.drop_worst_sources = options.drop_worst_sources;
-  network.flow_scales = ParseNumberList(options.flow_scales, "train", "--Train.flow_scales");
-  network.flow_step_fractions = ParseNumberList(options.flow_step_fractions, "train", "--Train.flow_step_fractions");
+  network.flow_scales = options.FlowScales();
+  network.flow_step_fractions = options.FlowStepFractions();
   network.Check();
   network.normalization = options.normalization == "group_norm" ? Normalization::kGroupNorm : Normalization::kBatchNorm;
   return network;
