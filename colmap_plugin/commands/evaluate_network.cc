@@ -156,7 +156,6 @@ struct Method {
   double seconds = 0;
   int views = 0;
   int width = 0, height = 0;
-  int drop_worst_sources = 0;  // the network's rows: as resolved from the weights (DepthEstimatorOptions)
 
   // Scores a w x h map of `view` against the ground truth of every pixel set.
   void Add(int w, int h, const std::vector<float>& depth, const EvalView& view) {
@@ -173,12 +172,18 @@ std::string CoarseSizeText(const EvaluateOptions& o) {
              : "";
 }
 
+// The rows of one evaluation, and how the network's variance treated the sources (resolved from the weights).
+struct Evaluation {
+  std::vector<Method> methods;
+  int drop_worst_sources = 0;
+};
+
 // For the table notes: the network's occlusion handling, when it is on.
-std::string DropText(const Method& network) {
-  return network.drop_worst_sources > 0 ? ", the network's variance leaves out the " +
-                                              std::to_string(network.drop_worst_sources) +
-                                              " worst-matching source(s) per sample while two remain"
-                                        : "";
+std::string DropText(const Evaluation& evaluation) {
+  return evaluation.drop_worst_sources > 0 ? ", the network's variance leaves out the " +
+                                                 std::to_string(evaluation.drop_worst_sources) +
+                                                 " worst-matching source(s) per sample while two remain"
+                                           : "";
 }
 
 // Nearest-neighbour resampling of a map to (width, height), as the network upsamples between iterations.
@@ -267,12 +272,14 @@ void DumpView(const std::string& folder, size_t index, const EvalView& view, con
   if (!range) throw std::runtime_error(range_path + ": cannot write");
 }
 
-std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
-                             int max_image_size, const std::vector<double>& thresholds) {
+Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o, const NetworkConfig& schedule,
+                    int max_image_size, const std::vector<double>& thresholds) {
   const int iterations = schedule.num_flow_iterations();
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
-  std::vector<Method> methods(iterations + 4);
+  Evaluation evaluation;
+  std::vector<Method>& methods = evaluation.methods;
+  methods.resize(iterations + 4);
   for (Method& method : methods)
     method.meters.fill(DepthAccuracyMeter(thresholds));
   for (int k = 0; k <= iterations; ++k) {
@@ -286,7 +293,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
     options.num_threads = o.num_threads;
     options.use_cuda = false;
     estimators.push_back(DepthEstimator::Create(options, o.weights_path));
-    methods[k].drop_worst_sources = estimators.back()->options().network.drop_worst_sources;
+    evaluation.drop_worst_sources = estimators.back()->options().network.drop_worst_sources;  // one per weights file
     methods[k].name = k == 0 ? "coarse" : "flow_" + std::to_string(k);
   }
   Method& baseline = methods[iterations + 1];
@@ -365,7 +372,7 @@ std::vector<Method> Evaluate(const std::vector<EvalView>& views, const EvaluateO
                 view_baseline.Metrics().accurate_fraction_relative.at(1), 100 * view.seen_share);
     std::fflush(stdout);
   }
-  return methods;
+  return evaluation;
 }
 
 std::string Table(const std::string& title, const std::vector<Method>& methods, const std::string& note,
@@ -582,14 +589,15 @@ int RunEvaluateNetwork(int argc, char** argv) {
       views.push_back(std::move(view));
     }
     std::printf("Rendered %zu synthetic %s views\n", views.size(), o.split.c_str());
-    const std::vector<Method> methods = Evaluate(views, o, schedule, -1, kSyntheticThresholds);
+    const Evaluation evaluation = Evaluate(views, o, schedule, -1, kSyntheticThresholds);
+    const std::vector<Method>& methods = evaluation.methods;
     std::ostringstream note;
     note << views.size() << " held-out synthetic views (" << o.split
          << " split: scene seeds and photos training never sees; kinds "
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes
          << (schedule.depth_spacing == DepthSpacing::kInverse ? " planes in inverse depth" : "") << CoarseSizeText(o)
-         << DropText(methods[0])
+         << DropText(evaluation)
          << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
@@ -607,10 +615,11 @@ int RunEvaluateNetwork(int argc, char** argv) {
     TumRegistration registration;
     const std::vector<EvalView> views = TumViews(o.tum_path, o.tum_pairs, o.tum_register_poses, &counts, &registration);
     std::printf("Read %zu TUM RGB-D pairs\n", views.size());
-    const std::vector<Method> methods = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
+    const Evaluation evaluation = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
+    const std::vector<Method>& methods = evaluation.methods;
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << DropText(methods[0])
+         << " px" << CoarseSizeText(o) << DropText(evaluation)
          << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
     if (o.tum_register_poses) {
       char text[512];

@@ -78,11 +78,15 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   const std::string dump = dir / "dump";
   ASSERT_EQ(RunEvaluate({"--output_path", tight, "--Evaluate.dump_path", dump}), 0);
   ASSERT_EQ(RunEvaluate({"--output_path", loose, "--Evaluate.max_far_stretch", "3", "--Evaluate.min_near_stretch",
-                         "0.6"}),
+                         "0.6", "--Evaluate.drop_worst_sources", "0"}),
             0);
   const std::string a = ReadFile(tight), b = ReadFile(loose);
   EXPECT_NE(a.find("x0.75 / x1.25."), std::string::npos) << a;
   EXPECT_NE(b.find("x0.6-0.75 / x1.25-3 (drawn per view)"), std::string::npos) << b;
+  // The note says how the variance treats the sources: as the shipped weights were trained, or as overridden.
+  const std::string left_out = "leaves out the 1 worst-matching source(s) per sample";
+  EXPECT_NE(a.find(left_out), std::string::npos) << a;
+  EXPECT_EQ(b.find("leaves out"), std::string::npos) << b;
   // Columns: stage, map, mean / range, median / range, mean / depth, within 0.5 %, 1 %, 2 %, completeness,
   // s / view.
   for (const std::string& stage : {"coarse", "flow_1", "flow_2", "flow_3", "plane sweep NCC", "flow_3, filtered"}) {
