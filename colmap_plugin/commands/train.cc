@@ -74,6 +74,7 @@ struct TrainCommandOptions {
   std::string init_weights;
   int max_steps = -1;
   int num_threads = 1;
+  std::string device = "auto";  // TrainerOptions::device
   std::string curve_path;  // empty: <output_path>/training_curve.png
 
   void Check() const {
@@ -94,6 +95,8 @@ struct TrainCommandOptions {
     if (normalization != "batch_norm" && normalization != "group_norm")
       fail("--Train.normalization must be batch_norm or group_norm");
     if (num_threads < 0) fail("--Train.num_threads must be >= 0");
+    if (device != "auto" && device != "cpu" && device != "cuda")
+      fail("--Train.device must be auto, cpu or cuda, got '" + device + "'");
     if (drop_worst_sources < 0) fail("--Train.drop_worst_sources must be >= 0");
     const size_t flows = FlowScales().size();
     if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
@@ -168,7 +171,7 @@ NetworkConfig Network(const TrainCommandOptions& options) {
 // Depth accuracy of the current weights on `samples` (inference-mode normalisation), with the flow iterations
 // that training runs now (none in the coarse-only phase).
 DepthMetrics MeasureAccuracy(const std::string& weights_path, const NetworkConfig& network, bool coarse_only,
-                             int num_threads, const std::vector<TrainingSample>& samples) {
+                             int num_threads, bool use_cuda, const std::vector<TrainingSample>& samples) {
   DepthEstimatorOptions options;
   options.network = network;
   if (coarse_only) {
@@ -176,7 +179,7 @@ DepthMetrics MeasureAccuracy(const std::string& weights_path, const NetworkConfi
     options.network.flow_step_fractions.clear();
   }
   options.num_threads = num_threads;
-  options.use_cuda = false;
+  options.use_cuda = use_cuda;
   const std::unique_ptr<DepthEstimator> estimator = DepthEstimator::Create(options, weights_path);
   DepthAccuracyMeter meter;
   for (const TrainingSample& sample : samples) {
@@ -294,6 +297,8 @@ int RunTrain(int argc, char** argv) {
       ("Train.max_steps", po::value<int>(&o.max_steps)->default_value(o.max_steps),
        "stop this run after this many steps (-1 = run to the last epoch)")
       ("Train.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads (0 = all cores)")
+      ("Train.device", po::value<std::string>(&o.device)->default_value(o.device),
+       "auto (CUDA when LibTorch has a device, else the CPU), cpu or cuda")
       ("Train.curve_path", po::value<std::string>(&o.curve_path)->default_value(o.curve_path, "\"\""),
        "training curve PNG (empty = <output_path>/training_curve.png)");
   if (!ParseCommandOptions("train", kSummary, options, argc, argv)) return 0;
@@ -316,7 +321,10 @@ int RunTrain(int argc, char** argv) {
   trainer_options.coarse_only_epochs = o.coarse_only_epochs;
   trainer_options.seed = o.seed;
   trainer_options.num_threads = o.num_threads;
+  trainer_options.device = o.device;
   Trainer trainer(trainer_options);
+  const bool on_cuda = trainer.device() == "cuda";
+  std::printf("Training on the %s\n", on_cuda ? "CUDA device" : "CPU");
 
   double hours_before = 0;
   if (o.resume && std::filesystem::exists(paths.checkpoint)) {
@@ -408,7 +416,8 @@ int RunTrain(int argc, char** argv) {
     sum.Fill(&row);
     trainer.SaveWeights(paths.weights);
     const bool coarse_only = trainer.epoch() < o.coarse_only_epochs;
-    FillAccuracy(MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, validation), &row);
+    FillAccuracy(MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, on_cuda, validation),
+                 &row);
     row.hours = hours_now();
     AppendTrainingLog(paths.log, row);
     std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (%s), "
@@ -453,7 +462,7 @@ int RunTrain(int argc, char** argv) {
       // Accuracy of the current weights on this step's first sample (a noisy but honest figure).
       trainer.SaveWeights(paths.weights + ".progress");
       FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network, epoch < o.coarse_only_epochs,
-                                   o.num_threads, {batch.front()}),
+                                   o.num_threads, on_cuda, {batch.front()}),
                    &row);
       std::filesystem::remove(paths.weights + ".progress");
       row.hours = hours_now();

@@ -20,6 +20,8 @@ void TrainerOptions::Check() const {
     throw std::invalid_argument("TrainerOptions: learning_rate_decay must be in (0, 1]");
   if (decay_every_epochs < 1) throw std::invalid_argument("TrainerOptions: decay_every_epochs must be >= 1");
   if (coarse_only_epochs < 0) throw std::invalid_argument("TrainerOptions: coarse_only_epochs must be >= 0");
+  if (device != "auto" && device != "cpu" && device != "cuda")
+    throw std::invalid_argument("TrainerOptions: device must be auto, cpu or cuda, got '" + device + "'");
 }
 
 struct Trainer::Impl {
@@ -30,6 +32,7 @@ struct Trainer::Impl {
   std::vector<torch::Tensor> parameters;
   int epoch = 0;
   int64_t step = 0;
+  torch::Device device{torch::kCPU};
 
   void BuildOptimizer() {
     std::vector<torch::Tensor> decay, no_decay;
@@ -74,9 +77,9 @@ struct Trainer::Impl {
     std::vector<torch::Tensor> truths;
     for (const TrainingSample& sample : batch) {
       if (sample.depth.empty()) throw std::invalid_argument("Trainer: a sample has no ground-truth depth");
-      std::vector<PreparedView> views{PrepareView(sample.reference, options.max_image_size, torch::kCPU)};
+      std::vector<PreparedView> views{PrepareView(sample.reference, options.max_image_size, device)};
       for (const InputView& source : sample.sources)
-        views.push_back(PrepareView(source, options.max_image_size, torch::kCPU));
+        views.push_back(PrepareView(source, options.max_image_size, device));
       truths.push_back(PrepareMap(sample.depth, views[0], /*nearest=*/true));
       samples.push_back(std::move(views));
       depth_min.push_back(sample.depth_min);
@@ -115,8 +118,12 @@ Trainer::Trainer(const TrainerOptions& options) : impl_(std::make_unique<Impl>()
   torch::set_num_threads(options.num_threads > 0 ? options.num_threads
                                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   KeepFreedMemory();
+  if (options.device == "cuda" && !torch::cuda::is_available())
+    throw std::runtime_error("Trainer: device cuda requested, but this LibTorch has no CUDA device");
+  if (options.device != "cpu" && torch::cuda::is_available()) impl_->device = torch::Device(torch::kCUDA);
   impl_->model = PointMVSNet(options.network);
-  impl_->model->Initialize(options.seed);
+  impl_->model->Initialize(options.seed);  // on the CPU, so that a seed gives the same weights everywhere
+  impl_->model->to(impl_->device);
   impl_->BuildOptimizer();
 }
 
@@ -151,7 +158,7 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
     if (found == state.end()) continue;
     const auto& rms = static_cast<const torch::optim::RMSpropParamState&>(*found->second);
     const std::string prefix = "optimizer/" + impl_->parameter_names[i] + "/";
-    file.tensors.emplace_back(prefix + "square_avg", rms.square_avg());
+    file.tensors.emplace_back(prefix + "square_avg", rms.square_avg().to(torch::kCPU));
     file.tensors.emplace_back(prefix + "step", torch::tensor({rms.step()}, torch::kInt64));
   }
   WriteWeightsFile(path, file);
@@ -174,7 +181,7 @@ void Trainer::LoadCheckpoint(const std::string& path) {
       throw std::runtime_error(path + ": optimiser state of '" + impl_->parameter_names[i] + "' has the wrong shape");
     auto rms = std::make_unique<torch::optim::RMSpropParamState>();
     rms->step(step->item<int64_t>());
-    rms->square_avg(square_avg->clone());
+    rms->square_avg(square_avg->to(impl_->device, /*non_blocking=*/false, /*copy=*/true));
     state[c10::guts::to_string(impl_->parameters[i].unsafeGetTensorImpl())] = std::move(rms);
   }
   auto counter = [&](const char* key) {
@@ -195,6 +202,7 @@ void Trainer::SetEpoch(int epoch) {
 
 int Trainer::epoch() const { return impl_->epoch; }
 int64_t Trainer::step() const { return impl_->step; }
+std::string Trainer::device() const { return impl_->device.is_cuda() ? "cuda" : "cpu"; }
 double Trainer::learning_rate() const { return impl_->LearningRate(); }
 
 static TrainingLosses ToLosses(const std::vector<torch::Tensor>& terms) {

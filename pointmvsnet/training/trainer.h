@@ -35,6 +35,9 @@ struct TrainerOptions {
   int max_image_size = -1;
   uint64_t seed = 0;
   int num_threads = 0;  // 0: hardware concurrency
+  // auto: LibTorch's CUDA device when it has one, else the CPU; cuda: an error without one. Checkpoints and
+  // weights files are written from CPU copies, so they do not depend on where the run was.
+  std::string device = "auto";
 
   void Check() const;  // throws std::invalid_argument
 };
@@ -57,6 +60,7 @@ class Trainer {
   void SetEpoch(int epoch);  // sets the learning rate and the coarse-only phase
   int epoch() const;
   int64_t step() const;
+  std::string device() const;  // "cpu" or "cuda": where the model and its batches live
   double learning_rate() const;
 
   // One optimisation step on a batch (samples of one image size); returns the losses before the step.

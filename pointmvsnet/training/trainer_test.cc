@@ -82,5 +82,38 @@ TEST(Trainer, CheckpointResumesExactly) {
   std::filesystem::remove(path);
 }
 
+TEST(Trainer, RunsWhereTheDeviceOptionSaysAndItsCheckpointsMoveAcross) {
+  TrainerOptions options = SmallTrainer();
+  options.device = "gpu";
+  EXPECT_THROW(Trainer{options}, std::invalid_argument);
+  options.device = "cpu";
+  Trainer cpu(options);
+  EXPECT_EQ(cpu.device(), "cpu");
+  // cuda: an error naming the reason where LibTorch has no device, else the model lives there; auto follows.
+  options.device = "cuda";
+  bool has_cuda = true;
+  try {
+    Trainer cuda(options);
+    EXPECT_EQ(cuda.device(), "cuda");
+  } catch (const std::runtime_error& error) {
+    has_cuda = false;
+    EXPECT_NE(std::string(error.what()).find("no CUDA device"), std::string::npos) << error.what();
+  }
+  options.device = "auto";
+  Trainer automatic(options);
+  EXPECT_EQ(automatic.device(), has_cuda ? "cuda" : "cpu");
+  // A checkpoint written where `automatic` runs resumes on the CPU with the same losses.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_device_" + std::to_string(::getpid()))).string();
+  const std::vector<TrainingSample> batch{PlaneSample()};
+  const TrainingLosses trained = automatic.Step(batch);
+  EXPECT_TRUE(std::isfinite(trained.total));
+  automatic.SaveCheckpoint(path);
+  cpu.LoadCheckpoint(path);
+  const TrainingLosses there = automatic.Evaluate(batch), here = cpu.Evaluate(batch);
+  EXPECT_NEAR(there.total, here.total, 1e-4 * std::abs(there.total));
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace mvs
