@@ -5,14 +5,15 @@ add_library(mvs_evaluation
   mesh_sampling.cc
   point_triangle_distance.cc
   cloud_metrics.cc
-  covisibility.cc)
+  covisibility.cc
+  miss_budget.cc)
 target_include_directories(mvs_evaluation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_evaluation PUBLIC mvs_fusion_bridge mvs_view_selection mvs_colmap_formats Eigen3::Eigen
                       PRIVATE nanoflann::nanoflann Threads::Threads)
 
 mvs_add_test(evaluation_test
   SOURCES depth_metrics_test.cc nearest_neighbor_test.cc mesh_sampling_test.cc point_triangle_distance_test.cc
-          cloud_metrics_test.cc covisibility_test.cc
+          cloud_metrics_test.cc covisibility_test.cc miss_budget_test.cc
   LIBS mvs_evaluation mvs_fusion_bridge_testing
   LABELS unit)
 

@@ -9,6 +9,7 @@
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
 #include "evaluation/covisibility.h"
+#include "evaluation/miss_budget.h"
 #include "evaluation/photometric_pose_refinement.h"
 #include "evaluation/statistics.h"
 #include "fusion_bridge/photometric_filter.h"
@@ -176,6 +177,7 @@ std::string CoarseSizeText(const EvaluateOptions& o) {
 struct Evaluation {
   std::vector<Method> methods;
   int drop_worst_sources = 0;
+  MissBudget last_iteration_misses;  // where the last iteration's map misses (within 1 %), by pixel class
 };
 
 // For the table notes: the network's occlusion handling, when it is on.
@@ -314,7 +316,7 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o
     // The last iteration first: its resolution is the one every map is scored at.
     const DepthEstimate final_estimate = estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
     const int width = final_estimate.width, height = final_estimate.height;
-    DepthEstimate coarse_estimate;  // for the dump
+    DepthEstimate coarse_estimate;  // for the miss budget and the dump
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
@@ -326,6 +328,10 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
     }
+    evaluation.last_iteration_misses.Add(
+        width, height, final_estimate.depth,
+        ResampleNearest(coarse_estimate.depth, coarse_estimate.width, coarse_estimate.height, width, height),
+        view.ground_truth, view.seen_ground_truth, view.all_seen_ground_truth, view.depth_min, view.depth_max);
     // Baseline at the network's input size, then sampled at the final grid (pixel c -> input pixel c * W / w).
     const DepthEstimate sweep_estimate =
         EstimateByPlaneSweep(view.reference, view.sources, view.depth_min, view.depth_max, sweep, max_image_size);
@@ -608,7 +614,11 @@ int RunEvaluateNetwork(int argc, char** argv) {
            << "\n"
            << Table(title + ", pixels every source sees", methods,
                     SeenNote(counts, kRenderedSeenTolerance, PixelSet::kSeenByAll), PixelSet::kSeenByAll)
-           << "\n";
+           << "\n### " << title << ", where " << methods[schedule.num_flow_iterations()].name << " misses\n\n"
+           << "Each valid pixel in the first class that holds: no source sees it; a depth edge (a truth more than "
+              "5 % away within 2 map pixels); the coarse depth more than 5 % of the range off; seen by some "
+              "sources; seen by all (evaluation/miss_budget.h).\n\n"
+           << evaluation.last_iteration_misses.Table() << "\n";
   }
   if (!o.tum_path.empty() && o.tum_pairs > 0) {
     SeenCounts counts;

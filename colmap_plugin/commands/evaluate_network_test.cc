@@ -118,6 +118,14 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_GT(all_percent, 10.0);
   EXPECT_LT(all_percent, seen_percent);
   EXPECT_NE(Cell(all, "coarse", 2), Cell(seen, "coarse", 2));
+  // The miss budget of flow_3: its classes add up to the misses the first table counts (1 - within 1 %).
+  const size_t budget_table = a.find("### Synthetic validation scenes, where flow_3 misses");
+  ASSERT_NE(budget_table, std::string::npos) << a;
+  const size_t all_row = a.find("| all | 100.0 % | ", budget_table);
+  ASSERT_NE(all_row, std::string::npos) << a.substr(budget_table);
+  const double missed_percent = std::stod(a.substr(all_row + std::string("| all | 100.0 % | ").size()));
+  EXPECT_NEAR(missed_percent, 100.0 * (1.0 - Cell(a, "flow_3", 6)), 0.1);
+  EXPECT_NE(a.find("| no source sees them | ", budget_table), std::string::npos);
   // The same views with looser ranges: other planes, other errors.
   EXPECT_NE(Cell(b, "coarse", 2), Cell(a, "coarse", 2));
 
