@@ -48,9 +48,7 @@ void DepthErrorAccumulator::Add(const MatFile& predicted, const MatFile& ground_
   const int w = predicted.width(), h = predicted.height();
   const int gw = ground_truth.width(), gh = ground_truth.height();
   const auto gt_at = [&](int r, int c) {
-    const int gr = std::min(gh - 1, static_cast<int>(std::lround(static_cast<double>(r) * gh / h)));
-    const int gc = std::min(gw - 1, static_cast<int>(std::lround(static_cast<double>(c) * gw / w)));
-    return static_cast<double>(ground_truth.at(gr, gc));
+    return static_cast<double>(ground_truth.at(TruthIndex(r, h, gh), TruthIndex(c, w, gw)));
   };
 
   double range_min = depth_min > 0.0 ? depth_min : options_.depth_min;

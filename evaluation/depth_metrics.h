@@ -5,11 +5,19 @@
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace mvs {
+
+// The truth pixel that map pixel `index` (of `map_size` along one axis) is scored against, when the truth has
+// `truth_size` pixels along it: index * truth_size / map_size, rounded, within the truth.
+inline int TruthIndex(int index, int map_size, int truth_size) {
+  return std::min(truth_size - 1, static_cast<int>(std::lround(static_cast<double>(index) * truth_size / map_size)));
+}
 
 struct DepthEvaluationOptions {
   std::vector<double> relative_thresholds = {0.005, 0.01, 0.02};  // |d - d_gt| / d_gt

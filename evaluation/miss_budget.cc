@@ -1,5 +1,7 @@
 #include "evaluation/miss_budget.h"
 
+#include "evaluation/depth_metrics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -41,9 +43,9 @@ void MissBudget::Add(int w, int h, const std::vector<float>& depth, const std::v
   const int H = truth.rows, W = truth.cols;
   cv::Mat g(h, w, CV_32F), s(h, w, CV_32F), a(h, w, CV_32F);
   for (int r = 0; r < h; ++r) {
-    const int gr = std::min(H - 1, static_cast<int>(std::lround(static_cast<double>(r) * H / h)));
+    const int gr = TruthIndex(r, h, H);
     for (int c = 0; c < w; ++c) {
-      const int gc = std::min(W - 1, static_cast<int>(std::lround(static_cast<double>(c) * W / w)));
+      const int gc = TruthIndex(c, w, W);
       g.at<float>(r, c) = truth.at<float>(gr, gc);
       s.at<float>(r, c) = seen.at<float>(gr, gc);
       a.at<float>(r, c) = all_seen.at<float>(gr, gc);

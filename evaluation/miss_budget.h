@@ -28,8 +28,8 @@ class MissBudget {
 
   explicit MissBudget(const MissBudgetOptions& options = {});
   // `depth` and `coarse`: w x h maps, row-major (coarse already at the map's grid). The truths are CV_32F at
-  // any size (> 0 valid), sampled at map pixel (c, r) -> truth pixel (c * W / w, r * H / h), rounded, as
-  // DepthErrorAccumulator does: `seen` is the truth where some source sees it, `all_seen` where every one does.
+  // any size (> 0 valid), sampled as DepthErrorAccumulator samples them (TruthIndex): `seen` is the truth
+  // where some source sees it, `all_seen` where every one does.
   void Add(int w, int h, const std::vector<float>& depth, const std::vector<float>& coarse, const cv::Mat& truth,
            const cv::Mat& seen, const cv::Mat& all_seen, double depth_min, double depth_max);
 

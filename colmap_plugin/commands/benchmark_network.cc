@@ -235,9 +235,12 @@ int RunBenchmarkNetwork(int argc, char** argv) {
       if (options.warmup) plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
       // The heap in use, not the resident size: jemalloc keeps the pages of the runs before resident.
       const DepthEstimate plain = plain_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
-      int64_t dropping_heap = 0, plain_heap = 0;
-      for (const auto& [stage, bytes] : estimate_peak_bytes) dropping_heap = std::max(dropping_heap, bytes);
-      for (const auto& [stage, bytes] : stage_peak_bytes) plain_heap = std::max(plain_heap, bytes);
+      const auto peak_of = [](const std::map<std::string, int64_t>& peaks) {
+        int64_t peak = 0;
+        for (const auto& [stage, bytes] : peaks) peak = std::max(peak, bytes);
+        return peak;
+      };
+      const int64_t dropping_heap = peak_of(estimate_peak_bytes), plain_heap = peak_of(stage_peak_bytes);
       std::snprintf(line, sizeof(line),
                     "\nThe %d worst-matching source(s) left out per sample: %.2f s, peak heap in use %.0f MB. With "
                     "every source (plain variance): %.2f s, %.0f MB. Ratio left out / plain: "

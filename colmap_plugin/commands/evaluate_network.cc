@@ -250,16 +250,10 @@ void DumpView(const std::string& folder, size_t index, const EvalView& view, con
     if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write");
   }
   // The same maps as numbers (COLMAP's .bin format, each at its own resolution), for offline analysis.
-  const auto mat_of = [](const cv::Mat& image) {
-    MatFile mat(image.cols, image.rows, 1);
-    for (int r = 0; r < image.rows; ++r)
-      for (int c = 0; c < image.cols; ++c) mat.at(r, c, 0) = image.at<float>(r, c);
-    return mat;
-  };
   const std::vector<std::pair<std::string, MatFile>> maps = {
-      {"truth", mat_of(view.ground_truth)},
-      {"seen_truth", mat_of(view.seen_ground_truth)},
-      {"all_seen_truth", mat_of(view.all_seen_ground_truth)},
+      {"truth", DepthMatToMatFile(view.ground_truth)},
+      {"seen_truth", DepthMatToMatFile(view.seen_ground_truth)},
+      {"all_seen_truth", DepthMatToMatFile(view.all_seen_ground_truth)},
       {"coarse", DepthVectorToMatFile(coarse.width, coarse.height, coarse.depth)},
       {"network", DepthVectorToMatFile(network.width, network.height, network.depth)},
       {"network_coarse_confidence", DepthVectorToMatFile(network.width, network.height, network.coarse_confidence)},
@@ -316,22 +310,22 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateOptions& o
     // The last iteration first: its resolution is the one every map is scored at.
     const DepthEstimate final_estimate = estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
     const int width = final_estimate.width, height = final_estimate.height;
-    DepthEstimate coarse_estimate;  // for the miss budget and the dump
+    DepthEstimate coarse_estimate;          // for the dump
+    std::vector<float> coarse_on_final_grid;  // for the miss budget
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
           k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
       if (k == 0) coarse_estimate = estimate;
-      const std::vector<float> resampled =
-          ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
+      std::vector<float> resampled = ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
       methods[k].Add(width, height, resampled, view);
+      if (k == 0) coarse_on_final_grid = std::move(resampled);
       methods[k].seconds += estimate.seconds;
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
     }
-    evaluation.last_iteration_misses.Add(
-        width, height, final_estimate.depth,
-        ResampleNearest(coarse_estimate.depth, coarse_estimate.width, coarse_estimate.height, width, height),
-        view.ground_truth, view.seen_ground_truth, view.all_seen_ground_truth, view.depth_min, view.depth_max);
+    evaluation.last_iteration_misses.Add(width, height, final_estimate.depth, coarse_on_final_grid, view.ground_truth,
+                                         view.seen_ground_truth, view.all_seen_ground_truth, view.depth_min,
+                                         view.depth_max);
     // Baseline at the network's input size, then sampled at the final grid (pixel c -> input pixel c * W / w).
     const DepthEstimate sweep_estimate =
         EstimateByPlaneSweep(view.reference, view.sources, view.depth_min, view.depth_max, sweep, max_image_size);

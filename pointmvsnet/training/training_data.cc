@@ -222,13 +222,22 @@ TrainingSampleGenerator::ReferenceDraw TrainingSampleGenerator::DrawReference(
 
 TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) {
   if (index < 0) throw std::invalid_argument("TrainingSampleGenerator::Sample: negative index");
-  // The references of this scene's earlier samples, replayed (they are functions of their index).
-  std::vector<std::pair<uint64_t, int>> taken;
-  for (int64_t earlier = index - index % options_.samples_per_scene; earlier < index; ++earlier) {
-    const ReferenceDraw draw = DrawReference(earlier, taken);
-    taken.emplace_back(draw.scene->scene.options.seed, draw.reference);
+  // The references of this scene's earlier samples (functions of their index): kept from the draws so far, the
+  // missing ones replayed, so that sequential access draws each reference once.
+  const int64_t scene_block = index / options_.samples_per_scene;
+  const size_t position = static_cast<size_t>(index % options_.samples_per_scene);
+  if (references_block_ != scene_block) {
+    references_block_ = scene_block;
+    references_.clear();
   }
+  while (references_.size() < position) {
+    const int64_t earlier_index = scene_block * options_.samples_per_scene + static_cast<int64_t>(references_.size());
+    const ReferenceDraw earlier = DrawReference(earlier_index, references_);
+    references_.emplace_back(earlier.scene->scene.options.seed, earlier.reference);
+  }
+  const std::vector<std::pair<uint64_t, int>> taken(references_.begin(), references_.begin() + position);
   ReferenceDraw draw = DrawReference(index, taken);
+  if (references_.size() == position) references_.emplace_back(draw.scene->scene.options.seed, draw.reference);
   // SceneAt keeps one scene: the last draw's, which is this sample's.
   const CachedScene& cached = *draw.scene;
   const Scene& scene = cached.scene;

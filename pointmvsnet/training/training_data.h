@@ -144,6 +144,9 @@ class TrainingSampleGenerator {
   uint64_t base_seed_;
   std::shared_ptr<const TextureLibrary> library_;
   CachedScene cached_;
+  // (scene seed, reference) of the samples of scene block references_block_ drawn so far, in sample order.
+  int64_t references_block_ = -1;
+  std::vector<std::pair<uint64_t, int>> references_;
 };
 
 }  // namespace mvs
