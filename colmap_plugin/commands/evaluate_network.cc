@@ -15,6 +15,7 @@
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
+#include "pointmvsnet/training/real_scenes.h"
 #include "pointmvsnet/training/training_data.h"
 #include "view_selection/depth_range.h"
 
@@ -68,6 +69,10 @@ struct EvaluateOptions {
   int tum_pairs = 20;
   std::string split = "test";  // "validation": tune settings there, report on test
   int tum_max_image_size = 640;  // the pairs' own size
+  // The real multi-view validation: TUM pairs that share a frame merged into scenes of 3+ views, every frame a
+  // reference with the frames that see it as sources (pointmvsnet/training/real_scenes.h). -1: all views.
+  int tum_multiview_views = -1;
+  int tum_multiview_sources = 4;
   // The given poses register the images only to a few pixels (docs/training.md, "TUM ground truth").
   bool tum_register_poses = true;
   int window_radius = 3;
@@ -76,6 +81,9 @@ struct EvaluateOptions {
   int num_threads = 1;
 
   void Check() const {
+    if (tum_multiview_views < -1 || tum_multiview_sources < 1)
+      throw std::invalid_argument("evaluate_network: --Evaluate.tum_multiview_views must be >= -1 and "
+                                  "--Evaluate.tum_multiview_sources >= 1");
     if (num_samples < 0 || tum_pairs < 0) throw std::invalid_argument("evaluate_network: sample counts must be >= 0");
     if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
       throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
@@ -495,6 +503,43 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
   return views;
 }
 
+// Every frame of the TUM scenes of 3+ frames (samples merged by their shared frames) as a reference, its sources
+// the frames that see most of it; poses as given, the range from the ground truth's percentiles x0.75 / x1.25.
+std::vector<EvalView> TumMultiViewViews(const std::string& root, const EvaluateOptions& o, SeenCounts* counts,
+                                        int* num_scenes) {
+  const std::vector<RealScene> scenes = ReadRealScenes(root);
+  RealSampleOptions options;
+  options.max_image_size = o.tum_max_image_size;
+  options.max_sources = o.tum_multiview_sources;
+  std::vector<RealViewRef> refs = ListRealViews(scenes, options, 3);
+  if (refs.empty()) throw std::runtime_error(root + ": no scene of 3 or more frames (samples sharing a frame)");
+  if (o.tum_multiview_views >= 0 && static_cast<int>(refs.size()) > o.tum_multiview_views) {
+    std::vector<RealViewRef> spread;  // evenly over the scenes, not the first scenes only
+    for (int i = 0; i < o.tum_multiview_views; ++i) spread.push_back(refs[static_cast<size_t>(i) * refs.size() / o.tum_multiview_views]);
+    refs = spread;
+  }
+  std::vector<EvalView> views;
+  std::vector<int> used_scenes;
+  for (const RealViewRef& ref : refs) {
+    const RealScene& scene = scenes[ref.scene];
+    TrainingSample sample = LoadRealSample(scene, ref.reference, options);
+    EvalView view;
+    view.name = scene.frames[ref.reference].sample + "/" +
+                std::filesystem::path(scene.frames[ref.reference].image_path).filename().string() + " (" +
+                std::to_string(sample.sources.size()) + " sources)";
+    view.reference = std::move(sample.reference);
+    view.sources = std::move(sample.sources);
+    view.depth_min = sample.depth_min;
+    view.depth_max = sample.depth_max;
+    view.ground_truth = sample.depth;
+    AddSeenGroundTruth(&view, sample.source_depths, kRealSeenTolerance, counts);
+    views.push_back(std::move(view));
+    if (std::find(used_scenes.begin(), used_scenes.end(), ref.scene) == used_scenes.end()) used_scenes.push_back(ref.scene);
+  }
+  *num_scenes = static_cast<int>(used_scenes.size());
+  return views;
+}
+
 int RunEvaluateNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
   EvaluateOptions o;
@@ -532,6 +577,12 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.tum_path", po::value<std::string>(&o.tum_path)->default_value(o.tum_path),
        "TUM RGB-D pairs (empty = skip)")
       ("Evaluate.tum_pairs", po::value<int>(&o.tum_pairs)->default_value(o.tum_pairs), "TUM pairs to score")
+      ("Evaluate.tum_multiview_views", po::value<int>(&o.tum_multiview_views)->default_value(o.tum_multiview_views),
+       "reference views of the real multi-view table (TUM pairs sharing a frame merged into scenes of 3+ views; "
+       "-1 = all, 0 = skip)")
+      ("Evaluate.tum_multiview_sources",
+       po::value<int>(&o.tum_multiview_sources)->default_value(o.tum_multiview_sources),
+       "most sources per view of the multi-view table (the frames that see most of the reference)")
       ("Evaluate.tum_register_poses", po::value<bool>(&o.tum_register_poses)->default_value(o.tum_register_poses),
        "register each TUM source pose to the images through the reference's Kinect depth before scoring")
       ("Evaluate.tum_max_image_size", po::value<int>(&o.tum_max_image_size)->default_value(o.tum_max_image_size),
@@ -640,6 +691,30 @@ int RunEvaluateNetwork(int argc, char** argv) {
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
            << Table("TUM RGB-D pairs, pixels the source sees", methods,
                     SeenNote(counts, kTumSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
+           << "\n";
+  }
+  if (!o.tum_path.empty() && o.tum_multiview_views != 0) {
+    SeenCounts counts;
+    int num_scenes = 0;
+    const std::vector<EvalView> views = TumMultiViewViews(o.tum_path, o, &counts, &num_scenes);
+    size_t sources = 0;
+    for (const EvalView& view : views) sources += view.sources.size();
+    std::printf("Read %zu reference views of %d TUM multi-view scenes\n", views.size(), num_scenes);
+    const Evaluation evaluation = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
+    std::ostringstream note;
+    note.precision(2);
+    note << views.size() << " reference views of " << num_scenes
+         << " real multi-view scenes (TUM RGB-D pairs that share a frame, merged: 3-6 frames of one sequence; "
+            "validation only), 640x480 scaled to "
+         << o.tum_max_image_size << " px" << CoarseSizeText(o) << DropText(evaluation) << ", " << std::fixed
+         << static_cast<double>(sources) / views.size()
+         << " sources a view on average (the frames that see most of the reference, at most "
+         << o.tum_multiview_sources
+         << "), poses as given, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / "
+            "x1.25.";
+    report << Table("TUM RGB-D multi-view scenes (real images)", evaluation.methods, note.str()) << "\n"
+           << Table("TUM RGB-D multi-view scenes, pixels a source sees", evaluation.methods,
+                    SeenNote(counts, kRealSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
            << "\n";
   }
   std::printf("\n%s", report.str().c_str());

@@ -6,6 +6,7 @@
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 
 #include <Eigen/Geometry>
@@ -35,7 +36,7 @@ int RunEvaluateNetwork(std::vector<std::string> args) {
 int RunEvaluate(const std::vector<std::string>& extra) {
   std::vector<std::string> args = {"--Evaluate.num_samples", "2", "--Evaluate.image_width", "192",
                                    "--Evaluate.image_height", "128", "--Evaluate.tum_pairs", "0",
-                                   "--Evaluate.split", "validation"};
+                                   "--Evaluate.tum_multiview_views", "0", "--Evaluate.split", "validation"};
   args.insert(args.end(), extra.begin(), extra.end());
   return RunEvaluateNetwork(args);
 }
@@ -213,39 +214,9 @@ void WriteTumStylePair(const std::string& root, double error_deg) {
   data.num_views = 2;
   data.kinds = {"facade"};
   TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
-  const TrainingSample sample = generator.Sample(0);
-  double max_depth = 0;
-  cv::minMaxLoc(sample.depth, nullptr, &max_depth);
-  const double scale = 10.0 / max_depth;  // metres, so that millimetres fit 16 bits
-  const std::string dir = root + "/rgbd_000";
-  for (const char* sub : {"/images", "/gt_depth", "/sparse"}) std::filesystem::create_directories(dir + sub);
-  SparseModel model;
-  const Eigen::Matrix3d& K = sample.reference.K;
-  model.cameras[1] = Camera::Pinhole(1, data.width, data.height, K(0, 0), K(1, 1), K(0, 2), K(1, 2));
-  const InputView* views[2] = {&sample.reference, &sample.sources[0]};
-  const cv::Mat* depths[2] = {&sample.depth, &sample.source_depths[0]};
-  for (int i = 0; i < 2; ++i) {
-    const std::string stem = i == 0 ? "0000" : "0001";
-    ASSERT_TRUE(cv::imwrite(dir + "/images/" + stem + ".png", views[i]->image));
-    cv::Mat millimetres;
-    depths[i]->convertTo(millimetres, CV_16U, 1000.0 * scale);
-    ASSERT_TRUE(cv::imwrite(dir + "/gt_depth/" + stem + ".png", millimetres));
-    Image image;
-    image.image_id = i + 1;
-    image.camera_id = 1;
-    image.name = stem + ".png";
-    Eigen::Matrix3d R = views[i]->R;
-    Eigen::Vector3d t = scale * views[i]->t;
-    if (i == 1) {
-      const Eigen::Matrix3d turn =
-          Eigen::AngleAxisd(error_deg * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
-      R = turn * R;
-      t = turn * t;
-    }
-    image.SetPose(R, t);
-    model.images[image.image_id] = image;
-  }
-  WriteSparseModelText(model, dir + "/sparse");
+  RealSampleFolderOptions options;
+  options.turn_deg = error_deg;
+  WriteRealSampleFolder(root + "/rgbd_000", generator.Sample(0), 0, 1, options);
 }
 
 // The number after `key` in `text`.
@@ -264,7 +235,8 @@ TEST(EvaluateNetworkCommand, RegistersTumSourcePosesToTheImages) {
   WriteTumStylePair(root, 0.8);
   const std::string registered = dir / "registered.md", given = dir / "given.md";
   const std::vector<std::string> tum = {"--Evaluate.num_samples", "0", "--Evaluate.tum_path", root,
-                                        "--Evaluate.tum_pairs", "1", "--Evaluate.tum_max_image_size", "192"};
+                                        "--Evaluate.tum_pairs", "1", "--Evaluate.tum_max_image_size", "192",
+                                        "--Evaluate.tum_multiview_views", "0"};
   std::vector<std::string> args = tum;
   args.insert(args.end(), {"--output_path", registered});
   ASSERT_EQ(RunEvaluateNetwork(args), 0);
@@ -281,6 +253,36 @@ TEST(EvaluateNetworkCommand, RegistersTumSourcePosesToTheImages) {
   EXPECT_GT(Cell(a, "plane sweep NCC", 6), Cell(b, "plane sweep NCC", 6) + 0.1);
   EXPECT_GT(Cell(a, "flow_3", 6), Cell(b, "flow_3", 6) + 0.1);
   EXPECT_NE(a.find("### TUM RGB-D pairs, pixels the source sees"), std::string::npos);
+}
+
+TEST(EvaluateNetworkCommand, ScoresRealMultiViewScenesMergedFromPairsThatShareAFrame) {
+  TempDir dir;
+  const std::string root = dir / "tum";
+  TrainingDataOptions data;
+  data.width = 192;
+  data.height = 128;
+  data.num_views = 3;
+  data.kinds = {"facade"};
+  TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
+  const TrainingSample sample = generator.Sample(0);
+  WriteRealSampleFolder(root + "/rgbd_000", sample, 0, 1);
+  WriteRealSampleFolder(root + "/rgbd_001", sample, 1, 2);  // frame 1 again: one scene of three frames
+  const std::string out = dir / "multiview.md";
+  ASSERT_EQ(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0", "--Evaluate.tum_path",
+                                root, "--Evaluate.tum_max_image_size", "192", "--output_path", out}),
+            0);
+  const std::string a = ReadFile(out);
+  EXPECT_NE(a.find("### TUM RGB-D multi-view scenes (real images)"), std::string::npos) << a;
+  EXPECT_NE(a.find("of 1 real multi-view scenes"), std::string::npos) << a;
+  EXPECT_EQ(a.find("### TUM RGB-D pairs (real images)"), std::string::npos);
+  // A rendered facade with exact truth: the sweep over two sources finds most pixels within 10 %.
+  EXPECT_GT(Cell(a, "plane sweep NCC", 8), 0.5) << a;
+  EXPECT_GT(Cell(a, "flow_3", 8), 0.0) << a;
+  // One pair alone makes no multi-view scene: a clear error, not an empty table.
+  std::filesystem::remove_all(root + "/rgbd_001");
+  EXPECT_THROW(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0",
+                                   "--Evaluate.tum_path", root, "--Evaluate.tum_max_image_size", "192"}),
+               std::runtime_error);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
 #include "pointmvsnet/training/depth_accuracy.h"
+#include "pointmvsnet/training/photometric_augmentation.h"
+#include "pointmvsnet/training/real_scenes.h"
 #include "pointmvsnet/training/trainer.h"
 #include "pointmvsnet/training/training_data.h"
 #include "pointmvsnet/training/training_log.h"
@@ -17,6 +19,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -26,7 +29,8 @@ namespace mvs {
 namespace {
 
 constexpr const char* kSummary =
-    "train Point-MVSNet on synthetic scenes (checkpoints, resume, validation per epoch, CSV log, curve PNG)";
+    "train Point-MVSNet on synthetic scenes and real photographs with ground truth (checkpoints, resume, synthetic "
+    "and real validation per epoch, CSV log, curve PNG)";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::atomic<bool> stop_requested{false};
@@ -76,6 +80,16 @@ struct TrainCommandOptions {
   int num_threads = 1;
   std::string device = "auto";  // TrainerOptions::device
   std::string curve_path;  // empty: <output_path>/training_curve.png
+  // Real photographs with ground truth (real_scenes.h), comma-separated folders; empty: synthetic only.
+  std::string real_data_path;
+  double real_fraction = 0.5;      // share of the steps that train on a real sample
+  int real_max_image_size = 320;   // longest side of the real samples
+  int real_max_sources = 4;
+  bool augment = true;             // per-view photometric augmentation of every training sample
+  // Real multi-view validation (TUM scenes of 3+ frames; never trained on), scored after every epoch.
+  std::string real_validation_path;
+  int real_validation_views = 16;
+  int real_validation_max_image_size = 640;
 
   void Check() const {
     auto fail = [](const std::string& message) { throw std::invalid_argument("train: " + message); };
@@ -98,6 +112,13 @@ struct TrainCommandOptions {
     if (device != "auto" && device != "cpu" && device != "cuda")
       fail("--Train.device must be auto, cpu or cuda, got '" + device + "'");
     if (drop_worst_sources < 0) fail("--Train.drop_worst_sources must be >= 0");
+    if (!(real_fraction >= 0 && real_fraction <= 1)) fail("--Train.real_fraction must be in [0, 1]");
+    if (!real_data_path.empty() && real_fraction > 0 && batch_size > 1)
+      fail("--Train.real_data_path: real samples need --Train.batch_size 1 (their view counts differ)");
+    if (real_max_image_size < 64 || real_validation_max_image_size < 64)
+      fail("--Train.real_max_image_size and --Train.real_validation_max_image_size must be >= 64");
+    if (real_max_sources < 1) fail("--Train.real_max_sources must be >= 1");
+    if (real_validation_views < 0) fail("--Train.real_validation_views must be >= 0");
     const size_t flows = FlowScales().size();
     if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
     if (FlowStepFractions().size() != flows)
@@ -226,7 +247,51 @@ std::string DataDescription(const TrainCommandOptions& options, const TrainingDa
   if (data.ground_truth_seen_only) out << ", loss on the pixels a source sees";
   out << ", sources by the geometric "
       << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
+  if (!options.real_data_path.empty() && options.real_fraction > 0)
+    out << "real_data=" << options.real_data_path << " (real photographs with ground truth, research use only: see "
+        << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
+        << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
+  out << "augment=" << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG"
+                                        : "none") << "\n";
   return out.str();
+}
+
+// The real multi-view validation of the weights just saved (the schedule of inference: the three iterations of
+// patch_match_stereo's defaults), as evaluate_network scores real views: relative error thresholds, abs rel.
+void ValidateOnRealViews(const Paths& paths, const Trainer& trainer, const TrainCommandOptions& o, double hours,
+                         bool use_cuda, const std::vector<TrainingSample>& views) {
+  const auto start = std::chrono::steady_clock::now();
+  DepthEstimatorOptions options;
+  options.network = NetworkConfig();  // patch_match_stereo's defaults: D = 96, three iterations
+  options.coarse_max_image_size = kDefaultCoarseMaxImageSize;
+  options.num_threads = o.num_threads;
+  options.use_cuda = use_cuda;
+  const std::unique_ptr<DepthEstimator> estimator = DepthEstimator::Create(options, paths.weights);
+  DepthAccuracyMeter meter({0.01, 0.02, 0.05, 0.1});
+  for (const TrainingSample& view : views) {
+    const DepthEstimate estimate = estimator->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+    meter.Add(estimate.width, estimate.height, estimate.depth, view.depth, view.depth_min, view.depth_max);
+  }
+  const DepthMetrics metrics = meter.Metrics();
+  const std::string path = o.output_path + "/real_validation.csv";
+  const bool fresh = !std::filesystem::exists(path);
+  std::ofstream out(path, std::ios::app);
+  if (fresh) out << "step,epoch,hours,views,abs_rel,within_1pct,within_2pct,within_5pct,within_10pct\n";
+  char line[256];
+  std::snprintf(line, sizeof(line), "%lld,%d,%.4f,%zu,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+                static_cast<long long>(trainer.step()), trainer.epoch(), hours, views.size(),
+                metrics.mean_relative_error, metrics.accurate_fraction_relative[0],
+                metrics.accurate_fraction_relative[1], metrics.accurate_fraction_relative[2],
+                metrics.accurate_fraction_relative[3]);
+  out << line;
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  std::printf("Real validation (step %lld, %zu views): abs rel %.4f, within 1%% / 2%% / 5%% / 10%%: %.3f / %.3f / "
+              "%.3f / %.3f in %.1fs\n",
+              static_cast<long long>(trainer.step()), views.size(), metrics.mean_relative_error,
+              metrics.accurate_fraction_relative[0], metrics.accurate_fraction_relative[1],
+              metrics.accurate_fraction_relative[2], metrics.accurate_fraction_relative[3],
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::fflush(stdout);
 }
 
 int RunTrain(int argc, char** argv) {
@@ -300,7 +365,28 @@ int RunTrain(int argc, char** argv) {
       ("Train.device", po::value<std::string>(&o.device)->default_value(o.device),
        "auto (CUDA when LibTorch has a device, else the CPU), cpu or cuda")
       ("Train.curve_path", po::value<std::string>(&o.curve_path)->default_value(o.curve_path, "\"\""),
-       "training curve PNG (empty = <output_path>/training_curve.png)");
+       "training curve PNG (empty = <output_path>/training_curve.png)")
+      ("Train.real_data_path", po::value<std::string>(&o.real_data_path)->default_value(o.real_data_path, "\"\""),
+       "comma-separated folders of real photographs with ground truth (e.g. ../shared/data/real-training-pairs; "
+       "samples sharing a frame merge into multi-view scenes); empty = synthetic scenes only")
+      ("Train.real_fraction", po::value<double>(&o.real_fraction)->default_value(o.real_fraction, Text(o.real_fraction)),
+       "share of the steps that train on a real sample (with --Train.real_data_path)")
+      ("Train.real_max_image_size", po::value<int>(&o.real_max_image_size)->default_value(o.real_max_image_size),
+       "longest side real samples are scaled down to")
+      ("Train.real_max_sources", po::value<int>(&o.real_max_sources)->default_value(o.real_max_sources),
+       "sources of a real sample (the frames of its scene that see most of the reference)")
+      ("Train.augment", po::value<bool>(&o.augment)->default_value(o.augment),
+       "per-view photometric augmentation of every training view (exposure, white balance, tone, vignetting, "
+       "blur, noise, JPEG: photometric_augmentation.h)")
+      ("Train.real_validation_path",
+       po::value<std::string>(&o.real_validation_path)->default_value(o.real_validation_path, "\"\""),
+       "real multi-view validation after every epoch: a folder of two-view samples whose shared frames make scenes "
+       "of 3+ views (e.g. ../shared/data/tum-rgbd-pairs); rows in <output_path>/real_validation.csv")
+      ("Train.real_validation_views", po::value<int>(&o.real_validation_views)->default_value(o.real_validation_views),
+       "reference views of the real validation (spread over its scenes)")
+      ("Train.real_validation_max_image_size",
+       po::value<int>(&o.real_validation_max_image_size)->default_value(o.real_validation_max_image_size),
+       "longest side of the real validation images");
   if (!ParseCommandOptions("train", kSummary, options, argc, argv)) return 0;
   o.Check();
 
@@ -355,6 +441,76 @@ int RunTrain(int argc, char** argv) {
   const auto library = std::make_shared<const TextureLibrary>(TextureDirsFromList(o.texture_dirs));
   TrainingSampleGenerator train_data(data, DataSplit::kTrain, o.seed, library);
 
+  // Real samples: every frame of every real scene that a source sees, drawn at random (with replacement) on the
+  // steps that train on real data.
+  std::vector<RealScene> real_scenes;
+  std::vector<RealViewRef> real_views;
+  RealSampleOptions real_options;
+  real_options.max_image_size = o.real_max_image_size;
+  real_options.max_sources = o.real_max_sources;
+  real_options.ground_truth_seen_only = o.ground_truth_seen_only;
+  if (!o.real_data_path.empty() && o.real_fraction > 0) {
+    std::stringstream folders(o.real_data_path);
+    std::string folder;
+    while (std::getline(folders, folder, ',')) {
+      if (folder.empty()) continue;
+      std::vector<RealScene> scenes = ReadRealScenes(folder);
+      real_scenes.insert(real_scenes.end(), std::make_move_iterator(scenes.begin()),
+                         std::make_move_iterator(scenes.end()));
+    }
+    real_views = ListRealViews(real_scenes, real_options);
+    if (real_views.empty()) throw std::runtime_error(o.real_data_path + ": no real view with a source");
+    size_t frames = 0;
+    for (const RealScene& scene : real_scenes) frames += scene.frames.size();
+    std::printf("Real training data: %zu scenes, %zu frames, %zu reference views (%s)\n", real_scenes.size(), frames,
+                real_views.size(), o.real_data_path.c_str());
+  }
+  PhotometricAugmentationOptions augmentation;
+  augmentation.Check();
+  auto augment = [&](TrainingSample* sample, int64_t step) {
+    if (!o.augment) return;
+    Random random(MixSeed(o.seed, 0xA06 + 7919 * static_cast<uint64_t>(step)));
+    sample->reference.image = AugmentPhotometrically(sample->reference.image, augmentation, &random);
+    for (InputView& source : sample->sources) source.image = AugmentPhotometrically(source.image, augmentation, &random);
+  };
+  // The sample of one step: real or synthetic by a draw of the step, so that a resumed run draws the same.
+  auto training_sample = [&](int64_t step, int b) {
+    const int64_t index = step * o.batch_size + b;
+    Random draw(MixSeed(o.seed, 0x5EA1 + 104729 * static_cast<uint64_t>(index)));
+    if (!real_views.empty() && draw.Bernoulli(o.real_fraction)) {
+      const RealViewRef view = real_views[draw.UniformInt(0, static_cast<int>(real_views.size()) - 1)];
+      DepthRangeOptions range;
+      if (data.StretchesDepthRange()) {
+        range.max_stretch *= std::exp(draw.Uniform(0.0, std::log(data.max_far_stretch / range.max_stretch)));
+        range.min_stretch = draw.Uniform(data.min_near_stretch, range.min_stretch);
+      }
+      RealSampleOptions options = real_options;
+      options.range = range;
+      TrainingSample sample = LoadRealSample(real_scenes[view.scene], view.reference, options);
+      augment(&sample, index);
+      return sample;
+    }
+    TrainingSample sample = train_data.Sample(index);
+    augment(&sample, index);
+    return sample;
+  };
+
+  // Real multi-view validation: views spread evenly over the list, unaugmented, COLMAP's fixed range stretch.
+  std::vector<TrainingSample> real_validation;
+  if (!o.real_validation_path.empty() && o.real_validation_views > 0) {
+    const std::vector<RealScene> scenes = ReadRealScenes(o.real_validation_path);
+    RealSampleOptions options;
+    options.max_image_size = o.real_validation_max_image_size;
+    const std::vector<RealViewRef> views = ListRealViews(scenes, options, 3);
+    if (views.empty()) throw std::runtime_error(o.real_validation_path + ": no scene of 3 or more frames");
+    const int count = std::min<int>(o.real_validation_views, static_cast<int>(views.size()));
+    for (int i = 0; i < count; ++i) {
+      const RealViewRef& view = views[static_cast<size_t>(i) * views.size() / count];
+      real_validation.push_back(LoadRealSample(scenes[view.scene], view.reference, options));
+    }
+    std::printf("Real validation: %d views of %s (scenes of 3+ frames)\n", count, o.real_validation_path.c_str());
+  }
+
   std::vector<TrainingSample> validation;
   if (o.validation_samples > 0) {
     TrainingDataOptions validation_options = data;
@@ -404,7 +560,13 @@ int RunTrain(int argc, char** argv) {
   };
 
   auto validate = [&] {
-    if (validation.empty()) return;
+    if (validation.empty()) {
+      if (!real_validation.empty()) {
+        trainer.SaveWeights(paths.weights);
+        ValidateOnRealViews(paths, trainer, o, hours_now(), on_cuda, real_validation);
+      }
+      return;
+    }
     const auto start = std::chrono::steady_clock::now();
     TrainingLogRow row;
     row.phase = "validation";
@@ -420,6 +582,7 @@ int RunTrain(int argc, char** argv) {
                  &row);
     row.hours = hours_now();
     AppendTrainingLog(paths.log, row);
+    if (!real_validation.empty()) ValidateOnRealViews(paths, trainer, o, row.hours, on_cuda, real_validation);
     std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (%s), "
                 "range error %.4f, within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f [%s] in %.1fs\n",
                 trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, StageText(row).c_str(),
@@ -434,6 +597,11 @@ int RunTrain(int argc, char** argv) {
               o.image_height, o.num_views, o.num_depth_planes, trainer.learning_rate(),
               static_cast<long long>(trainer.step()));
   std::fflush(stdout);
+  // The starting weights' real validation, so that the curve of real_validation.csv has its origin.
+  if (!real_validation.empty() && !std::filesystem::exists(o.output_path + "/real_validation.csv")) {
+    trainer.SaveWeights(paths.weights);
+    ValidateOnRealViews(paths, trainer, o, hours_now(), on_cuda, real_validation);
+  }
   RunningLosses running;
   int steps_this_run = 0;
   std::vector<TrainingSample> batch;
@@ -442,7 +610,7 @@ int RunTrain(int argc, char** argv) {
     if (epoch != trainer.epoch()) trainer.SetEpoch(epoch);
     const auto data_start = std::chrono::steady_clock::now();
     batch.clear();
-    for (int b = 0; b < o.batch_size; ++b) batch.push_back(train_data.Sample(trainer.step() * o.batch_size + b));
+    for (int b = 0; b < o.batch_size; ++b) batch.push_back(training_sample(trainer.step(), b));
     const auto step_start = std::chrono::steady_clock::now();
     const TrainingLosses losses = trainer.Step(batch);
     const auto step_end = std::chrono::steady_clock::now();

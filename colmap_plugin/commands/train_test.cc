@@ -3,10 +3,13 @@
 // checkpoint (a kill between the two) are dropped on resume rather than duplicated.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/training/testing/real_sample_folder.h"
+#include "pointmvsnet/training/training_data.h"
 #include "pointmvsnet/training/training_log.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -103,6 +106,64 @@ TEST(TrainCommand, TrainsAThirdFlowIterationWithAVaryingViewCount) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("'quarter' in --Train.flow_scales"), std::string::npos) << error.what();
   }
+}
+
+// Two rendered pairs that share a frame, as a real set: one scene of three frames.
+void WriteRealSet(const std::string& root) {
+  TrainingDataOptions data;
+  data.width = 128;
+  data.height = 64;
+  data.num_views = 3;
+  data.kinds = {"facade"};
+  data.supersampling = 1;
+  TrainingSampleGenerator generator(data, DataSplit::kValidation, 3);
+  const TrainingSample sample = generator.Sample(0);
+  WriteRealSampleFolder(root + "/pair_000", sample, 0, 1);
+  WriteRealSampleFolder(root + "/pair_001", sample, 1, 2);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(TrainCommand, TrainsOnRealScenesResumesThemAndValidatesOnRealViews) {
+  TempDir dir;
+  const std::string real = dir / "real";
+  WriteRealSet(real);
+  const std::vector<std::string> with_real = {"--Train.real_data_path", real, "--Train.real_fraction", "1",
+                                              "--Train.real_max_image_size", "128", "--Train.real_validation_path",
+                                              real, "--Train.real_validation_views", "2",
+                                              "--Train.real_validation_max_image_size", "128"};
+  const std::string resumed = dir / "resumed", straight = dir / "straight";
+  ASSERT_EQ(RunTrain(resumed, 3, with_real), 0);
+  ASSERT_EQ(RunTrain(resumed, 1, with_real), 0);
+  ASSERT_EQ(RunTrain(straight, 4, with_real), 0);
+  const std::vector<TrainingLogRow> a = ReadTrainingLog(resumed + "/training_log.csv");
+  const std::vector<TrainingLogRow> b = ReadTrainingLog(straight + "/training_log.csv");
+  for (int64_t step = 1; step <= 4; ++step) {
+    const TrainingLogRow* x = TrainRowAt(a, step);
+    const TrainingLogRow* y = TrainRowAt(b, step);
+    ASSERT_NE(x, nullptr) << step;
+    ASSERT_NE(y, nullptr) << step;
+    EXPECT_NEAR(x->loss, y->loss, 1e-4 * std::abs(y->loss)) << "step " << step;  // the same real draws
+  }
+  // The real validation: the starting weights, then after each epoch (steps 2 and 4), two views each.
+  const std::string csv = ReadText(straight + "/real_validation.csv");
+  EXPECT_EQ(csv.rfind("step,epoch,hours,views,abs_rel,within_1pct", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
+  EXPECT_NE(csv.find("\n0,0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n4,"), std::string::npos) << csv;
+  const std::string info = ReadText(straight + "/point_mvsnet.weights.txt");
+  EXPECT_NE(info.find("real_data=" + real), std::string::npos) << info;
+  EXPECT_NE(info.find("augment=per-view"), std::string::npos) << info;
+
+  // Real samples have their own view counts: a batch of several is an option error; so is a real set without
+  // a multi-view scene for validation.
+  EXPECT_THROW(RunTrain(dir / "bad", 1, {"--Train.real_data_path", real, "--Train.batch_size", "2"}),
+               std::invalid_argument);
+  std::filesystem::remove_all(real + "/pair_001");
+  EXPECT_THROW(RunTrain(dir / "bad2", 1, {"--Train.real_validation_path", real}), std::runtime_error);
 }
 
 }  // namespace
