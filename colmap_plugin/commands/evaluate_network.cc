@@ -435,6 +435,48 @@ struct TumRegistration {
   std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
 };
 
+// Registers every source pose of `view` to the images through the reference's ground truth (Ceres,
+// evaluation/photometric_pose_refinement.h); `where` names the data in errors and progress.
+void RegisterSourcePoses(EvalView* view, const std::string& where, TumRegistration* registration) {
+  cv::Mat reference_gray;
+  cv::cvtColor(view->reference.image, reference_gray, cv::COLOR_BGR2GRAY);
+  for (InputView& source : view->sources) {
+    cv::Mat source_gray;
+    cv::cvtColor(source.image, source_gray, cv::COLOR_BGR2GRAY);
+    PhotometricPoseRefinementResult refined;
+    try {
+      refined = RefineSourcePose(reference_gray, view->ground_truth, view->reference.K, view->reference.R,
+                                 view->reference.t, source_gray, source.K, source.R, source.t);
+    } catch (const std::invalid_argument& error) {
+      throw std::runtime_error(where + ": cannot register the source pose (--Evaluate.tum_register_poses 0 skips "
+                               "it): " + error.what());
+    }
+    source.R = refined.R;
+    source.t = refined.t;
+    registration->rotation_deg.push_back(refined.rotation_change_deg);
+    registration->translation_mm.push_back(1000 * refined.translation_change);
+    registration->residual_before.push_back(refined.initial_residual);
+    registration->residual_after.push_back(refined.final_residual);
+    std::printf("Registered a source of %s: pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey "
+                "levels\n", where.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
+                refined.initial_residual, refined.final_residual);
+    std::fflush(stdout);
+  }
+}
+
+// The table note's words on the poses.
+std::string RegistrationText(bool registered, const TumRegistration& registration) {
+  if (!registered) return "Source poses as given (not registered to the images).";
+  char text[512];
+  std::snprintf(text, sizeof(text),
+                "Source poses registered to the images through the Kinect depth (photometric least squares, "
+                "evaluation/photometric_pose_refinement.h): median change %.2f deg and %.1f mm, median residual "
+                "%.1f -> %.1f grey levels.",
+                Median(registration.rotation_deg), Median(registration.translation_mm),
+                Median(registration.residual_before), Median(registration.residual_after));
+  return text;
+}
+
 std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, SeenCounts* counts,
                                TumRegistration* registration) {
   std::vector<std::string> names;
@@ -471,30 +513,7 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
     const DepthRange range = DepthRangeFromDepths(std::move(depths), dir + "/gt_depth/" + stem + ".png");
     view.depth_min = range.min;
     view.depth_max = range.max;
-    if (register_poses) {
-      cv::Mat reference_gray, source_gray;
-      cv::cvtColor(view.reference.image, reference_gray, cv::COLOR_BGR2GRAY);
-      cv::cvtColor(view.sources[0].image, source_gray, cv::COLOR_BGR2GRAY);
-      InputView& source = view.sources[0];
-      PhotometricPoseRefinementResult refined;
-      try {
-        refined = RefineSourcePose(reference_gray, view.ground_truth, view.reference.K, view.reference.R,
-                                   view.reference.t, source_gray, source.K, source.R, source.t);
-      } catch (const std::invalid_argument& error) {
-        throw std::runtime_error(dir + ": cannot register the source pose (--Evaluate.tum_register_poses 0 skips "
-                                 "it): " + error.what());
-      }
-      source.R = refined.R;
-      source.t = refined.t;
-      registration->rotation_deg.push_back(refined.rotation_change_deg);
-      registration->translation_mm.push_back(1000 * refined.translation_change);
-      registration->residual_before.push_back(refined.initial_residual);
-      registration->residual_after.push_back(refined.final_residual);
-      std::printf("Registered %s: source pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey levels\n",
-                  name.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
-                  refined.initial_residual, refined.final_residual);
-      std::fflush(stdout);
-    }
+    if (register_poses) RegisterSourcePoses(&view, dir, registration);
     const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
     AddSeenGroundTruth(&view, {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance,
                        counts);
@@ -506,7 +525,7 @@ std::vector<EvalView> TumViews(const std::string& root, int count, bool register
 // Every frame of the TUM scenes of 3+ frames (samples merged by their shared frames) as a reference, its sources
 // the frames that see most of it; poses as given, the range from the ground truth's percentiles x0.75 / x1.25.
 std::vector<EvalView> TumMultiViewViews(const std::string& root, const EvaluateOptions& o, SeenCounts* counts,
-                                        int* num_scenes) {
+                                        int* num_scenes, TumRegistration* registration) {
   const std::vector<RealScene> scenes = ReadRealScenes(root);
   RealSampleOptions options;
   options.max_image_size = o.tum_max_image_size;
@@ -532,6 +551,7 @@ std::vector<EvalView> TumMultiViewViews(const std::string& root, const EvaluateO
     view.depth_min = sample.depth_min;
     view.depth_max = sample.depth_max;
     view.ground_truth = sample.depth;
+    if (o.tum_register_poses) RegisterSourcePoses(&view, view.name, registration);
     AddSeenGroundTruth(&view, sample.source_depths, kRealSeenTolerance, counts);
     views.push_back(std::move(view));
     if (std::find(used_scenes.begin(), used_scenes.end(), ref.scene) == used_scenes.end()) used_scenes.push_back(ref.scene);
@@ -584,7 +604,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
        po::value<int>(&o.tum_multiview_sources)->default_value(o.tum_multiview_sources),
        "most sources per view of the multi-view table (the frames that see most of the reference)")
       ("Evaluate.tum_register_poses", po::value<bool>(&o.tum_register_poses)->default_value(o.tum_register_poses),
-       "register each TUM source pose to the images through the reference's Kinect depth before scoring")
+       "register each TUM source pose to the images through the reference's Kinect depth before scoring (pairs and "
+       "multi-view scenes)")
       ("Evaluate.tum_max_image_size", po::value<int>(&o.tum_max_image_size)->default_value(o.tum_max_image_size),
        "longest side the TUM images are scaled to")
       ("Evaluate.window_radius", po::value<int>(&o.window_radius)->default_value(o.window_radius),
@@ -676,18 +697,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
          << " px" << CoarseSizeText(o) << DropText(evaluation)
          << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
-    if (o.tum_register_poses) {
-      char text[512];
-      std::snprintf(text, sizeof(text),
-                    "Source poses registered to the images through the Kinect depth (photometric least squares, "
-                    "evaluation/photometric_pose_refinement.h): median change %.2f deg and %.1f mm, median residual "
-                    "%.1f -> %.1f grey levels.",
-                    Median(registration.rotation_deg), Median(registration.translation_mm),
-                    Median(registration.residual_before), Median(registration.residual_after));
-      note << text;
-    } else {
-      note << "Source poses as given (not registered to the images).";
-    }
+    note << RegistrationText(o.tum_register_poses, registration);
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
            << Table("TUM RGB-D pairs, pixels the source sees", methods,
                     SeenNote(counts, kTumSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
@@ -696,7 +706,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
   if (!o.tum_path.empty() && o.tum_multiview_views != 0) {
     SeenCounts counts;
     int num_scenes = 0;
-    const std::vector<EvalView> views = TumMultiViewViews(o.tum_path, o, &counts, &num_scenes);
+    TumRegistration registration;
+    const std::vector<EvalView> views = TumMultiViewViews(o.tum_path, o, &counts, &num_scenes, &registration);
     size_t sources = 0;
     for (const EvalView& view : views) sources += view.sources.size();
     std::printf("Read %zu reference views of %d TUM multi-view scenes\n", views.size(), num_scenes);
@@ -710,8 +721,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
          << static_cast<double>(sources) / views.size()
          << " sources a view on average (the frames that see most of the reference, at most "
          << o.tum_multiview_sources
-         << "), poses as given, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / "
-            "x1.25.";
+         << "), Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. "
+         << RegistrationText(o.tum_register_poses, registration);
     report << Table("TUM RGB-D multi-view scenes (real images)", evaluation.methods, note.str()) << "\n"
            << Table("TUM RGB-D multi-view scenes, pixels a source sees", evaluation.methods,
                     SeenNote(counts, kRealSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
