@@ -17,10 +17,13 @@
 
 namespace mvs {
 
+// Defaults chosen on the real validation (docs/quality.md, "Filters"): on the TUM multi-view scenes, with 2-5
+// sources a view and sensor poses, COLMAP's 2 agreeing sources within 1 % kept a tenth of the depths and halved
+// the fused F-score of both methods.
 struct ConsistencyOptions {
   double max_reprojection_error = 1.0;      // pixels of the reference map
-  double max_relative_depth_error = 0.01;   // |d_back - d| / d
-  int min_num_consistent = 2;               // COLMAP's filter_min_num_consistent
+  double max_relative_depth_error = 0.02;   // |d_back - d| / d
+  int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
 
   void Check() const;
 };
@@ -42,7 +45,9 @@ MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::
 struct GeometricFilterOptions {
   ConsistencyOptions consistency;
   // Applied in memory to every input depth map that has stereo/confidence_maps/<name>.bin, before the check.
-  bool use_photometric_filter = true;
+  // Off by default: on the real validation the confidence threshold removed more good depths than bad ones
+  // (fused F-score at 2 cm 15.0 % without it, 12.0 % with 0.2 / 0.1; docs/quality.md, "Filters").
+  bool use_photometric_filter = false;
   PhotometricFilterOptions photometric;
   NormalMapOptions normals;
   // Compute the input normal maps from depth even where they exist (after the depth maps were replaced; a

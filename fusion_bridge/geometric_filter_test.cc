@@ -60,7 +60,9 @@ TEST_P(GeometricFilterSceneTest, KeepsConsistentPixelsAndRemovesOutliers) {
     outliers.emplace_back(r, c);
   }
   std::vector<CameraDepthMap> sources = {{&depths[0], cameras[0]}, {&depths[2], cameras[2]}};
-  ConsistencyOptions options;  // 1 px, 1 %, 2 consistent views
+  ConsistencyOptions options;
+  options.max_relative_depth_error = 0.01;  // COLMAP's filter: 1 px, 1 %, 2 consistent views
+  options.min_num_consistent = 2;
   size_t kept = 0;
   const MatFile filtered = FilterDepthMapGeometrically({&reference, cameras[ref]}, sources, options, &kept);
 
@@ -133,6 +135,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
 
   GeometricFilterOptions options;
   options.verbose = false;
+  options.use_photometric_filter = true;  // off by default; here its confidence maps are under test
   const GeometricFilterResult result = GeometricFilter(workspace, options);
   ASSERT_EQ(result.views.size(), 4u);
   for (const GeometricFilterViewResult& view : result.views) {

@@ -435,24 +435,23 @@ struct TumRegistration {
   std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
 };
 
-// Registers every source pose of `view` to the images through the reference's ground truth (Ceres,
-// evaluation/photometric_pose_refinement.h); `where` names the data in errors and progress.
+// Registers every source pose of `view` to the images through the reference's ground truth
+// (real_scenes.h: RegisterSourcePoses); `where` names the data in errors and progress.
 void RegisterSourcePoses(EvalView* view, const std::string& where, TumRegistration* registration) {
-  cv::Mat reference_gray;
-  cv::cvtColor(view->reference.image, reference_gray, cv::COLOR_BGR2GRAY);
-  for (InputView& source : view->sources) {
-    cv::Mat source_gray;
-    cv::cvtColor(source.image, source_gray, cv::COLOR_BGR2GRAY);
-    PhotometricPoseRefinementResult refined;
-    try {
-      refined = RefineSourcePose(reference_gray, view->ground_truth, view->reference.K, view->reference.R,
-                                 view->reference.t, source_gray, source.K, source.R, source.t);
-    } catch (const std::invalid_argument& error) {
-      throw std::runtime_error(where + ": cannot register the source pose (--Evaluate.tum_register_poses 0 skips "
-                               "it): " + error.what());
-    }
-    source.R = refined.R;
-    source.t = refined.t;
+  TrainingSample sample;
+  sample.reference = view->reference;
+  sample.sources = view->sources;
+  sample.depth = view->ground_truth;
+  std::vector<PhotometricPoseRefinementResult> results;
+  try {
+    results = RegisterSourcePoses(&sample, where);
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(std::string(error.what()) + " (--Evaluate.tum_register_poses 0 skips it)");
+  }
+  for (size_t s = 0; s < results.size(); ++s) {
+    const PhotometricPoseRefinementResult& refined = results[s];
+    view->sources[s].R = refined.R;
+    view->sources[s].t = refined.t;
     registration->rotation_deg.push_back(refined.rotation_change_deg);
     registration->translation_mm.push_back(1000 * refined.translation_change);
     registration->residual_before.push_back(refined.initial_residual);
@@ -460,8 +459,8 @@ void RegisterSourcePoses(EvalView* view, const std::string& where, TumRegistrati
     std::printf("Registered a source of %s: pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey "
                 "levels\n", where.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
                 refined.initial_residual, refined.final_residual);
-    std::fflush(stdout);
   }
+  std::fflush(stdout);
 }
 
 // The table note's words on the poses.

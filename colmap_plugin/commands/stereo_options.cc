@@ -28,7 +28,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PatchMatchStereo.depth_max", po::value<double>(&s.depth_range.depth_max)->default_value(s.depth_range.depth_max),
        "depth range override (-1 = from the sparse points of each view)")
       ("PatchMatchStereo.filter", po::value<bool>(&s.filter)->default_value(s.filter),
-       "drop low-confidence pixels from the photometric maps (thresholds: PhotometricFilter.min_confidence)")
+       "drop low-confidence pixels from the photometric maps (thresholds: PhotometricFilter.min_confidence; "
+       "PhotometricFilter.enable 1 does the same)")
       ("PatchMatchStereo.geom_consistency", po::value<bool>(&s.geom_consistency)->default_value(s.geom_consistency),
        "write *.geometric.bin maps with the geometric consistency filter")
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
@@ -72,7 +73,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
 void StereoCommandOptions::Finish() {
   filter.Finish();
   stereo.geometric = filter.filter;
-  stereo.filter = stereo.filter && filter.filter.use_photometric_filter;
+  // Either option turns the confidence filter on (both are off by default).
+  stereo.filter = stereo.filter || filter.filter.use_photometric_filter;
   stereo.min_confidence = filter.filter.photometric.min_confidence;
   stereo.image_names.clear();
   std::stringstream names(image_names);

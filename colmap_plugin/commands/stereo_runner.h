@@ -43,7 +43,7 @@ struct StereoOptions {
 
   // Filters: confidence thresholds applied to the photometric maps written (COLMAP's `filter`), and the
   // geometric consistency filter writing *.geometric.bin (COLMAP's `geom_consistency`).
-  bool filter = true;
+  bool filter = false;  // off by default, as GeometricFilterOptions::use_photometric_filter (docs/quality.md)
   std::vector<double> min_confidence = {0.2, 0.1};  // coarse, flow (authors' code)
   bool geom_consistency = true;
   GeometricFilterOptions geometric;

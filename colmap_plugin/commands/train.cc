@@ -90,6 +90,8 @@ struct TrainCommandOptions {
   std::string real_validation_path;
   int real_validation_views = 16;
   int real_validation_max_image_size = 640;
+  // The sources of each real validation view registered to its images first (RegisterSourcePoses).
+  bool real_validation_register_poses = true;
 
   void Check() const {
     auto fail = [](const std::string& message) { throw std::invalid_argument("train: " + message); };
@@ -386,7 +388,11 @@ int RunTrain(int argc, char** argv) {
        "reference views of the real validation (spread over its scenes)")
       ("Train.real_validation_max_image_size",
        po::value<int>(&o.real_validation_max_image_size)->default_value(o.real_validation_max_image_size),
-       "longest side of the real validation images");
+       "longest side of the real validation images")
+      ("Train.real_validation_register_poses",
+       po::value<bool>(&o.real_validation_register_poses)->default_value(o.real_validation_register_poses),
+       "register each real validation source pose to the images through the reference's ground truth first (sensor "
+       "poses are off by a few pixels); the rows go to real_validation.csv either way");
   if (!ParseCommandOptions("train", kSummary, options, argc, argv)) return 0;
   o.Check();
 
@@ -506,9 +512,13 @@ int RunTrain(int argc, char** argv) {
     const int count = std::min<int>(o.real_validation_views, static_cast<int>(views.size()));
     for (int i = 0; i < count; ++i) {
       const RealViewRef& view = views[static_cast<size_t>(i) * views.size() / count];
-      real_validation.push_back(LoadRealSample(scenes[view.scene], view.reference, options));
+      TrainingSample sample = LoadRealSample(scenes[view.scene], view.reference, options);
+      if (o.real_validation_register_poses)
+        RegisterSourcePoses(&sample, scenes[view.scene].frames[view.reference].image_path);
+      real_validation.push_back(std::move(sample));
     }
-    std::printf("Real validation: %d views of %s (scenes of 3+ frames)\n", count, o.real_validation_path.c_str());
+    std::printf("Real validation: %d views of %s (scenes of 3+ frames), source poses %s\n", count,
+                o.real_validation_path.c_str(), o.real_validation_register_poses ? "registered to the images" : "as given");
   }
 
   std::vector<TrainingSample> validation;

@@ -292,6 +292,30 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
   return sample;
 }
 
+std::vector<PhotometricPoseRefinementResult> RegisterSourcePoses(TrainingSample* sample, const std::string& where) {
+  auto gray = [](const cv::Mat& image) {
+    cv::Mat out;
+    if (image.channels() == 3) cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
+    else out = image;
+    return out;
+  };
+  const cv::Mat reference_gray = gray(sample->reference.image);
+  std::vector<PhotometricPoseRefinementResult> results;
+  for (InputView& source : sample->sources) {
+    PhotometricPoseRefinementResult refined;
+    try {
+      refined = RefineSourcePose(reference_gray, sample->depth, sample->reference.K, sample->reference.R,
+                                 sample->reference.t, gray(source.image), source.K, source.R, source.t);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(where + ": cannot register a source pose to the images: " + error.what());
+    }
+    source.R = refined.R;
+    source.t = refined.t;
+    results.push_back(refined);
+  }
+  return results;
+}
+
 std::vector<RealViewRef> ListRealViews(const std::vector<RealScene>& scenes, const RealSampleOptions& options,
                                        int min_frames) {
   options.Check();

@@ -5,6 +5,7 @@
 // multi-view training samples and the real multi-view validation of evaluate_network.
 #pragma once
 
+#include "evaluation/photometric_pose_refinement.h"
 #include "pointmvsnet/training/trainer.h"
 #include "view_selection/depth_range.h"
 
@@ -74,6 +75,13 @@ struct RealSourceChoice {
 // enough of the reference. `choice` (optional) receives the sources and overlaps.
 TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealSampleOptions& options,
                               RealSourceChoice* choice = nullptr);
+
+// Registers every source pose of `sample` to the images through the reference's ground truth (Ceres,
+// evaluation/photometric_pose_refinement.h): sensor ground truth registers its frames only to a few pixels, which
+// at multi-view baselines is several per cent of depth, so that scores measure the registration instead of the
+// stereo. The source depths stay as they are (only the poses move). Returns one result per source; throws
+// std::invalid_argument naming `where` when a source cannot be registered.
+std::vector<PhotometricPoseRefinementResult> RegisterSourcePoses(TrainingSample* sample, const std::string& where);
 
 // (scene, reference frame) of every frame of `scenes` that has at least one source under `options`, in scene
 // order; scenes with fewer than `min_frames` frames are skipped (3: the multi-view validation).
