@@ -65,6 +65,7 @@ struct TrainCommandOptions {
   double learning_rate_decay = 0.9;
   int decay_every_epochs = 2;
   double weight_decay = 1e-3;
+  double batch_norm_momentum = TrainerOptions().batch_norm_momentum;
   std::string normalization = "batch_norm";
   uint64_t seed = 1;
   int samples_per_scene = 6;
@@ -339,6 +340,10 @@ int RunTrain(int argc, char** argv) {
        "epochs between learning-rate decays")
       ("Train.weight_decay", po::value<double>(&o.weight_decay)->default_value(o.weight_decay, Text(o.weight_decay)),
        "L2 weight decay (not on normalisation parameters)")
+      ("Train.batch_norm_momentum",
+       po::value<double>(&o.batch_norm_momentum)->default_value(o.batch_norm_momentum, Text(o.batch_norm_momentum)),
+       "weight of a step's statistics in the batch-norm running statistics inference uses (0.01 when fine-tuning "
+       "on mixed real and rendered samples)")
       ("Train.normalization", po::value<std::string>(&o.normalization)->default_value(o.normalization),
        "batch_norm | group_norm (architecture; must match a checkpoint)")
       ("Train.seed", po::value<uint64_t>(&o.seed)->default_value(o.seed), "initialisation and training-scene seed")
@@ -410,6 +415,7 @@ int RunTrain(int argc, char** argv) {
   trainer_options.learning_rate_decay = o.learning_rate_decay;
   trainer_options.decay_every_epochs = o.decay_every_epochs;
   trainer_options.weight_decay = o.weight_decay;
+  trainer_options.batch_norm_momentum = o.batch_norm_momentum;
   trainer_options.coarse_only_epochs = o.coarse_only_epochs;
   trainer_options.seed = o.seed;
   trainer_options.num_threads = o.num_threads;
@@ -557,7 +563,7 @@ int RunTrain(int argc, char** argv) {
          << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
          << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
          << "\ndrop_worst_sources=" << o.drop_worst_sources
-         << "\nnormalization=" << o.normalization << "\ncoarse_only_epochs=" << o.coarse_only_epochs
+         << "\nnormalization=" << o.normalization << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
          << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions << "\n"
          << DataDescription(o, train_data.options());
     WriteFileAtomically(paths.info, info.str());

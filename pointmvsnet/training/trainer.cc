@@ -20,6 +20,8 @@ void TrainerOptions::Check() const {
     throw std::invalid_argument("TrainerOptions: learning_rate_decay must be in (0, 1]");
   if (decay_every_epochs < 1) throw std::invalid_argument("TrainerOptions: decay_every_epochs must be >= 1");
   if (coarse_only_epochs < 0) throw std::invalid_argument("TrainerOptions: coarse_only_epochs must be >= 0");
+  if (!(batch_norm_momentum > 0 && batch_norm_momentum <= 1))
+    throw std::invalid_argument("TrainerOptions: batch_norm_momentum must be in (0, 1]");
   if (device != "auto" && device != "cpu" && device != "cuda")
     throw std::invalid_argument("TrainerOptions: device must be auto, cpu or cuda, got '" + device + "'");
 }
@@ -123,6 +125,11 @@ Trainer::Trainer(const TrainerOptions& options) : impl_(std::make_unique<Impl>()
   if (options.device != "cpu" && torch::cuda::is_available()) impl_->device = torch::Device(torch::kCUDA);
   impl_->model = PointMVSNet(options.network);
   impl_->model->Initialize(options.seed);  // on the CPU, so that a seed gives the same weights everywhere
+  for (const auto& module : impl_->model->modules(/*include_self=*/false)) {
+    if (auto* bn = module->as<torch::nn::BatchNorm1dImpl>()) bn->options.momentum(options.batch_norm_momentum);
+    if (auto* bn = module->as<torch::nn::BatchNorm2dImpl>()) bn->options.momentum(options.batch_norm_momentum);
+    if (auto* bn = module->as<torch::nn::BatchNorm3dImpl>()) bn->options.momentum(options.batch_norm_momentum);
+  }
   impl_->model->to(impl_->device);
   impl_->BuildOptimizer();
 }

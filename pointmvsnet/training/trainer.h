@@ -33,6 +33,10 @@ struct TrainerOptions {
   int decay_every_epochs = 2;
   int coarse_only_epochs = 4;  // epochs [0, coarse_only_epochs) train the coarse stage alone
   int max_image_size = -1;
+  // Weight of each step's statistics in the batch-norm running statistics that inference uses (LibTorch: 0.1).
+  // With one sample a step, 0.1 makes them the last ten samples'; when the samples alternate between rendered
+  // and real images that is a different mixture at every export, so fine-tuning runs use less.
+  double batch_norm_momentum = 0.1;
   uint64_t seed = 0;
   int num_threads = 0;  // 0: hardware concurrency
   // auto: LibTorch's CUDA device when it has one, else the CPU; cuda: an error without one. Checkpoints and

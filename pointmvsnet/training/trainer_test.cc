@@ -43,6 +43,27 @@ TEST(Trainer, LossDecreasesOnOneSample) {
   EXPECT_EQ(trainer.step(), 8);
 }
 
+// The running statistics inference uses follow the batch-norm momentum: at 1 they are the last step's own, so the
+// evaluation of that sample repeats its training loss; at 1e-4 they stay near their start, and it does not. (Train mode
+// normalises with the biased variance, running statistics keep the unbiased one: a few per cent apart.)
+TEST(Trainer, BatchNormMomentumSetsWhatTheRunningStatisticsKeep) {
+  const std::vector<TrainingSample> batch{PlaneSample()};
+  auto gap = [&](double momentum) {
+    TrainerOptions options = SmallTrainer();
+    options.learning_rate = 1e-12;  // the weights stay as they are: only the statistics move
+    options.batch_norm_momentum = momentum;
+    Trainer trainer(options);
+    const double trained = trainer.Step(batch).total;
+    return std::abs(trainer.Evaluate(batch).total - trained) / trained;
+  };
+  const double follows = gap(1.0), stays = gap(1e-4);
+  EXPECT_LT(follows, 0.15) << "momentum 1: " << follows;
+  EXPECT_GT(stays, 3 * follows) << "momentum 1: " << follows << ", 1e-4: " << stays;
+  TrainerOptions bad = SmallTrainer();
+  bad.batch_norm_momentum = 0;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
 TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {
   // Four sources, so that the worst one is left out of the variance where three are visible.
   const testing::PlaneScene scene =
