@@ -57,6 +57,15 @@ Eigen::Matrix<double, 3, 4> View::P() const {
   return K * Rt;
 }
 
+std::string ReadFileContents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
+  return bytes.str();
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   if (target.has_parent_path()) {

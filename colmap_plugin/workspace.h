@@ -82,5 +82,7 @@ class Workspace {
 
 // Creates parent folders, writes `path` through a temporary file and renames it.
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
+// The whole file; throws naming `path` when it cannot be read.
+std::string ReadFileContents(const std::string& path);
 
 }  // namespace mvs

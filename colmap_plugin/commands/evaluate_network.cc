@@ -110,9 +110,6 @@ struct EvalView {
   double seen_share = 0;   // of the ground-truth pixels
 };
 
-// How far a source's own ground truth may disagree with a point for the source to see it: rendered depth is
-// exact (kRenderedSeenTolerance), two Kinect maps each carry about 1 % of noise.
-constexpr double kTumSeenTolerance = 0.03;
 
 // "Within" thresholds of the tables (|d - d_gt| / d_gt). The TUM ground truth registers the images only to a few
 // pixels (docs/training.md, "TUM ground truth"), which is several per cent of depth at their disparities: its
@@ -422,36 +419,21 @@ std::string SeenNote(const SeenCounts& counts, double tolerance, PixelSet pixels
   return note.str();
 }
 
-cv::Mat ReadTumDepth(const std::string& path) {
-  const cv::Mat png = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (png.empty() || png.type() != CV_16UC1) throw std::runtime_error(path + ": not a 16-bit depth PNG");
-  cv::Mat depth;
-  png.convertTo(depth, CV_32F, 1.0 / 1000.0);
-  return depth;
-}
-
 // What registering the TUM source poses to the images changed (medians over the pairs), for the table note.
 struct TumRegistration {
   std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
 };
 
-// Registers every source pose of `view` to the images through the reference's ground truth
-// (real_scenes.h: RegisterSourcePoses); `where` names the data in errors and progress.
-void RegisterSourcePoses(EvalView* view, const std::string& where, TumRegistration* registration) {
-  TrainingSample sample;
-  sample.reference = view->reference;
-  sample.sources = view->sources;
-  sample.depth = view->ground_truth;
+// Registers every source pose of `sample` to its images (real_scenes.h) and keeps what moved for the table note;
+// `where` names the data in errors and progress.
+void RegisterSources(TrainingSample* sample, const std::string& where, TumRegistration* registration) {
   std::vector<PhotometricPoseRefinementResult> results;
   try {
-    results = RegisterSourcePoses(&sample, where);
+    results = RegisterSourcePoses(sample, where);
   } catch (const std::invalid_argument& error) {
     throw std::runtime_error(std::string(error.what()) + " (--Evaluate.tum_register_poses 0 skips it)");
   }
-  for (size_t s = 0; s < results.size(); ++s) {
-    const PhotometricPoseRefinementResult& refined = results[s];
-    view->sources[s].R = refined.R;
-    view->sources[s].t = refined.t;
+  for (const PhotometricPoseRefinementResult& refined : results) {
     registration->rotation_deg.push_back(refined.rotation_change_deg);
     registration->translation_mm.push_back(1000 * refined.translation_change);
     registration->residual_before.push_back(refined.initial_residual);
@@ -461,6 +443,21 @@ void RegisterSourcePoses(EvalView* view, const std::string& where, TumRegistrati
                 refined.initial_residual, refined.final_residual);
   }
   std::fflush(stdout);
+}
+
+// The evaluation view of a real sample: its sources registered first when asked, then which pixels they see.
+EvalView RealEvalView(TrainingSample sample, const std::string& name, bool register_poses, SeenCounts* counts,
+                      TumRegistration* registration) {
+  if (register_poses) RegisterSources(&sample, name, registration);
+  EvalView view;
+  view.name = name;
+  view.reference = std::move(sample.reference);
+  view.sources = std::move(sample.sources);
+  view.depth_min = sample.depth_min;
+  view.depth_max = sample.depth_max;
+  view.ground_truth = sample.depth;
+  AddSeenGroundTruth(&view, sample.source_depths, kRealSeenTolerance, counts);
+  return view;
 }
 
 // The table note's words on the poses.
@@ -476,48 +473,19 @@ std::string RegistrationText(bool registered, const TumRegistration& registratio
   return text;
 }
 
+// The first `count` TUM pairs as they are: the first image the reference, the second its source, at full size.
 std::vector<EvalView> TumViews(const std::string& root, int count, bool register_poses, SeenCounts* counts,
                                TumRegistration* registration) {
-  std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(root))
-    if (entry.is_directory() && entry.path().filename().string().rfind("rgbd_", 0) == 0)
-      names.push_back(entry.path().filename().string());
-  std::sort(names.begin(), names.end());
-  if (names.empty()) throw std::runtime_error(root + ": no rgbd_* samples");
-  if (static_cast<int>(names.size()) > count) names.resize(count);
+  RealSceneReadOptions read;
+  read.merge_shared_frames = false;
+  read.max_samples = count;
+  RealSampleOptions options;
+  options.max_image_size = -1;  // Evaluate scales the network's input
+  options.max_sources = 1;
+  options.min_source_overlap = 0;
   std::vector<EvalView> views;
-  for (const std::string& name : names) {
-    const std::string dir = root + "/" + name;
-    const SparseModel model = ReadSparseModelText(dir + "/sparse");
-    std::vector<const Image*> images;
-    for (const auto& [id, image] : model.images) images.push_back(&image);
-    if (images.size() != 2) throw std::runtime_error(dir + "/sparse: expected two images");
-    std::sort(images.begin(), images.end(), [](const Image* a, const Image* b) { return a->name < b->name; });
-    auto view_of = [&](const Image& image) {
-      InputView view;
-      view.image = cv::imread(dir + "/images/" + image.name, cv::IMREAD_COLOR);
-      if (view.image.empty()) throw std::runtime_error(dir + "/images/" + image.name + ": cannot read");
-      view.K = model.cameras.at(image.camera_id).K();
-      view.R = image.R();
-      view.t = image.tvec;
-      return view;
-    };
-    EvalView view;
-    view.name = name;
-    view.reference = view_of(*images[0]);
-    view.sources = {view_of(*images[1])};
-    const std::string stem = std::filesystem::path(images[0]->name).stem().string();
-    view.ground_truth = ReadTumDepth(dir + "/gt_depth/" + stem + ".png");
-    std::vector<double> depths(view.ground_truth.begin<float>(), view.ground_truth.end<float>());
-    const DepthRange range = DepthRangeFromDepths(std::move(depths), dir + "/gt_depth/" + stem + ".png");
-    view.depth_min = range.min;
-    view.depth_max = range.max;
-    if (register_poses) RegisterSourcePoses(&view, dir, registration);
-    const std::string source_stem = std::filesystem::path(images[1]->name).stem().string();
-    AddSeenGroundTruth(&view, {ReadTumDepth(dir + "/gt_depth/" + source_stem + ".png")}, kTumSeenTolerance,
-                       counts);
-    views.push_back(std::move(view));
-  }
+  for (const RealScene& pair : ReadRealScenes(root, read))
+    views.push_back(RealEvalView(LoadRealSample(pair, 0, options), pair.name, register_poses, counts, registration));
   return views;
 }
 
@@ -529,30 +497,17 @@ std::vector<EvalView> TumMultiViewViews(const std::string& root, const EvaluateO
   RealSampleOptions options;
   options.max_image_size = o.tum_max_image_size;
   options.max_sources = o.tum_multiview_sources;
-  std::vector<RealViewRef> refs = ListRealViews(scenes, options, 3);
-  if (refs.empty()) throw std::runtime_error(root + ": no scene of 3 or more frames (samples sharing a frame)");
-  if (o.tum_multiview_views >= 0 && static_cast<int>(refs.size()) > o.tum_multiview_views) {
-    std::vector<RealViewRef> spread;  // evenly over the scenes, not the first scenes only
-    for (int i = 0; i < o.tum_multiview_views; ++i) spread.push_back(refs[static_cast<size_t>(i) * refs.size() / o.tum_multiview_views]);
-    refs = spread;
-  }
+  const std::vector<RealViewRef> all = ListRealViews(scenes, options, 3);
+  if (all.empty()) throw std::runtime_error(root + ": no scene of 3 or more frames (samples sharing a frame)");
   std::vector<EvalView> views;
   std::vector<int> used_scenes;
-  for (const RealViewRef& ref : refs) {
+  for (const RealViewRef& ref : SpreadViews(all, o.tum_multiview_views)) {
     const RealScene& scene = scenes[ref.scene];
     TrainingSample sample = LoadRealSample(scene, ref.reference, options);
-    EvalView view;
-    view.name = scene.frames[ref.reference].sample + "/" +
-                std::filesystem::path(scene.frames[ref.reference].image_path).filename().string() + " (" +
-                std::to_string(sample.sources.size()) + " sources)";
-    view.reference = std::move(sample.reference);
-    view.sources = std::move(sample.sources);
-    view.depth_min = sample.depth_min;
-    view.depth_max = sample.depth_max;
-    view.ground_truth = sample.depth;
-    if (o.tum_register_poses) RegisterSourcePoses(&view, view.name, registration);
-    AddSeenGroundTruth(&view, sample.source_depths, kRealSeenTolerance, counts);
-    views.push_back(std::move(view));
+    const std::string name = scene.frames[ref.reference].sample + "/" +
+                             std::filesystem::path(scene.frames[ref.reference].image_path).filename().string() +
+                             " (" + std::to_string(sample.sources.size()) + " sources)";
+    views.push_back(RealEvalView(std::move(sample), name, o.tum_register_poses, counts, registration));
     if (std::find(used_scenes.begin(), used_scenes.end(), ref.scene) == used_scenes.end()) used_scenes.push_back(ref.scene);
   }
   *num_scenes = static_cast<int>(used_scenes.size());
@@ -699,7 +654,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
     note << RegistrationText(o.tum_register_poses, registration);
     report << Table("TUM RGB-D pairs (real images)", methods, note.str()) << "\n"
            << Table("TUM RGB-D pairs, pixels the source sees", methods,
-                    SeenNote(counts, kTumSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
+                    SeenNote(counts, kRealSeenTolerance, PixelSet::kSeenBySome), PixelSet::kSeenBySome)
            << "\n";
   }
   if (!o.tum_path.empty() && o.tum_multiview_views != 0) {

@@ -3,6 +3,7 @@
 // far better than chance on them, loose depth ranges are drawn when asked and named in the table's note, and
 // the coarse stage's input limit changes its grid.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/testing/temp_dir.h"
@@ -27,9 +28,7 @@ namespace {
 
 int RunEvaluateNetwork(std::vector<std::string> args) {
   args.insert(args.begin(), "evaluate_network");
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  return CommandRegistry().at("evaluate_network").run(static_cast<int>(argv.size()), argv.data());
+  return RunCommand(std::move(args));
 }
 
 // Two small synthetic validation views, no TUM pairs, and `extra`.
@@ -208,15 +207,9 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
 // A pair in the TUM folder layout (images/, gt_depth/ in mm, sparse/ as COLMAP text) made from a rendered
 // facade sample, with the source pose turned by `error_deg` about its centre, as a mis-registered pose would be.
 void WriteTumStylePair(const std::string& root, double error_deg) {
-  TrainingDataOptions data;
-  data.width = 192;
-  data.height = 128;
-  data.num_views = 2;
-  data.kinds = {"facade"};
-  TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
   RealSampleFolderOptions options;
   options.turn_deg = error_deg;
-  WriteRealSampleFolder(root + "/rgbd_000", generator.Sample(0), 0, 1, options);
+  WriteRealSampleFolder(root + "/rgbd_000", RenderedFacadeSample(192, 128, 2, 11), 0, 1, options);
 }
 
 // The number after `key` in `text`.
@@ -258,13 +251,7 @@ TEST(EvaluateNetworkCommand, RegistersTumSourcePosesToTheImages) {
 TEST(EvaluateNetworkCommand, ScoresRealMultiViewScenesMergedFromPairsThatShareAFrame) {
   TempDir dir;
   const std::string root = dir / "tum";
-  TrainingDataOptions data;
-  data.width = 192;
-  data.height = 128;
-  data.num_views = 3;
-  data.kinds = {"facade"};
-  TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
-  const TrainingSample sample = generator.Sample(0);
+  const TrainingSample sample = RenderedFacadeSample(192, 128, 3, 11);
   WriteRealSampleFolder(root + "/rgbd_000", sample, 0, 1);
   WriteRealSampleFolder(root + "/rgbd_001", sample, 1, 2);  // frame 1 again: one scene of three frames
   const std::string out = dir / "multiview.md";

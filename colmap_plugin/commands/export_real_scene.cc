@@ -35,14 +35,6 @@ constexpr const char* kSummary =
 
 namespace fs = std::filesystem;
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 // "<sample>_<image file name>", with anything but [A-Za-z0-9._+-] as '_': sparse_from_known_poses.sh rewrites
 // images.txt with awk, which splits names at spaces.
 std::string ExportedImageName(const RealFrame& frame) {
@@ -51,21 +43,6 @@ std::string ExportedImageName(const RealFrame& frame) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '+' && c != '-') c = '_';
   }
   return name;
-}
-
-// Depth in metres (0 = invalid) from the frame's 16-bit PNG, checked against the frame's camera size.
-cv::Mat ReadDepthMetres(const RealFrame& frame) {
-  const cv::Mat png = cv::imread(frame.depth_path, cv::IMREAD_UNCHANGED);
-  if (png.empty()) throw std::runtime_error(frame.depth_path + ": cannot read the depth PNG");
-  if (png.type() != CV_16UC1) throw std::runtime_error(frame.depth_path + ": not a 16-bit one-channel depth PNG");
-  if (png.cols != frame.width || png.rows != frame.height) {
-    throw std::runtime_error(frame.depth_path + ": depth is " + std::to_string(png.cols) + "x" +
-                             std::to_string(png.rows) + " but its camera is " + std::to_string(frame.width) + "x" +
-                             std::to_string(frame.height));
-  }
-  cv::Mat depth;
-  png.convertTo(depth, CV_32F, frame.depth_scale);
-  return depth;
 }
 
 std::string Vector3Text(const Eigen::Vector3d& v) {
@@ -124,8 +101,8 @@ void ExportScene(const RealScene& scene, const std::string& root, int index, con
                                std::to_string(image.rows) + " but its camera is " + std::to_string(frame.width) +
                                "x" + std::to_string(frame.height));
     }
-    const cv::Mat depth = ReadDepthMetres(frame);
-    WriteFileAtomically((images_dir / names[i]).string(), ReadBytes(frame.image_path));
+    const cv::Mat depth = ReadRealFrameDepth(frame);  // metres
+    WriteFileAtomically((images_dir / names[i]).string(), ReadFileContents(frame.image_path));
     WriteMatFile((fs::path(output_path) / "gt/depth_maps" / (names[i] + ".bin")).string(), DepthMatToMatFile(depth));
 
     Image registered;

@@ -1,6 +1,7 @@
 // The export_real_scene command: two real-layout pairs that share a frame become one scene folder of three distinct
 // images with their known poses, metric ground-truth depth that import_depth_maps takes, and a positive extent.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/testing/temp_dir.h"
@@ -22,11 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunCommand(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  return CommandRegistry().at(args[0]).run(static_cast<int>(argv.size()), argv.data());
-}
 
 // The value of line "<key> <value>" of a scene_info.txt (NaN when absent).
 double InfoValue(const std::string& path, const std::string& key) {
@@ -51,13 +47,7 @@ const Image& ImageNamed(const SparseModel& model, const std::string& name) {
 class ExportRealSceneTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    TrainingDataOptions data;
-    data.width = 96;
-    data.height = 64;
-    data.num_views = 3;
-    data.kinds = {"facade"};
-    TrainingSampleGenerator generator(data, DataSplit::kValidation, 11);
-    const TrainingSample sample = generator.Sample(0);
+    const TrainingSample sample = RenderedFacadeSample(96, 64, 3, 11);
     // Not millimetres, so that a reader assuming TUM's scale would fail the depth check.
     RealSampleFolderOptions folder;
     folder.write_scale = true;

@@ -1,6 +1,7 @@
 // The geometric_filter, fusion, evaluate_depth and evaluate_cloud commands, run in-process on an analytic
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/testing/temp_dir.h"
 #include "colmap_plugin/ply.h"
 #include "fusion_bridge/subprocess.h"
@@ -17,11 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunCommand(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  return CommandRegistry().at(args[0]).run(static_cast<int>(argv.size()), argv.data());
-}
 
 class FusionCommandsTest : public ::testing::Test {
  protected:

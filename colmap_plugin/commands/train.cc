@@ -491,13 +491,8 @@ int RunTrain(int argc, char** argv) {
     Random draw(MixSeed(o.seed, 0x5EA1 + 104729 * static_cast<uint64_t>(index)));
     if (!real_views.empty() && draw.Bernoulli(o.real_fraction)) {
       const RealViewRef view = real_views[draw.UniformInt(0, static_cast<int>(real_views.size()) - 1)];
-      DepthRangeOptions range;
-      if (data.StretchesDepthRange()) {
-        range.max_stretch *= std::exp(draw.Uniform(0.0, std::log(data.max_far_stretch / range.max_stretch)));
-        range.min_stretch = draw.Uniform(data.min_near_stretch, range.min_stretch);
-      }
       RealSampleOptions options = real_options;
-      options.range = range;
+      options.range = data.DrawDepthRange(&draw);
       TrainingSample sample = LoadRealSample(real_scenes[view.scene], view.reference, options);
       augment(&sample, index);
       return sample;
@@ -513,11 +508,11 @@ int RunTrain(int argc, char** argv) {
     const std::vector<RealScene> scenes = ReadRealScenes(o.real_validation_path);
     RealSampleOptions options;
     options.max_image_size = o.real_validation_max_image_size;
-    const std::vector<RealViewRef> views = ListRealViews(scenes, options, 3);
-    if (views.empty()) throw std::runtime_error(o.real_validation_path + ": no scene of 3 or more frames");
-    const int count = std::min<int>(o.real_validation_views, static_cast<int>(views.size()));
-    for (int i = 0; i < count; ++i) {
-      const RealViewRef& view = views[static_cast<size_t>(i) * views.size() / count];
+    const std::vector<RealViewRef> all = ListRealViews(scenes, options, 3);
+    if (all.empty()) throw std::runtime_error(o.real_validation_path + ": no scene of 3 or more frames");
+    const std::vector<RealViewRef> views = SpreadViews(all, o.real_validation_views);
+    const int count = static_cast<int>(views.size());
+    for (const RealViewRef& view : views) {
       TrainingSample sample = LoadRealSample(scenes[view.scene], view.reference, options);
       if (o.real_validation_register_poses)
         RegisterSourcePoses(&sample, scenes[view.scene].frames[view.reference].image_path);

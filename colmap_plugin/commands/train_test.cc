@@ -2,6 +2,7 @@
 // uninterrupted run ends (step count, optimiser state, data order), and log rows written after the last
 // checkpoint (a kill between the two) are dropped on resume rather than duplicated.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/testing/temp_dir.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
@@ -28,9 +29,7 @@ int RunTrain(const std::string& output, int max_steps, const std::vector<std::st
                                    "--Train.samples_per_scene", "8", "--Train.num_threads", "1",
                                    "--Train.max_steps", std::to_string(max_steps)};
   args.insert(args.end(), extra.begin(), extra.end());
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  return CommandRegistry().at("train").run(static_cast<int>(argv.size()), argv.data());
+  return RunCommand(std::move(args));
 }
 
 const TrainingLogRow* TrainRowAt(const std::vector<TrainingLogRow>& rows, int64_t step) {
@@ -110,14 +109,7 @@ TEST(TrainCommand, TrainsAThirdFlowIterationWithAVaryingViewCount) {
 
 // Two rendered pairs that share a frame, as a real set: one scene of three frames.
 void WriteRealSet(const std::string& root) {
-  TrainingDataOptions data;
-  data.width = 128;
-  data.height = 64;
-  data.num_views = 3;
-  data.kinds = {"facade"};
-  data.supersampling = 1;
-  TrainingSampleGenerator generator(data, DataSplit::kValidation, 3);
-  const TrainingSample sample = generator.Sample(0);
+  const TrainingSample sample = RenderedFacadeSample(128, 64, 3, 3, /*supersampling=*/1);
   WriteRealSampleFolder(root + "/pair_000", sample, 0, 1);
   WriteRealSampleFolder(root + "/pair_001", sample, 1, 2);
 }

@@ -1,6 +1,7 @@
 #include "pointmvsnet/training/real_scenes.h"
 
 #include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/workspace.h"
 #include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/training/training_data.h"
@@ -18,14 +19,6 @@
 
 namespace mvs {
 namespace {
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
 
 // manifest.tsv: name -> flag, when the file and both columns exist.
 std::map<std::string, std::string> ManifestFlags(const std::string& root) {
@@ -62,17 +55,6 @@ double DepthScale(const std::string& sample_dir) {
   return scale;
 }
 
-cv::Mat ReadDepth(const RealFrame& frame) {
-  const cv::Mat png = cv::imread(frame.depth_path, cv::IMREAD_UNCHANGED);
-  if (png.empty() || png.type() != CV_16UC1) throw std::runtime_error(frame.depth_path + ": not a 16-bit depth PNG");
-  if (png.cols != frame.width || png.rows != frame.height)
-    throw std::runtime_error(frame.depth_path + ": " + std::to_string(png.cols) + "x" + std::to_string(png.rows) +
-                             ", but its camera is " + std::to_string(frame.width) + "x" + std::to_string(frame.height));
-  cv::Mat depth;
-  png.convertTo(depth, CV_32F, frame.depth_scale);
-  return depth;
-}
-
 // The sample size of a W x H image: scaled down to max_image_size, sides rounded to multiples of 8 (as the
 // network's NetworkImageSize does, so that the network does not resize again).
 cv::Size SampleSize(int width, int height, int max_image_size) {
@@ -85,7 +67,7 @@ cv::Size SampleSize(int width, int height, int max_image_size) {
 
 // A frame's depth at the sample size, nearest (pixel (c, r) of a w x h map is image coordinate (c W / w, r H / h)).
 cv::Mat SampleDepth(const RealFrame& frame, const cv::Size& size) {
-  const cv::Mat full = ReadDepth(frame);
+  const cv::Mat full = ReadRealFrameDepth(frame);
   if (full.size() == size) return full;
   cv::Mat depth;
   cv::resize(full, depth, size, 0, 0, cv::INTER_NEAREST);
@@ -139,6 +121,25 @@ std::vector<cv::Mat> SceneDepths(const RealScene& scene, const cv::Size& size) {
 
 }  // namespace
 
+cv::Mat ReadRealFrameDepth(const RealFrame& frame) {
+  const cv::Mat png = cv::imread(frame.depth_path, cv::IMREAD_UNCHANGED);
+  if (png.empty() || png.type() != CV_16UC1) throw std::runtime_error(frame.depth_path + ": not a 16-bit depth PNG");
+  if (png.cols != frame.width || png.rows != frame.height)
+    throw std::runtime_error(frame.depth_path + ": " + std::to_string(png.cols) + "x" + std::to_string(png.rows) +
+                             ", but its camera is " + std::to_string(frame.width) + "x" + std::to_string(frame.height));
+  cv::Mat depth;
+  png.convertTo(depth, CV_32F, frame.depth_scale);
+  return depth;
+}
+
+
+std::vector<RealViewRef> SpreadViews(const std::vector<RealViewRef>& views, int count) {
+  if (count < 0 || count >= static_cast<int>(views.size())) return views;
+  std::vector<RealViewRef> spread;
+  for (int i = 0; i < count; ++i) spread.push_back(views[static_cast<size_t>(i) * views.size() / count]);
+  return spread;
+}
+
 std::vector<RealScene> ReadRealScenes(const std::string& root, const RealSceneReadOptions& options) {
   if (!std::filesystem::is_directory(root)) throw std::runtime_error(root + ": not a folder of real scenes");
   const std::map<std::string, std::string> flags = ManifestFlags(root);
@@ -191,7 +192,7 @@ std::vector<RealScene> ReadRealScenes(const std::string& root, const RealSceneRe
       frame.K = camera.K();
       frame.R = image->R();
       frame.t = image->tvec;
-      const uint64_t key = StableHash(ReadBytes(frame.image_path));
+      const uint64_t key = StableHash(ReadFileContents(frame.image_path));
       holders[key].emplace_back(samples.size(), sample.frames.size());
       sample.keys.push_back(key);
       sample.frames.push_back(frame);

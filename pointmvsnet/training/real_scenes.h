@@ -50,6 +50,10 @@ struct RealSceneReadOptions {
 // poses disagree between its samples.
 std::vector<RealScene> ReadRealScenes(const std::string& root, const RealSceneReadOptions& options = {});
 
+// A frame's ground-truth depth (CV_32F, depth_scale applied, 0 = unknown) at its full size; throws naming the
+// file when it is not a 16-bit PNG of the camera's size.
+cv::Mat ReadRealFrameDepth(const RealFrame& frame);
+
 struct RealSampleOptions {
   int max_image_size = 640;  // longest side the images are scaled down to (sides multiples of 8)
   int max_sources = 4;
@@ -91,5 +95,8 @@ struct RealViewRef {
 };
 std::vector<RealViewRef> ListRealViews(const std::vector<RealScene>& scenes, const RealSampleOptions& options,
                                        int min_frames = 2);
+// `count` of `views` spread evenly over the list (every scene, not the first ones); all of them when count is
+// negative or not smaller than the list.
+std::vector<RealViewRef> SpreadViews(const std::vector<RealViewRef>& views, int count);
 
 }  // namespace mvs

@@ -19,16 +19,7 @@ namespace {
 
 // Three views of a rendered facade (a reference and two sources) with exact ground truth.
 const TrainingSample& Rendered() {
-  static const TrainingSample sample = [] {
-    TrainingDataOptions data;
-    data.width = 128;
-    data.height = 96;
-    data.num_views = 3;
-    data.kinds = {"facade"};
-    data.supersampling = 1;
-    TrainingSampleGenerator generator(data, DataSplit::kValidation, 5);
-    return generator.Sample(0);
-  }();
+  static const TrainingSample sample = RenderedFacadeSample(128, 96, 3, 5, /*supersampling=*/1);
   return sample;
 }
 

@@ -92,6 +92,14 @@ std::string TrainingDataOptions::DepthRangeStretchText() const {
   return out.str();
 }
 
+DepthRangeOptions TrainingDataOptions::DrawDepthRange(Random* random) const {
+  DepthRangeOptions range;
+  if (!StretchesDepthRange()) return range;
+  range.max_stretch *= std::exp(random->Uniform(0.0, std::log(max_far_stretch / range.max_stretch)));
+  range.min_stretch = random->Uniform(min_near_stretch, range.min_stretch);
+  return range;
+}
+
 uint64_t SceneSeed(DataSplit split, uint64_t base_seed, int64_t index) {
   if (base_seed >= (uint64_t{1} << 24)) throw std::invalid_argument("SceneSeed: base seed must be < 2^24");
   if (index < 0 || index >= (int64_t{1} << 32)) throw std::invalid_argument("SceneSeed: index out of range");
@@ -284,14 +292,9 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   depths.reserve(sample.depth.total());
   for (int r = 0; r < sample.depth.rows; ++r)
     for (int c = 0; c < sample.depth.cols; ++c) depths.push_back(sample.depth.at<float>(r, c));
-  DepthRangeOptions range_options;
-  if (options_.StretchesDepthRange()) {
-    // Its own stream per sample, so that the other draws stay as they were.
-    Random stretch(MixSeed(scene.options.seed, kRangeStretch + 16 * static_cast<uint64_t>(index)));
-    range_options.max_stretch = range_options.max_stretch *
-        std::exp(stretch.Uniform(0.0, std::log(options_.max_far_stretch / range_options.max_stretch)));
-    range_options.min_stretch = stretch.Uniform(options_.min_near_stretch, range_options.min_stretch);
-  }
+  // Its own stream per sample, so that the other draws stay as they were.
+  Random stretch(MixSeed(scene.options.seed, kRangeStretch + 16 * static_cast<uint64_t>(index)));
+  const DepthRangeOptions range_options = options_.DrawDepthRange(&stretch);
   const DepthRange range = DepthRangeFromDepths(std::move(depths), scene.cameras[reference].name, range_options);
   sample.depth_min = range.min;
   sample.depth_max = range.max;

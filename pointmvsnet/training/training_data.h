@@ -15,6 +15,7 @@
 #include "pointmvsnet/synthetic/scene.h"
 #include "pointmvsnet/synthetic/texture_library.h"
 #include "pointmvsnet/training/trainer.h"
+#include "view_selection/depth_range.h"
 #include "view_selection/view_score.h"
 
 #include <opencv2/core.hpp>
@@ -77,6 +78,9 @@ struct TrainingDataOptions {
   bool StretchesDepthRange() const;
   // The stretch factors as the logs and tables print them: "x0.75 / x1.25", or "x0.6-0.75 / x1.25-3".
   std::string DepthRangeStretchText() const;
+  // COLMAP's range options with this sample's stretch: far x a draw log-uniform in [1.25, max_far_stretch], then
+  // near x a draw in [min_near_stretch, 0.75] (COLMAP's fixed x0.75 / x1.25 when nothing is stretched: no draw).
+  DepthRangeOptions DrawDepthRange(Random* random) const;
 };
 
 // A view's camera with a depth map, for the covisibility test (evaluation/covisibility.h).

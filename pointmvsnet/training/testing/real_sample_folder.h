@@ -5,6 +5,7 @@
 
 #include "colmap_plugin/sparse_model.h"
 #include "pointmvsnet/training/trainer.h"
+#include "pointmvsnet/training/training_data.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +16,19 @@
 #include <string>
 
 namespace mvs {
+
+// Sample 0 of a rendered facade (validation split, base seed `seed`): a reference and num_views - 1 sources with
+// exact ground truth, the raw material of the folders below.
+inline TrainingSample RenderedFacadeSample(int width, int height, int num_views, uint64_t seed, int supersampling = 2) {
+  TrainingDataOptions data;
+  data.width = width;
+  data.height = height;
+  data.num_views = num_views;
+  data.kinds = {"facade"};
+  data.supersampling = supersampling;
+  TrainingSampleGenerator generator(data, DataSplit::kValidation, seed);
+  return generator.Sample(0);
+}
 
 struct RealSampleFolderOptions {
   double metres = 10.0;        // the sample's deepest reference pixel, in metres after scaling
