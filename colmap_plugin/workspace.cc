@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,10 +36,28 @@ std::vector<std::string> SplitCommaList(const std::string& text) {
   return items;
 }
 
-// Non-empty, non-comment lines with their 1-based line numbers.
+constexpr const char* kTemporaryInfix = ".tmp.";
+
+std::string HostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "";
+  return name;
+}
+
+// Non-empty, non-comment lines with their 1-based line numbers. A UTF-8 byte-order mark (Windows editors
+// write one) is not part of the first name.
 std::vector<std::pair<int, std::string>> ReadConfigLines(const std::string& path) {
+  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a file");
   std::ifstream file(path);
   if (!file) throw std::runtime_error(path + ": cannot open file");
+  if (file.peek() == 0xEF) {
+    char bom[3] = {};
+    file.read(bom, 3);
+    if (std::string(bom, 3) != "\xEF\xBB\xBF") {
+      file.clear();
+      file.seekg(0);
+    }
+  }
   std::vector<std::pair<int, std::string>> lines;
   std::string line;
   int number = 0;
@@ -76,10 +97,11 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
                                " (" + error.message() + ")");
     }
   }
-  // Unique per process and call, so concurrent writers (shards on one folder) never share a temporary.
+  // Unique per process and call, so concurrent writers (shards on one folder) never share a temporary; the
+  // pid and host let RemoveStaleTemporaryFiles tell a killed writer's leftovers from a live writer's file.
   static std::atomic<int> counter{0};
-  const std::string temporary =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  const std::string temporary = path + kTemporaryInfix + std::to_string(::getpid()) + "." +
+                                std::to_string(counter.fetch_add(1)) + "." + HostName();
   {
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
     if (!file) throw std::runtime_error(path + ": cannot write (cannot create " + temporary + ")");
@@ -178,6 +200,9 @@ void WriteFusionConfig(const std::string& path, const std::vector<std::string>& 
 }
 
 Workspace::Workspace(const std::string& path, bool check_images) : path_(path) {
+  if (fs::exists(path) && !fs::is_directory(path)) {
+    throw std::runtime_error(path + ": is a file, not a workspace folder");
+  }
   if (!fs::is_directory(path)) throw std::runtime_error(path + ": workspace folder does not exist");
   const std::string sparse = (fs::path(path) / "sparse").string();
   if (!fs::is_directory(sparse)) {
@@ -223,7 +248,7 @@ Workspace::Workspace(const std::string& path, bool check_images) : path_(path) {
 size_t Workspace::ViewIndex(const std::string& name) const {
   const auto it = index_by_name_.find(name);
   if (it == index_by_name_.end()) {
-    throw std::runtime_error(path_ + ": no image named '" + name + "' in the sparse model");
+    throw std::runtime_error(path_ + ": no image named " + QuotedName(name) + " in the sparse model");
   }
   return it->second;
 }
@@ -264,26 +289,97 @@ std::vector<PatchMatchEntry> Workspace::ReadPatchMatchEntries() const {
     return entries;
   }
   entries = ReadPatchMatchConfig(config);
+  if (entries.empty()) {
+    throw std::runtime_error(config + ": lists no views (remove the file to process every view, as COLMAP does)");
+  }
   std::set<std::string> seen;
   for (const auto& entry : entries) {
     if (!HasView(entry.reference)) {
-      throw std::runtime_error(config + ": reference image '" + entry.reference +
-                               "' is not in the sparse model");
+      throw std::runtime_error(config + ": reference image " + QuotedName(entry.reference) +
+                               " is not in the sparse model");
     }
     if (!seen.insert(entry.reference).second) {
-      throw std::runtime_error(config + ": reference image '" + entry.reference + "' is listed twice");
+      throw std::runtime_error(config + ": reference image " + QuotedName(entry.reference) + " is listed twice");
     }
     for (const auto& source : entry.source_names) {
       if (!HasView(source)) {
-        throw std::runtime_error(config + ": source image '" + source + "' of reference '" + entry.reference +
-                                 "' is not in the sparse model");
+        throw std::runtime_error(config + ": source image " + QuotedName(source) + " of reference " +
+                                 QuotedName(entry.reference) + " is not in the sparse model");
       }
       if (source == entry.reference) {
-        throw std::runtime_error(config + ": reference image '" + entry.reference + "' lists itself as a source");
+        throw std::runtime_error(config + ": reference image " + QuotedName(entry.reference) +
+                                 " lists itself as a source");
       }
     }
   }
   return entries;
+}
+
+std::string QuotedName(const std::string& name) {
+  // Bytes a terminal does not show (control characters, a byte-order mark, zero-width and no-break spaces)
+  // are written as \xNN, so a name that differs only by them is visibly different.
+  static const std::vector<std::string> kInvisible = {"\xEF\xBB\xBF", "\xE2\x80\x8B", "\xC2\xA0"};
+  std::ostringstream out;
+  out << "'";
+  for (size_t i = 0; i < name.size();) {
+    bool escaped = false;
+    for (const std::string& invisible : kInvisible) {
+      if (name.compare(i, invisible.size(), invisible) == 0) {
+        for (const unsigned char byte : invisible) {
+          out << "\\x" << std::hex << std::uppercase << static_cast<int>(byte) << std::dec << std::nouppercase;
+        }
+        i += invisible.size();
+        escaped = true;
+        break;
+      }
+    }
+    if (escaped) continue;
+    const unsigned char byte = static_cast<unsigned char>(name[i++]);
+    if (byte < 0x20 || byte == 0x7F) {
+      out << "\\x" << std::hex << std::uppercase << (byte < 0x10 ? "0" : "") << static_cast<int>(byte) << std::dec
+          << std::nouppercase;
+    } else {
+      out << static_cast<char>(byte);
+    }
+  }
+  out << "'";
+  return out.str();
+}
+
+size_t RemoveStaleTemporaryFiles(const std::string& folder) {
+  if (!fs::is_directory(folder)) return 0;
+  const std::string host = HostName();
+  const auto now = fs::file_time_type::clock::now();
+  size_t removed = 0;
+  std::error_code error;
+  for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
+       it.increment(error)) {
+    if (!it->is_regular_file(error)) continue;
+    const std::string file_name = it->path().filename().string();
+    const size_t at = file_name.rfind(kTemporaryInfix);
+    if (at == std::string::npos) continue;
+    // <target>.tmp.<pid>.<counter>[.<host>]; files without a host are of this host (older writers).
+    std::stringstream fields(file_name.substr(at + std::string(kTemporaryInfix).size()));
+    std::string pid_text, counter_text, writer_host;
+    std::getline(fields, pid_text, '.');
+    std::getline(fields, counter_text, '.');
+    std::getline(fields, writer_host);
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos ||
+        counter_text.empty() || counter_text.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    bool stale = false;
+    if (writer_host.empty() || writer_host == host) {
+      const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+      stale = pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH;
+    } else {
+      // Another machine's writer: a map is written in well under a second, an hour-old temporary is dead.
+      const auto modified = fs::last_write_time(it->path(), error);
+      stale = !error && now - modified > std::chrono::hours(1);
+    }
+    if (stale && fs::remove(it->path(), error)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace mvs

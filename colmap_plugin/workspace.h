@@ -70,7 +70,8 @@ class Workspace {
   std::string ConfidenceMapPath(const std::string& name) const;  // stereo/confidence_maps/<name>.bin
 
   // patch-match.cfg with every reference and explicit source checked against the model (unknown names are
-  // errors naming the file). Missing file -> "__auto__, 20" for every view, as COLMAP does.
+  // errors naming the file). Missing file -> "__auto__, 20" for every view, as COLMAP does; a file that lists
+  // nothing, or a folder of that name, is an error.
   std::vector<PatchMatchEntry> ReadPatchMatchEntries() const;
 
  private:
@@ -80,8 +81,14 @@ class Workspace {
   std::map<std::string, size_t> index_by_name_;
 };
 
-// Creates parent folders, writes `path` through a temporary file and renames it.
+// Creates parent folders, writes `path` through a temporary file (<path>.tmp.<pid>.<n>.<host>) and renames it.
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
+// Removes, under `folder` (recursively), the temporaries of WriteFileAtomically whose writer is gone: a
+// process of this host that no longer runs, or another host's file older than an hour. Returns how many.
+size_t RemoveStaleTemporaryFiles(const std::string& folder);
+// 'name' in quotes for error messages, with invisible bytes (control characters, a byte-order mark,
+// zero-width and no-break spaces) written as \xNN.
+std::string QuotedName(const std::string& name);
 // The whole file; throws naming `path` when it cannot be read.
 std::string ReadFileContents(const std::string& path);
 

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -142,6 +145,79 @@ TEST(PatchMatchConfig, UnknownImagesAreErrors) {
   WriteFileBytes(workspace.PatchMatchConfigPath(), "nope.png\n__auto__, 2\n");
   error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
   EXPECT_NE(error.find("reference image 'nope.png' is not in the sparse model"), std::string::npos) << error;
+}
+
+TEST(PatchMatchConfig, AByteOrderMarkIsNotPartOfTheFirstName) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "\xEF\xBB\xBFview1.png\n__auto__, 2\n");
+  const auto entries = workspace.ReadPatchMatchEntries();
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].reference, "view1.png");
+}
+
+TEST(PatchMatchConfig, InvisibleBytesInANameAreShownInTheError) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  // A byte-order mark in the middle of the file (two files concatenated) stays in the name, visibly.
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "view1.png\n__auto__, 2\n\xEF\xBB\xBFview2.png\n__auto__, 2\n");
+  const std::string error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
+  EXPECT_NE(error.find("'\\xEF\\xBB\\xBFview2.png'"), std::string::npos) << error;
+  EXPECT_EQ(QuotedName("a\tb\x7F"), "'a\\x09b\\x7F'");
+  EXPECT_EQ(QuotedName("plain name.png"), "'plain name.png'");
+}
+
+TEST(PatchMatchConfig, AnEmptyFileOrAFolderOfThatNameIsAnError) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "# only a comment\n\n");
+  std::string error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
+  EXPECT_NE(error.find("patch-match.cfg: lists no views"), std::string::npos) << error;
+  fs::remove(workspace.PatchMatchConfigPath());
+  fs::create_directories(workspace.PatchMatchConfigPath());
+  error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
+  EXPECT_NE(error.find("patch-match.cfg: is a folder, not a file"), std::string::npos) << error;
+}
+
+TEST(Workspace, APathThatIsAFileIsNamedAsSuch) {
+  TempDir dir;
+  WriteFileBytes(dir / "workspace", "a file");
+  const std::string error = ErrorOf([&] { Workspace workspace(dir / "workspace"); });
+  EXPECT_NE(error.find("is a file, not a workspace folder"), std::string::npos) << error;
+}
+
+TEST(AtomicWrite, StaleTemporariesOfDeadWritersAreRemovedLiveOnesKept) {
+  TempDir dir;
+  WriteFileAtomically(dir / "maps/a.bin", "map");
+  EXPECT_EQ(CountTemporaryFiles(dir.path()), 0);
+  // A writer that has exited: its pid is gone.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  const std::string dead = dir / ("maps/a.bin.tmp." + std::to_string(child) + ".0." + host);
+  const std::string dead_old_format = dir / ("maps/sub/b.bin.tmp." + std::to_string(child) + ".3");
+  const std::string live = dir / ("maps/c.bin.tmp." + std::to_string(getpid()) + ".7." + host);
+  const std::string other_host_fresh = dir / "maps/d.bin.tmp.12.0.some-other-node.cluster";
+  const std::string other_host_old = dir / "maps/e.bin.tmp.12.0.some-other-node.cluster";
+  const std::string not_ours = dir / "maps/notes.tmp.txt";
+  for (const auto& path : {dead, dead_old_format, live, other_host_fresh, other_host_old, not_ours}) {
+    WriteFileBytes(path, "partial");
+  }
+  fs::last_write_time(other_host_old, fs::file_time_type::clock::now() - std::chrono::hours(2));
+  EXPECT_EQ(RemoveStaleTemporaryFiles(dir / "maps"), 3u);
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_old_format));
+  EXPECT_FALSE(fs::exists(other_host_old));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other_host_fresh));
+  EXPECT_TRUE(fs::exists(not_ours));
+  EXPECT_EQ(ReadFileBytes(dir / "maps/a.bin"), "map");
 }
 
 TEST(FusionConfig, RoundTrip) {

@@ -48,6 +48,10 @@ void GeometricFilterOptions::Check() const {
   if (max_num_source_views == 0 || max_num_source_views < -1) {
     throw std::runtime_error("geometric filter: max_num_source_views must be -1 (all) or > 0");
   }
+  if (num_threads != -1 && num_threads < 1) {
+    throw std::runtime_error("geometric filter: num_threads must be -1 (all cores) or >= 1, got " +
+                             std::to_string(num_threads));
+  }
 }
 
 namespace {

@@ -10,8 +10,10 @@ namespace mvs {
 void PhotometricFilterOptions::Check() const {
   if (min_confidence.empty()) throw std::runtime_error("photometric filter: min_confidence needs a value");
   for (const double value : min_confidence) {
-    if (!std::isfinite(value) || value < 0.0) {
-      throw std::runtime_error("photometric filter: min_confidence values must be finite and >= 0");
+    // Confidences are probabilities: a threshold above 1 would remove every depth.
+    if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
+      throw std::runtime_error("photometric filter: min_confidence values must be in [0, 1] (confidences are "
+                               "probabilities), got " + std::to_string(value));
     }
   }
 }

@@ -22,6 +22,11 @@ void DepthEstimatorOptions::Check() const {
     throw std::invalid_argument("DepthEstimatorOptions: coarse_max_image_size must be >= 64 (or <= 0 for none)");
   if (foveation_dilation < 0) throw std::invalid_argument("DepthEstimatorOptions: foveation_dilation must be >= 0");
   if (foveation_tile_size < 1) throw std::invalid_argument("DepthEstimatorOptions: foveation_tile_size must be >= 1");
+  if (cuda_device_index < 0) throw std::invalid_argument("DepthEstimatorOptions: cuda_device_index must be >= 0");
+}
+
+int DepthEstimator::NumCudaDevices() {
+  return torch::cuda::is_available() ? static_cast<int>(torch::cuda::device_count()) : 0;
 }
 
 struct DepthEstimator::Impl {
@@ -40,7 +45,14 @@ std::unique_ptr<DepthEstimator::Impl> MakeImpl(const DepthEstimatorOptions& opti
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
   KeepFreedMemory();
-  if (options.use_cuda && torch::cuda::is_available()) impl->device = torch::Device(torch::kCUDA);
+  if (options.use_cuda && torch::cuda::is_available()) {
+    const int count = static_cast<int>(torch::cuda::device_count());
+    if (options.cuda_device_index >= count) {
+      throw std::invalid_argument("CUDA device " + std::to_string(options.cuda_device_index) + " does not exist (" +
+                                  std::to_string(count) + " devices)");
+    }
+    impl->device = torch::Device(torch::kCUDA, static_cast<c10::DeviceIndex>(options.cuda_device_index));
+  }
   return impl;
 }
 

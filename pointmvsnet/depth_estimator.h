@@ -53,6 +53,7 @@ struct DepthEstimatorOptions {
   int64_t chunk_points = 1 << 18;
   int num_threads = 0;       // 0: std::thread::hardware_concurrency()
   bool use_cuda = true;      // when LibTorch has a CUDA device
+  int cuda_device_index = 0; // which one (COLMAP's gpu_index); an index LibTorch does not have is an error
   FoveationMode foveation = FoveationMode::kNone;  // a roi_mask passed to Estimate takes precedence
   double foveation_confidence_threshold = 0.5;
   double foveation_gradient_threshold = 1.0;  // in coarse depth intervals between neighbouring coarse pixels
@@ -98,6 +99,8 @@ class DepthEstimator {
   static std::unique_ptr<DepthEstimator> Create(const DepthEstimatorOptions& options, const std::string& weights_path);
   // Random weights, initialised as the authors do, from `seed` (tests, benchmarks).
   static std::unique_ptr<DepthEstimator> CreateRandom(const DepthEstimatorOptions& options, uint64_t seed);
+  // CUDA devices LibTorch can use here (0 without CUDA: the CPU build, or no device).
+  static int NumCudaDevices();
   ~DepthEstimator();
 
   // Depth of `reference` between depth_min and depth_max seen from `sources` (any number >= 1).

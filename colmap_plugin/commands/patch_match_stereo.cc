@@ -17,7 +17,7 @@ int RunPatchMatchStereo(int argc, char** argv) {
   stereo.Finish();
   const StereoReport report = RunStereo(stereo.stereo);
   PrintStereoReport(report);
-  return report.Count(StereoViewReport::Status::kFailed) > 0 ? 2 : 0;
+  return report.ExitCode();
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "fusion_bridge/photometric_filter.h"
 
+#include <iostream>
 #include <sstream>
 
 namespace mvs {
@@ -32,6 +33,15 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "PhotometricFilter.enable 1 does the same)")
       ("PatchMatchStereo.geom_consistency", po::value<bool>(&s.geom_consistency)->default_value(s.geom_consistency),
        "write *.geometric.bin maps with the geometric consistency filter")
+      ("PatchMatchStereo.allow_missing_files",
+       po::value<bool>(&s.allow_missing_files)->default_value(s.allow_missing_files),
+       "skip views whose image is missing and use the next best source in place of a missing one (0: a missing "
+       "image a selected view needs stops the run before any work)")
+      ("PatchMatchStereo.gpu_index", po::value<std::string>(&s.gpu_index)->default_value(s.gpu_index),
+       "CUDA device of the network (the first of a comma list; -1 = the first device); without CUDA the CPU")
+      ("PatchMatchStereo.filter_min_num_consistent",
+       po::value<int>(&colmap_min_num_consistent)->default_value(colmap_min_num_consistent),
+       "as GeometricFilter.min_num_consistent, which it overrides when given (-1 = not given)")
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
        "NCC window radius of the plane_sweep method ((2 r + 1)^2 pixels)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
@@ -67,7 +77,21 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "i/n: take every n-th view starting at i (e.g. ${SLURM_ARRAY_TASK_ID}/8)")
       ("overwrite", po::value<bool>(&s.overwrite)->default_value(s.overwrite),
        "recompute views whose maps exist (default: skip them, so a killed run resumes)");
+  for (const std::string& name : ColmapOnlyOptionNames()) {
+    options->add_options()(("PatchMatchStereo." + name).c_str(), po::value<std::string>(&colmap_only_values[name]),
+                           "COLMAP's PatchMatch parameter: accepted, no effect here");
+  }
   filter.Add(options);
+}
+
+const std::vector<std::string>& StereoCommandOptions::ColmapOnlyOptionNames() {
+  // COLMAP 3.8's PatchMatchOptions that tune its PatchMatch sampler, its photometric cost or its own cache.
+  static const std::vector<std::string> names = {
+      "window_radius", "window_step", "sigma_spatial", "sigma_color", "num_samples", "ncc_sigma",
+      "min_triangulation_angle", "incident_angle_sigma", "num_iterations", "geom_consistency_regularizer",
+      "geom_consistency_max_cost", "filter_min_ncc", "filter_min_triangulation_angle",
+      "filter_geom_consistency_max_cost", "cache_size", "write_consistency_graph"};
+  return names;
 }
 
 void StereoCommandOptions::Finish() {
@@ -85,6 +109,17 @@ void StereoCommandOptions::Finish() {
     stereo.image_names.push_back(name.substr(first, name.find_last_not_of(' ') - first + 1));
   }
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
+  if (colmap_min_num_consistent != -1) {
+    if (colmap_min_num_consistent < 0) {
+      throw std::invalid_argument("--PatchMatchStereo.filter_min_num_consistent must be -1 or >= 0");
+    }
+    stereo.geometric.consistency.min_num_consistent = colmap_min_num_consistent;
+  }
+  for (const auto& [name, value] : colmap_only_values) {
+    if (value.empty()) continue;
+    std::cout << "Note: --PatchMatchStereo." << name << " " << value
+              << " has no effect here (a parameter of COLMAP's PatchMatch, which this network replaces)" << std::endl;
+  }
   stereo.Check();
 }
 

@@ -7,6 +7,10 @@
 
 #include <boost/program_options.hpp>
 
+#include <map>
+#include <string>
+#include <vector>
+
 namespace mvs {
 
 struct StereoCommandOptions {
@@ -14,11 +18,18 @@ struct StereoCommandOptions {
   FilterCommandOptions filter;
   std::string image_names;  // comma-separated
   std::string shard = "0/1";
+  // COLMAP's filter_min_num_consistent, when given (-1: GeometricFilter.min_num_consistent decides).
+  int colmap_min_num_consistent = -1;
+  // COLMAP's PatchMatch parameters that have no counterpart here, by option name: accepted so that scripts
+  // written for `colmap patch_match_stereo` run, and each one given is named in one line.
+  std::map<std::string, std::string> colmap_only_values;
 
   StereoCommandOptions();
   // `with_workspace` = false for batch, which sets the workspace per scene.
   void Add(boost::program_options::options_description* options, bool with_workspace = true);
   void Finish();  // parses the text forms, copies the filter options in and checks everything
+  // The names of COLMAP 3.8's --PatchMatchStereo.* options accepted without effect.
+  static const std::vector<std::string>& ColmapOnlyOptionNames();
 };
 
 }  // namespace mvs

@@ -3,6 +3,7 @@
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/plane_sweep_estimate.h"
 
+#include "colmap_plugin/file_lock.h"
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
 #include "fusion_bridge/colmap_fusion.h"
@@ -17,13 +18,16 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -44,7 +48,7 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
     std::set<std::string> wanted(options.image_names.begin(), options.image_names.end());
     for (const auto& name : wanted) {
       if (!workspace.HasView(name)) {
-        throw std::runtime_error("--image_names: no image named '" + name + "' in " + workspace.path());
+        throw std::runtime_error("--image_names: no image named " + QuotedName(name) + " in " + workspace.path());
       }
     }
     for (const auto& entry : all) {
@@ -60,6 +64,15 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
   std::vector<PatchMatchEntry> sharded;
   for (size_t i = 0; i < ranged.size(); ++i) {
     if (static_cast<int>(i % options.shard_count) == options.shard_index) sharded.push_back(ranged[i]);
+  }
+  if (sharded.empty()) {
+    std::ostringstream why;
+    why << workspace.PatchMatchConfigPath() << ": the options select no views (" << entries.size()
+        << " entries";
+    if (!options.image_names.empty()) why << " named by --image_names";
+    why << ", --first_view " << options.first_view << ", --last_view " << options.last_view << ", --shard "
+        << options.shard_index << "/" << options.shard_count << ")";
+    throw std::runtime_error(why.str());
   }
   return sharded;
 }
@@ -79,9 +92,61 @@ InputView LoadInputView(const View& view) {
   return input;
 }
 
-bool OutputsExist(const Workspace& workspace, const std::string& name) {
-  return fs::exists(workspace.DepthMapPath(name, "photometric")) &&
-         fs::exists(workspace.NormalMapPath(name, "photometric")) && fs::exists(workspace.ConfidenceMapPath(name));
+// Why the view's photometric maps cannot be trusted ("" when all three read back: header, size, finite
+// values, and one size for all), so that a resumed run recomputes a truncated or corrupt map.
+std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& name) {
+  const std::string depth_path = workspace.DepthMapPath(name, "photometric");
+  const std::string normal_path = workspace.NormalMapPath(name, "photometric");
+  const std::string confidence_path = workspace.ConfidenceMapPath(name);
+  for (const std::string& path : {depth_path, normal_path, confidence_path}) {
+    if (!fs::exists(path)) return path + ": missing";
+  }
+  try {
+    const MatFile depth = ReadMatFile(depth_path, 1);
+    const MatFile normals = ReadMatFile(normal_path, 3);
+    const MatFile confidence = ReadMatFile(confidence_path, 2);
+    for (const auto& [path, map] : {std::pair<std::string, const MatFile*>{normal_path, &normals},
+                                    std::pair<std::string, const MatFile*>{confidence_path, &confidence}}) {
+      if (map->width() != depth.width() || map->height() != depth.height()) {
+        return path + ": is " + std::to_string(map->width()) + "x" + std::to_string(map->height()) +
+               " but its depth map is " + std::to_string(depth.width()) + "x" + std::to_string(depth.height());
+      }
+    }
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  return "";
+}
+
+bool HasPhotometricDepth(const Workspace& workspace, const std::string& name) {
+  return fs::exists(workspace.DepthMapPath(name, "photometric"));
+}
+
+// Each output folder takes a file: checked by writing one, since permissions, read-only mounts and quotas
+// show only then (and root ignores the permission bits).
+void CheckOutputFoldersWritable(const Workspace& workspace) {
+  for (const char* folder : {"", "depth_maps", "normal_maps", "confidence_maps"}) {
+    const fs::path path = fs::path(workspace.StereoPath()) / folder;
+    std::error_code error;
+    fs::create_directories(path, error);
+    if (error || !fs::is_directory(path)) {
+      throw std::runtime_error(path.string() + ": cannot create the output folder (" +
+                               (error ? error.message() : std::string("a file is in the way")) + ")");
+    }
+    const fs::path probe = path / (".write_test." + std::to_string(::getpid()));
+    {
+      std::ofstream file(probe, std::ios::binary | std::ios::trunc);
+      file << "probe";
+      file.flush();
+      if (!file) {
+        file.close();
+        fs::remove(probe, error);
+        throw std::runtime_error(path.string() + ": the output folder is not writable (read-only, full, or "
+                                 "no permission); nothing was written");
+      }
+    }
+    fs::remove(probe, error);
+  }
 }
 
 DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
@@ -95,6 +160,7 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   estimator.drop_worst_sources = options.drop_worst_sources;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.use_cuda = options.device != "cpu";
+  estimator.cuda_device_index = options.CudaDeviceIndex();
   estimator.foveation = options.foveated ? FoveationMode::kAuto : FoveationMode::kNone;
   estimator.Check();
   return estimator;
@@ -171,7 +237,7 @@ void StereoOptions::Check() const {
           "--PatchMatchStereo.method must be point_mvsnet or plane_sweep, got '" + method + "'");
   require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
-  CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PointMVSNet.max_image_size");
+  CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
@@ -186,6 +252,7 @@ void StereoOptions::Check() const {
   }
   require(device == "auto" || device == "cpu" || device == "cuda", "--PointMVSNet.device must be auto, cpu or cuda");
   require(num_threads == -1 || num_threads >= 1, "--PointMVSNet.num_threads must be -1 or >= 1");
+  CudaDeviceIndex();  // throws on a malformed gpu_index
   require(first_view >= 0, "--first_view must be >= 0");
   require(last_view == -1 || last_view >= first_view, "--last_view must be -1 or >= --first_view");
   require(shard_count >= 1 && shard_index >= 0 && shard_index < shard_count, "--shard: need 0 <= i < n");
@@ -194,6 +261,19 @@ void StereoOptions::Check() const {
   photometric.min_confidence = min_confidence;
   photometric.Check();
   geometric.Check();
+}
+
+int StereoOptions::CudaDeviceIndex() const {
+  // COLMAP takes "0,1,2" for several GPUs; one process here uses one device, the first.
+  const std::string first = gpu_index.substr(0, gpu_index.find(','));
+  try {
+    size_t used = 0;
+    const int index = std::stoi(first, &used);
+    if (used == first.size() && index >= -1) return std::max(index, 0);
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument("--PatchMatchStereo.gpu_index must be -1 or a device index (e.g. 0 or 0,1), got '" +
+                              gpu_index + "'");
 }
 
 std::vector<double> StereoOptions::FlowStepFractions() const {
@@ -206,33 +286,229 @@ size_t StereoReport::Count(StereoViewReport::Status status) const {
   return count;
 }
 
+int StereoReport::ExitCode() const {
+  const bool incomplete = Count(StereoViewReport::Status::kFailed) > 0 || !geometric_filter_error.empty() ||
+                          !views_without_maps.empty() || (geometric_filter_ran && num_geometric_depths == 0);
+  return incomplete ? 2 : 0;
+}
+
+namespace {
+
+// What a view needs before the network runs: its sources (with images on disk) and its depth range, or
+// why it cannot be computed. No image is read, so a run plans every view of the workspace, not only its own.
+struct ViewPlan {
+  size_t view_index = 0;
+  std::vector<ScoredView> sources;  // those the network uses, best first
+  DepthRange range;
+  std::vector<std::string> missing_images;
+  std::string problem;          // "" = computable
+  bool allowed_missing = false;  // the problem is its missing image, and allow_missing_files says skip it
+};
+
+ViewPlan PlanView(const Workspace& workspace, const PatchMatchEntry& entry, const StereoOptions& options) {
+  ViewPlan plan;
+  plan.view_index = workspace.ViewIndex(entry.reference);
+  const View& view = workspace.view(plan.view_index);
+  try {
+    if (!fs::is_regular_file(view.image_path)) {
+      plan.missing_images.push_back(view.image_path);
+      plan.allowed_missing = options.allow_missing_files;
+      throw std::runtime_error(view.image_path + ": its image is missing");
+    }
+    for (const ScoredView& source : SelectSourceViews(workspace, entry).sources) {
+      if (static_cast<int>(plan.sources.size()) >= options.num_source_views) break;
+      const std::string& path = workspace.view(source.view_index).image_path;
+      if (!fs::is_regular_file(path)) {
+        plan.missing_images.push_back(path);
+        if (options.allow_missing_files) continue;  // the next best source takes its place
+      }
+      plan.sources.push_back(source);
+    }
+    if (!options.allow_missing_files && !plan.missing_images.empty()) {
+      throw std::runtime_error(plan.missing_images.front() + ": the image of a source view is missing");
+    }
+    if (plan.sources.empty()) {
+      throw std::runtime_error(plan.missing_images.empty()
+                                   ? "no source views (it shares no sparse points with any other view)"
+                                   : "no source views with images on disk");
+    }
+    plan.range = ComputeDepthRange(view, workspace.model(), options.depth_range);
+  } catch (const std::exception& error) {
+    plan.problem = error.what();
+  }
+  return plan;
+}
+
+std::string ViewLockPath(const Workspace& workspace, const std::string& name) {
+  return (fs::path(workspace.StereoPath()) / "locks" / (name + ".lock")).string();
+}
+
+std::string JoinFirst(const std::vector<std::string>& names, size_t limit) {
+  std::ostringstream out;
+  for (size_t i = 0; i < names.size() && i < limit; ++i) out << (i ? ", " : "") << names[i];
+  if (names.size() > limit) out << ", ... (" << names.size() - limit << " more)";
+  return out.str();
+}
+
+// Whether every listed view has geometric maps that read back and are no older than any photometric depth
+// map (which the filter reads); `num_depths` gets their valid depths.
+bool GeometricMapsUpToDate(const Workspace& workspace, const std::vector<std::string>& names, size_t* num_depths) {
+  *num_depths = 0;
+  std::error_code error;
+  fs::file_time_type newest_input = fs::file_time_type::min(), oldest_output = fs::file_time_type::max();
+  for (const std::string& name : names) {
+    const std::string depth_path = workspace.DepthMapPath(name, "geometric");
+    const std::string normal_path = workspace.NormalMapPath(name, "geometric");
+    if (!fs::exists(depth_path) || !fs::exists(normal_path)) return false;
+    try {
+      const MatFile depth = ReadMatFile(depth_path, 1);
+      const MatFile normals = ReadMatFile(normal_path, 3);
+      if (normals.width() != depth.width() || normals.height() != depth.height()) return false;
+      for (float d : depth.data()) *num_depths += d > 0;
+    } catch (const std::exception&) {
+      return false;
+    }
+    newest_input = std::max(newest_input, fs::last_write_time(workspace.DepthMapPath(name, "photometric"), error));
+    oldest_output = std::min(oldest_output, fs::last_write_time(depth_path, error));
+    if (error) return false;
+  }
+  return oldest_output >= newest_input;
+}
+
+// The end of every run: when no view is left to other runs, filter every view that has maps (whichever run
+// gets here last does it, so shards and ranges need no final step) and list them in fusion.cfg.
+void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEntry>& all_entries,
+                     const std::map<std::string, ViewPlan>& plans, const std::set<std::string>& selected,
+                     const std::set<std::string>& busy, const StereoOptions& options, StereoReport* report) {
+  // One run at a time: shards that finish together would otherwise filter twice.
+  const FileLock lock = FileLock::Acquire((fs::path(workspace.StereoPath()) / "locks" / "workspace.lock").string());
+  std::vector<size_t> with_maps;  // view indices
+  std::vector<std::string> pending, without_maps;
+  for (const PatchMatchEntry& entry : all_entries) {
+    const ViewPlan& plan = plans.at(entry.reference);
+    if (HasPhotometricDepth(workspace, entry.reference)) {
+      with_maps.push_back(plan.view_index);
+    } else if (!plan.problem.empty()) {
+      if (!plan.allowed_missing) without_maps.push_back(entry.reference + ": " + plan.problem);
+    } else if (!selected.count(entry.reference) || busy.count(entry.reference)) {
+      pending.push_back(entry.reference);
+    }
+  }
+  // Views no run can make count against the run that completes the workspace, not against a shard that did
+  // its own part.
+  if (pending.empty()) report->views_without_maps = without_maps;
+  if (!pending.empty()) {
+    report->geometric_filter_note =
+        std::to_string(pending.size()) + " views have no maps yet (" + JoinFirst(pending, 5) +
+        "): they belong to other runs (shards, --first_view ranges) or one is computing them; the run that "
+        "completes the last of them filters every view and writes fusion.cfg";
+    return;
+  }
+  std::sort(with_maps.begin(), with_maps.end());
+  std::vector<std::string> names;
+  for (const size_t index : with_maps) names.push_back(workspace.view(index).name);
+  if (names.empty()) return;  // nothing to filter or fuse
+  if (!options.geom_consistency) {
+    report->fused_views = WriteWorkspaceFusionConfig(workspace, "photometric", names);
+    report->fusion_input_type = "photometric";
+    return;
+  }
+  const bool computed = report->Count(StereoViewReport::Status::kDone) > 0;
+  if (!computed && GeometricMapsUpToDate(workspace, names, &report->num_geometric_depths)) {
+    std::cout << "\nGeometric maps of all " << names.size() << " views are up to date" << std::endl;
+  } else {
+    std::cout << "\nGeometric consistency filter (" << names.size() << " views)" << std::endl;
+    GeometricFilterOptions geometric = options.geometric;
+    geometric.image_names = names;
+    geometric.input_type = "photometric";
+    geometric.output_type = "geometric";
+    geometric.use_photometric_filter = false;  // the photometric maps were filtered when written
+    try {
+      report->num_geometric_depths = 0;
+      for (const auto& view : GeometricFilter(workspace, geometric).views) report->num_geometric_depths += view.num_kept;
+    } catch (const std::exception& error) {
+      report->geometric_filter_error = error.what();
+      return;
+    }
+  }
+  report->geometric_filter_ran = true;
+  report->fused_views = WriteWorkspaceFusionConfig(workspace, "geometric", names);
+  report->fusion_input_type = "geometric";
+  // Views checked against fewer sources than the network used, because some have no maps.
+  if (names.size() < all_entries.size()) {
+    for (const PatchMatchEntry& entry : all_entries) {
+      if (!HasPhotometricDepth(workspace, entry.reference)) continue;
+      std::vector<std::string> without;
+      for (const ScoredView& source : plans.at(entry.reference).sources) {
+        if (!HasPhotometricDepth(workspace, source.name)) without.push_back(source.name);
+      }
+      if (!without.empty()) {
+        report->views_missing_sources.push_back(entry.reference + ": its sources " + JoinFirst(without, 5) +
+                                                " have no maps (filtered against the others)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 StereoReport RunStereo(const StereoOptions& options) {
   options.Check();
   const auto start = std::chrono::steady_clock::now();
-  const Workspace workspace(options.workspace_path);
+  // Images are checked below for the views this run needs: a missing image elsewhere is no reason to stop.
+  const Workspace workspace(options.workspace_path, /*check_images=*/false);
   if (!fs::is_directory(workspace.StereoPath())) {
     throw std::runtime_error(workspace.StereoPath() + ": missing stereo/ folder; is this a dense workspace "
                              "written by `colmap image_undistorter --output_type COLMAP`?");
   }
-  // Fail before any network work when the outputs cannot be written.
-  for (const char* folder : {"depth_maps", "normal_maps", "confidence_maps"}) {
-    const fs::path path = fs::path(workspace.StereoPath()) / folder;
-    std::error_code error;
-    fs::create_directories(path, error);
-    if (error || !fs::is_directory(path)) {
-      throw std::runtime_error(path.string() + ": cannot create the output folder (" +
-                               (error ? error.message() : std::string("a file is in the way")) + ")");
-    }
-  }
+  // Everything that can stop the run is checked before the first map is written.
+  CheckOutputFoldersWritable(workspace);
   const std::vector<PatchMatchEntry> all_entries = workspace.ReadPatchMatchEntries();
   const std::vector<PatchMatchEntry> entries = SelectEntries(all_entries, options, workspace);
+  std::map<std::string, ViewPlan> plans;  // every view of patch-match.cfg
+  for (const PatchMatchEntry& entry : all_entries) plans.emplace(entry.reference, PlanView(workspace, entry, options));
+  std::map<std::string, std::string> map_problems;  // this run's views: why their maps must be (re)computed
+  for (const PatchMatchEntry& entry : entries) {
+    map_problems[entry.reference] = options.overwrite ? "--overwrite 1" : ProblemWithViewMaps(workspace, entry.reference);
+  }
+  const auto needs_work = [&](const std::string& name) { return !map_problems.at(name).empty(); };
+  std::set<std::string> missing_images;
+  for (const PatchMatchEntry& entry : entries) {
+    if (!needs_work(entry.reference) || options.allow_missing_files) continue;
+    for (const std::string& path : plans.at(entry.reference).missing_images) missing_images.insert(path);
+  }
+  if (!missing_images.empty()) {
+    throw std::runtime_error(std::to_string(missing_images.size()) + " images the selected views need are missing: " +
+                             JoinFirst({missing_images.begin(), missing_images.end()}, 5) +
+                             " (--PatchMatchStereo.allow_missing_files 1 skips the views and sources without images)");
+  }
+  if (options.method == "point_mvsnet") {
+    const int num_cuda = DepthEstimator::NumCudaDevices();
+    if (options.device == "cuda" && num_cuda == 0) {
+      throw std::runtime_error("--PointMVSNet.device cuda: there is no CUDA device here (this build's LibTorch "
+                               "is for the CPU, or no GPU is visible); use --PointMVSNet.device cpu or auto");
+    }
+    if (options.device != "cpu" && num_cuda > 0 && options.CudaDeviceIndex() >= num_cuda) {
+      throw std::runtime_error("--PatchMatchStereo.gpu_index " + options.gpu_index + ": there are only " +
+                               std::to_string(num_cuda) + " CUDA devices");
+    }
+    if (options.gpu_index != "-1" && options.device == "auto" && num_cuda == 0) {
+      std::cout << "No CUDA device here: --PatchMatchStereo.gpu_index " << options.gpu_index
+                << " has no effect, the network runs on the CPU" << std::endl;
+    }
+  }
+  StereoReport report;
+  report.num_removed_temporaries = RemoveStaleTemporaryFiles(workspace.StereoPath());
+  if (report.num_removed_temporaries > 0) {
+    std::cout << "Removed " << report.num_removed_temporaries << " temporary files of interrupted runs" << std::endl;
+  }
 
   // The network is loaded once, before the first view, unless every view is done already; a bad weights
   // file is a problem of the whole run, not of one view.
   std::function<DepthEstimate(const InputView&, const std::vector<InputView>&, double, double)> estimate_depth;
   std::unique_ptr<DepthEstimator> estimator;
   const bool needs_estimator = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
-    return options.overwrite || !OutputsExist(workspace, entry.reference);
+    return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
   if (needs_estimator && options.method == "plane_sweep") {
     PlaneSweepOptions sweep;
@@ -259,39 +535,63 @@ StereoReport RunStereo(const StereoOptions& options) {
                                   double depth_max) { return estimator->Estimate(reference, sources, depth_min, depth_max); };
   }
 
-  StereoReport report;
+  std::set<std::string> selected, busy;
   for (size_t i = 0; i < entries.size(); ++i) {
-    const PatchMatchEntry& entry = entries[i];
-    const View& view = workspace.view(workspace.ViewIndex(entry.reference));
+    const ViewPlan& plan = plans.at(entries[i].reference);
+    const View& view = workspace.view(plan.view_index);
+    selected.insert(view.name);
     std::cout << "\nProcessing view " << i + 1 << " / " << entries.size() << " for " << view.name << std::endl;
     StereoViewReport view_report;
     view_report.name = view.name;
     const auto view_start = std::chrono::steady_clock::now();
-    if (!options.overwrite && OutputsExist(workspace, view.name)) {
-      view_report.status = StereoViewReport::Status::kSkipped;
-      view_report.message = "maps exist";
-      std::cout << "  Skipped: its maps exist (--overwrite 1 recomputes them)" << std::endl;
+    const auto finish = [&](StereoViewReport::Status status, const std::string& message) {
+      view_report.status = status;
+      view_report.message = message;
       report.views.push_back(view_report);
+    };
+    if (!needs_work(view.name)) {
+      std::cout << "  Skipped: its maps exist (--overwrite 1 recomputes them)" << std::endl;
+      finish(StereoViewReport::Status::kSkipped, "maps exist");
       continue;
     }
+    if (plan.allowed_missing) {
+      std::cout << "  Skipped: " << plan.problem << " (--PatchMatchStereo.allow_missing_files)" << std::endl;
+      finish(StereoViewReport::Status::kSkipped, plan.problem);
+      continue;
+    }
+    if (!plan.problem.empty()) {
+      std::cout << "  FAILED: " << plan.problem << std::endl;
+      finish(StereoViewReport::Status::kFailed, plan.problem);
+      continue;
+    }
+    // A concurrent run on the same folder (a resubmitted task, an overlapping range) may hold this view.
+    std::optional<FileLock> view_lock = FileLock::TryAcquire(ViewLockPath(workspace, view.name));
+    if (!view_lock) {
+      std::cout << "  Skipped: another process is computing it" << std::endl;
+      busy.insert(view.name);
+      finish(StereoViewReport::Status::kBusy, "another process is computing it");
+      continue;
+    }
+    const std::string problem = options.overwrite ? map_problems.at(view.name) : ProblemWithViewMaps(workspace, view.name);
+    if (problem.empty()) {
+      std::cout << "  Skipped: its maps were written by another run meanwhile" << std::endl;
+      finish(StereoViewReport::Status::kSkipped, "maps exist");
+      continue;
+    }
+    if (!options.overwrite && problem.find(": missing") == std::string::npos) {
+      std::cout << "  Recomputing: " << problem << std::endl;
+    }
     try {
-      SourceViewSelection selection = SelectSourceViews(workspace, entry);
-      if (selection.sources.empty()) {
-        throw std::runtime_error("no source views (it shares no sparse points with any other view)");
-      }
-      if (static_cast<int>(selection.sources.size()) > options.num_source_views) {
-        selection.sources.resize(options.num_source_views);
-      }
-      const DepthRange range = ComputeDepthRange(view, workspace.model(), options.depth_range);
-      std::cout << "  Sources: " << JoinNames(selection.sources) << "\n  Depth range: [" << range.min << ", "
-                << range.max << "]";
-      if (range.num_points > 0) std::cout << " from " << range.num_points << " sparse points";
+      std::vector<ScoredView> sources_used = plan.sources;
+      std::cout << "  Sources: " << JoinNames(sources_used) << "\n  Depth range: [" << plan.range.min << ", "
+                << plan.range.max << "]";
+      if (plan.range.num_points > 0) std::cout << " from " << plan.range.num_points << " sparse points";
       std::cout << std::endl;
 
       const InputView reference = LoadInputView(view);
       std::vector<InputView> sources;
-      for (const auto& source : selection.sources) sources.push_back(LoadInputView(workspace.view(source.view_index)));
-      const DepthEstimate estimate = estimate_depth(reference, sources, range.min, range.max);
+      for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
+      const DepthEstimate estimate = estimate_depth(reference, sources, plan.range.min, plan.range.max);
       for (const auto& stage : estimate.stages) {
         std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
                   << std::setprecision(3) << stage.seconds << " s" << std::defaultfloat;
@@ -305,6 +605,7 @@ StereoReport RunStereo(const StereoOptions& options) {
       std::cout << "  Wrote " << written.width << "x" << written.height << " maps, " << std::fixed
                 << std::setprecision(1) << 100.0 * written.num_valid / (written.width * written.height)
                 << "% valid" << std::defaultfloat << std::endl;
+      view_report.status = StereoViewReport::Status::kDone;
     } catch (const std::exception& error) {
       view_report.status = StereoViewReport::Status::kFailed;
       view_report.message = error.what();
@@ -316,57 +617,38 @@ StereoReport RunStereo(const StereoOptions& options) {
     report.views.push_back(view_report);
   }
 
-  if (options.geom_consistency) {
-    // The filter compares each view with its sources: with shards, wait until every view has its maps,
-    // so that the result does not depend on which shard finished first.
-    std::vector<std::string> missing;
-    for (const auto& entry : all_entries) {
-      if (!fs::exists(workspace.DepthMapPath(entry.reference, "photometric"))) missing.push_back(entry.reference);
-    }
-    std::vector<std::string> names;
-    for (const auto& view : report.views) {
-      if (view.status != StereoViewReport::Status::kFailed) names.push_back(view.name);
-    }
-    if (!missing.empty() && report.Count(StereoViewReport::Status::kFailed) < missing.size()) {
-      report.geometric_filter_note = std::to_string(missing.size()) +
-                                     " views have no photometric maps yet (other shards?): run `colmap_pointmvsnet "
-                                     "geometric_filter --workspace_path " + options.workspace_path +
-                                     "` when all are done";
-    } else if (!names.empty()) {
-      std::cout << "\nGeometric consistency filter" << std::endl;
-      GeometricFilterOptions geometric = options.geometric;
-      geometric.image_names = names;
-      geometric.input_type = "photometric";
-      geometric.output_type = "geometric";
-      geometric.use_photometric_filter = false;  // the photometric maps were filtered when written
-      GeometricFilter(workspace, geometric);
-      report.geometric_filter_ran = true;
-    }
-  }
-  // fusion.cfg lists the views with maps, so `colmap stereo_fusion` works right after this command.
-  if (report.geometric_filter_ran) {
-    WriteWorkspaceFusionConfig(workspace, "geometric");
-  } else if (report.Count(StereoViewReport::Status::kFailed) < report.views.size()) {
-    try {
-      WriteWorkspaceFusionConfig(workspace, "photometric");
-    } catch (const std::exception&) {
-      // No view has maps yet: nothing to fuse, nothing to list.
-    }
-  }
+  FinishWorkspace(workspace, all_entries, plans, selected, busy, options, &report);
   report.seconds = SecondsSince(start);
   return report;
 }
 
 void PrintStereoReport(const StereoReport& report) {
   std::cout << "\nSummary: " << report.Count(StereoViewReport::Status::kDone) << " views done, "
-            << report.Count(StereoViewReport::Status::kSkipped) << " skipped (maps existed), "
+            << report.Count(StereoViewReport::Status::kSkipped) << " skipped, "
+            << report.Count(StereoViewReport::Status::kBusy) << " left to a concurrent run, "
             << report.Count(StereoViewReport::Status::kFailed) << " failed" << std::endl;
   for (const auto& view : report.views) {
     if (view.status == StereoViewReport::Status::kFailed) {
       std::cout << "  failed: " << view.name << ": " << view.message << std::endl;
+    } else if (view.status == StereoViewReport::Status::kSkipped && view.message != "maps exist") {
+      std::cout << "  skipped: " << view.name << ": " << view.message << std::endl;
     }
   }
-  if (!report.geometric_filter_note.empty()) std::cout << "Geometric filter deferred: " << report.geometric_filter_note << std::endl;
+  for (const auto& line : report.views_without_maps) std::cout << "  no maps: " << line << std::endl;
+  for (const auto& line : report.views_missing_sources) std::cout << "  " << line << std::endl;
+  if (!report.geometric_filter_note.empty()) {
+    std::cout << "Geometric filter deferred: " << report.geometric_filter_note << std::endl;
+  }
+  if (!report.geometric_filter_error.empty()) {
+    std::cout << "Geometric filter FAILED: " << report.geometric_filter_error << std::endl;
+  } else if (report.geometric_filter_ran) {
+    std::cout << "Geometric maps: " << report.fused_views.size() << " views, " << report.num_geometric_depths
+              << " depths kept" << (report.num_geometric_depths == 0 ? " (nothing to fuse)" : "") << std::endl;
+  }
+  if (!report.fusion_input_type.empty()) {
+    std::cout << "fusion.cfg lists " << report.fused_views.size() << " views (" << report.fusion_input_type
+              << " maps)" << std::endl;
+  }
   std::cout << "Elapsed time: " << std::fixed << std::setprecision(3) << report.seconds / 60.0 << " [minutes]"
             << std::defaultfloat << std::endl;
 }

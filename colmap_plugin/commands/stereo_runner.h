@@ -1,7 +1,8 @@
 // The dense stereo job behind `patch_match_stereo`, `dense` and `batch`: for every reference view of a
 // workspace, Point-MVSNet depth, confidence and normal maps under COLMAP's names, then the geometric
-// filter. Views whose maps exist are skipped, so a killed run resumes; shards split one workspace across
-// machines writing into the same folder.
+// filter. Views whose maps exist and read back are skipped, so a killed run resumes; shards split one
+// workspace across machines writing into the same folder, and whichever run completes the last views filters
+// every view and writes fusion.cfg (docs/usage.md, "On a Slurm cluster").
 #pragma once
 
 #include "evaluation/plane_sweep_stereo.h"
@@ -36,6 +37,7 @@ struct StereoOptions {
   // test schedule (1, 0.75, 0.15, 0.1) cut to num_iterations.
   std::string flow_step_fractions;
   std::string device = "auto";  // auto | cpu | cuda
+  std::string gpu_index = "-1"; // COLMAP's: the CUDA device (first of a comma list); -1 = the first device
   int num_threads = -1;         // -1 = all cores
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
 
@@ -55,10 +57,14 @@ struct StereoOptions {
   int shard_index = 0;  // this machine takes entries with position % shard_count == shard_index
   int shard_count = 1;
   bool overwrite = false;  // recompute views whose maps exist
+  // COLMAP's allow_missing_files: a view whose image is missing is skipped, a missing source is replaced by
+  // the next best; otherwise a missing image a selected view needs stops the run before any work.
+  bool allow_missing_files = false;
 
   void Check() const;  // throws std::invalid_argument naming the option
   // flow_step_fractions as numbers (empty: the schedule's); throws naming the option on a bad item.
   std::vector<double> FlowStepFractions() const;
+  int CudaDeviceIndex() const;  // from gpu_index
 };
 
 // "i/n" -> (i, n); throws on malformed text.
@@ -66,22 +72,39 @@ void ParseShard(const std::string& text, int* index, int* count);
 
 struct StereoViewReport {
   std::string name;
-  enum class Status { kDone, kSkipped, kFailed } status = Status::kDone;
-  std::string message;  // why it failed
+  // kBusy: another process holds the view (a concurrent run on the same folder) and computes it.
+  enum class Status { kDone, kSkipped, kBusy, kFailed } status = Status::kDone;
+  std::string message;  // why it failed or was skipped
   double seconds = 0;
   size_t num_valid = 0;  // depth pixels written
 };
 
 struct StereoReport {
-  std::vector<StereoViewReport> views;
+  std::vector<StereoViewReport> views;  // this run's views
+  size_t num_removed_temporaries = 0;   // left by killed runs
+  // The workspace's end state, when this run completed it: the filter ran (or its maps were up to date) and
+  // fusion.cfg lists `fused_views` of `fusion_input_type` ("" while other runs still have views to do).
   bool geometric_filter_ran = false;
-  std::string geometric_filter_note;  // why it was deferred, when it was
+  std::string fusion_input_type;
+  std::vector<std::string> fused_views;
+  std::string geometric_filter_note;   // why it was deferred, when it was
+  std::string geometric_filter_error;  // why it failed, when it did
+  // Views of the workspace without maps that no run can make (their image, sources or depth range is
+  // missing), and filtered views some of whose sources have no maps: "name: why" lines.
+  std::vector<std::string> views_without_maps;
+  std::vector<std::string> views_missing_sources;
+  size_t num_geometric_depths = 0;  // depths the filter kept, all views
   double seconds = 0;
   size_t Count(StereoViewReport::Status status) const;
+  // 0: every view of this run has its maps (and the workspace is filtered, or waits for other runs);
+  // 2: some view failed, cannot be made, or the filter failed or kept nothing. (1: RunStereo threw.)
+  int ExitCode() const;
 };
 
 // Runs the job, printing COLMAP-style progress. Per-view failures are reported, not thrown; problems of
-// the whole workspace (missing sparse/, bad patch-match.cfg, unreadable weights) throw.
+// the whole run throw before any map is written (missing sparse/, bad or empty patch-match.cfg, no views
+// selected, an output folder that cannot be written, a missing image a selected view needs, a device that
+// does not exist, unreadable weights).
 StereoReport RunStereo(const StereoOptions& options);
 
 // The summary table printed at the end (views done, skipped, failed and why).

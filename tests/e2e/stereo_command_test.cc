@@ -1,12 +1,14 @@
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
+#include "colmap_plugin/file_lock.h"
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/commands/stereo_runner.h"
 #include "colmap_plugin/testing/temp_dir.h"
 #include "colmap_plugin/workspace.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
+#include "tests/e2e/stereo_command_fixture.h"
 
 #include <gtest/gtest.h>
 
@@ -19,72 +21,13 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace mvs {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
-
-DepthEstimatorOptions SmallNetwork() {
-  DepthEstimatorOptions options;
-  options.network.num_depth_planes = 16;
-  options.network.flow_scales = {0.125, 0.25};
-  options.network.flow_step_fractions = {1.0, 0.5};
-  return options;
-}
-
-StereoOptions SmallStereo(const std::string& workspace, const std::string& weights) {
-  StereoOptions options;
-  options.workspace_path = workspace;
-  options.weights_path = weights;
-  options.num_depth_planes = 16;
-  options.num_iterations = 2;
-  options.num_source_views = 2;
-  options.geometric.verbose = false;
-  return options;
-}
-
-// Maps of every view, as bytes, to compare runs exactly.
-std::map<std::string, std::string> MapBytes(const std::string& workspace_path) {
-  std::map<std::string, std::string> bytes;
-  for (const auto& entry : fs::recursive_directory_iterator(workspace_path + "/stereo")) {
-    if (entry.is_regular_file() && entry.path().extension() == ".bin") {
-      bytes[fs::relative(entry.path(), workspace_path).string()] = ReadFileBytes(entry.path().string());
-    }
-  }
-  return bytes;
-}
-
-class StereoCommand : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    root_ = new TempDir();
-    SmallNetwork().Check();
-    weights_ = *root_ / "random.weights";
-    DepthEstimator::CreateRandom(SmallNetwork(), 42)->SaveWeights(weights_);
-    template_workspace_ = MakeSyntheticWorkspace(*root_ / "template");
-  }
-  static void TearDownTestSuite() { delete root_; }
-
-  // A fresh copy of the template workspace.
-  std::string CopyWorkspace(const std::string& name) {
-    const std::string path = *root_ / name;
-    fs::remove_all(path);
-    fs::copy(template_workspace_, path, fs::copy_options::recursive);
-    return path;
-  }
-
-  static TempDir* root_;
-  static std::string weights_;
-  static std::string template_workspace_;
-};
-
-TempDir* StereoCommand::root_ = nullptr;
-std::string StereoCommand::weights_;
-std::string StereoCommand::template_workspace_;
 
 TEST_F(StereoCommand, WritesColmapMapsForEveryView) {
   const std::string workspace_path = CopyWorkspace("full");
@@ -213,20 +156,70 @@ TEST_F(StereoCommand, ShardsTogetherEqualOneRun) {
   const StereoReport first = RunStereo(shard0);
   EXPECT_EQ(first.Count(StereoViewReport::Status::kDone), 3u);
   EXPECT_FALSE(first.geometric_filter_ran);  // deferred: shard 1 has not run yet
-  EXPECT_NE(first.geometric_filter_note.find("geometric_filter"), std::string::npos);
+  EXPECT_NE(first.geometric_filter_note.find("2 views have no maps yet"), std::string::npos)
+      << first.geometric_filter_note;
+  EXPECT_EQ(first.ExitCode(), 0);
+  EXPECT_FALSE(fs::exists(workspace_path + "/stereo/fusion.cfg"));  // no half list to fuse
   StereoOptions shard1 = shard0;
   shard1.shard_index = 1;
   const StereoReport second = RunStereo(shard1);
   EXPECT_EQ(second.Count(StereoViewReport::Status::kDone), 2u);
+  // The shard that finished last filtered every view, not only its own, and listed all in fusion.cfg.
   EXPECT_TRUE(second.geometric_filter_ran);
-  // Shard 1 filtered its own views; the photometric maps of all views equal the single run's.
-  const auto expected = MapBytes(reference_path);
-  const auto got = MapBytes(workspace_path);
-  for (const auto& [name, bytes] : expected) {
-    if (name.find(".photometric.bin") != std::string::npos || name.find("confidence_maps") != std::string::npos) {
-      EXPECT_EQ(got.at(name), bytes) << name;
-    }
+  EXPECT_EQ(second.fused_views.size(), 5u);
+  EXPECT_EQ(MapBytes(workspace_path), MapBytes(reference_path));
+  EXPECT_EQ(ReadFileBytes(workspace_path + "/stereo/fusion.cfg"), ReadFileBytes(reference_path + "/stereo/fusion.cfg"));
+}
+
+TEST_F(StereoCommand, ViewRangesRunOneAfterTheOtherEqualOneRun) {
+  const std::string reference_path = CopyWorkspace("one_run_ranges");
+  RunStereo(SmallStereo(reference_path, weights_));
+  const std::string workspace_path = CopyWorkspace("ranges");
+  StereoOptions head = SmallStereo(workspace_path, weights_);
+  head.last_view = 2;
+  StereoOptions tail = SmallStereo(workspace_path, weights_);
+  tail.first_view = 2;
+  // The tail first, then the head: the head's run completes the workspace and filters all views.
+  EXPECT_FALSE(RunStereo(tail).geometric_filter_ran);
+  const StereoReport last = RunStereo(head);
+  EXPECT_TRUE(last.geometric_filter_ran);
+  EXPECT_EQ(MapBytes(workspace_path), MapBytes(reference_path));
+  EXPECT_EQ(ReadFusionConfig(workspace_path + "/stereo/fusion.cfg").size(), 5u);
+}
+
+TEST_F(StereoCommand, AViewHeldByAConcurrentRunIsLeftToItAndTheFilterWaitsForIt) {
+  const std::string workspace_path = CopyWorkspace("concurrent");
+  const Workspace workspace(workspace_path);
+  const std::string held_name = workspace.view(2).name;
+  // Another process holds the view's lock, as a concurrent run computing it would.
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t holder = fork();
+  ASSERT_GE(holder, 0);
+  if (holder == 0) {
+    FileLock lock = FileLock::Acquire(workspace_path + "/stereo/locks/" + held_name + ".lock");
+    const char byte = 1;
+    if (write(ready[1], &byte, 1) != 1) _exit(1);
+    pause();
+    _exit(0);
   }
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  const StereoReport report = RunStereo(SmallStereo(workspace_path, weights_));
+  kill(holder, SIGKILL);
+  waitpid(holder, nullptr, 0);
+  EXPECT_EQ(report.Count(StereoViewReport::Status::kDone), 4u);
+  EXPECT_EQ(report.Count(StereoViewReport::Status::kBusy), 1u);
+  EXPECT_FALSE(fs::exists(workspace.DepthMapPath(held_name, "photometric")));
+  EXPECT_FALSE(report.geometric_filter_ran);  // it waits for the view the other run computes
+  EXPECT_NE(report.geometric_filter_note.find(held_name), std::string::npos) << report.geometric_filter_note;
+  // The holder died without finishing: its lock went with it, and a rerun completes and filters everything.
+  const StereoReport rerun = RunStereo(SmallStereo(workspace_path, weights_));
+  EXPECT_EQ(rerun.Count(StereoViewReport::Status::kDone), 1u);
+  EXPECT_TRUE(rerun.geometric_filter_ran);
+  EXPECT_EQ(rerun.fused_views.size(), 5u);
+  close(ready[0]);
+  close(ready[1]);
 }
 
 TEST_F(StereoCommand, EmptyWorkspaceAndMissingStereoFolder) {
@@ -330,7 +323,7 @@ TEST_F(StereoCommand, BatchContinuesPastAFailingSceneAndPrintsATable) {
   ASSERT_NE(table, std::string::npos) << log;
   EXPECT_NE(log.find("scene_a", table), std::string::npos) << log;
   EXPECT_NE(log.find("scene_b", table), std::string::npos) << log;
-  EXPECT_NE(log.find("missing on disk"), std::string::npos) << log;
+  EXPECT_NE(log.find("images the selected views need are missing"), std::string::npos) << log;
   // The good scene was processed although the other failed (sorted: a before b, but b failing must not stop it).
   const Workspace workspace(good);
   for (const View& view : workspace.views()) {

@@ -1,0 +1,283 @@
+// patch_match_stereo against what a hostile but realistic user does to a workspace: maps that do not read
+// back, folders that cannot be written, devices that do not exist, configurations that select nothing,
+// COLMAP's own option list, leftovers of killed runs. Each case exits with the documented status (1: nothing
+// written; 2: some views without maps; 0: all done) and says why.
+#include "colmap_plugin/commands/stereo_options.h"
+#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/workspace.h"
+#include "tests/e2e/stereo_command_fixture.h"
+#include "view_selection/view_score.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <set>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace mvs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string SmallCommand(const std::string& workspace, const std::string& weights) {
+  return kBinary + " patch_match_stereo --workspace_path " + workspace + " --PointMVSNet.weights_path " + weights +
+         " --PointMVSNet.num_depth_planes 16 --PointMVSNet.num_iterations 2 --PointMVSNet.num_source_views 2";
+}
+
+size_t CountMapFiles(const std::string& workspace) {
+  size_t count = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(workspace + "/stereo")) {
+    count += entry.is_regular_file() && entry.path().extension() == ".bin";
+  }
+  return count;
+}
+
+TEST_F(StereoCommand, ResumeRecomputesMapsThatDoNotReadBackAndSaysSo) {
+  const std::string reference_path = CopyWorkspace("resume_reference");
+  RunStereo(SmallStereo(reference_path, weights_));
+  const std::string workspace_path = CopyWorkspace("resume_damaged");
+  RunStereo(SmallStereo(workspace_path, weights_));
+  const Workspace workspace(workspace_path);
+  // A truncated depth map, a normal map whose header lies about its size, a confidence map with a NaN.
+  const std::string truncated = workspace.DepthMapPath(workspace.view(0).name, "photometric");
+  const std::string bytes = ReadFileBytes(truncated);
+  WriteFileBytes(truncated, bytes.substr(0, bytes.size() / 2));
+  const std::string lying = workspace.NormalMapPath(workspace.view(1).name, "photometric");
+  std::string normal_bytes = ReadFileBytes(lying);
+  const size_t header_end = normal_bytes.find("&3&") + 3;
+  const MatFile normals = ReadMatFile(lying, 3);
+  normal_bytes.replace(0, header_end,
+                       std::to_string(normals.width() + 1) + "&" + std::to_string(normals.height()) + "&3&");
+  WriteFileBytes(lying, normal_bytes);
+  const std::string nan_path = workspace.ConfidenceMapPath(workspace.view(2).name);
+  std::string confidence_bytes = ReadFileBytes(nan_path);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&confidence_bytes[confidence_bytes.size() - sizeof(float)], &nan, sizeof(float));
+  WriteFileBytes(nan_path, confidence_bytes);
+
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  for (const std::string& path : {truncated, lying, nan_path}) {
+    EXPECT_NE(log.find("Recomputing: " + path), std::string::npos) << path << "\n" << log;
+  }
+  EXPECT_NE(log.find("3 views done, 2 skipped"), std::string::npos) << log;
+  // The repaired workspace equals the undamaged run, geometric maps included.
+  EXPECT_EQ(MapBytes(workspace_path), MapBytes(reference_path));
+}
+
+TEST_F(StereoCommand, AReadOnlyOutputFolderStopsTheRunBeforeAnyWork) {
+  const std::string workspace_path = CopyWorkspace("read_only");
+  const std::string depth_maps = workspace_path + "/stereo/depth_maps";
+  fs::create_directories(depth_maps);
+  fs::create_directories(workspace_path + "/stereo/normal_maps");
+  fs::create_directories(workspace_path + "/stereo/confidence_maps");
+  // Root ignores permission bits: the run is made as `nobody`, with everything but depth_maps writable.
+  for (const auto& entry : fs::recursive_directory_iterator(workspace_path)) {
+    fs::permissions(entry.path(), fs::perms::all, fs::perm_options::add);
+  }
+  fs::permissions(workspace_path, fs::perms::all, fs::perm_options::add);
+  fs::permissions(depth_maps, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                                  fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec,
+                  fs::perm_options::replace);
+  const std::string as_user = geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  std::string log;
+  EXPECT_EQ(RunShell(as_user + SmallCommand(workspace_path, weights_), &log), 1) << log;
+  EXPECT_NE(log.find(depth_maps + ": the output folder is not writable"), std::string::npos) << log;
+  EXPECT_EQ(log.find("Processing view"), std::string::npos) << log;  // found before the network ran
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+  EXPECT_EQ(CountTemporaryFiles(workspace_path), 0);
+}
+
+TEST_F(StereoCommand, AMissingImageStopsTheRunBeforeWorkUnlessMissingFilesAreAllowed) {
+  const std::string workspace_path = CopyWorkspace("missing_image");
+  RunStereo(SmallStereo(workspace_path, weights_));
+  const Workspace workspace(workspace_path);
+  const std::string missing_name = workspace.view(3).name;
+  // One view's maps are gone and so is its image; another view's depth map is corrupt.
+  for (const std::string& path : {workspace.DepthMapPath(missing_name, "photometric"),
+                                  workspace.NormalMapPath(missing_name, "photometric"),
+                                  workspace.ConfidenceMapPath(missing_name)}) {
+    fs::remove(path);
+  }
+  fs::remove(workspace.view(3).image_path);
+  const std::string corrupt = workspace.DepthMapPath(workspace.view(0).name, "photometric");
+  WriteFileBytes(corrupt, "garbage");
+  const auto before = MapBytes(workspace_path);
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
+  EXPECT_NE(log.find(workspace.view(3).image_path), std::string::npos) << log;
+  EXPECT_NE(log.find("allow_missing_files"), std::string::npos) << log;
+  EXPECT_EQ(MapBytes(workspace_path), before);  // nothing written
+
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.allow_missing_files 1", &log), 0)
+      << log;
+  EXPECT_NE(log.find("skipped: " + missing_name), std::string::npos) << log;  // in the summary
+  EXPECT_NE(log.find("Recomputing: " + corrupt), std::string::npos) << log;
+  EXPECT_NO_THROW(ReadMatFile(corrupt, 1));
+  const std::vector<std::string> fused = ReadFusionConfig(workspace.FusionConfigPath());
+  EXPECT_EQ(fused.size(), 4u);
+  EXPECT_EQ(std::count(fused.begin(), fused.end(), missing_name), 0);
+}
+
+TEST_F(StereoCommand, AMissingImageNoSelectedViewNeedsDoesNotStopTheRun) {
+  const std::string workspace_path = CopyWorkspace("unrelated_missing_image");
+  const Workspace workspace(workspace_path);
+  const View& reference = workspace.view(0);
+  std::set<std::string> needed = {reference.name};
+  PatchMatchEntry entry;
+  for (const PatchMatchEntry& candidate : workspace.ReadPatchMatchEntries()) {
+    if (candidate.reference == reference.name) entry = candidate;
+  }
+  ASSERT_EQ(entry.reference, reference.name);
+  const auto selection = SelectSourceViews(workspace, entry);
+  for (size_t i = 0; i < 2 && i < selection.sources.size(); ++i) needed.insert(selection.sources[i].name);
+  std::string unrelated;
+  for (const View& view : workspace.views()) {
+    if (!needed.count(view.name)) unrelated = view.image_path;
+  }
+  ASSERT_FALSE(unrelated.empty());
+  fs::remove(unrelated);
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --image_names " + reference.name, &log), 0) << log;
+  EXPECT_TRUE(fs::exists(workspace.DepthMapPath(reference.name, "photometric")));
+}
+
+TEST_F(StereoCommand, ACudaDeviceThatIsNotThereIsAnError) {
+  if (DepthEstimator::NumCudaDevices() > 0) GTEST_SKIP() << "this machine has CUDA";
+  const std::string workspace_path = CopyWorkspace("no_cuda");
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PointMVSNet.device cuda", &log), 1) << log;
+  EXPECT_NE(log.find("--PointMVSNet.device cuda: there is no CUDA device here"), std::string::npos) << log;
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+  // COLMAP scripts pass a GPU index by habit: on the CPU it is said to have no effect, and the run works.
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.gpu_index 0", &log), 0) << log;
+  EXPECT_NE(log.find("gpu_index 0 has no effect"), std::string::npos) << log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.gpu_index x", &log), 1) << log;
+  EXPECT_NE(log.find("--PatchMatchStereo.gpu_index must be"), std::string::npos) << log;
+}
+
+TEST_F(StereoCommand, ARunThatWouldDoNothingIsAnError) {
+  const std::string workspace_path = CopyWorkspace("nothing");
+  const Workspace workspace(workspace_path);
+  const std::string config = workspace.PatchMatchConfigPath();
+  const std::string original = ReadFileBytes(config);
+  std::string log;
+  WriteFileBytes(config, "");
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
+  EXPECT_NE(log.find("patch-match.cfg: lists no views"), std::string::npos) << log;
+  fs::remove(config);
+  fs::create_directories(config);
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
+  EXPECT_NE(log.find("patch-match.cfg: is a folder, not a file"), std::string::npos) << log;
+  fs::remove_all(config);
+  WriteFileBytes(config, original);
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --first_view 30", &log), 1) << log;
+  EXPECT_NE(log.find("the options select no views (5 entries, --first_view 30"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PhotometricFilter.min_confidence 2", &log), 1) << log;
+  EXPECT_NE(log.find("min_confidence values must be in [0, 1]"), std::string::npos) << log;
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+  // One source a view and two required to agree: the filter can keep nothing, and the run says so.
+  std::string one_source;
+  for (const View& view : workspace.views()) one_source += view.name + "\n__auto__, 1\n";
+  WriteFileBytes(config, one_source);
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --GeometricFilter.min_num_consistent 2", &log), 2)
+      << log;
+  EXPECT_NE(log.find("0 depths kept (nothing to fuse)"), std::string::npos) << log;
+}
+
+TEST_F(StereoCommand, AcceptsEveryOptionOfColmapsPatchMatchStereo) {
+  // COLMAP 3.8's options with their defaults (src/mvs/patch_match.h), but for the two filters, which act here
+  // and would leave random weights' maps empty; the list is checked against the
+  // names in the installed COLMAP binary, since `colmap patch_match_stereo --help` needs CUDA to print.
+  const std::map<std::string, std::string> colmap_defaults = {
+      {"max_image_size", "-1"}, {"gpu_index", "-1"}, {"depth_min", "-1"}, {"depth_max", "-1"},
+      {"window_radius", "5"}, {"window_step", "1"}, {"sigma_spatial", "-1"}, {"sigma_color", "0.2"},
+      {"num_samples", "15"}, {"ncc_sigma", "0.6"}, {"min_triangulation_angle", "1"},
+      {"incident_angle_sigma", "0.9"}, {"num_iterations", "5"}, {"geom_consistency", "1"},
+      {"geom_consistency_regularizer", "0.3"}, {"geom_consistency_max_cost", "3"}, {"filter", "0"},
+      {"filter_min_ncc", "0.1"}, {"filter_min_triangulation_angle", "3"}, {"filter_min_num_consistent", "1"},
+      {"filter_geom_consistency_max_cost", "1"}, {"cache_size", "32"}, {"allow_missing_files", "0"},
+      {"write_consistency_graph", "0"}};
+  std::string colmap_path;
+  ASSERT_EQ(RunShell("command -v colmap", &colmap_path), 0);
+  colmap_path.erase(colmap_path.find_last_not_of("\n") + 1);
+  const std::string binary = ReadFileBytes(colmap_path);
+  std::set<std::string> in_binary;
+  const std::regex option("PatchMatchStereo\\.([a-z_]+)");
+  for (auto it = std::sregex_iterator(binary.begin(), binary.end(), option); it != std::sregex_iterator(); ++it) {
+    in_binary.insert((*it)[1].str());
+  }
+  std::set<std::string> listed;
+  for (const auto& [name, value] : colmap_defaults) listed.insert(name);
+  EXPECT_EQ(in_binary, listed) << "COLMAP's option list differs from the one this test knows";
+
+  const std::string workspace_path = CopyWorkspace("colmap_options");
+  std::string command = SmallCommand(workspace_path, weights_);
+  for (const auto& name : in_binary) command += " --PatchMatchStereo." + name + " " + colmap_defaults.at(name);
+  std::string log;
+  EXPECT_EQ(RunShell(command, &log), 0) << log;
+  size_t notes = 0;
+  for (size_t at = log.find("has no effect here"); at != std::string::npos; at = log.find("has no effect here", at + 1)) {
+    ++notes;
+  }
+  EXPECT_EQ(notes, StereoCommandOptions::ColmapOnlyOptionNames().size()) << log;
+  EXPECT_NE(log.find("--PatchMatchStereo.window_radius 5 has no effect here"), std::string::npos) << log;
+  EXPECT_EQ(ReadFusionConfig(workspace_path + "/stereo/fusion.cfg").size(), 5u);
+}
+
+TEST_F(StereoCommand, ALaterRunRemovesTemporariesOfAKilledOne) {
+  const std::string workspace_path = CopyWorkspace("stale_temporaries");
+  const Workspace workspace(workspace_path);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);  // a writer that is gone
+  const std::string stale =
+      workspace.DepthMapPath(workspace.view(1).name, "photometric") + ".tmp." + std::to_string(child) + ".4";
+  WriteFileBytes(stale, "half a map");
+  const StereoReport report = RunStereo(SmallStereo(workspace_path, weights_));
+  EXPECT_EQ(report.num_removed_temporaries, 1u);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(CountTemporaryFiles(workspace_path), 0);
+}
+
+TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
+  const std::string workspace_path = CopyWorkspace("messages");
+  std::string log;
+  WriteFileBytes(*root_ / "a_file", "not a workspace");
+  EXPECT_EQ(RunShell(SmallCommand(*root_ / "a_file", weights_), &log), 1) << log;
+  EXPECT_NE(log.find("a_file: is a file, not a workspace folder"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 10", &log), 1);
+  EXPECT_NE(log.find("--PatchMatchStereo.max_image_size must be"), std::string::npos) << log;
+  for (const char* threads : {"0", "-7"}) {
+    log.clear();
+    EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --GeometricFilter.num_threads " + threads, &log), 1)
+        << log;
+    EXPECT_NE(log.find("num_threads must be -1 (all cores) or >= 1"), std::string::npos) << log;
+  }
+  // A byte-order mark before the first name (Windows editors) is read through; one inside the file is shown.
+  const Workspace workspace(workspace_path);
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "\xEF\xBB\xBF" + workspace.view(0).name + "\n__auto__, 2\n\xEF\xBB\xBF" +
+                                                       workspace.view(1).name + "\n__auto__, 2\n");
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
+  EXPECT_NE(log.find("'\\xEF\\xBB\\xBF" + workspace.view(1).name + "'"), std::string::npos) << log;
+  EXPECT_EQ(log.find(workspace.view(0).name + "' is not"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace mvs

@@ -1,0 +1,74 @@
+// The fixture of the patch_match_stereo tests: a small synthetic workspace made once per suite, random
+// (seeded) weights of a small network, and copies of the workspace per test.
+#pragma once
+
+#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/depth_estimator.h"
+#include "tests/e2e/e2e_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace mvs {
+
+inline const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+
+inline DepthEstimatorOptions SmallNetwork() {
+  DepthEstimatorOptions options;
+  options.network.num_depth_planes = 16;
+  options.network.flow_scales = {0.125, 0.25};
+  options.network.flow_step_fractions = {1.0, 0.5};
+  return options;
+}
+
+inline StereoOptions SmallStereo(const std::string& workspace, const std::string& weights) {
+  StereoOptions options;
+  options.workspace_path = workspace;
+  options.weights_path = weights;
+  options.num_depth_planes = 16;
+  options.num_iterations = 2;
+  options.num_source_views = 2;
+  options.geometric.verbose = false;
+  return options;
+}
+
+// Maps of every view, as bytes, to compare runs exactly.
+inline std::map<std::string, std::string> MapBytes(const std::string& workspace_path) {
+  std::map<std::string, std::string> bytes;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(workspace_path + "/stereo")) {
+    if (entry.is_regular_file() && entry.path().extension() == ".bin") {
+      bytes[std::filesystem::relative(entry.path(), workspace_path).string()] = ReadFileBytes(entry.path().string());
+    }
+  }
+  return bytes;
+}
+
+class StereoCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new TempDir();
+    SmallNetwork().Check();
+    weights_ = *root_ / "random.weights";
+    DepthEstimator::CreateRandom(SmallNetwork(), 42)->SaveWeights(weights_);
+    template_workspace_ = MakeSyntheticWorkspace(*root_ / "template");
+  }
+  static void TearDownTestSuite() { delete root_; }
+
+  // A fresh copy of the template workspace.
+  std::string CopyWorkspace(const std::string& name) {
+    const std::string path = *root_ / name;
+    std::filesystem::remove_all(path);
+    std::filesystem::copy(template_workspace_, path, std::filesystem::copy_options::recursive);
+    return path;
+  }
+
+  static inline TempDir* root_ = nullptr;
+  static inline std::string weights_;
+  static inline std::string template_workspace_;
+};
+
+}  // namespace mvs
