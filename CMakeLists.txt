@@ -53,3 +53,24 @@ set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependen
 foreach(folder ${MVS_FOLDERS})
   add_subdirectory(${folder})
 endforeach()
+
+# `cmake --install build --prefix P`: P/bin/colmap_pointmvsnet finds its weights in P/share/colmap_pointmvsnet
+# (colmap_plugin/commands/shipped_files.h); `cpack -G DEB` in build/ makes the Debian package of the same tree.
+install(FILES weights/point_mvsnet.weights weights/point_mvsnet.weights.txt
+        DESTINATION share/colmap_pointmvsnet/weights)
+install(PROGRAMS scripts/demo.sh scripts/sparse_from_known_poses.sh
+        DESTINATION share/colmap_pointmvsnet/scripts)
+install(DIRECTORY scripts/slurm/ DESTINATION share/colmap_pointmvsnet/scripts/slurm USE_SOURCE_PERMISSIONS
+        OPTIONAL)
+install(FILES README.md DESTINATION share/doc/colmap-pointmvsnet)
+install(DIRECTORY docs/ DESTINATION share/doc/colmap-pointmvsnet/docs)
+
+set(CPACK_PACKAGE_NAME colmap-pointmvsnet)
+set(CPACK_PACKAGE_VERSION 0.9.0)
+set(CPACK_PACKAGE_CONTACT "colmap_pointmvsnet maintainers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "learned dense stereo (Point-MVSNet) for COLMAP workspaces, on any CPU")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "colmap, libopenblas0-pthread")  # the shared libraries: shlibdeps
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

@@ -12,6 +12,7 @@ packages=(
   sqlite3                                 # reads COLMAP's database ids in the SfM script
   python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
   xvfb                                    # headless display for COLMAP's Qt parts
+  slurm-wlm munge                         # tests/slurm: a one-node Slurm cluster on localhost (scripts/slurm/)
 )
 
 missing=()

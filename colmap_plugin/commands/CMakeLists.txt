@@ -4,12 +4,14 @@ file(GLOB MVS_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 list(FILTER MVS_COMMAND_SOURCES EXCLUDE REGEX "(_test|/main)\\.cc$")
 add_library(mvs_commands OBJECT ${MVS_COMMAND_SOURCES})
 target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(mvs_commands PUBLIC MVS_DEFAULT_WEIGHTS_PATH="${PROJECT_SOURCE_DIR}/weights/point_mvsnet.weights")
+# Only shipped_files.cc turns this into paths; every default is resolved at run time (installed or source tree).
+target_compile_definitions(mvs_commands PRIVATE MVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
                       mvs_synthetic mvs_pointmvsnet mvs_training Boost::program_options opencv_imgcodecs)
 
 add_executable(colmap_pointmvsnet main.cc)
 target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)
+install(TARGETS colmap_pointmvsnet RUNTIME DESTINATION bin)
 # jemalloc (Debian: libjemalloc2) replaces glibc's malloc when found: see docs/benchmark.md for why.
 find_library(MVS_JEMALLOC_LIBRARY NAMES jemalloc libjemalloc.so.2)
 if(MVS_JEMALLOC_LIBRARY)

@@ -6,6 +6,7 @@
 // Data: synthetic test scenes (seeds and photos training never sees) and, optionally, the TUM RGB-D pairs.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/plane_sweep_estimate.h"
+#include "colmap_plugin/commands/shipped_files.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"
 #include "evaluation/covisibility.h"
@@ -36,10 +37,6 @@
 #include <string>
 #include <vector>
 
-#ifndef MVS_DEFAULT_WEIGHTS_PATH
-#define MVS_DEFAULT_WEIGHTS_PATH "weights/point_mvsnet.weights"
-#endif
-
 namespace mvs {
 namespace {
 
@@ -48,7 +45,7 @@ constexpr const char* kSummary =
     "and TUM RGB-D pairs";
 
 struct EvaluateOptions {
-  std::string weights_path = MVS_DEFAULT_WEIGHTS_PATH;
+  std::string weights_path;  // empty: the shipped weights (shipped_files.h)
   std::string output_path;  // markdown table; empty = print only
   int num_samples = 16;
   uint64_t seed = 1;
@@ -65,7 +62,7 @@ struct EvaluateOptions {
   double min_near_stretch = TrainingDataOptions().min_near_stretch;
   std::string flow_scales = "0.125,0.25,0.5";
   std::string flow_step_fractions = "1,0.75,0.15";
-  std::string tum_path = "/work/shared/data/tum-rgbd-pairs";
+  std::string tum_path = "auto";  // auto: the source tree's shared data (shipped_files.h); empty: skip
   int tum_pairs = 20;
   std::string split = "test";  // "validation": tune settings there, report on test
   int tum_max_image_size = 640;  // the pairs' own size
@@ -93,6 +90,11 @@ struct EvaluateOptions {
     if (split != "test" && split != "validation")
       throw std::invalid_argument("evaluate_network: --Evaluate.split must be test or validation");
     if (!std::filesystem::exists(weights_path)) throw std::runtime_error(weights_path + ": no such weights file");
+  }
+  // Resolves the run-time defaults (before Check).
+  void ResolveDefaults() {
+    if (weights_path.empty()) weights_path = ShippedWeightsPath();
+    if (tum_path == "auto") tum_path = std::filesystem::is_directory(DefaultTumPairsPath()) ? DefaultTumPairsPath() : "";
   }
 };
 
@@ -519,7 +521,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
   EvaluateOptions o;
   po::options_description options("Options");
   options.add_options()
-      ("weights_path", po::value<std::string>(&o.weights_path)->default_value(o.weights_path), "network weights")
+      ("weights_path", po::value<std::string>(&o.weights_path)->default_value(o.weights_path),
+       "network weights (empty = the shipped ones)")
       ("output_path", po::value<std::string>(&o.output_path)->default_value(o.output_path, "\"\""),
        "markdown file for the tables (empty = print only)")
       ("Evaluate.num_samples", po::value<int>(&o.num_samples)->default_value(o.num_samples),
@@ -549,7 +552,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.flow_step_fractions", po::value<std::string>(&o.flow_step_fractions)->default_value(o.flow_step_fractions),
        "PointFlow steps (fractions of the coarse interval)")
       ("Evaluate.tum_path", po::value<std::string>(&o.tum_path)->default_value(o.tum_path),
-       "TUM RGB-D pairs (empty = skip)")
+       "TUM RGB-D pairs (auto = ../shared/data/tum-rgbd-pairs beside the source tree, skipped when absent; "
+       "empty = skip)")
       ("Evaluate.tum_pairs", po::value<int>(&o.tum_pairs)->default_value(o.tum_pairs), "TUM pairs to score")
       ("Evaluate.tum_multiview_views", po::value<int>(&o.tum_multiview_views)->default_value(o.tum_multiview_views),
        "reference views of the real multi-view table (TUM pairs sharing a frame merged into scenes of 3+ views; "
@@ -573,6 +577,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "and their errors (black: within 1 %, white: 5 % or more, red: no depth); the same maps as COLMAP .bin "
        "(truth, seen truth, coarse, network, confidences, sweep) and the depth range");
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
+  o.ResolveDefaults();
   o.Check();
 
   NetworkConfig schedule;

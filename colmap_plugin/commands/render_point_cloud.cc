@@ -1,16 +1,14 @@
 // colmap_pointmvsnet render_point_cloud: a picture (PNG) of a point cloud seen through one of the
 // workspace's cameras, with a z-buffer and small splats, to look at fused.ply without a viewer.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/picture.h"
 #include "colmap_plugin/ply.h"
 #include "colmap_plugin/workspace.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
-#include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <limits>
 
 namespace mvs {
 namespace {
@@ -39,42 +37,12 @@ int RunRenderPointCloud(int argc, char** argv) {
   const PlyData cloud = ReadPly(input_path);
   if (cloud.vertices.empty()) throw std::runtime_error(input_path + ": the point cloud is empty");
 
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& v : cloud.vertices) centre += v.cast<double>();
-  centre /= static_cast<double>(cloud.vertices.size());
-  // Orbit: rotate the world about the cloud centre around the camera's vertical axis.
-  const Eigen::Vector3d axis = view.R.transpose() * Eigen::Vector3d(0, 1, 0);
-  const Eigen::Matrix3d orbit = Eigen::AngleAxisd(orbit_deg * M_PI / 180.0, axis).toRotationMatrix();
-  const int width = static_cast<int>(std::lround(view.width * scale));
-  const int height = static_cast<int>(std::lround(view.height * scale));
-  Eigen::Matrix3d K = view.K;
-  K.row(0) *= scale;
-  K.row(1) *= scale;
-  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::Mat zbuffer(height, width, CV_32F, cv::Scalar(std::numeric_limits<float>::max()));
+  CloudDrawOptions draw;
+  draw.scale = scale;
+  draw.orbit_deg = orbit_deg;
+  draw.splat_radius = splat_radius;
   size_t drawn = 0;
-  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
-    const Eigen::Vector3d world = centre + orbit * (cloud.vertices[i].cast<double>() - centre);
-    const Eigen::Vector3d x = view.R * world + view.t;
-    if (x.z() <= 0) continue;
-    const Eigen::Vector3d p = K * x;
-    const int c = static_cast<int>(std::lround(p.x() / p.z())), r = static_cast<int>(std::lround(p.y() / p.z()));
-    const cv::Vec3b colour = cloud.colors.empty() ? cv::Vec3b(80, 80, 80)
-                                                  : cv::Vec3b(cloud.colors[i][2], cloud.colors[i][1], cloud.colors[i][0]);
-    bool any = false;
-    for (int dr = -splat_radius; dr <= splat_radius; ++dr) {
-      for (int dc = -splat_radius; dc <= splat_radius; ++dc) {
-        const int rr = r + dr, cc = c + dc;
-        if (rr < 0 || cc < 0 || rr >= height || cc >= width) continue;
-        if (x.z() < zbuffer.at<float>(rr, cc)) {
-          zbuffer.at<float>(rr, cc) = static_cast<float>(x.z());
-          image.at<cv::Vec3b>(rr, cc) = colour;
-          any = true;
-        }
-      }
-    }
-    drawn += any;
-  }
+  const cv::Mat image = DrawPointCloud(cloud, view, draw, &drawn);
   std::filesystem::path out(output_path);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   if (!cv::imwrite(output_path, image)) throw std::runtime_error(output_path + ": cannot write the image");

@@ -45,7 +45,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
        "NCC window radius of the plane_sweep method ((2 r + 1)^2 pixels)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
-       "network weights (empty = the shipped weights/point_mvsnet.weights)")
+       "network weights (empty = the shipped ones: share/colmap_pointmvsnet/weights/ beside an installed binary, "
+       "else weights/ of the source tree)")
       ("PointMVSNet.coarse_max_image_size",
        po::value<int>(&s.coarse_max_image_size)->default_value(s.coarse_max_image_size),
        "longest side the coarse stage sees: larger images are decimated for it by powers of 2, the iterations "

@@ -2,6 +2,7 @@
 
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/plane_sweep_estimate.h"
+#include "colmap_plugin/commands/shipped_files.h"
 
 #include "colmap_plugin/file_lock.h"
 #include "colmap_plugin/mat_file.h"
@@ -37,8 +38,6 @@ namespace fs = std::filesystem;
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
-std::string DefaultWeightsPath() { return MVS_DEFAULT_WEIGHTS_PATH; }
 
 // The patch-match.cfg entries this run takes: names, then index range, then shard.
 std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& all, const StereoOptions& options,
@@ -523,7 +522,7 @@ StereoReport RunStereo(const StereoOptions& options) {
       return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep, max_image_size);
     };
   } else if (needs_estimator) {
-    const std::string weights_path = options.weights_path.empty() ? DefaultWeightsPath() : options.weights_path;
+    const std::string weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
     if (!fs::exists(weights_path)) {
       throw std::runtime_error(weights_path + ": weights file not found (train with `colmap_pointmvsnet train` "
                                "or pass --PointMVSNet.weights_path)");

@@ -1,0 +1,37 @@
+// Pictures for users who look before they read, and for the documents: a point cloud drawn through a
+// workspace camera (z-buffered splats), a depth map in a colour map, and panels side by side with captions.
+#pragma once
+
+#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/ply.h"
+#include "colmap_plugin/workspace.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mvs {
+
+struct CloudDrawOptions {
+  double scale = 1.0;      // picture size relative to the camera's
+  double orbit_deg = 0.0;  // the camera turned about the cloud's centre, around its vertical axis
+  int splat_radius = 1;    // pixels around each point
+};
+
+// White background; points without colours are grey. `num_drawn` gets the points that reached a pixel.
+cv::Mat DrawPointCloud(const PlyData& cloud, const View& view, const CloudDrawOptions& options,
+                       size_t* num_drawn = nullptr);
+
+// Depths in [depth_min, depth_max] through the turbo colour map (near = blue), invalid (<= 0) white, resized
+// (nearest) to `size` when it is not empty.
+cv::Mat DrawDepthMap(const MatFile& depth, double depth_min, double depth_max, cv::Size size = {});
+
+// The 2nd and 98th percentiles of the valid depths (for one colour scale over several maps).
+std::pair<double, double> DepthDisplayRange(const MatFile& depth);
+
+// Panels left to right, each under its caption, scaled to the first panel's height.
+cv::Mat JoinPanels(const std::vector<std::pair<std::string, cv::Mat>>& panels);
+
+}  // namespace mvs

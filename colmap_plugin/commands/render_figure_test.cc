@@ -1,0 +1,72 @@
+// render_figure and the picture functions behind it, on the analytic plane workspace.
+#include "colmap_plugin/commands/picture.h"
+#include "colmap_plugin/commands/testing/run_command.h"
+#include "colmap_plugin/testing/temp_dir.h"
+#include "fusion_bridge/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace mvs {
+namespace {
+
+TEST(Picture, DepthMapColoursNearAndFarApartAndInvalidWhite) {
+  MatFile depth(4, 1, 1);
+  depth.at(0, 0) = 1.0f;
+  depth.at(0, 1) = 2.0f;
+  depth.at(0, 2) = 0.0f;  // invalid
+  depth.at(0, 3) = 1.5f;
+  const cv::Mat picture = DrawDepthMap(depth, 1.0, 2.0, cv::Size(8, 2));
+  ASSERT_EQ(picture.size(), cv::Size(8, 2));
+  EXPECT_EQ(picture.at<cv::Vec3b>(0, 4), cv::Vec3b(255, 255, 255));
+  EXPECT_NE(picture.at<cv::Vec3b>(0, 0), picture.at<cv::Vec3b>(0, 2));  // near and far differ
+  const auto [low, high] = DepthDisplayRange(depth);
+  EXPECT_GE(low, 1.0);
+  EXPECT_LE(high, 2.0);
+  EXPECT_LT(low, high);
+}
+
+TEST(Picture, RenderFigureDrawsCloudDepthAndImagePanels) {
+  TempDir dir;
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 2;
+  scene.map_width = 80;
+  scene.map_height = 60;
+  testing::WritePlaneWorkspace(dir.path(), scene);
+  // A cloud of the plane's depth: the first view's depth back-projected is enough for a picture.
+  const Workspace workspace(dir.path(), /*check_images=*/false);
+  const View& view = workspace.view(0);
+  const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "photometric"), 1);
+  PlyData cloud;
+  for (int r = 0; r < depth.height(); r += 2) {
+    for (int c = 0; c < depth.width(); c += 2) {
+      const double sx = static_cast<double>(view.width) / depth.width();
+      const Eigen::Vector3d ray = view.K.inverse() * Eigen::Vector3d((c + 0.5) * sx, (r + 0.5) * sx, 1.0);
+      const Eigen::Vector3d world = view.R.transpose() * (depth.at(r, c) * ray - view.t);
+      cloud.vertices.push_back(world.cast<float>());
+    }
+  }
+  WritePly(dir / "cloud.ply", cloud);
+  cv::imwrite(dir / "photo.png", cv::Mat(30, 40, CV_8UC3, cv::Scalar(10, 200, 10)));
+  const std::string output = dir / "figure.png";
+  ASSERT_EQ(RunCommand({"render_figure", "--workspace_path", dir.path(), "--output_path", output, "--panels",
+                        "cloud=" + dir / "cloud.ply" + ";depth=" + workspace.DepthMapPath(view.name, "photometric") +
+                            ";photo=" + dir / "photo.png"}),
+            0);
+  const cv::Mat figure = cv::imread(output, cv::IMREAD_COLOR);
+  ASSERT_FALSE(figure.empty());
+  EXPECT_GT(figure.cols, 3 * figure.rows / 2);  // three panels side by side
+  EXPECT_EQ(figure.rows, view.height + 26);  // the first panel's height, under its caption
+  // The cloud panel (the first, the camera's size) holds drawn (grey) points, not only background.
+  const cv::Mat cloud_panel = figure(cv::Rect(0, 26, view.width, view.height));
+  cv::Mat grey;
+  cv::inRange(cloud_panel, cv::Scalar(60, 60, 60), cv::Scalar(100, 100, 100), grey);
+  EXPECT_GT(cv::countNonZero(grey), static_cast<int>(cloud_panel.total() / 4));
+  EXPECT_THROW(RunCommand({"render_figure", "--output_path", output, "--panels", "x=" + dir / "missing.png"}),
+               std::runtime_error);
+  EXPECT_THROW(RunCommand({"render_figure", "--output_path", output, "--panels", "nocaption"}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mvs

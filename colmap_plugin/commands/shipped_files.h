@@ -1,0 +1,16 @@
+// Where the product's own files are at run time, so that no default depends on the machine it was built on:
+// beside an installed binary (<prefix>/bin/colmap_pointmvsnet -> <prefix>/share/colmap_pointmvsnet/), else
+// in the source tree the binary was built from.
+#pragma once
+
+#include <string>
+
+namespace mvs {
+
+// The shipped network: <prefix>/share/colmap_pointmvsnet/weights/point_mvsnet.weights, else
+// <source>/weights/point_mvsnet.weights. Returns the installed path when neither exists (for the error).
+std::string ShippedWeightsPath();
+// The TUM RGB-D validation pairs of the source tree's shared data (<source>/../shared/data/tum-rgbd-pairs).
+std::string DefaultTumPairsPath();
+
+}  // namespace mvs
