@@ -1,6 +1,7 @@
 # From depth maps to fused.ply: normals, photometric and geometric filters, COLMAP's stereo_fusion.
 add_library(mvs_fusion_bridge
   map_camera.cc
+  depth_sampling.cc
   normals.cc
   photometric_filter.cc
   geometric_filter.cc
@@ -15,7 +16,7 @@ target_include_directories(mvs_fusion_bridge_testing PUBLIC ${PROJECT_SOURCE_DIR
 target_link_libraries(mvs_fusion_bridge_testing PUBLIC mvs_fusion_bridge opencv_core opencv_imgcodecs)
 
 mvs_add_test(fusion_bridge_test
-  SOURCES normals_test.cc photometric_filter_test.cc geometric_filter_test.cc subprocess_test.cc
+  SOURCES depth_sampling_test.cc normals_test.cc photometric_filter_test.cc geometric_filter_test.cc subprocess_test.cc
           colmap_fusion_test.cc
   LIBS mvs_fusion_bridge mvs_fusion_bridge_testing
   LABELS unit)

@@ -10,15 +10,18 @@
 # or whose fusion fails are listed as failed and left out of the pooled and mean rows.
 # Usage: [SCENES="0 3"] [THRESHOLDS="0.02 0.05 0.10"] [DATA=...] scripts/compare_fused_real.sh [OUT] [WEIGHTS]
 #        SCENES: export_real_scene indices (default: every scene of 3+ frames); THRESHOLDS: metres;
-#        DATA: the set (default /work/shared/data/tum-rgbd-pairs); OUT: default ./fused_real_comparison;
-#        STEREO_OPTIONS: extra patch_match_stereo options for both methods (e.g. filter settings).
+#        DATA: the set (default ../shared/data/tum-rgbd-pairs beside the source tree); OUT: default ./fused_real_comparison;
+#        STEREO_OPTIONS: extra patch_match_stereo options for both methods (e.g. filter settings);
+#        VARIANT="name|options": a third row set, the network with these extra options (one change measured
+#        against the defaults in the same run, e.g. VARIANT="network, upsampled|--PointMVSNet.upsample_maps 1";
+#        METHODS_ONLY=network: leave out the plane sweep).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-fused_real_comparison}
 WEIGHTS=${2:-weights/point_mvsnet.weights}
-DATA=${DATA:-/work/shared/data/tum-rgbd-pairs}
+DATA=${DATA:-../shared/data/tum-rgbd-pairs}  # beside the source tree
 THRESHOLDS=${THRESHOLDS:-0.02 0.05 0.10}
-BIN=build/colmap_plugin/commands/colmap_pointmvsnet
+BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}  # BIN=copy: a binary a rebuild does not replace mid-run
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ -f $WEIGHTS ]] || { echo "ERROR: $WEIGHTS: no such weights file" >&2; exit 1; }
@@ -34,7 +37,16 @@ mkdir -p "$OUT"
 # precision, recall, F (percent) per threshold. The table is written from it at the end.
 RESULTS="$OUT/results.tsv"
 : > "$RESULTS"
-METHODS=("network" "plane sweep NCC")
+METHODS=("network")
+VARIANT_NAME=${VARIANT:-}
+VARIANT_NAME=${VARIANT_NAME%%|*}
+VARIANT_OPTIONS=()
+if [[ -n ${VARIANT:-} ]]; then
+  [[ $VARIANT == *"|"* && -n $VARIANT_NAME ]] || { echo "ERROR: VARIANT must be 'name|options'" >&2; exit 1; }
+  read -r -a VARIANT_OPTIONS <<< "${VARIANT#*|}"
+  METHODS+=("$VARIANT_NAME")
+fi
+[[ ${METHODS_ONLY:-} == network ]] || METHODS+=("plane sweep NCC")
 
 ply_vertices() {  # file -> its vertex count (0 when the file is missing)
   [[ -f $1 ]] || { echo 0; return; }
@@ -128,11 +140,14 @@ for index in $SCENES; do
   echo "   $(ply_vertices "$GT_CLOUD") seen-surface points"
   echo "== Scene $index: stereo"
   run_method "$S/dense" "$index" "$NAME" "$VIEWS" "network"
-  run_method "$S/dense" "$index" "$NAME" "$VIEWS" "plane sweep NCC" --PatchMatchStereo.method plane_sweep
+  [[ -z ${VARIANT:-} ]] || run_method "$S/dense" "$index" "$NAME" "$VIEWS" "$VARIANT_NAME" "${VARIANT_OPTIONS[@]}"
+  [[ ${METHODS_ONLY:-} == network ]] ||
+    run_method "$S/dense" "$index" "$NAME" "$VIEWS" "plane sweep NCC" --PatchMatchStereo.method plane_sweep
 done
 
 TABLE="$OUT/fused_real_table.md"
-awk -F'\t' -v thresholds="$THRESHOLDS" -v methods="network|plane sweep NCC" '
+METHOD_LIST=$(IFS='|'; echo "${METHODS[*]}")
+awk -F'\t' -v thresholds="$THRESHOLDS" -v methods="$METHOD_LIST" '
   BEGIN {
     nt = split(thresholds, t, " ")
     nm = split(methods, m, "|")

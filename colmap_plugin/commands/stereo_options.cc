@@ -67,6 +67,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PointMVSNet.device", po::value<std::string>(&s.device)->default_value(s.device), "auto | cpu | cuda")
       ("PointMVSNet.num_threads", po::value<int>(&s.num_threads)->default_value(s.num_threads),
        "threads (-1 = all cores)")
+      ("PointMVSNet.upsample_maps", po::value<bool>(&s.upsample_maps)->default_value(s.upsample_maps),
+       "write the maps at the size of the images fed to the network (the last iteration's maps upsampled without "
+       "mixing surfaces), not at the last iteration's resolution (half of it with 3 iterations)")
       ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
        "refine only where the coarse confidence is low or the depth changes sharply")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),

@@ -8,6 +8,7 @@
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
 #include "fusion_bridge/colmap_fusion.h"
+#include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
@@ -184,6 +185,13 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
       const float coarse = estimate.coarse_confidence[i], flow = estimate.flow_confidence[i];
       confidence.at(r, c, 0) = std::isfinite(coarse) ? coarse : 0.0f;
       confidence.at(r, c, 1) = std::isfinite(flow) ? flow : 0.0f;
+    }
+  }
+  if (options.upsample_maps) {
+    const cv::Size size = NetworkImageSize(view.width, view.height, options.max_image_size);
+    if (size.width > depth.width()) {
+      depth = UpsampleDepthMap(depth, size.width, size.height);
+      confidence = ResizeNearest(confidence, size.width, size.height);
     }
   }
   if (options.filter) {

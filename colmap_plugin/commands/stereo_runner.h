@@ -40,6 +40,9 @@ struct StereoOptions {
   std::string gpu_index = "-1"; // COLMAP's: the CUDA device (first of a comma list); -1 = the first device
   int num_threads = -1;         // -1 = all cores
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
+  // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
+  // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
+  bool upsample_maps = false;
 
   DepthRangeOptions depth_range;  // depth_min / depth_max overrides
 

@@ -32,7 +32,8 @@ awk -v f="$F" 'BEGIN { exit !(f > 60) }' || fail "seen-surface F-score $F % <= 6
 # The Debian package holds the same tree under /usr.
 (cd "$BUILD" && cpack -G DEB -B "$WORK/package" > "$WORK/cpack.log" 2>&1) || { tail -20 "$WORK/cpack.log"; fail "cpack"; }
 DEB=$(ls "$WORK"/package/*.deb)
-dpkg-deb -c "$DEB" | grep -q "./usr/bin/colmap_pointmvsnet" || fail "the package has no /usr/bin/colmap_pointmvsnet"
-dpkg-deb -c "$DEB" | grep -q "./usr/share/colmap_pointmvsnet/weights/point_mvsnet.weights" || fail "no weights in the package"
+dpkg-deb -c "$DEB" > "$WORK/package.txt"
+grep -q "./usr/bin/colmap_pointmvsnet" "$WORK/package.txt" || fail "the package has no /usr/bin/colmap_pointmvsnet"
+grep -q "./usr/share/colmap_pointmvsnet/weights/point_mvsnet.weights" "$WORK/package.txt" || fail "no weights in the package"
 echo "Package: $(basename "$DEB"), depends: $(dpkg-deb -f "$DEB" Depends)"
 echo "PASS"
