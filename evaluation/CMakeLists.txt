@@ -17,15 +17,9 @@ mvs_add_test(evaluation_test
   LIBS mvs_evaluation mvs_fusion_bridge_testing
   LABELS unit)
 
-# The classical baseline of the network figures: plane-sweep stereo with NCC (OpenCV, no LibTorch).
-target_sources(mvs_evaluation PRIVATE plane_sweep_stereo.cc)
-target_link_libraries(mvs_evaluation PUBLIC opencv_core PRIVATE opencv_imgproc)
-mvs_add_test(plane_sweep_stereo_test SOURCES plane_sweep_stereo_test.cc LIBS mvs_evaluation opencv_imgcodecs
-             LABELS unit)
-
 # Registering RGB-D ground truth to its images (evaluate_network's TUM pairs): robust least squares with Ceres.
 find_package(Ceres REQUIRED)
 target_sources(mvs_evaluation PRIVATE photometric_pose_refinement.cc)
-target_link_libraries(mvs_evaluation PRIVATE Ceres::ceres)
+target_link_libraries(mvs_evaluation PUBLIC opencv_core PRIVATE Ceres::ceres opencv_imgproc)
 mvs_add_test(photometric_pose_refinement_test SOURCES photometric_pose_refinement_test.cc LIBS mvs_evaluation
              LABELS unit)

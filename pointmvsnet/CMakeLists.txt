@@ -22,4 +22,5 @@ mvs_add_test(pointmvsnet_test
  SOURCES network/network_test.cc point_mvsnet_test.cc training/trainer_test.cc
  LIBS mvs_pointmvsnet ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
  LABELS unit)
+add_subdirectory(methods)
 add_subdirectory(training)

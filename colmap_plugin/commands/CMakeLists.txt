@@ -7,6 +7,7 @@ target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
 # Only shipped_files.cc turns this into paths; every default is resolved at run time (installed or source tree).
 target_compile_definitions(mvs_commands PRIVATE MVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
+                      mvs_depth_methods_whole
                       mvs_synthetic mvs_pointmvsnet mvs_training Boost::program_options opencv_imgcodecs)
 
 add_executable(colmap_pointmvsnet main.cc)

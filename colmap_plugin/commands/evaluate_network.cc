@@ -5,7 +5,7 @@
 // to the depth range, the fractions of pixels within 0.5 / 1 / 2 % of the true depth, and time per view.
 // Data: synthetic test scenes (seeds and photos training never sees) and, optionally, the TUM RGB-D pairs.
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/plane_sweep_estimate.h"
+#include "pointmvsnet/methods/plane_sweep_method.h"
 #include "colmap_plugin/commands/shipped_files.h"
 #include "colmap_plugin/sparse_model.h"
 #include "colmap_plugin/workspace.h"

@@ -1,9 +1,7 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/plane_sweep_estimate.h"
 #include "colmap_plugin/commands/shipped_files.h"
-
 #include "colmap_plugin/file_lock.h"
 #include "colmap_plugin/mat_file.h"
 #include "colmap_plugin/workspace.h"
@@ -12,6 +10,7 @@
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
+#include "pointmvsnet/methods/depth_method.h"
 #include "view_selection/view_score.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -166,6 +165,15 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   return estimator;
 }
 
+DepthMethodOptions MethodOptions(const StereoOptions& options) {
+  DepthMethodOptions method;
+  method.network = EstimatorOptions(options);
+  method.weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
+  method.sweep.num_planes = options.num_depth_planes;
+  method.sweep.window_radius = options.plane_sweep_window_radius;
+  return method;
+}
+
 struct WrittenMaps {
   size_t num_valid = 0;
   int width = 0, height = 0;
@@ -240,8 +248,11 @@ void StereoOptions::Check() const {
     if (!ok) throw std::invalid_argument(what);
   };
   require(!workspace_path.empty(), "--workspace_path is required");
-  require(method == "point_mvsnet" || method == "plane_sweep",
-          "--PatchMatchStereo.method must be point_mvsnet or plane_sweep, got '" + method + "'");
+  if (!IsDepthMethod(method)) {
+    std::string known;
+    for (const std::string& name : DepthMethodNames()) known += (known.empty() ? "" : " or ") + name;
+    require(false, "--PatchMatchStereo.method must be " + known + ", got '" + method + "'");
+  }
   require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
@@ -512,34 +523,13 @@ StereoReport RunStereo(const StereoOptions& options) {
 
   // The network is loaded once, before the first view, unless every view is done already; a bad weights
   // file is a problem of the whole run, not of one view.
-  std::function<DepthEstimate(const InputView&, const std::vector<InputView>&, double, double)> estimate_depth;
-  std::unique_ptr<DepthEstimator> estimator;
-  const bool needs_estimator = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
+  std::unique_ptr<DepthMethod> method;
+  const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
-  if (needs_estimator && options.method == "plane_sweep") {
-    PlaneSweepOptions sweep;
-    sweep.num_planes = options.num_depth_planes;
-    sweep.window_radius = options.plane_sweep_window_radius;
-    sweep.Check();
-    std::cout << "Method: plane-sweep NCC stereo (" << sweep.num_planes << " planes, " << 2 * sweep.window_radius + 1
-              << "x" << 2 * sweep.window_radius + 1 << " windows)" << std::endl;
-    estimate_depth = [sweep, max_image_size = options.max_image_size](const InputView& reference,
-                                                                      const std::vector<InputView>& sources,
-                                                                      double depth_min, double depth_max) {
-      return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep, max_image_size);
-    };
-  } else if (needs_estimator) {
-    const std::string weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
-    if (!fs::exists(weights_path)) {
-      throw std::runtime_error(weights_path + ": weights file not found (train with `colmap_pointmvsnet train` "
-                               "or pass --PointMVSNet.weights_path)");
-    }
-    estimator = DepthEstimator::Create(EstimatorOptions(options), weights_path);
-    std::cout << "Network: " << weights_path << " (" << estimator->NumParameters() << " parameters) on "
-              << estimator->DeviceName() << std::endl;
-    estimate_depth = [&estimator](const InputView& reference, const std::vector<InputView>& sources, double depth_min,
-                                  double depth_max) { return estimator->Estimate(reference, sources, depth_min, depth_max); };
+  if (needs_method) {
+    method = CreateDepthMethod(options.method, MethodOptions(options));
+    std::cout << method->Description() << std::endl;
   }
 
   std::set<std::string> selected, busy;
@@ -598,7 +588,7 @@ StereoReport RunStereo(const StereoOptions& options) {
       const InputView reference = LoadInputView(view);
       std::vector<InputView> sources;
       for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
-      const DepthEstimate estimate = estimate_depth(reference, sources, plan.range.min, plan.range.max);
+      const DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
       for (const auto& stage : estimate.stages) {
         std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
                   << std::setprecision(3) << stage.seconds << " s" << std::defaultfloat;

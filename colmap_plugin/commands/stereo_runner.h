@@ -5,7 +5,6 @@
 // every view and writes fusion.cfg (docs/usage.md, "On a Slurm cluster").
 #pragma once
 
-#include "evaluation/plane_sweep_stereo.h"
 #include "fusion_bridge/geometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "view_selection/depth_range.h"
@@ -19,8 +18,9 @@ struct StereoOptions {
   std::string workspace_path;
   std::string workspace_format = "COLMAP";
   std::string weights_path;  // empty: the shipped weights (weights/point_mvsnet.weights)
-  // point_mvsnet (the network) | plane_sweep (the classical NCC baseline over the same sources and
-  // num_depth_planes planes, at the full processing size; no weights needed).
+  // A registered stereo method (pointmvsnet/methods/depth_method.h): point_mvsnet (the network) | plane_sweep
+  // (the classical NCC baseline over the same sources and num_depth_planes planes, at the full processing
+  // size; no weights needed).
   std::string method = "point_mvsnet";
   int plane_sweep_window_radius = 3;  // (2 r + 1)^2 NCC windows
 

@@ -1,10 +1,10 @@
-// The classical baseline behind the network's interface: plane-sweep NCC stereo (evaluation/plane_sweep_stereo.h)
-// on the views the network would get, scaled as the network scales them, returned as a DepthEstimate. Used by
-// `patch_match_stereo --PatchMatchStereo.method plane_sweep` (a CPU method without weights, and the reference
-// for fused-cloud comparisons) and by `evaluate_network`.
+// The classical method: plane-sweep NCC stereo (plane_sweep_stereo.h) on the views the network would get,
+// scaled as the network scales them, returned as a DepthEstimate; registered as "plane_sweep" (depth_method.h).
+// `patch_match_stereo --PatchMatchStereo.method plane_sweep` runs it (a CPU method without weights, and the
+// reference beside every quality figure); `evaluate_network` scores it beside the network.
 #pragma once
 
-#include "evaluation/plane_sweep_stereo.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/depth_estimator.h"
 
 #include <vector>

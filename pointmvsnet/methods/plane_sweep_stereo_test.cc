@@ -1,6 +1,6 @@
 // Plane sweep finds the depth of a textured fronto-parallel plane, off the planes' grid too, and gives no depth
 // where nothing is textured.
-#include "evaluation/plane_sweep_stereo.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

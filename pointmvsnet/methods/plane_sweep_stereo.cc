@@ -1,4 +1,4 @@
-#include "evaluation/plane_sweep_stereo.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>

@@ -1,9 +1,12 @@
-#include "colmap_plugin/commands/plane_sweep_estimate.h"
+#include "pointmvsnet/methods/plane_sweep_method.h"
+
+#include "pointmvsnet/methods/depth_method.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 
 namespace mvs {
 
@@ -47,5 +50,36 @@ DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector
   estimate.seconds = stage.seconds;
   return estimate;
 }
+
+namespace {
+
+class PlaneSweepMethod : public DepthMethod {
+ public:
+  explicit PlaneSweepMethod(const DepthMethodOptions& options)
+      : sweep_(options.sweep), max_image_size_(options.network.max_image_size) {
+    sweep_.Check();
+  }
+  DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                         double depth_max) const override {
+    return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep_, max_image_size_);
+  }
+  std::string Description() const override {
+    const std::string window = std::to_string(2 * sweep_.window_radius + 1);
+    return "Method: plane-sweep NCC stereo (" + std::to_string(sweep_.num_planes) + " planes, " + window + "x" +
+           window + " windows)";
+  }
+
+ private:
+  PlaneSweepOptions sweep_;
+  int max_image_size_;
+};
+
+std::unique_ptr<DepthMethod> CreatePlaneSweep(const DepthMethodOptions& options) {
+  return std::make_unique<PlaneSweepMethod>(options);
+}
+
+}  // namespace
+
+MVS_REGISTER_DEPTH_METHOD("plane_sweep", CreatePlaneSweep);
 
 }  // namespace mvs

@@ -1,0 +1,46 @@
+// Dense stereo methods behind one interface: the depth (and confidences) of a reference view from source views
+// within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` and `evaluate_network` choose one
+// by name; each method registers itself in its own file (point_mvsnet_method.cc, plane_sweep_method.cc), so a
+// third method is one new file here.
+#pragma once
+
+#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+// What the methods take; each reads its part.
+struct DepthMethodOptions {
+  DepthEstimatorOptions network;  // point_mvsnet: inference options (max_image_size included)
+  std::string weights_path;       // point_mvsnet: the weights file
+  PlaneSweepOptions sweep;        // plane_sweep: planes, window (max_image_size from `network`)
+};
+
+class DepthMethod {
+ public:
+  virtual ~DepthMethod() = default;
+  virtual DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                 double depth_max) const = 0;
+  virtual std::string Description() const = 0;  // one line for the log: what runs, on which device
+};
+
+using DepthMethodFactory = std::function<std::unique_ptr<DepthMethod>(const DepthMethodOptions&)>;
+
+// Throws std::invalid_argument listing the known names for an unknown one.
+std::unique_ptr<DepthMethod> CreateDepthMethod(const std::string& name, const DepthMethodOptions& options);
+std::vector<std::string> DepthMethodNames();  // sorted
+bool IsDepthMethod(const std::string& name);
+
+struct DepthMethodRegistrar {
+  DepthMethodRegistrar(const std::string& name, DepthMethodFactory factory);
+};
+
+#define MVS_REGISTER_DEPTH_METHOD(name, factory) \
+  static ::mvs::DepthMethodRegistrar mvs_depth_method_registrar_##factory(name, factory)
+
+}  // namespace mvs

@@ -1,0 +1,67 @@
+// The method registry: both methods are there by name, an unknown name lists them, and the plane sweep runs
+// through the interface with the network's image scaling.
+#include "pointmvsnet/methods/depth_method.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace mvs {
+namespace {
+
+TEST(DepthMethod, BothMethodsAreRegisteredByName) {
+  const std::vector<std::string> names = DepthMethodNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "point_mvsnet"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "plane_sweep"), names.end());
+  EXPECT_TRUE(IsDepthMethod("plane_sweep"));
+  EXPECT_FALSE(IsDepthMethod("patch_match"));
+  try {
+    CreateDepthMethod("patch_match", {});
+    FAIL() << "an unknown method must throw";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("known: plane_sweep, point_mvsnet"), std::string::npos) << error.what();
+  }
+}
+
+TEST(DepthMethod, TheNetworkWithoutItsWeightsFileIsAClearError) {
+  DepthMethodOptions options;
+  options.weights_path = "/nonexistent/net.weights";
+  try {
+    CreateDepthMethod("point_mvsnet", options);
+    FAIL() << "a missing weights file must throw";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/net.weights: weights file not found"), std::string::npos);
+  }
+}
+
+TEST(DepthMethod, PlaneSweepThroughTheInterfaceFindsAFrontoParallelPlane) {
+  // A random texture on a plane at depth 2, seen by two cameras 0.2 apart.
+  cv::Mat texture(96, 128, CV_8UC3);
+  cv::randu(texture, cv::Scalar::all(0), cv::Scalar::all(255));
+  Eigen::Matrix3d K;
+  K << 100, 0, 64, 0, 100, 48, 0, 0, 1;
+  InputView reference{texture, K, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  // The source camera sits at x = 0.2: a point (X, Y, 2) projects 100 * 0.2 / 2 = 10 pixels to the left.
+  cv::Mat shifted(texture.size(), texture.type(), cv::Scalar::all(0));
+  texture(cv::Rect(10, 0, 118, 96)).copyTo(shifted(cv::Rect(0, 0, 118, 96)));
+  InputView source{shifted, K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.2, 0, 0)};
+  DepthMethodOptions options;
+  options.sweep.num_planes = 64;
+  const auto method = CreateDepthMethod("plane_sweep", options);
+  EXPECT_NE(method->Description().find("64 planes"), std::string::npos);
+  const DepthEstimate estimate = method->Estimate(reference, {source}, 1.0, 4.0);
+  ASSERT_EQ(estimate.width, 128);
+  ASSERT_EQ(estimate.height, 96);
+  int near_two = 0, valid = 0;
+  for (int r = 10; r < 86; ++r) {
+    for (int c = 20; c < 100; ++c) {
+      const float d = estimate.DepthAt(c, r);
+      valid += d > 0;
+      near_two += std::abs(d - 2.0f) < 0.1f;
+    }
+  }
+  EXPECT_GT(near_two, valid * 8 / 10) << near_two << " of " << valid;
+}
+
+}  // namespace
+}  // namespace mvs
