@@ -42,6 +42,10 @@ MatFile ReadMatFile(const std::string& path, int expected_channels) {
   std::ifstream file(path, std::ios::binary);
   if (!file) Fail(path, "cannot open matrix file");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  return ParseMatFile(bytes, path, expected_channels);
+}
+
+MatFile ParseMatFile(const std::string& bytes, const std::string& path, int expected_channels) {
   size_t pos = 0;
   const long width = ParseHeaderField(bytes, &pos, path, "width");
   const long height = ParseHeaderField(bytes, &pos, path, "height");

@@ -36,6 +36,8 @@ class MatFile {
 // Reads and validates: header syntax, positive sizes, exact byte count (truncated and oversized files are
 // errors), `expected_channels` when > 0, and finite values. Errors name the file.
 MatFile ReadMatFile(const std::string& path, int expected_channels = 0);
+// The same from the file's bytes (what ReadMatFile reads); `source` names the file in errors.
+MatFile ParseMatFile(const std::string& bytes, const std::string& source, int expected_channels = 0);
 
 // Writes to "<path>.tmp" and renames, so a reader never sees a half-written map. Rejects non-finite values.
 void WriteMatFile(const std::string& path, const MatFile& mat);

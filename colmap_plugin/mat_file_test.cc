@@ -92,5 +92,16 @@ TEST(MatFile, OverwriteIsAtomic) {
   EXPECT_EQ(ReadMatFile(dir / "d.bin").at(4, 4), 1.0f);
 }
 
+TEST(MatFile, ParsesBytesAndNamesTheSource) {
+  std::string bytes = "2&1&1&";
+  const std::vector<float> values = {1.5f, 2.5f};
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  const MatFile mat = ParseMatFile(bytes, "in-memory.bin", 1);
+  EXPECT_EQ(mat.width(), 2);
+  EXPECT_EQ(mat.at(0, 1), 2.5f);
+  const std::string error = ErrorOf([&] { ParseMatFile(bytes.substr(0, 9), "in-memory.bin"); });
+  EXPECT_NE(error.find("in-memory.bin: truncated"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace mvs

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,7 +133,7 @@ Header ParseHeader(const std::string& bytes, const std::string& path) {
       Element element;
       long long count = -1;
       tokens >> element.name >> count;
-      if (element.name.empty() || count < 0) throw bad("malformed element");
+      if (!tokens || element.name.empty() || count < 0) throw bad("malformed element");
       element.count = static_cast<size_t>(count);
       header.elements.push_back(element);
     } else if (keyword == "property") {
@@ -191,6 +192,17 @@ class ValueReader {
     return 0.0;
   }
 
+  size_t remaining() const { return bytes_.size() - pos_; }
+  // Bytes one item of `element` takes at least: a binary item its fixed-size values and list counts, an ascii
+  // item one character per value.
+  size_t MinItemBytes(const Element& element) const {
+    size_t bytes = 0;
+    for (const Property& property : element.properties) {
+      bytes += format_ == Format::kAscii ? 1 : TypeSize(property.is_list ? property.count_type : property.type);
+    }
+    return bytes;
+  }
+
  private:
   double ReadAscii() {
     while (pos_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[pos_]))) ++pos_;
@@ -211,6 +223,13 @@ class ValueReader {
   const std::string& path_;
 };
 
+std::string FormatNumber(double value) {
+  std::ostringstream out;
+  out.precision(15);  // 4026531840, 1e+300
+  out << value;
+  return out.str();
+}
+
 int FindProperty(const Element& element, std::initializer_list<const char*> names) {
   for (size_t i = 0; i < element.properties.size(); ++i) {
     for (const char* name : names) {
@@ -222,8 +241,9 @@ int FindProperty(const Element& element, std::initializer_list<const char*> name
 
 }  // namespace
 
-PlyData ReadPly(const std::string& path) {
-  const std::string bytes = ReadFileBytes(path);
+PlyData ReadPly(const std::string& path) { return ParsePly(ReadFileBytes(path), path); }
+
+PlyData ParsePly(const std::string& bytes, const std::string& path) {
   const Header header = ParseHeader(bytes, path);
   ValueReader reader(bytes, header.data_offset, header.format, path);
   PlyData data;
@@ -231,6 +251,13 @@ PlyData ReadPly(const std::string& path) {
   for (const Element& element : header.elements) {
     const bool is_vertex = element.name == "vertex";
     const bool is_face = element.name == "face";
+    // A count the rest of the file cannot hold is an error here, before anything is reserved for it.
+    const size_t min_item_bytes = reader.MinItemBytes(element);
+    if (min_item_bytes > 0 && element.count > reader.remaining() / min_item_bytes) {
+      throw std::runtime_error(path + ": PLY data is truncated: the header declares " + std::to_string(element.count) +
+                               " " + element.name + " elements of at least " + std::to_string(min_item_bytes) +
+                               " bytes, but only " + std::to_string(reader.remaining()) + " bytes follow");
+    }
     int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ir = -1, ig = -1, ib = -1, ifaces = -1;
     if (is_vertex) {
       saw_vertex = true;
@@ -251,7 +278,9 @@ PlyData ReadPly(const std::string& path) {
     if (is_face) ifaces = FindProperty(element, {"vertex_indices", "vertex_index"});
     std::vector<double> values(element.properties.size());
     std::vector<int> polygon;
-    for (size_t item = 0; item < element.count; ++item) {
+    // An element without properties has no data, however many items it declares.
+    const size_t num_items = element.properties.empty() ? 0 : element.count;
+    for (size_t item = 0; item < num_items; ++item) {
       for (size_t p = 0; p < element.properties.size(); ++p) {
         const Property& property = element.properties[p];
         if (!property.is_list) {
@@ -259,14 +288,26 @@ PlyData ReadPly(const std::string& path) {
           continue;
         }
         const double count = reader.Read(property.count_type);
-        if (count < 0 || count != std::floor(count)) {
+        if (!(count >= 0) || count != std::floor(count)) {
           throw std::runtime_error(path + ": PLY " + element.name + " " + std::to_string(item) + ": bad list length");
+        }
+        if (count > static_cast<double>(reader.remaining())) {  // each entry takes at least one byte
+          throw std::runtime_error(path + ": PLY data is truncated: " + element.name + " " + std::to_string(item) +
+                                   " has a list of " + FormatNumber(count) + " entries, but only " +
+                                   std::to_string(reader.remaining()) + " bytes follow");
         }
         const bool keep = static_cast<int>(p) == ifaces;
         if (keep) polygon.clear();
         for (size_t k = 0; k < static_cast<size_t>(count); ++k) {
           const double value = reader.Read(property.type);
-          if (keep) polygon.push_back(static_cast<int>(value));
+          if (!keep) continue;
+          // Checked before the conversion: a double outside int's range does not convert (undefined behaviour).
+          if (!(value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()) ||
+              value != std::floor(value)) {
+            throw std::runtime_error(path + ": PLY face " + std::to_string(item) + " has a bad vertex index " +
+                                     FormatNumber(value));
+          }
+          polygon.push_back(static_cast<int>(value));
         }
       }
       if (is_vertex) {
@@ -277,7 +318,7 @@ PlyData ReadPly(const std::string& path) {
                                 element.properties[ir].type == Type::kFloat64;
           const auto channel = [&](int index) {
             const double v = is_float ? values[index] * 255.0 : values[index];
-            return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+            return static_cast<uint8_t>(std::isfinite(v) ? std::lround(std::clamp(v, 0.0, 255.0)) : 0);
           };
           data.colors.push_back({channel(ir), channel(ig), channel(ib)});
         }

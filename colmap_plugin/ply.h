@@ -26,6 +26,8 @@ struct PlyData {
 // with a vertex_indices (or vertex_index) list is read; other elements and properties are skipped. Errors name
 // the file and the problem (missing, bad header, truncated data, bad index).
 PlyData ReadPly(const std::string& path);
+// The same from the file's bytes (what ReadPly reads); `source` names the file in errors.
+PlyData ParsePly(const std::string& bytes, const std::string& source);
 
 // Number of vertices the header declares, without reading the data (cheap check of fused.ply).
 size_t ReadPlyVertexCount(const std::string& path);

@@ -108,5 +108,40 @@ TEST(Ply, BadFilesAreClearErrors) {
   EXPECT_THROW(WritePly(dir / "bad.ply", bad), std::runtime_error);
 }
 
+// Inputs found by fuzzing ParsePly (tests/fuzz/corpus/ply/crash-*).
+TEST(Ply, AbsurdCountsAndIndicesAreClearErrors) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\n";
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
+  const auto error_of = [](const std::string& bytes) {
+    return ErrorOf([&] { ParsePly(bytes, "in-memory.ply"); });
+  };
+  // A vertex index outside int's range was converted anyway (undefined behaviour; on x86 the error then
+  // named vertex -2147483648).
+  std::string error = error_of(head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n" +
+                               vertices + "3 0 1 4026531840\n");
+  EXPECT_NE(error.find("in-memory.ply"), std::string::npos) << error;
+  EXPECT_NE(error.find("bad vertex index 4026531840"), std::string::npos) << error;
+  // So was a list length of 1e300.
+  error = error_of(head + "element face 1\nproperty list float int vertex_indices\nend_header\n" + vertices +
+                   "1e300 0 1 2\n");
+  EXPECT_NE(error.find("list of 1e+300 entries"), std::string::npos) << error;
+  // An element count that overflows was read as the largest long long, and the reader looped over it.
+  error = error_of(head + "element junk 22222222222222222222222222\nend_header\n" + vertices);
+  EXPECT_NE(error.find("malformed element"), std::string::npos) << error;
+  // More vertices than the data can hold: an error before anything is reserved (this asked for 48 GB).
+  error = error_of("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                   "property float y\nproperty float z\nend_header\n");
+  EXPECT_NE(error.find("declares 4000000000 vertex elements"), std::string::npos) << error;
+}
+
+TEST(Ply, ElementsWithoutPropertiesHoldNoData) {
+  // Any number of them, without looping over the count.
+  const PlyData read = ParsePly("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                "property float z\nelement junk 9000000000000000000\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+                                "in-memory.ply");
+  EXPECT_EQ(read.vertices.size(), 3u);
+}
+
 }  // namespace
 }  // namespace mvs

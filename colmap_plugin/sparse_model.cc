@@ -47,14 +47,16 @@ const ModelInfo& Info(CameraModel model) {
   throw std::runtime_error(path + ": " + what);
 }
 
+std::string ReadBinaryFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) Fail(path, "cannot open file");
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+}
+
 // Sequential little-endian reader over a whole file in memory, failing with the file name and offset.
 class BinaryReader {
  public:
-  explicit BinaryReader(const std::string& path) : path_(path) {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) Fail(path, "cannot open file");
-    bytes_.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  }
+  BinaryReader(const std::string& bytes, const std::string& path) : path_(path), bytes_(bytes) {}
 
   template <typename T>
   T Read() {
@@ -102,8 +104,8 @@ class BinaryReader {
     }
   }
 
-  std::string path_;
-  std::string bytes_;
+  const std::string& path_;
+  const std::string& bytes_;
   size_t offset_ = 0;
 };
 
@@ -138,10 +140,12 @@ Camera ValidatedCamera(Camera camera, const std::string& path) {
   return camera;
 }
 
+}  // namespace
+
 // --- binary -------------------------------------------------------------------------------------------
 
-std::map<uint32_t, Camera> ReadCamerasBinary(const std::string& path) {
-  BinaryReader reader(path);
+std::map<uint32_t, Camera> ParseCamerasBinary(const std::string& bytes, const std::string& path) {
+  BinaryReader reader(bytes, path);
   std::map<uint32_t, Camera> cameras;
   const uint64_t count = reader.ReadCount(4 + 4 + 8 + 8, "camera");
   for (uint64_t i = 0; i < count; ++i) {
@@ -165,8 +169,8 @@ std::map<uint32_t, Camera> ReadCamerasBinary(const std::string& path) {
   return cameras;
 }
 
-std::map<uint32_t, Image> ReadImagesBinary(const std::string& path) {
-  BinaryReader reader(path);
+std::map<uint32_t, Image> ParseImagesBinary(const std::string& bytes, const std::string& path) {
+  BinaryReader reader(bytes, path);
   std::map<uint32_t, Image> images;
   const uint64_t count = reader.ReadCount(4 + 7 * 8 + 4 + 1 + 8, "image");
   for (uint64_t i = 0; i < count; ++i) {
@@ -196,8 +200,8 @@ std::map<uint32_t, Image> ReadImagesBinary(const std::string& path) {
   return images;
 }
 
-std::map<uint64_t, Point3D> ReadPoints3DBinary(const std::string& path) {
-  BinaryReader reader(path);
+std::map<uint64_t, Point3D> ParsePoints3DBinary(const std::string& bytes, const std::string& path) {
+  BinaryReader reader(bytes, path);
   std::map<uint64_t, Point3D> points;
   const uint64_t count = reader.ReadCount(8 + 24 + 3 + 8 + 8, "point3D");
   for (uint64_t i = 0; i < count; ++i) {
@@ -220,6 +224,8 @@ std::map<uint64_t, Point3D> ReadPoints3DBinary(const std::string& path) {
   reader.ExpectEnd();
   return points;
 }
+
+namespace {
 
 // --- text ---------------------------------------------------------------------------------------------
 
@@ -463,9 +469,12 @@ void SparseModel::CheckConsistency(const std::string& source) const {
 SparseModel ReadSparseModelBinary(const std::string& dir) {
   RequireFolder(dir);
   SparseModel model;
-  model.cameras = ReadCamerasBinary((fs::path(dir) / "cameras.bin").string());
-  model.images = ReadImagesBinary((fs::path(dir) / "images.bin").string());
-  model.points3D = ReadPoints3DBinary((fs::path(dir) / "points3D.bin").string());
+  const std::string cameras = (fs::path(dir) / "cameras.bin").string();
+  const std::string images = (fs::path(dir) / "images.bin").string();
+  const std::string points3D = (fs::path(dir) / "points3D.bin").string();
+  model.cameras = ParseCamerasBinary(ReadBinaryFile(cameras), cameras);
+  model.images = ParseImagesBinary(ReadBinaryFile(images), images);
+  model.points3D = ParsePoints3DBinary(ReadBinaryFile(points3D), points3D);
   model.CheckConsistency(dir);
   return model;
 }

@@ -94,6 +94,12 @@ SparseModel ReadSparseModel(const std::string& dir);
 SparseModel ReadSparseModelBinary(const std::string& dir);
 SparseModel ReadSparseModelText(const std::string& dir);
 
+// One binary file from its bytes (what ReadSparseModelBinary reads from cameras.bin, images.bin, points3D.bin);
+// `source` names the file in errors. References between the files are not checked (CheckConsistency).
+std::map<uint32_t, Camera> ParseCamerasBinary(const std::string& bytes, const std::string& source);
+std::map<uint32_t, Image> ParseImagesBinary(const std::string& bytes, const std::string& source);
+std::map<uint64_t, Point3D> ParsePoints3DBinary(const std::string& bytes, const std::string& source);
+
 // Writers create `dir` if needed; each file is written to a temporary name and renamed.
 void WriteSparseModelBinary(const SparseModel& model, const std::string& dir);
 void WriteSparseModelText(const SparseModel& model, const std::string& dir);

@@ -205,5 +205,18 @@ TEST(SparseModel, MissingFolderOrFiles) {
   EXPECT_NE(ErrorOf([&] { ReadSparseModel(dir / "m"); }).find("points3D.bin: cannot open"), std::string::npos);
 }
 
+TEST(SparseModel, BinaryFilesParseFromBytes) {
+  TempDir dir;
+  const SparseModel model = MakeModel();
+  WriteSparseModelBinary(model, dir / "m");
+  SparseModel parsed;
+  parsed.cameras = ParseCamerasBinary(ReadFileBytes(dir / "m/cameras.bin"), "c.bin");
+  parsed.images = ParseImagesBinary(ReadFileBytes(dir / "m/images.bin"), "i.bin");
+  parsed.points3D = ParsePoints3DBinary(ReadFileBytes(dir / "m/points3D.bin"), "p.bin");
+  ExpectModelsEqual(model, parsed);
+  const std::string error = ErrorOf([] { ParseImagesBinary(std::string(3, '\0'), "i.bin"); });
+  EXPECT_NE(error.find("i.bin: truncated"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace mvs

@@ -8,6 +8,7 @@ add_library(mvs_pointmvsnet
   network/point_flow.cc
   point_mvsnet.cc
   weights_file.cc
+  weights_file_format.cc
   view_input.cc
   depth_estimator.cc
   training/trainer.cc

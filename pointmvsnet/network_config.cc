@@ -33,16 +33,17 @@ void NetworkConfig::Check() const {
   double previous = 0.125;
   for (double scale : flow_scales) {
     const double level = std::log2(scale);
-    if (std::abs(level - std::round(level)) > 1e-9 || scale < 0.125 || scale > 1.0)
+    if (!(scale >= 0.125 && scale <= 1.0) || std::abs(level - std::round(level)) > 1e-9)  // NaN too
       fail("each flow scale must be one of 1/8, 1/4, 1/2, 1");
     if (scale < previous) fail("flow scales must not decrease");
     previous = scale;
   }
   for (double step : flow_step_fractions)
-    if (!(step > 0)) fail("flow step fractions must be positive");
+    if (!(step > 0) || !std::isfinite(step)) fail("flow step fractions must be positive and finite");
   if (drop_worst_sources < 0) fail("drop_worst_sources must be >= 0");
-  if (hypotheses_half < 1) fail("hypotheses_half (m) must be >= 1");
-  if (knn_window < 3 || knn_window % 2 == 0) fail("knn_window must be odd and >= 3");
+  // Upper bounds far above any useful value, so that the sizes below (and the network's) cannot overflow.
+  if (hypotheses_half < 1 || hypotheses_half > 100) fail("hypotheses_half (m) must be in [1, 100]");
+  if (knn_window < 3 || knn_window > 101 || knn_window % 2 == 0) fail("knn_window must be odd and in [3, 101]");
   const int min_candidates = (knn_window / 2 + 1) * (knn_window / 2 + 1) * std::min(knn_window / 2 + 1, 2 * hypotheses_half + 1);
   if (num_neighbors < 1 || num_neighbors > min_candidates)
     fail("num_neighbors (k) must be in [1, " + std::to_string(min_candidates) +
@@ -100,7 +101,7 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
       else if (key == "num_neighbors") config.num_neighbors = std::stoi(value);
       else if (key == "knn_window") config.knn_window = std::stoi(value);
       else throw std::runtime_error(source_name + ": unknown configuration key '" + key + "'");
-    } catch (const std::invalid_argument&) {
+    } catch (const std::logic_error&) {  // std::sto* throw invalid_argument, or out_of_range for huge values
       throw std::runtime_error(source_name + ": bad value '" + value + "' for configuration key '" + key + "'");
     }
   }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <unistd.h>
 
@@ -296,6 +297,48 @@ TEST(WeightsFile, LoadingNamesEveryMismatch) {
   std::filesystem::remove(path);
 }
 
+// Inputs found by fuzzing the weights file's parser (tests/fuzz/corpus/weights_file/crash-*): each was another
+// exception than std::runtime_error, undefined behaviour, or a tensor allocated before its data were checked.
+TEST(WeightsFile, MalformedNumbersAndHugeShapesAreErrorsNamingTheFile) {
+  const std::string path = TempPath("malformed.weights");
+  WeightsFile file;
+  file.tensors = {{"model/w", torch::ones({2, 3})}};
+  WriteWeightsFile(path, file);
+  std::ifstream in(path, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto error_of = [&path](const std::string& bytes) -> std::string {
+    { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+    try {
+      ReadWeightsFile(path);
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
+      return error.what();
+    }
+    ADD_FAILURE() << "no std::runtime_error for:\n" << bytes;
+    return "";
+  };
+  const auto replaced = [&good](const std::string& from, const std::string& to) {
+    std::string bytes = good;
+    const size_t at = bytes.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? bytes : bytes.replace(at, from.size(), to);
+  };
+  EXPECT_NE(error_of(replaced("version=1\n", "version=x\n")).find("bad version line"), std::string::npos);
+  EXPECT_NE(error_of(replaced("tensors=1\n", "tensors=x\n")).find("bad tensor count"), std::string::npos);
+  EXPECT_NE(error_of(replaced("drop_worst_sources=0\n", "drop_worst_sources=99999999999999999999\n"))
+                .find("bad value '99999999999999999999' for configuration key 'drop_worst_sources'"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("knn_window=5\n", "knn_window=1000000001\n")).find("knn_window"), std::string::npos);
+  // Shapes far larger than the file: [1e5, 1e5, 1e5] floats (4 PB), and one whose size overflows 64 bits.
+  EXPECT_NE(error_of(replaced("model/w float32 2 2 3\n", "model/w float32 3 100000 100000 100000\n"))
+                .find("truncated in the data of tensor 'model/w'"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("model/w float32 2 2 3\n", "model/w float32 3 4294967296 4294967296 1\n"))
+                .find("truncated in the data of tensor 'model/w'"),
+            std::string::npos);
+  std::filesystem::remove(path);
+}
+
 TEST(NetworkConfig, TextRoundTripAndChecks) {
   NetworkConfig config;
   config.num_depth_planes = 48;
@@ -311,6 +354,9 @@ TEST(NetworkConfig, TextRoundTripAndChecks) {
   bad.flow_scales = {0.25, 0.125, 0.5, 1.0};
   EXPECT_THROW(bad.Check(), std::invalid_argument);
   EXPECT_THROW(NetworkConfig::FromText("num_depth_planes=abc\n", "x.weights"), std::runtime_error);
+  // NaN passed every comparison of the check.
+  EXPECT_THROW(NetworkConfig::FromText("flow_scales=0.125,nan,0.5\n", "x.weights"), std::runtime_error);
+  EXPECT_THROW(NetworkConfig::FromText("flow_step_fractions=1,inf,0.15\n", "x.weights"), std::runtime_error);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include "colmap_plugin/workspace.h"
 
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -10,13 +12,13 @@
 namespace mvs {
 namespace {
 
-const char kMagic[] = "PMVSNET-WEIGHTS";
-
-std::string DtypeName(torch::ScalarType type) {
-  if (type == torch::kFloat32) return "float32";
-  if (type == torch::kInt64) return "int64";
+WeightsDtype DtypeOf(torch::ScalarType type) {
+  if (type == torch::kFloat32) return WeightsDtype::kFloat32;
+  if (type == torch::kInt64) return WeightsDtype::kInt64;
   throw std::invalid_argument(std::string("weights file: unsupported tensor type ") + c10::toString(type));
 }
+
+std::string DtypeName(torch::ScalarType type) { return WeightsDtypeName(DtypeOf(type)); }
 
 std::string ShapeText(const torch::IntArrayRef& shape) {
   std::ostringstream out;
@@ -35,77 +37,34 @@ const torch::Tensor* WeightsFile::Find(const std::string& name) const {
 }
 
 void WriteWeightsFile(const std::string& path, const WeightsFile& file) {
-  std::ostringstream out;
-  out << kMagic << "\nversion=" << kWeightsFileVersion << "\nkind=" << file.kind << "\n[config]\n"
-      << file.config.ToText() << "[metadata]\n";
-  for (const auto& [key, value] : file.metadata) {
-    if (key.find_first_of("=\n") != std::string::npos || value.find('\n') != std::string::npos)
-      throw std::invalid_argument("weights file: metadata keys/values must be single lines without '='");
-    out << key << "=" << value << "\n";
-  }
-  out << "tensors=" << file.tensors.size() << "\n";
+  std::string bytes = WeightsFileHeader(file.kind, file.config, file.metadata, file.tensors.size());
   for (const auto& [name, tensor] : file.tensors) {
-    if (name.find_first_of(" \n") != std::string::npos)
-      throw std::invalid_argument("weights file: tensor name '" + name + "' contains a space or newline");
     const torch::Tensor data = tensor.detach().to(torch::kCPU).contiguous();
-    out << name << " " << DtypeName(data.scalar_type()) << " " << data.dim();
-    for (int64_t d : data.sizes()) out << " " << d;
-    out << "\n";
-    out.write(static_cast<const char*>(data.data_ptr()), static_cast<std::streamsize>(data.nbytes()));
+    bytes += WeightsTensorHeader(name, DtypeOf(data.scalar_type()), data.sizes().vec());
+    bytes.append(static_cast<const char*>(data.data_ptr()), data.nbytes());
   }
-  WriteFileAtomically(path, out.str());
+  WriteFileAtomically(path, bytes);
 }
 
 WeightsFile ReadWeightsFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the weights file");
-  auto fail = [&path](const std::string& message) { throw std::runtime_error(path + ": " + message); };
-  std::string line;
-  if (!std::getline(in, line) || line != kMagic) fail("not a Point-MVSNet weights file (bad magic line)");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": cannot read the weights file");
+  // Everything is checked here, the data of every tensor lying within the file included, before any
+  // tensor is allocated.
+  WeightsFileRecords records = ParseWeightsFile(bytes, path);
   WeightsFile file;
-  if (!std::getline(in, line) || line.rfind("version=", 0) != 0) fail("missing version line");
-  file.version = std::stoi(line.substr(8));
-  if (file.version < 1 || file.version > kWeightsFileVersion)
-    fail("weights file version " + std::to_string(file.version) + " is not supported (this build reads up to " +
-         std::to_string(kWeightsFileVersion) + ")");
-  if (!std::getline(in, line) || line.rfind("kind=", 0) != 0) fail("missing kind line");
-  file.kind = line.substr(5);
-  if (!std::getline(in, line) || line != "[config]") fail("missing [config] section");
-  std::string config_text;
-  while (std::getline(in, line) && line != "[metadata]") config_text += line + "\n";
-  if (!in) fail("missing [metadata] section");
-  file.config = NetworkConfig::FromText(config_text, path);
-  int64_t count = -1;
-  while (std::getline(in, line)) {
-    if (line.rfind("tensors=", 0) == 0) {
-      count = std::stoll(line.substr(8));
-      break;
-    }
-    const size_t eq = line.find('=');
-    if (eq == std::string::npos) fail("bad metadata line '" + line + "'");
-    file.metadata[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  if (count < 0) fail("missing tensors= line");
-  for (int64_t i = 0; i < count; ++i) {
-    if (!std::getline(in, line)) fail("truncated: expected " + std::to_string(count) + " tensors, found " + std::to_string(i));
-    std::istringstream header(line);
-    std::string name, dtype;
-    int ndim = -1;
-    header >> name >> dtype >> ndim;
-    if (!header || ndim < 0 || ndim > 8) fail("bad tensor header '" + line + "'");
-    std::vector<int64_t> shape(ndim);
-    for (int64_t& d : shape) {
-      header >> d;
-      if (!header || d < 0) fail("bad shape in tensor header '" + line + "'");
-    }
-    torch::ScalarType type;
-    if (dtype == "float32") type = torch::kFloat32;
-    else if (dtype == "int64") type = torch::kInt64;
-    else fail("tensor '" + name + "' has unsupported type '" + dtype + "'");
-    torch::Tensor tensor = torch::empty(shape, torch::TensorOptions().dtype(type));
-    in.read(static_cast<char*>(tensor.data_ptr()), static_cast<std::streamsize>(tensor.nbytes()));
-    if (!in) fail("truncated in the data of tensor '" + name + "'");
-    file.tensors.emplace_back(name, tensor);
+  file.version = records.version;
+  file.kind = std::move(records.kind);
+  file.config = records.config;
+  file.metadata = std::move(records.metadata);
+  file.tensors.reserve(records.tensors.size());
+  for (WeightsTensorRecord& record : records.tensors) {
+    const torch::ScalarType type = record.dtype == WeightsDtype::kFloat32 ? torch::kFloat32 : torch::kInt64;
+    torch::Tensor tensor = torch::empty(record.shape, torch::TensorOptions().dtype(type));
+    if (record.data_bytes > 0) std::memcpy(tensor.data_ptr(), bytes.data() + record.data_offset, record.data_bytes);
+    file.tensors.emplace_back(std::move(record.name), tensor);
   }
   return file;
 }

@@ -1,14 +1,13 @@
 // The weights file: versioned, self-describing, with the network configuration stored beside the tensors.
-//
-//   PMVSNET-WEIGHTS\n version=1\n kind=<weights|checkpoint>\n
-//   [config]\n <NetworkConfig::ToText()> [metadata]\n <key=value lines> tensors=<count>\n
-//   then per tensor: "<name> <float32|int64> <ndim> <d0> <d1> ...\n" followed by the raw little-endian data.
+// Its layout, and the parsing of everything but the tensor values, is weights_file_format.h (no LibTorch);
+// this file turns the parsed tensor table into tensors and back.
 //
 // A checkpoint is the same file with kind=checkpoint, the optimiser state as tensors named
 // "optimizer/<parameter name>/<state>" and counters in the metadata.
 #pragma once
 
 #include "pointmvsnet/network_config.h"
+#include "pointmvsnet/weights_file_format.h"
 
 #include <torch/torch.h>
 
@@ -18,8 +17,6 @@
 #include <vector>
 
 namespace mvs {
-
-constexpr int kWeightsFileVersion = 1;
 
 struct WeightsFile {
   int version = kWeightsFileVersion;

@@ -13,6 +13,7 @@ packages=(
   python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
   xvfb                                    # headless display for COLMAP's Qt parts
   slurm-wlm munge                         # tests/slurm: a one-node Slurm cluster on localhost (scripts/slurm/)
+  clang libclang-rt-14-dev                # libFuzzer and sanitizers for the fuzz targets of the readers (tests/fuzz)
 )
 
 missing=()

@@ -1,0 +1,14 @@
+// COLMAP sparse model images.bin: ParseImagesBinary.
+#include "colmap_plugin/sparse_model.h"
+#include "tests/fuzz/targets/fuzz_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  mvs::fuzz::ParseOrThrowRuntimeError(data, size, [](const std::string& bytes) {
+    for (const auto& [id, image] : mvs::ParseImagesBinary(bytes, mvs::fuzz::kFuzzSource)) {
+      if (image.points2D.size() != image.point3D_ids.size()) {
+        mvs::fuzz::Abort("inconsistent image", "points2D and point3D_ids differ in length");
+      }
+    }
+  });
+  return 0;
+}
