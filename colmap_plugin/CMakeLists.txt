@@ -3,6 +3,7 @@ add_library(mvs_colmap_formats
   mat_file.cc
   workspace.cc
   file_lock.cc
+  option_values.cc
   ply.cc)
 target_include_directories(mvs_colmap_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_colmap_formats PUBLIC Eigen3::Eigen)

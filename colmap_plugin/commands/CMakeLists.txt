@@ -8,7 +8,8 @@ target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mvs_commands PRIVATE MVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
                       mvs_depth_methods_whole
-                      mvs_synthetic mvs_pointmvsnet mvs_training Boost::program_options opencv_imgcodecs)
+                      mvs_synthetic mvs_pointmvsnet mvs_training mvs_training_runs Boost::program_options
+                      opencv_imgcodecs)
 
 add_executable(colmap_pointmvsnet main.cc)
 target_link_libraries(colmap_pointmvsnet PRIVATE mvs_commands)

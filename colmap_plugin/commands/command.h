@@ -2,6 +2,8 @@
 // command touches only its own file.
 #pragma once
 
+#include "colmap_plugin/option_values.h"  // ParseNumberList, CheckImageSizeLimit, CheckDropWorstSources
+
 #include <boost/program_options.hpp>
 
 #include <functional>
@@ -34,14 +36,5 @@ struct CommandRegistrar {
 // Accepts --project_path <file.ini> like COLMAP: options may also come from an ini file.
 bool ParseCommandOptions(const std::string& command, const std::string& summary,
                          boost::program_options::options_description& options, int argc, char** argv);
-
-// "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
-std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
-
-// Checks several commands share; each throws std::invalid_argument "<command>: <option> must be ...".
-// An image size limit: -1 (none) or >= 64 pixels (the network's smallest input).
-void CheckImageSizeLimit(int value, const std::string& command, const std::string& option);
-// Sources the variance leaves out per sample: >= 0, or -1 for what the weights were trained with.
-void CheckDropWorstSources(int value, const std::string& command, const std::string& option);
 
 }  // namespace mvs

@@ -1,0 +1,39 @@
+#include "colmap_plugin/option_values.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace mvs {
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    size_t used = 0;
+    try {
+      values.push_back(std::stod(item, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw std::invalid_argument(command + ": bad number '" + item + "' in " + option);
+  }
+  // getline yields no item after a trailing comma.
+  if (!text.empty() && text.back() == ',')
+    throw std::invalid_argument(command + ": bad number '' (a trailing comma) in " + option);
+  return values;
+}
+
+void CheckImageSizeLimit(int value, const std::string& command, const std::string& option) {
+  if (value != -1 && value < 64)
+    throw std::invalid_argument(command + ": " + option + " must be -1 or >= 64, got " + std::to_string(value));
+}
+
+void CheckDropWorstSources(int value, const std::string& command, const std::string& option) {
+  if (value < -1)
+    throw std::invalid_argument(command + ": " + option +
+                                " must be >= 0 (or -1: as the weights were trained), got " + std::to_string(value));
+}
+
+}  // namespace mvs

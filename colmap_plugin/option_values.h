@@ -1,0 +1,20 @@
+// Values of the command-line (and .ini) options that several commands, and the runs in the libraries they drive
+// (pointmvsnet/training/training_run.h, network_evaluation.h), share: number lists and common checks. Each
+// error names the command and the option as the command line spells them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+// "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
+
+// Checks several commands share; each throws std::invalid_argument "<command>: <option> must be ...".
+// An image size limit: -1 (none) or >= 64 pixels (the network's smallest input).
+void CheckImageSizeLimit(int value, const std::string& command, const std::string& option);
+// Sources the variance leaves out per sample: >= 0, or -1 for what the weights were trained with.
+void CheckDropWorstSources(int value, const std::string& command, const std::string& option);
+
+}  // namespace mvs

@@ -1,0 +1,110 @@
+// The run behind `colmap_pointmvsnet train`: Point-MVSNet trained on synthetic scenes rendered in memory and,
+// optionally, real photographs with ground truth (spec section 4: L1 per stage divided by its depth step, RMSprop,
+// step decay, coarse-only epochs first, then end to end; the Trainer, trainer.h), with progress lines, a CSV log,
+// atomic checkpoints (weights + optimiser state) that a later run resumes, a synthetic and a real validation pass
+// per epoch and the training curve as a PNG. No LibTorch types here.
+#pragma once
+
+#include "pointmvsnet/training/trainer.h"
+#include "pointmvsnet/training/training_data.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mvs {
+
+// The options of train, one field per --Train.* option (same defaults: the settings of the shipped run,
+// docs/training.md); errors name the options as the command line spells them.
+struct TrainingRunOptions {
+  std::string output_path;  // folder of the checkpoint, the weights, the logs and the curve (required)
+  int image_width = 192;
+  int image_height = 128;
+  int num_views = 3;
+  int min_num_views = 0;   // > 0: views per sample drawn in [min_num_views, num_views]
+  int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
+  double max_far_stretch = TrainingDataOptions().max_far_stretch;    // > 1.25: far bound x a draw in [1.25, max]
+  double min_near_stretch = TrainingDataOptions().min_near_stretch;  // < 0.75: near bound x a draw in [min, 0.75]
+  bool ground_truth_seen_only = false;  // the loss counts only pixels a source sees
+  int num_depth_planes = 48;
+  int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
+  // PointFlow iterations trained end to end, comma-separated; default: the paper's training schedule
+  // (TrainingNetworkConfig).
+  std::string flow_scales = "0.125,0.25";
+  std::string flow_step_fractions = "0.75,0.375";
+  int batch_size = 1;
+  int steps_per_epoch = 200;
+  int epochs = 40;
+  int coarse_only_epochs = 3;
+  double learning_rate = 5e-4;
+  double learning_rate_decay = 0.9;
+  int decay_every_epochs = 2;
+  double weight_decay = 1e-3;
+  double batch_norm_momentum = TrainerOptions().batch_norm_momentum;
+  std::string normalization = "batch_norm";  // batch_norm | group_norm
+  uint64_t seed = 1;
+  int samples_per_scene = 6;
+  std::string texture_dirs;  // comma-separated photo folders; empty: the Debian packages' folders
+  int progress_every = 10;
+  int checkpoint_every_steps = 50;
+  double checkpoint_every_minutes = 5.0;
+  int validation_samples = 12;
+  uint64_t validation_seed = 1;
+  bool resume = true;        // continue from <output_path>/checkpoint.pmvs when it exists
+  std::string init_weights;  // weights a fresh run starts from (ignored when resuming)
+  int max_steps = -1;        // steps of this run (-1: to the last epoch)
+  int num_threads = 1;
+  std::string device = "auto";  // TrainerOptions::device
+  std::string curve_path;       // empty: <output_path>/training_curve.png
+  // Real photographs with ground truth (real_scenes.h), comma-separated folders; empty: synthetic only.
+  std::string real_data_path;
+  double real_fraction = 0.5;     // share of the steps that train on a real sample
+  int real_max_image_size = 320;  // longest side of the real samples
+  int real_max_sources = 4;
+  bool augment = true;  // per-view photometric augmentation of every training sample
+  // Real multi-view validation (TUM scenes of 3+ frames; never trained on), scored after every epoch.
+  std::string real_validation_path;
+  int real_validation_views = 16;
+  int real_validation_max_image_size = 640;
+  // The sources of each real validation view registered to its images first (RegisterSourcePoses).
+  bool real_validation_register_poses = true;
+
+  void Check() const;  // throws std::invalid_argument "train: <option> ..."
+  // The schedule's lists as numbers; each throws naming its option on a bad item.
+  std::vector<double> FlowScales() const;
+  std::vector<double> FlowStepFractions() const;
+  // The trained network: TrainingNetworkConfig with the planes, sources left out, schedule and normalisation.
+  NetworkConfig Network() const;
+};
+
+// The files of a run under output_path.
+struct TrainingRunPaths {
+  std::string checkpoint;  // <output_path>/checkpoint.pmvs: weights, optimiser state, step and epoch
+  std::string weights;     // <output_path>/point_mvsnet.weights, exported at every checkpoint and validation
+  std::string info;        // <output_path>/point_mvsnet.weights.txt: how the weights were trained
+  std::string log;         // <output_path>/training_log.csv (training_log.h)
+  std::string real_validation_log;  // <output_path>/real_validation.csv
+  std::string curve;       // curve_path, or <output_path>/training_curve.png
+};
+TrainingRunPaths RunPaths(const TrainingRunOptions& options);
+
+// Keeps the rows of the training log at `path` up to `step` (those a checkpoint has seen, so that a resumed run
+// does not log steps twice); removes the log when none is left. Returns the largest `hours` kept (0 without a log).
+double TrimTrainingLog(const std::string& path, int64_t step);
+
+struct TrainingRunResult {
+  int64_t step = 0;            // the trainer's step at the end (the checkpoint's)
+  int64_t steps_this_run = 0;
+  bool resumed = false;        // from the checkpoint of an earlier run
+  bool stopped = false;        // by SIGINT / SIGTERM (after a checkpoint)
+  double hours = 0;            // training time in all, over every run of the folder
+};
+
+// Checks `options` and trains: creates output_path, resumes from its checkpoint (options.resume) or starts afresh
+// (a fresh log; init_weights when given), then steps to epochs x steps_per_epoch or max_steps, with progress and
+// log rows every progress_every steps, validation and a checkpoint at every epoch's end and checkpoints between.
+// SIGINT and SIGTERM stop it after the current step with a checkpoint (their handlers are set for the run and
+// restored after it). Progress goes to stdout.
+TrainingRunResult RunTraining(const TrainingRunOptions& options);
+
+}  // namespace mvs

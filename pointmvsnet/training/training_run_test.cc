@@ -1,0 +1,147 @@
+// The training run behind the train command, called as a library: its options' checks and network, the files
+// of a run, the log trimmed to a checkpoint, and a run that ends and one that resumes it, as its result tells.
+// (Resumed runs against uninterrupted ones, real data: colmap_plugin/commands/train_test.cc.)
+#include "pointmvsnet/training/training_run.h"
+
+#include "colmap_plugin/testing/temp_dir.h"
+#include "pointmvsnet/training/training_log.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mvs {
+namespace {
+
+// A run of two steps an epoch at 128x64, D = 16, without validation.
+TrainingRunOptions SmallRun(const std::string& output) {
+  TrainingRunOptions options;
+  options.output_path = output;
+  options.image_width = 128;
+  options.image_height = 64;
+  options.num_depth_planes = 16;
+  options.steps_per_epoch = 2;
+  options.epochs = 1;
+  options.coarse_only_epochs = 1;
+  options.progress_every = 1;
+  options.validation_samples = 0;
+  options.samples_per_scene = 8;
+  return options;
+}
+
+std::string ErrorOf(const TrainingRunOptions& options) {
+  try {
+    options.Check();
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(TrainingRun, OptionsNameTheCommandLineOptionTheyReject) {
+  TrainingRunOptions options = SmallRun("out");
+  EXPECT_EQ(ErrorOf(options), "");
+  EXPECT_EQ(ErrorOf(TrainingRunOptions()), "train: --output_path is empty");
+  options.flow_step_fractions = "1";
+  EXPECT_NE(ErrorOf(options).find("--Train.flow_step_fractions needs one step per entry"), std::string::npos);
+  options.flow_scales = "0.125,quarter";
+  EXPECT_NE(ErrorOf(options).find("'quarter' in --Train.flow_scales"), std::string::npos);
+  options = SmallRun("out");
+  options.device = "tpu";
+  EXPECT_NE(ErrorOf(options).find("--Train.device"), std::string::npos);
+  options = SmallRun("out");
+  options.real_data_path = "real";
+  options.batch_size = 2;
+  EXPECT_NE(ErrorOf(options).find("--Train.real_data_path"), std::string::npos);
+  options.real_fraction = 0;  // no real steps: batches are fine
+  EXPECT_EQ(ErrorOf(options), "");
+}
+
+TEST(TrainingRun, NetworkIsTheTrainingScheduleWithTheOptions) {
+  TrainingRunOptions options = SmallRun("out");
+  options.flow_scales = "0.125,0.25,0.5";
+  options.flow_step_fractions = "1,0.75,0.15";
+  options.normalization = "group_norm";
+  options.drop_worst_sources = 1;
+  const NetworkConfig network = options.Network();
+  EXPECT_EQ(network.num_depth_planes, 16);
+  EXPECT_EQ(network.drop_worst_sources, 1);
+  EXPECT_EQ(network.flow_scales, (std::vector<double>{0.125, 0.25, 0.5}));
+  EXPECT_EQ(network.flow_step_fractions, (std::vector<double>{1, 0.75, 0.15}));
+  EXPECT_EQ(network.normalization, Normalization::kGroupNorm);
+  EXPECT_EQ(TrainingRunOptions().Network().flow_scales, TrainingNetworkConfig().flow_scales);
+}
+
+TEST(TrainingRun, FilesOfARunLieUnderItsFolder) {
+  TrainingRunOptions options = SmallRun("/runs/a");
+  TrainingRunPaths paths = RunPaths(options);
+  EXPECT_EQ(paths.checkpoint, "/runs/a/checkpoint.pmvs");
+  EXPECT_EQ(paths.weights, "/runs/a/point_mvsnet.weights");
+  EXPECT_EQ(paths.info, "/runs/a/point_mvsnet.weights.txt");
+  EXPECT_EQ(paths.log, "/runs/a/training_log.csv");
+  EXPECT_EQ(paths.real_validation_log, "/runs/a/real_validation.csv");
+  EXPECT_EQ(paths.curve, "/runs/a/training_curve.png");
+  options.curve_path = "/pictures/curve.png";
+  EXPECT_EQ(RunPaths(options).curve, "/pictures/curve.png");
+}
+
+TEST(TrainingRun, TrimsTheLogToTheCheckpointsStep) {
+  TempDir dir;
+  const std::string log = dir / "training_log.csv";
+  EXPECT_EQ(TrimTrainingLog(log, 10), 0.0);  // no log yet
+  for (int step = 1; step <= 5; ++step) {
+    TrainingLogRow row;
+    row.phase = step == 4 ? "validation" : "train";
+    row.step = step;
+    row.hours = 0.1 * step;
+    AppendTrainingLog(log, row);
+  }
+  EXPECT_DOUBLE_EQ(TrimTrainingLog(log, 3), 0.3);
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(log);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows.back().step, 3);
+  EXPECT_DOUBLE_EQ(TrimTrainingLog(log, 0), 0.0);  // nothing a checkpoint has seen: no log
+  EXPECT_FALSE(std::filesystem::exists(log));
+}
+
+TEST(TrainingRun, RunsToItsLastStepAndALaterRunResumes) {
+  TempDir dir;
+  const std::string output = dir / "run";
+  const TrainingRunResult first = RunTraining(SmallRun(output));
+  EXPECT_EQ(first.step, 2);
+  EXPECT_EQ(first.steps_this_run, 2);
+  EXPECT_FALSE(first.resumed);
+  EXPECT_FALSE(first.stopped);
+  EXPECT_GT(first.hours, 0.0);
+  const TrainingRunPaths paths = RunPaths(SmallRun(output));
+  for (const std::string& path : {paths.checkpoint, paths.weights, paths.info, paths.log, paths.curve})
+    EXPECT_TRUE(std::filesystem::exists(path)) << path;
+  EXPECT_FALSE(std::filesystem::exists(paths.real_validation_log));  // no real validation asked for
+  EXPECT_EQ(ReadTrainingLog(paths.log).size(), 2u);                  // a row a step
+
+  // One more epoch, one step of it in this run: resumed from the checkpoint, the log continued.
+  TrainingRunOptions more = SmallRun(output);
+  more.epochs = 2;
+  more.max_steps = 1;
+  const TrainingRunResult second = RunTraining(more);
+  EXPECT_TRUE(second.resumed);
+  EXPECT_EQ(second.step, 3);
+  EXPECT_EQ(second.steps_this_run, 1);
+  EXPECT_GE(second.hours, first.hours);
+  EXPECT_EQ(ReadTrainingLog(paths.log).size(), 3u);
+
+  // A run that does not resume starts afresh, with a fresh log.
+  TrainingRunOptions fresh = SmallRun(output);
+  fresh.resume = false;
+  fresh.max_steps = 1;
+  const TrainingRunResult third = RunTraining(fresh);
+  EXPECT_FALSE(third.resumed);
+  EXPECT_EQ(third.step, 1);
+  EXPECT_EQ(ReadTrainingLog(paths.log).size(), 1u);
+}
+
+}  // namespace
+}  // namespace mvs
