@@ -47,9 +47,17 @@ endfunction()
 
 # Libraries, bottom-up: formats, then geometry users, then the network, then the executable.
 # MVS_FOLDERS restricts a build to some folders (partial builds while developing one library).
-set(MVS_ALL_FOLDERS colmap_plugin view_selection fusion_bridge evaluation pointmvsnet/synthetic pointmvsnet
+set(MVS_ALL_FOLDERS colmap_plugin/formats view_selection fusion_bridge evaluation pointmvsnet/synthetic pointmvsnet
     colmap_plugin/commands tests)
 set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order")
+# A build folder configured before a folder moved keeps the old list in its cache: fall back to all folders.
+foreach(folder ${MVS_FOLDERS})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    message(WARNING "MVS_FOLDERS names ${folder}, which has no CMakeLists.txt (moved?): building all folders")
+    set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order" FORCE)
+    break()
+  endif()
+endforeach()
 foreach(folder ${MVS_FOLDERS})
   add_subdirectory(${folder})
 endforeach()

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "evaluation/mesh_sampling.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 
 #include <Eigen/Core>
 

@@ -2,8 +2,8 @@
 // errors (mean, median) and the fractions of pixels within relative thresholds.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "evaluation/depth_metrics.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "fusion_bridge/testing/plane_scene.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Dense, uniform samples of a triangle mesh's surface (ground truth for point-cloud evaluation).
 #pragma once
 
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #include "fusion_bridge/colmap_fusion.h"
 
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 #include "fusion_bridge/subprocess.h"
 
 #include <cctype>

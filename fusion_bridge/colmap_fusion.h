@@ -3,7 +3,7 @@
 // error text is reported when it fails.
 #pragma once
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <string>
 #include <vector>

@@ -1,8 +1,8 @@
 #include "fusion_bridge/colmap_fusion.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 

@@ -3,7 +3,7 @@
 // the stereo writes maps at the image's size by sampling the network's half-size map this way.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 
 namespace mvs {
 

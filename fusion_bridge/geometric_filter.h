@@ -5,8 +5,8 @@
 // on which fewer than min_num_consistent source views agree are removed.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"

@@ -2,7 +2,7 @@
 // w x h map is image coordinate (c * W / w, r * H / h), with no half-pixel shift, so K_map = diag(w/W, h/H, 1) K.
 #pragma once
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <Eigen/Core>
 

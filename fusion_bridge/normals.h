@@ -1,7 +1,7 @@
 // Normal maps from depth maps, in the camera frame and facing the camera (n . ray < 0), as fusion expects.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 
 #include <Eigen/Core>
 

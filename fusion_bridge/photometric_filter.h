@@ -1,7 +1,7 @@
 // Photometric filter: drops depth pixels whose network confidence is low (Point-MVSNet's post-processing).
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "pointmvsnet/weights_file.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <cstring>
 #include <fstream>

@@ -2,7 +2,7 @@
 // COLMAP computes them: the 1st and 99th percentile of the positive depths, widened x0.75 / x1.25.
 #pragma once
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <string>
 #include <vector>

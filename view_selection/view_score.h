@@ -2,7 +2,7 @@
 // patch-match.cfg entry of each reference ("__auto__, N", "__all__" or an explicit list).
 #pragma once
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <cstddef>
 #include <string>

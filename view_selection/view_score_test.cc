@@ -1,6 +1,6 @@
 #include "view_selection/view_score.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // command touches only its own file.
 #pragma once
 
-#include "colmap_plugin/option_values.h"  // ParseNumberList, CheckImageSizeLimit, CheckDropWorstSources
+#include "colmap_plugin/formats/option_values.h"  // ParseNumberList, CheckImageSizeLimit, CheckDropWorstSources
 
 #include <boost/program_options.hpp>
 

@@ -2,7 +2,7 @@
 // precision / recall / F-score at a threshold, and the distances both ways).
 #include "colmap_plugin/commands/command.h"
 #include "evaluation/cloud_metrics.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 
 #include <cstdio>
 #include <stdexcept>

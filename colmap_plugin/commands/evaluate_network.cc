@@ -5,7 +5,7 @@
 // prints (and writes) the tables.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/training/network_evaluation.h"
 
 #include <chrono>

@@ -6,9 +6,9 @@
 //   gt/depth_maps/<name>.bin         ground-truth depth in metres, COLMAP matrix format, 0 = invalid
 //   gt/scene_info.txt                source, scene name, views, bounding box and extent of the ground truth
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/sparse_model.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/sparse_model.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/real_scenes.h"
 

@@ -2,9 +2,9 @@
 // images with their known poses, metric ground-truth depth that import_depth_maps takes, and a positive extent.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/testing/run_command.h"
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/sparse_model.h"
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/sparse_model.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 

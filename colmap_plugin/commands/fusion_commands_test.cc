@@ -2,8 +2,8 @@
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/testing/run_command.h"
-#include "colmap_plugin/testing/temp_dir.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
+#include "colmap_plugin/formats/ply.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 

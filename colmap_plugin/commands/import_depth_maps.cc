@@ -2,8 +2,8 @@
 // another MVS tool) into a workspace as COLMAP photometric maps with normals, so that the filters and
 // `colmap stereo_fusion` run on them unchanged.
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 

@@ -2,9 +2,9 @@
 // workspace camera (z-buffered splats), a depth map in a colour map, and panels side by side with captions.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/ply.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,7 +1,7 @@
 // render_figure and the picture functions behind it, on the analytic plane workspace.
 #include "colmap_plugin/commands/picture.h"
 #include "colmap_plugin/commands/testing/run_command.h"
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "fusion_bridge/testing/plane_scene.h"
 
 #include <gtest/gtest.h>

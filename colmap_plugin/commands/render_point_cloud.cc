@@ -2,8 +2,8 @@
 // workspace's cameras, with a z-buffer and small splats, to look at fused.ply without a viewer.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/picture.h"
-#include "colmap_plugin/ply.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <opencv2/imgcodecs.hpp>
 

@@ -2,9 +2,9 @@
 
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
-#include "colmap_plugin/file_lock.h"
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/file_lock.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/map_camera.h"

@@ -42,7 +42,9 @@ struct StereoOptions {
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
   // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
-  bool upsample_maps = false;
+  // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /
+  // 44.2 / 65.5 % (plane sweep 17.2 / 37.1 / 52.5 %), in one run (docs/quality.md).
+  bool upsample_maps = true;
 
   DepthRangeOptions depth_range;  // depth_min / depth_max overrides
 

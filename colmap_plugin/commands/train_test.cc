@@ -3,7 +3,7 @@
 // checkpoint (a kill between the two) are dropped on resume rather than duplicated.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/testing/run_command.h"
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 #include "pointmvsnet/training/training_log.h"

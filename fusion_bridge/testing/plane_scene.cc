@@ -1,6 +1,6 @@
 #include "fusion_bridge/testing/plane_scene.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <Eigen/Dense>
 

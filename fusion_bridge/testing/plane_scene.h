@@ -2,8 +2,8 @@
 // maps, sparse points with tracks and images, so filters and COLMAP's fusion can be checked against the truth.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/sparse_model.h"
 #include "fusion_bridge/map_camera.h"
 
 #include <Eigen/Core>

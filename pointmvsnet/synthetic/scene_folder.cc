@@ -1,7 +1,7 @@
 #include "pointmvsnet/synthetic/scene_folder.h"
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <opencv2/imgcodecs.hpp>
 

@@ -7,7 +7,7 @@
 //   gt/scene_info.txt                kind, seed, bounding box, extent, depth range, textures
 #pragma once
 
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 #include "pointmvsnet/synthetic/renderer.h"
 #include "pointmvsnet/synthetic/scene.h"
 

@@ -1,6 +1,6 @@
 #include "pointmvsnet/synthetic/scene_folder.h"
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
 
 #include <gtest/gtest.h>

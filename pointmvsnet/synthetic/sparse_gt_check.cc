@@ -1,6 +1,6 @@
 #include "pointmvsnet/synthetic/sparse_gt_check.h"
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 
 #include <algorithm>
 #include <cmath>

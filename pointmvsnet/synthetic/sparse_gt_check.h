@@ -2,7 +2,7 @@
 // the scene's ground-truth depth maps: validates the pixel conventions end to end.
 #pragma once
 
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 #include "pointmvsnet/synthetic/triangle_mesh.h"
 
-#include "colmap_plugin/ply.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <cmath>
 #include <cstring>

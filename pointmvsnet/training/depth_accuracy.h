@@ -2,7 +2,7 @@
 // evaluation library's metrics, so training, validation and the evaluate_network table use one definition.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 #include "evaluation/depth_metrics.h"
 
 #include <opencv2/core.hpp>

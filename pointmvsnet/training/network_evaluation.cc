@@ -1,8 +1,8 @@
 #include "pointmvsnet/training/network_evaluation.h"
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/option_values.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/option_values.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "evaluation/covisibility.h"
 #include "evaluation/miss_budget.h"
 #include "evaluation/photometric_pose_refinement.h"

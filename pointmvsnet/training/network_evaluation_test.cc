@@ -4,7 +4,7 @@
 // evaluate_network_test.cc.)
 #include "pointmvsnet/training/network_evaluation.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 
 #include <gtest/gtest.h>

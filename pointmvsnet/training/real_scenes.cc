@@ -1,7 +1,7 @@
 #include "pointmvsnet/training/real_scenes.h"
 
-#include "colmap_plugin/sparse_model.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/sparse_model.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "evaluation/covisibility.h"
 #include "pointmvsnet/synthetic/random.h"
 #include "pointmvsnet/training/training_data.h"

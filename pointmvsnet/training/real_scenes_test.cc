@@ -2,8 +2,8 @@
 // chosen by what they see, intrinsics follow the scaling, and bad folders are named in the error.
 #include "pointmvsnet/training/real_scenes.h"
 
-#include "colmap_plugin/sparse_model.h"
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/sparse_model.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 

@@ -1,6 +1,6 @@
 #include "pointmvsnet/training/training_log.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,7 +1,7 @@
 // The training log round-trips through its CSV, rejects foreign files, and plots to a PNG.
 #include "pointmvsnet/training/training_log.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>

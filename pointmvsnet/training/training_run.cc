@@ -1,7 +1,7 @@
 #include "pointmvsnet/training/training_run.h"
 
-#include "colmap_plugin/option_values.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/option_values.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
 #include "pointmvsnet/training/depth_accuracy.h"

@@ -3,7 +3,7 @@
 // (Resumed runs against uninterrupted ones, real data: colmap_plugin/commands/train_test.cc.)
 #include "pointmvsnet/training/training_run.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/training_log.h"
 
 #include <gtest/gtest.h>

@@ -2,9 +2,9 @@
 // workspace, ground-truth depth written as stereo maps, and the ground-truth clouds to score against.
 #pragma once
 
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/formats/ply.h"
 
 #include <Eigen/Core>
 

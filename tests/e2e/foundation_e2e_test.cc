@@ -2,11 +2,11 @@
 // SfM (CPU SIFT, exhaustive matching, point_triangulator on the known poses, image_undistorter), the
 // ground-truth depth written through our matrix writer, our normals and geometric filter, COLMAP's
 // stereo_fusion, and our evaluator.
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "evaluation/cloud_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 #include "tests/e2e/rendered_scene_fixture.h"
 
 #include <gtest/gtest.h>

@@ -35,7 +35,7 @@ TEST_F(RenderedSceneE2E, ShippedNetworkThroughColmapFusion) {
   for (const View& view : workspace.views()) {
     const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "photometric"), 1);
     const MatFile gt = ReadGroundTruthDepth(workspace, view.name);
-    EXPECT_EQ(depth.width(), view.width / 2);  // three iterations end at half resolution
+    EXPECT_EQ(depth.width(), view.width);  // three iterations end at half resolution, upsampled when written
     photometric.Add(depth, gt, view.name);
   }
   const DepthMetrics depth_metrics = photometric.Metrics();

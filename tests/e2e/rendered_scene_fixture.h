@@ -2,11 +2,11 @@
 // (scripts/sparse_from_known_poses.sh) once per test binary, and the steps the tests share.
 #pragma once
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "evaluation/cloud_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 #include "tests/e2e/e2e_support.h"
 
 #include <gtest/gtest.h>

@@ -3,8 +3,8 @@
 // COLMAP's own option list, leftovers of killed runs. Each case exits with the documented status (1: nothing
 // written; 2: some views without maps; 0: all done) and says why.
 #include "colmap_plugin/commands/stereo_options.h"
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "tests/e2e/stereo_command_fixture.h"
 #include "view_selection/view_score.h"
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "colmap_plugin/commands/stereo_runner.h"
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
 

@@ -1,11 +1,11 @@
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
-#include "colmap_plugin/file_lock.h"
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/file_lock.h"
+#include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/commands/stereo_runner.h"
-#include "colmap_plugin/testing/temp_dir.h"
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
+#include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/e2e/stereo_command_fixture.h"
@@ -37,9 +37,9 @@ TEST_F(StereoCommand, WritesColmapMapsForEveryView) {
   const Workspace workspace(workspace_path);
   for (const View& view : workspace.views()) {
     const MatFile depth = ReadMatFile(workspace.DepthMapPath(view.name, "photometric"), 1);
-    // Two iterations end at 1/4 of the image.
-    EXPECT_EQ(depth.width(), view.width / 4);
-    EXPECT_EQ(depth.height(), view.height / 4);
+    // Two iterations end at 1/4 of the image; the maps are written at the image's size.
+    EXPECT_EQ(depth.width(), view.width);
+    EXPECT_EQ(depth.height(), view.height);
     EXPECT_EQ(ReadMatFile(workspace.NormalMapPath(view.name, "photometric"), 3).width(), depth.width());
     EXPECT_EQ(ReadMatFile(workspace.ConfidenceMapPath(view.name), 2).width(), depth.width());
     EXPECT_TRUE(fs::exists(workspace.DepthMapPath(view.name, "geometric")));
@@ -52,6 +52,16 @@ TEST_F(StereoCommand, WritesColmapMapsForEveryView) {
   const StereoReport again = RunStereo(SmallStereo(workspace_path, weights_));
   EXPECT_EQ(again.Count(StereoViewReport::Status::kSkipped), 5u);
   EXPECT_EQ(MapBytes(workspace_path), before);
+
+  // Without upsampling the maps keep the last iteration's resolution.
+  const std::string native_path = CopyWorkspace("native_size");
+  StereoOptions native = SmallStereo(native_path, weights_);
+  native.upsample_maps = false;
+  RunStereo(native);
+  const Workspace native_workspace(native_path);
+  const View& first = native_workspace.view(0);
+  EXPECT_EQ(ReadMatFile(native_workspace.DepthMapPath(first.name, "photometric"), 1).width(), first.width / 4);
+  EXPECT_EQ(ReadMatFile(native_workspace.ConfidenceMapPath(first.name), 2).height(), first.height / 4);
 }
 
 TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {

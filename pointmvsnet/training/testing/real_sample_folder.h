@@ -3,7 +3,7 @@
 // that tests of real_scenes.h, train and evaluate_network read exact ground truth through the real readers.
 #pragma once
 
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 #include "pointmvsnet/training/trainer.h"
 #include "pointmvsnet/training/training_data.h"
 

@@ -22,9 +22,9 @@ include(${MVS_ROOT}/tests/fuzz/targets.cmake)
 set(MVS_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_compile_options(-O1 -g)
 
-# The readers, coverage-instrumented: the sources of mvs_colmap_formats (colmap_plugin/*.cc, which need only
+# The readers, coverage-instrumented: the sources of mvs_colmap_formats (colmap_plugin/formats/*.cc, which need only
 # Eigen) and the torch-free half of the weights file.
-file(GLOB MVS_FORMATS_SOURCES CONFIGURE_DEPENDS ${MVS_ROOT}/colmap_plugin/*.cc)
+file(GLOB MVS_FORMATS_SOURCES CONFIGURE_DEPENDS ${MVS_ROOT}/colmap_plugin/formats/*.cc)
 list(FILTER MVS_FORMATS_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_library(mvs_fuzz_readers STATIC ${MVS_FORMATS_SOURCES} ${MVS_ROOT}/pointmvsnet/network_config.cc
                                     ${MVS_ROOT}/pointmvsnet/weights_file_format.cc)

@@ -1,5 +1,5 @@
 // COLMAP sparse model images.bin: ParseImagesBinary.
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 #include "tests/fuzz/targets/fuzz_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

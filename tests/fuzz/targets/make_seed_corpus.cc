@@ -2,9 +2,9 @@
 // small valid files, and a few invalid ones next to what the readers must reject. Run by
 // `bash tests/fuzz/run_fuzzers.sh --make-seeds`; the files it writes are committed (crash inputs found later are
 // added beside them by hand, under crash-* names).
-#include "colmap_plugin/mat_file.h"
-#include "colmap_plugin/ply.h"
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/sparse_model.h"
 #include "pointmvsnet/weights_file_format.h"
 
 #include <cstdint>

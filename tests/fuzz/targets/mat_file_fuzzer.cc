@@ -1,5 +1,5 @@
 // COLMAP matrix files (depth, normal, confidence maps): ParseMatFile.
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 #include "tests/fuzz/targets/fuzz_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,5 +1,5 @@
 // PLY files (fused.ply, meshes) in the three encodings: ParsePly.
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 #include "tests/fuzz/targets/fuzz_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

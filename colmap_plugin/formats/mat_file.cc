@@ -1,6 +1,6 @@
-#include "colmap_plugin/mat_file.h"
+#include "colmap_plugin/formats/mat_file.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,6 +1,6 @@
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "colmap_plugin/file_lock.h"
+#include "colmap_plugin/formats/file_lock.h"
 
 #include <cerrno>
 #include <cstring>

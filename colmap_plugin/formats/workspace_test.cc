@@ -1,6 +1,6 @@
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-#include "colmap_plugin/file_lock.h"
+#include "colmap_plugin/formats/file_lock.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <algorithm>
 #include <cctype>

@@ -3,7 +3,7 @@
 //   stereo/{depth_maps,normal_maps,confidence_maps}/<name>.<type>.bin
 #pragma once
 
-#include "colmap_plugin/sparse_model.h"
+#include "colmap_plugin/formats/sparse_model.h"
 
 #include <Eigen/Core>
 

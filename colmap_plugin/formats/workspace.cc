@@ -1,4 +1,4 @@
-#include "colmap_plugin/workspace.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,6 +1,6 @@
-#include "colmap_plugin/ply.h"
+#include "colmap_plugin/formats/ply.h"
 
-#include "colmap_plugin/testing/temp_dir.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
 
 #include <gtest/gtest.h>
 

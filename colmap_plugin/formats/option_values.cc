@@ -1,4 +1,4 @@
-#include "colmap_plugin/option_values.h"
+#include "colmap_plugin/formats/option_values.h"
 
 #include <sstream>
 #include <stdexcept>
