@@ -26,7 +26,7 @@ LAST=$(tail -1 "$WORK/demo.log")
 echo "$LAST"
 F=$(sed -n 's/^Seen-surface F-score: \([0-9.]*\) %.*/\1/p' <<< "$LAST")
 [[ -n $F ]] || fail "the demo's last line is not the seen-surface score: $LAST"
-# Measured 76.4 % with the shipped weights (SfM is not bit-repeatable: a margin); far lower means a break.
+# Measured 78.1 % with the shipped weights (SfM is not bit-repeatable: a margin); far lower means a break.
 awk -v f="$F" 'BEGIN { exit !(f > 60) }' || fail "seen-surface F-score $F % <= 60 %"
 
 # The Debian package holds the same tree under /usr.
