@@ -1,9 +1,9 @@
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
-#include "colmap_plugin/formats/file_lock.h"
-#include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/testing/lock_holder.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/depth_estimator.h"
@@ -202,22 +202,9 @@ TEST_F(StereoCommand, AViewHeldByAConcurrentRunIsLeftToItAndTheFilterWaitsForIt)
   const Workspace workspace(workspace_path);
   const std::string held_name = workspace.view(2).name;
   // Another process holds the view's lock, as a concurrent run computing it would.
-  int ready[2];
-  ASSERT_EQ(pipe(ready), 0);
-  const pid_t holder = fork();
-  ASSERT_GE(holder, 0);
-  if (holder == 0) {
-    FileLock lock = FileLock::Acquire(workspace_path + "/stereo/locks/" + held_name + ".lock");
-    const char byte = 1;
-    if (write(ready[1], &byte, 1) != 1) _exit(1);
-    pause();
-    _exit(0);
-  }
-  char byte = 0;
-  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  LockHoldingChild holder(workspace_path + "/stereo/locks/" + held_name + ".lock");
   const StereoReport report = RunStereo(SmallStereo(workspace_path, weights_));
-  kill(holder, SIGKILL);
-  waitpid(holder, nullptr, 0);
+  holder.Kill();
   EXPECT_EQ(report.Count(StereoViewReport::Status::kDone), 4u);
   EXPECT_EQ(report.Count(StereoViewReport::Status::kBusy), 1u);
   EXPECT_FALSE(fs::exists(workspace.DepthMapPath(held_name, "photometric")));
@@ -228,8 +215,6 @@ TEST_F(StereoCommand, AViewHeldByAConcurrentRunIsLeftToItAndTheFilterWaitsForIt)
   EXPECT_EQ(rerun.Count(StereoViewReport::Status::kDone), 1u);
   EXPECT_TRUE(rerun.geometric_filter_ran);
   EXPECT_EQ(rerun.fused_views.size(), 5u);
-  close(ready[0]);
-  close(ready[1]);
 }
 
 TEST_F(StereoCommand, EmptyWorkspaceAndMissingStereoFolder) {
