@@ -1,9 +1,11 @@
 #include "colmap_plugin/commands/picture.h"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -99,6 +101,12 @@ cv::Mat JoinPanels(const std::vector<std::pair<std::string, cv::Mat>>& panels) {
   cv::Mat joined;
   cv::hconcat(columns, joined);
   return joined;
+}
+
+void WritePicture(const std::string& path, const cv::Mat& picture) {
+  const std::filesystem::path out(path);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  if (!cv::imwrite(path, picture)) throw std::runtime_error(path + ": cannot write the image");
 }
 
 }  // namespace mvs

@@ -34,4 +34,7 @@ std::pair<double, double> DepthDisplayRange(const MatFile& depth);
 // Panels left to right, each under its caption, scaled to the first panel's height.
 cv::Mat JoinPanels(const std::vector<std::pair<std::string, cv::Mat>>& panels);
 
+// Writes `picture` as a PNG (or whatever the extension says), creating the folder; throws naming the path.
+void WritePicture(const std::string& path, const cv::Mat& picture);
+
 }  // namespace mvs

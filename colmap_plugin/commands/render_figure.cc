@@ -79,9 +79,7 @@ int RunRenderFigure(int argc, char** argv) {
     panels.emplace_back(caption, panel);
   }
   const cv::Mat figure = JoinPanels(panels);
-  const std::filesystem::path out(output_path);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  if (!cv::imwrite(output_path, figure)) throw std::runtime_error(output_path + ": cannot write the image");
+  WritePicture(output_path, figure);
   std::cout << "Wrote " << output_path << " (" << figure.cols << "x" << figure.rows << ", " << panels.size()
             << " panels)" << std::endl;
   return 0;

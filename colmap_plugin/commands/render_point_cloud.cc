@@ -5,9 +5,6 @@
 #include "colmap_plugin/formats/ply.h"
 #include "colmap_plugin/formats/workspace.h"
 
-#include <opencv2/imgcodecs.hpp>
-
-#include <filesystem>
 #include <iostream>
 
 namespace mvs {
@@ -43,9 +40,7 @@ int RunRenderPointCloud(int argc, char** argv) {
   draw.splat_radius = splat_radius;
   size_t drawn = 0;
   const cv::Mat image = DrawPointCloud(cloud, view, draw, &drawn);
-  std::filesystem::path out(output_path);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  if (!cv::imwrite(output_path, image)) throw std::runtime_error(output_path + ": cannot write the image");
+  WritePicture(output_path, image);
   std::cout << "Drew " << drawn << " of " << cloud.vertices.size() << " points through camera " << view.name
             << " into " << output_path << std::endl;
   return 0;

@@ -401,11 +401,13 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
   // One run at a time: shards that finish together would otherwise filter twice.
   const FileLock lock = FileLock::Acquire((fs::path(workspace.StereoPath()) / "locks" / "workspace.lock").string());
   std::vector<size_t> with_maps;  // view indices
+  std::set<std::string> names_with_maps;
   std::vector<std::string> pending, without_maps;
   for (const PatchMatchEntry& entry : all_entries) {
     const ViewPlan& plan = plans.at(entry.reference);
     if (HasPhotometricDepth(workspace, entry.reference)) {
       with_maps.push_back(plan.view_index);
+      names_with_maps.insert(entry.reference);
     } else if (!plan.problem.empty()) {
       if (!plan.allowed_missing) without_maps.push_back(entry.reference + ": " + plan.problem);
     } else if (!selected.count(entry.reference) || busy.count(entry.reference)) {
@@ -454,14 +456,13 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
   report->fusion_input_type = "geometric";
   // Views checked against fewer sources than the network used, because some have no maps.
   if (names.size() < all_entries.size()) {
-    for (const PatchMatchEntry& entry : all_entries) {
-      if (!HasPhotometricDepth(workspace, entry.reference)) continue;
+    for (const std::string& name : names) {
       std::vector<std::string> without;
-      for (const ScoredView& source : plans.at(entry.reference).sources) {
-        if (!HasPhotometricDepth(workspace, source.name)) without.push_back(source.name);
+      for (const ScoredView& source : plans.at(name).sources) {
+        if (!names_with_maps.count(source.name)) without.push_back(source.name);
       }
       if (!without.empty()) {
-        report->views_missing_sources.push_back(entry.reference + ": its sources " + JoinFirst(without, 5) +
+        report->views_missing_sources.push_back(name + ": its sources " + JoinFirst(without, 5) +
                                                 " have no maps (filtered against the others)");
       }
     }
