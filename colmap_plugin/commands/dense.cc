@@ -45,23 +45,22 @@ SceneResult RunDenseScene(StereoOptions stereo, StereoFusionOptions fusion, cons
     result.views_failed = report.Count(StereoViewReport::Status::kFailed);
     fusion.workspace_path = workspace_path;
     if (fusion.output_path.empty()) fusion.output_path = (fs::path(workspace_path) / "fused.ply").string();
-    if (report.fusion_input_type.empty() && !report.geometric_filter_note.empty()) {
+    const bool deferred = report.fusion_input_type.empty() && !report.geometric_filter_note.empty();
+    if (deferred) {
       // Other shards still have views: the one that completes them fuses.
       std::cout << "Fusion deferred: " << report.geometric_filter_note << std::endl;
-      result.ok = report.ExitCode() == 0;
-      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      return result;
+    } else {
+      if (report.fusion_input_type.empty()) {
+        throw std::runtime_error(report.geometric_filter_error.empty()
+                                     ? workspace_path + ": no view has maps to fuse"
+                                     : "geometric filter: " + report.geometric_filter_error);
+      }
+      fusion.input_type = report.fusion_input_type;  // fusion.cfg lists the views
+      std::cout << "\nStereo fusion (colmap stereo_fusion, " << fusion.input_type << " maps)" << std::endl;
+      const StereoFusionResult fused = RunColmapStereoFusion(fusion);
+      result.num_points = fused.num_points;
+      std::cout << "Fused " << fused.num_points << " points into " << fusion.output_path << std::endl;
     }
-    if (report.fusion_input_type.empty()) {
-      throw std::runtime_error(report.geometric_filter_error.empty()
-                                   ? workspace_path + ": no view has maps to fuse"
-                                   : "geometric filter: " + report.geometric_filter_error);
-    }
-    fusion.input_type = report.fusion_input_type;  // fusion.cfg lists the views
-    std::cout << "\nStereo fusion (colmap stereo_fusion, " << fusion.input_type << " maps)" << std::endl;
-    const StereoFusionResult fused = RunColmapStereoFusion(fusion);
-    result.num_points = fused.num_points;
-    std::cout << "Fused " << fused.num_points << " points into " << fusion.output_path << std::endl;
     result.ok = report.ExitCode() == 0;
     if (!result.ok) {
       result.error = result.views_failed > 0 ? std::to_string(result.views_failed) + " views failed"
