@@ -21,6 +21,12 @@ find_package(GTest REQUIRED)
 find_package(Torch REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
+# Ceres' SuiteSparse search runs FindBLAS, which takes ATLAS's libf77blas before the generic libblas when
+# libatlas-base-dev is installed; linked directly, it shadows the system BLAS (evaluation/CMakeLists.txt).
+# Generic: whatever libblas.so.3 points to (Debian's alternatives: OpenBLAS).
+if(NOT DEFINED BLA_VENDOR)
+  set(BLA_VENDOR Generic)
+endif()
 
 enable_testing()
 include(GoogleTest)

@@ -19,6 +19,12 @@ mvs_add_test(evaluation_test
 
 # Registering RGB-D ground truth to its images (evaluate_network's TUM pairs): robust least squares with Ceres.
 find_package(Ceres REQUIRED)
+# Debian's static Ceres names ATLAS's libf77blas and libatlas on its link interface (its build machine had
+# ATLAS). Linked directly, their sgemm_ shadows the system BLAS (OpenBLAS) that LibTorch is meant to get, and
+# torch::mm runs 8x slower. Ceres needs only the Fortran BLAS symbols, which libblas.so.3 provides.
+get_target_property(MVS_CERES_LINKS Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER MVS_CERES_LINKS EXCLUDE REGEX "/lib(f77blas|atlas)\\.so")
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${MVS_CERES_LINKS}")
 target_sources(mvs_evaluation PRIVATE photometric_pose_refinement.cc)
 target_link_libraries(mvs_evaluation PUBLIC opencv_core PRIVATE Ceres::ceres opencv_imgproc)
 mvs_add_test(photometric_pose_refinement_test SOURCES photometric_pose_refinement_test.cc LIBS mvs_evaluation

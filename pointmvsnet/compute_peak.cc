@@ -2,6 +2,9 @@
 
 #include <torch/torch.h>
 
+#include <dlfcn.h>
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <thread>
@@ -26,6 +29,29 @@ ComputePeak MeasureMatmulPeak(int matrix_size, int repeats, int num_threads) {
   }
   peak.gflops = best;
   return peak;
+}
+
+namespace {
+
+std::string LibraryOf(void* symbol) {
+  Dl_info info;
+  if (symbol == nullptr || dladdr(symbol, &info) == 0 || info.dli_fname == nullptr) return "";
+  char* resolved = realpath(info.dli_fname, nullptr);  // through the alternatives' symbolic links
+  const std::string path = resolved != nullptr ? resolved : info.dli_fname;
+  free(resolved);
+  return path;
+}
+
+}  // namespace
+
+BlasLibraries FindBlasLibraries() {
+  BlasLibraries libraries;
+  libraries.used = LibraryOf(dlsym(RTLD_DEFAULT, "sgemm_"));
+  if (void* handle = dlopen("libblas.so.3", RTLD_LAZY | RTLD_NOLOAD)) {
+    libraries.system = LibraryOf(dlsym(handle, "sgemm_"));
+    dlclose(handle);
+  }
+  return libraries;
 }
 
 }  // namespace mvs

@@ -146,6 +146,11 @@ int RunBenchmarkNetwork(int argc, char** argv) {
   std::ostringstream report;
   report << "Matmul peak: " << peak.gflops << " GFLOP/s (float32 " << peak.matrix_size << "^2, " << peak.num_threads
          << " threads)\n";
+  const BlasLibraries blas = FindBlasLibraries();
+  report << "BLAS (sgemm_): " << (blas.used.empty() ? "none" : blas.used) << "\n";
+  if (blas.Shadowed())
+    report << "Warning: this is not the system's libblas.so.3 (" << blas.system
+           << "); a library linked directly shadows it and matrix products run slower\n";
   std::cout << report.str() << std::flush;
 
   DepthEstimatorOptions estimator_options;
