@@ -4,6 +4,7 @@ add_library(mvs_pointmvsnet
   network_config.cc
   network/feature_net.cc
   network/view_geometry.cc
+  network/fused_variance.cc
   network/coarse_depth.cc
   network/point_flow.cc
   point_mvsnet.cc
@@ -20,7 +21,7 @@ target_link_libraries(mvs_pointmvsnet
 
 # The tests use the LibTorch side directly (modules, geometry), so they link torch themselves.
 mvs_add_test(pointmvsnet_test
- SOURCES network/network_test.cc point_mvsnet_test.cc training/trainer_test.cc
+ SOURCES network/network_test.cc network/fused_variance_test.cc point_mvsnet_test.cc training/trainer_test.cc
  LIBS mvs_pointmvsnet ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
  LABELS unit)
 add_subdirectory(methods)

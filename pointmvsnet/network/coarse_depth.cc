@@ -1,5 +1,7 @@
 #include "pointmvsnet/network/coarse_depth.h"
 
+#include "pointmvsnet/network/fused_variance.h"
+
 namespace mvs {
 
 torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& depth_max, int num_planes,
@@ -13,7 +15,7 @@ torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& d
 
 torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, const std::vector<CameraBatch>& cameras,
                                    const torch::Tensor& planes, double feature_scale, bool visibility_aware,
-                                   int drop_worst_sources, int plane_chunk) {
+                                   int drop_worst_sources, int plane_chunk, bool fused_kernels) {
   const torch::Tensor& reference = features[0];
   const int64_t B = reference.size(0), C = reference.size(1), h = reference.size(2), w = reference.size(3);
   const int64_t D = planes.size(1);
@@ -21,6 +23,17 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
   std::vector<RelativePose> poses;
   for (size_t v = 1; v < features.size(); ++v) poses.push_back(RelativeTransform(cameras[0], cameras[v]));
 
+  FusedVarianceOptions fused;
+  fused.visibility_aware = visibility_aware;
+  fused.drop_worst_sources = visibility_aware ? drop_worst_sources : 0;
+  fused.reference_on_grid = true;
+  if (fused_kernels && FusedVarianceApplies(rays, fused)) {
+    const torch::Tensor depths = planes.to(torch::kFloat32);  // (B, D)
+    const torch::Tensor points = (rays.unsqueeze(2) * depths.view({B, 1, D, 1})).view({B, 3, -1});  // (B, 3, D h w)
+    std::vector<std::vector<torch::Tensor>> maps;
+    for (const torch::Tensor& map : features) maps.push_back({map});
+    return FusedVariance(points, cameras, maps, {feature_scale}, fused).view({B, C, D, h, w});
+  }
   std::vector<torch::Tensor> chunks;
   for (int64_t d0 = 0; d0 < D; d0 += plane_chunk) {
     const int64_t nd = std::min<int64_t>(plane_chunk, D - d0);

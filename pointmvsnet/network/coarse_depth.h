@@ -17,10 +17,11 @@ torch::Tensor DepthPlanes(const torch::Tensor& depth_min, const torch::Tensor& d
 
 // Variance over views of the features warped onto every plane of the reference frustum:
 // (B, C, D, h, w). features[0] is the reference; every map is at `feature_scale` of its view's input.
-// Planes are processed `plane_chunk` at a time so that only one volume is held.
+// Planes are processed `plane_chunk` at a time so that only one volume is held. At inference on the CPU,
+// `fused_kernels` computes it in one pass per point instead (FusedVariance; the same values, to rounding).
 torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, const std::vector<CameraBatch>& cameras,
                                    const torch::Tensor& planes, double feature_scale, bool visibility_aware,
-                                   int drop_worst_sources = 0, int plane_chunk = 8);
+                                   int drop_worst_sources = 0, int plane_chunk = 8, bool fused_kernels = true);
 
 class VolumeUNetImpl : public torch::nn::Module {
  public:

@@ -1,5 +1,7 @@
 #include "pointmvsnet/network/point_flow.h"
 
+#include "pointmvsnet/network/fused_variance.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -178,15 +180,24 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   const torch::Tensor points = (rays.unsqueeze(2) * hypothesis_depths.view({B, 1, P, rows * cols})).view({B, 3, -1});
 
   // Dynamic feature fetching: every level of every view's pyramid, sampled at its own resolution.
-  const double level_scales[3] = {0.5, 0.25, 0.125};
-  std::vector<VarianceAccumulator> variances(
-      3, VarianceAccumulator(settings.visibility_aware, settings.drop_worst_sources));
-  for (size_t v = 0; v < context.cameras.size(); ++v) {
-    torch::Tensor uv, z;
-    ProjectPoints(points, RelativeTransform(reference, context.cameras[v]), context.cameras[v].K, &uv, &z);
-    const torch::Tensor mask = VisibilityMask(uv, z, context.cameras[v].extent);
-    for (int level = 0; level < 3; ++level)
-      variances[level].Add(SampleMap(context.pyramids[v][level], uv, level_scales[level]), mask);
+  const std::vector<double> level_scales = {0.5, 0.25, 0.125};
+  FusedVarianceOptions fused;
+  fused.visibility_aware = settings.visibility_aware;
+  fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
+  torch::Tensor variance;
+  if (settings.fused_kernels && FusedVarianceApplies(points, fused)) {
+    variance = FusedVariance(points, context.cameras, context.pyramids, level_scales, fused);
+  } else {
+    std::vector<VarianceAccumulator> variances(
+        3, VarianceAccumulator(settings.visibility_aware, settings.drop_worst_sources));
+    for (size_t v = 0; v < context.cameras.size(); ++v) {
+      torch::Tensor uv, z;
+      ProjectPoints(points, RelativeTransform(reference, context.cameras[v]), context.cameras[v].K, &uv, &z);
+      const torch::Tensor mask = VisibilityMask(uv, z, context.cameras[v].extent);
+      for (int level = 0; level < 3; ++level)
+        variances[level].Add(SampleMap(context.pyramids[v][level], uv, level_scales[level]), mask);
+    }
+    variance = torch::cat({variances[0].Variance(), variances[1].Variance(), variances[2].Variance()}, 1);
   }
   // Coordinates in the reference camera frame relative to the view's depth range: scale invariant.
   const torch::Tensor lo = context.depth_min.to(torch::kFloat32).view({B, 1, 1});
@@ -194,9 +205,7 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   const torch::Tensor centre = torch::cat({torch::zeros_like(lo), torch::zeros_like(lo), (lo + hi) * 0.5}, 1);
   const torch::Tensor normalized = (points - centre) / ((hi - lo) * 0.5);
   *coords = normalized.view({B, 3, P, rows, cols});
-  *features = torch::cat({variances[0].Variance(), variances[1].Variance(), variances[2].Variance(),
-                          normalized.repeat({1, settings.coordinate_tiling, 1})},
-                         1);
+  *features = torch::cat({variance, normalized.repeat({1, settings.coordinate_tiling, 1})}, 1);
 }
 
 torch::Tensor PointFlowImpl::TileScores(const torch::Tensor& features, const torch::Tensor& coords,

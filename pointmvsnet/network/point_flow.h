@@ -54,6 +54,7 @@ struct FlowSettings {
   int64_t chunk_points = 1 << 18;  // points (hypotheses x pixels) per tile, halo included
   torch::Tensor roi;               // (B, 1, h, w) bool at this iteration's resolution, or undefined = all
   int roi_tile_size = 32;          // tile side (pixels) when a region is given: tiles without it are skipped
+  bool fused_kernels = true;       // FusedVariance for the fetching where it applies (CPU inference)
 };
 
 struct FlowResult {
