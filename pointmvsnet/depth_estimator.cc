@@ -130,6 +130,7 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
 
   RunSettings settings;
   settings.chunk_points = options.chunk_points;
+  settings.fused_kernels = options.fused_kernels;
   settings.coarse_downscale = coarse_downscale;
   settings.stage_observer = options.stage_observer;
   if (roi_mask != nullptr) {

@@ -163,7 +163,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
       DepthPlanes(input.depth_min, input.depth_max, config_.num_depth_planes, config_.depth_spacing);
   torch::Tensor volume =
       WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale, config_.visibility_aware_variance,
-                           config_.drop_worst_sources);
+                           config_.drop_worst_sources, /*plane_chunk=*/8, settings.fused_kernels);
   coarse_features.clear();
   volume_clock.Stop();
 
@@ -204,6 +204,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
     flow.visibility_aware = config_.visibility_aware_variance;
     flow.drop_worst_sources = config_.drop_worst_sources;
     flow.chunk_points = settings.chunk_points;
+    flow.fused_kernels = settings.fused_kernels;
     flow.roi_tile_size = settings.foveation.tile_size;
     const int64_t h = static_cast<int64_t>(std::llround(H * flow.scale));
     const int64_t w = static_cast<int64_t>(std::llround(W * flow.scale));

@@ -44,6 +44,7 @@ struct BenchmarkOptions {
   // run with the plain variance (0) in the same process, the baseline of the ratio printed.
   int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
+  bool reference = true;  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
 
   std::vector<std::pair<int, int>> Sizes() const {
@@ -137,6 +138,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "worst-matching sources left out per sample (-1: as the weights file says); when > 0 the plain variance "
        "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
+      ("Benchmark.reference", po::value(&options.reference)->default_value(options.reference),
+       "also run the tensor path the CPU kernels replace, the reference of the ratios")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
        "estimate each size once before the measured run (reports both)");
   if (!ParseCommandOptions("benchmark_network", kSummary, description, argc, argv)) return 0;
@@ -164,13 +167,17 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     if (begin) sampler.Reset();
     else stage_peak_bytes[stage] = sampler.Peak();
   };
-  auto create = [&](int coarse_max_image_size, int drop_worst_sources) {
+  auto create = [&](int coarse_max_image_size, int drop_worst_sources, bool fused_kernels = true) {
     DepthEstimatorOptions o = estimator_options;
     o.coarse_max_image_size = coarse_max_image_size;
     o.drop_worst_sources = drop_worst_sources;
+    o.fused_kernels = fused_kernels;
     return options.weights_path.empty() ? DepthEstimator::CreateRandom(o, 1) : DepthEstimator::Create(o, options.weights_path);
   };
   const auto estimator = create(options.coarse_max_image_size, options.drop_worst_sources);
+  // The reference of every ratio: the tensor path the CPU's inference kernels replace.
+  const auto reference_estimator =
+      options.reference ? create(options.coarse_max_image_size, options.drop_worst_sources, false) : nullptr;
   // The baseline for sizes the limit decimates.
   const auto full_coarse_estimator = create(-1, options.drop_worst_sources);
   const int drop_worst_sources = estimator->options().network.drop_worst_sources;
@@ -196,28 +203,61 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
     const int64_t whole_peak_kb = ReadKilobytes("VmHWM");
     const std::map<std::string, int64_t> estimate_peak_bytes = stage_peak_bytes;  // the runs below overwrite it
+    // The reference after the measured run: jemalloc keeps pages resident, so its peak RSS is a high-water
+    // mark over both, and the product's own is the one read above.
+    DepthEstimate reference;
+    int64_t reference_peak_kb = 0;
+    std::map<std::string, int64_t> reference_peak_bytes;
+    if (reference_estimator != nullptr) {
+      if (options.warmup) reference_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      ResetPeakMemory();
+      reference = reference_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      reference_peak_kb = ReadKilobytes("VmHWM");
+      reference_peak_bytes = stage_peak_bytes;
+    }
+    std::map<std::string, double> reference_seconds;
+    for (const StageReport& stage : reference.stages) reference_seconds[stage.name] = stage.seconds;
+    const auto ratio = [](double value, double base) {
+      char text[32];
+      if (base > 0) std::snprintf(text, sizeof(text), "%.2f", value / base);
+      else std::snprintf(text, sizeof(text), "-");
+      return std::string(text);
+    };
 
     std::ostringstream table;
     table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
           << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
-          << ")\n\n| stage | seconds | peak heap in use (MB) | GMAC | GFLOP/s | % of matmul peak |\n|---|---:|---:|---:|---:|---:|\n";
+          << ")\n\nReference: the tensor path without the CPU kernels (" << (reference_estimator ? "run" : "not run")
+          << " in the same process); ratio = this code / reference.\n\n"
+          << "| stage | seconds | reference s | ratio | peak heap in use (MB) | reference MB | ratio | GMAC | GFLOP/s "
+             "| % of matmul peak |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     double total_seconds = 0, total_macs = 0;
     char line[512];
     for (const StageReport& stage : estimate.stages) {
       const double gflops = 2.0 * stage.macs / stage.seconds / 1e9;
-      std::snprintf(line, sizeof(line), "| %s | %.2f | %.0f | %.2f | %.1f | %.0f%% |\n", stage.name.c_str(),
-                    stage.seconds, stage_peak_bytes[stage.name] / 1048576.0, stage.macs / 1e9, gflops,
-                    100.0 * gflops / peak.gflops);
+      const double heap_mb = estimate_peak_bytes.count(stage.name) ? estimate_peak_bytes.at(stage.name) / 1048576.0 : 0;
+      const double reference_mb = reference_peak_bytes[stage.name] / 1048576.0;
+      std::snprintf(line, sizeof(line), "| %s | %.2f | %.2f | %s | %.0f | %.0f | %s | %.2f | %.1f | %.0f%% |\n",
+                    stage.name.c_str(), stage.seconds, reference_seconds[stage.name],
+                    ratio(stage.seconds, reference_seconds[stage.name]).c_str(), heap_mb, reference_mb,
+                    ratio(heap_mb, reference_mb).c_str(), stage.macs / 1e9, gflops, 100.0 * gflops / peak.gflops);
       table << line;
       total_seconds += stage.seconds;
       total_macs += stage.macs;
     }
     const double gflops = 2.0 * total_macs / total_seconds / 1e9;
-    std::snprintf(line, sizeof(line), "| **network** (peak RSS) | **%.2f** | **%.0f** | **%.2f** | **%.1f** | **%.0f%%** |\n",
-                  total_seconds, whole_peak_kb / 1024.0, total_macs / 1e9, gflops, 100.0 * gflops / peak.gflops);
+    double reference_total = 0;
+    for (const StageReport& stage : reference.stages) reference_total += stage.seconds;
+    std::snprintf(line, sizeof(line),
+                  "| **network** (peak RSS) | **%.2f** | **%.2f** | **%s** | **%.0f** | **%.0f** | **%s** | **%.2f** | "
+                  "**%.1f** | **%.0f%%** |\n",
+                  total_seconds, reference_total, ratio(total_seconds, reference_total).c_str(), whole_peak_kb / 1024.0,
+                  reference_peak_kb / 1024.0, ratio(whole_peak_kb, reference_peak_kb).c_str(), total_macs / 1e9, gflops,
+                  100.0 * gflops / peak.gflops);
     table << line;
-    std::snprintf(line, sizeof(line), "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB.\n",
-                  estimate.seconds, whole_peak_kb / 1024.0);
+    std::snprintf(line, sizeof(line),
+                  "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB. Reference: %.2f s, ratio %s.\n",
+                  estimate.seconds, whole_peak_kb / 1024.0, reference.seconds, ratio(estimate.seconds, reference.seconds).c_str());
     table << line << cold;
     const int downscale = CoarseDownscale(NetworkImageSize(width, height, -1), options.coarse_max_image_size);
     if (downscale > 1) {

@@ -1,5 +1,7 @@
 #include "pointmvsnet/network/fused_variance.h"
 
+#include "pointmvsnet/network/cpu_clones.h"
+
 #include <ATen/Parallel.h>
 
 #include <algorithm>
@@ -69,6 +71,113 @@ inline float Project(const ViewProjection& view, const float p[3], float* u, flo
   return inside ? 1.0f : 0.0f;
 }
 
+
+// What one pass over points [begin, end) needs.
+struct FusedKernel {
+  const float* points;
+  float* out;
+  int64_t B, N, V, L, C_all, point_stride, channel_stride;
+  bool streaming, visibility_aware, reference_on_grid;
+  const ViewProjection* projections;  // [view * B + b]
+  const LevelMap* levels;             // [view * L + level]
+};
+
+MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin, int64_t end) {
+  const int64_t B = kernel.B, N = kernel.N, V = kernel.V, L = kernel.L, C_all = kernel.C_all;
+  const int64_t point_stride = kernel.point_stride, channel_stride = kernel.channel_stride;
+  const bool streaming = kernel.streaming;
+  const float* point_data = kernel.points;
+  float* out = kernel.out;
+  const ViewProjection* projections = kernel.projections;
+  const LevelMap* levels = kernel.levels;
+  std::vector<float> sample(C_all), reference(C_all), sum(C_all), sum_squares(C_all), worst(C_all);
+  std::vector<float> count(L), worst_visible(L), worst_score(L);
+  for (int64_t flat = begin; flat < end; ++flat) {
+    const int64_t b = flat / N, n = flat % N;
+    const float p[3] = {point_data[(b * 3) * N + n], point_data[(b * 3 + 1) * N + n], point_data[(b * 3 + 2) * N + n]};
+    float num_visible = 0.0f;
+    for (int64_t v = 0; v < V; ++v) {
+      float visible = 1.0f, u = 0.0f, w = 0.0f;
+      const bool on_grid = v == 0 && kernel.reference_on_grid;
+      if (!on_grid) visible = Project(projections[v * B + b], p, &u, &w);
+      for (int64_t level = 0; level < L; ++level) {
+        const LevelMap& m = levels[v * L + level];
+        const int64_t C = m.channels, o = m.offset;
+        float* f = sample.data() + o;
+        const float* map = m.data + b * m.h * m.w * C;
+        if (on_grid) {
+          std::copy_n(map + (n % (m.h * m.w)) * C, C, f);
+        } else {
+          const float gx = std::clamp(u * m.to_grid_x - 1.0f, -4.0f, 4.0f);
+          const float gy = std::clamp(w * m.to_grid_y - 1.0f, -4.0f, 4.0f);
+          SampleBilinear(map, m, gx, gy, f);
+        }
+        float* s = sum.data() + o;
+        float* q = sum_squares.data() + o;
+        if (!streaming) {
+          const float weight = kernel.visibility_aware ? visible : 1.0f;
+          if (v == 0) {
+            for (int64_t c = 0; c < C; ++c) s[c] = f[c] * weight, q[c] = f[c] * f[c] * weight;
+            count[level] = weight;
+          } else {
+            for (int64_t c = 0; c < C; ++c) s[c] += f[c] * weight, q[c] += f[c] * f[c] * weight;
+            count[level] += weight;
+          }
+          continue;
+        }
+        // VarianceAccumulator::AddStreaming, per sample.
+        float* r = reference.data() + o;
+        float* x = worst.data() + o;
+        if (v == 0) {
+          for (int64_t c = 0; c < C; ++c) r[c] = f[c], s[c] = f[c] * visible, q[c] = f[c] * f[c] * visible;
+          count[level] = visible;
+          continue;
+        }
+        float score = 0.0f;
+        for (int64_t c = 0; c < C; ++c) score += (f[c] - r[c]) * (f[c] - r[c]);
+        score = visible > 0.0f ? score / static_cast<float>(C) : -1.0f;
+        if (v == 1) {
+          std::copy_n(f, C, x);
+          worst_visible[level] = visible;
+          worst_score[level] = score;
+          continue;
+        }
+        const bool replace = score > worst_score[level];
+        const float* kept = replace ? x : f;
+        const float kept_visible = replace ? worst_visible[level] : visible;
+        for (int64_t c = 0; c < C; ++c) s[c] += kept[c] * kept_visible, q[c] += kept[c] * kept[c] * kept_visible;
+        count[level] += kept_visible;
+        if (replace) {
+          std::copy_n(f, C, x);
+          worst_visible[level] = visible;
+          worst_score[level] = score;
+        }
+      }
+      if (v > 0) num_visible += visible;
+    }
+    for (int64_t level = 0; level < L; ++level) {
+      const LevelMap& m = levels[level];
+      const int64_t C = m.channels, o = m.offset;
+      float* s = sum.data() + o;
+      float* q = sum_squares.data() + o;
+      float total = count[level];
+      if (streaming && V >= 2) {
+        // The worst source counts where it may not be left out (StreamingVariance).
+        const float keep = V <= 3 ? worst_visible[level] : (num_visible <= 2.5f ? worst_visible[level] : 0.0f);
+        const float* x = worst.data() + o;
+        for (int64_t c = 0; c < C; ++c) s[c] += x[c] * keep, q[c] += x[c] * x[c] * keep;
+        total += keep;
+      }
+      total = std::max(total, 1.0f);
+      float* destination = out + b * C_all * N + n * point_stride + o * channel_stride;
+      for (int64_t c = 0; c < C; ++c) {
+        const float mean = s[c] / total;
+        destination[c * channel_stride] = std::max(q[c] / total - mean * mean, 0.0f);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool FusedVarianceApplies(const torch::Tensor& points, const FusedVarianceOptions& options) {
@@ -114,99 +223,18 @@ torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<Ca
     for (int64_t b = 0; b < B; ++b) projections[v * B + b] = MakeProjection(pose, cameras[v], b);
   }
 
-  torch::Tensor result = torch::empty({B, total_channels, N}, points.options());
+  torch::Tensor result = options.point_major ? torch::empty({B, N, total_channels}, points.options())
+                                             : torch::empty({B, total_channels, N}, points.options());
+  // Where channel c of point n of batch element b goes: base + b * batch_stride + n * point_stride + c * channel_stride.
+  const int64_t point_stride = options.point_major ? total_channels : 1;
+  const int64_t channel_stride = options.point_major ? 1 : N;
   const float* point_data = points.data_ptr<float>();
   float* out = result.data_ptr<float>();
   const bool streaming = options.drop_worst_sources == 1;
   const int64_t C_all = total_channels;
-  at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) {
-    std::vector<float> sample(C_all), reference(C_all), sum(C_all), sum_squares(C_all), worst(C_all);
-    std::vector<float> count(L), worst_visible(L), worst_score(L);
-    for (int64_t flat = begin; flat < end; ++flat) {
-      const int64_t b = flat / N, n = flat % N;
-      const float p[3] = {point_data[(b * 3) * N + n], point_data[(b * 3 + 1) * N + n], point_data[(b * 3 + 2) * N + n]};
-      float num_visible = 0.0f;
-      for (int64_t v = 0; v < V; ++v) {
-        float visible = 1.0f, u = 0.0f, w = 0.0f;
-        const bool on_grid = v == 0 && options.reference_on_grid;
-        if (!on_grid) visible = Project(projections[v * B + b], p, &u, &w);
-        for (int64_t level = 0; level < L; ++level) {
-          const LevelMap& m = levels[v * L + level];
-          const int64_t C = m.channels, o = m.offset;
-          float* f = sample.data() + o;
-          const float* map = m.data + b * m.h * m.w * C;
-          if (on_grid) {
-            std::copy_n(map + (n % (m.h * m.w)) * C, C, f);
-          } else {
-            const float gx = std::clamp(u * m.to_grid_x - 1.0f, -4.0f, 4.0f);
-            const float gy = std::clamp(w * m.to_grid_y - 1.0f, -4.0f, 4.0f);
-            SampleBilinear(map, m, gx, gy, f);
-          }
-          float* s = sum.data() + o;
-          float* q = sum_squares.data() + o;
-          if (!streaming) {
-            const float weight = options.visibility_aware ? visible : 1.0f;
-            if (v == 0) {
-              for (int64_t c = 0; c < C; ++c) s[c] = f[c] * weight, q[c] = f[c] * f[c] * weight;
-              count[level] = weight;
-            } else {
-              for (int64_t c = 0; c < C; ++c) s[c] += f[c] * weight, q[c] += f[c] * f[c] * weight;
-              count[level] += weight;
-            }
-            continue;
-          }
-          // VarianceAccumulator::AddStreaming, per sample.
-          float* r = reference.data() + o;
-          float* x = worst.data() + o;
-          if (v == 0) {
-            for (int64_t c = 0; c < C; ++c) r[c] = f[c], s[c] = f[c] * visible, q[c] = f[c] * f[c] * visible;
-            count[level] = visible;
-            continue;
-          }
-          float score = 0.0f;
-          for (int64_t c = 0; c < C; ++c) score += (f[c] - r[c]) * (f[c] - r[c]);
-          score = visible > 0.0f ? score / static_cast<float>(C) : -1.0f;
-          if (v == 1) {
-            std::copy_n(f, C, x);
-            worst_visible[level] = visible;
-            worst_score[level] = score;
-            continue;
-          }
-          const bool replace = score > worst_score[level];
-          const float* kept = replace ? x : f;
-          const float kept_visible = replace ? worst_visible[level] : visible;
-          for (int64_t c = 0; c < C; ++c) s[c] += kept[c] * kept_visible, q[c] += kept[c] * kept[c] * kept_visible;
-          count[level] += kept_visible;
-          if (replace) {
-            std::copy_n(f, C, x);
-            worst_visible[level] = visible;
-            worst_score[level] = score;
-          }
-        }
-        if (v > 0) num_visible += visible;
-      }
-      for (int64_t level = 0; level < L; ++level) {
-        const LevelMap& m = levels[level];
-        const int64_t C = m.channels, o = m.offset;
-        float* s = sum.data() + o;
-        float* q = sum_squares.data() + o;
-        float total = count[level];
-        if (streaming && V >= 2) {
-          // The worst source counts where it may not be left out (StreamingVariance).
-          const float keep = V <= 3 ? worst_visible[level] : (num_visible <= 2.5f ? worst_visible[level] : 0.0f);
-          const float* x = worst.data() + o;
-          for (int64_t c = 0; c < C; ++c) s[c] += x[c] * keep, q[c] += x[c] * x[c] * keep;
-          total += keep;
-        }
-        total = std::max(total, 1.0f);
-        float* destination = out + (b * C_all + o) * N + n;
-        for (int64_t c = 0; c < C; ++c) {
-          const float mean = s[c] / total;
-          destination[c * N] = std::max(q[c] / total - mean * mean, 0.0f);
-        }
-      }
-    }
-  });
+  FusedKernel kernel{point_data, out, B, N, V, L, C_all, point_stride, channel_stride, streaming,
+                     options.visibility_aware, options.reference_on_grid, projections.data(), levels.data()};
+  at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) { FusedVarianceRange(kernel, begin, end); });
   return result;
 }
 

@@ -21,6 +21,7 @@ struct FusedVarianceOptions {
   // The cost volume's form: view 0 is not projected, point n takes the reference map's pixel n mod (h w)
   // (the points lie on that pixel's ray), always visible. Needs a single level.
   bool reference_on_grid = false;
+  bool point_major = false;  // return (B, N, sum C_level) instead of (B, sum C_level, N)
 };
 
 // Whether FusedVariance computes what VarianceAccumulator would for these inputs: CPU, float32, no
@@ -28,7 +29,8 @@ struct FusedVarianceOptions {
 bool FusedVarianceApplies(const torch::Tensor& points, const FusedVarianceOptions& options);
 
 // points (B, 3, N) float32 in the reference camera frame; maps[view][level] (B, C_level, h, w) at
-// map_scales[level] of the network input; cameras[0] is the reference. Returns (B, sum C_level, N): per level
+// map_scales[level] of the network input; cameras[0] is the reference. Returns (B, sum C_level, N) (or
+// point-major, as options say): per level
 // the variance over views of the bilinear samples (zero outside a map), visibility-weighted as options say.
 torch::Tensor FusedVariance(const torch::Tensor& points, const std::vector<CameraBatch>& cameras,
                             const std::vector<std::vector<torch::Tensor>>& maps, const std::vector<double>& map_scales,

@@ -101,6 +101,8 @@ TEST(FusedVariance, EqualsTheTensorPathForEveryInferenceMode) {
     EXPECT_LT(visible_fraction.item<double>(), 0.9);
     EXPECT_GT(expected.abs().max().item<double>(), 0.02);
     EXPECT_LT((fused - expected).abs().max().item<double>(), 1e-5);
+    options.point_major = true;
+    EXPECT_TRUE(torch::equal(FusedVariance(points, cameras, maps, scales, options), fused.permute({0, 2, 1})));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <stdexcept>
 
 namespace mvs {
 
@@ -30,6 +31,19 @@ inline torch::nn::AnyModule MakeNorm(Normalization normalization, int channels, 
   if (dims == 1) return torch::nn::AnyModule(torch::nn::BatchNorm1d(channels));
   if (dims == 2) return torch::nn::AnyModule(torch::nn::BatchNorm2d(channels));
   return torch::nn::AnyModule(torch::nn::BatchNorm3d(channels));
+}
+
+// An eval-mode batch norm (1-D or 2-D) as the per-channel affine map y = scale x + shift; false for other
+// normalisations, which inference keeps as modules.
+inline bool FoldBatchNorm(const torch::nn::AnyModule& norm, torch::Tensor* scale, torch::Tensor* shift) {
+  auto fold = [&](const auto& bn) {
+    *scale = bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
+    *shift = bn->bias - bn->running_mean * *scale;
+    return true;
+  };
+  if (auto bn = std::dynamic_pointer_cast<torch::nn::BatchNorm1dImpl>(norm.ptr())) return fold(bn);
+  if (auto bn = std::dynamic_pointer_cast<torch::nn::BatchNorm2dImpl>(norm.ptr())) return fold(bn);
+  return false;
 }
 
 // Conv2d without bias -> norm -> ReLU ("CBR"); `relu` = false and `norm` = false give a plain conv.
@@ -68,6 +82,14 @@ class Conv1dBlockImpl : public torch::nn::Module {
     torch::Tensor y = conv_->forward(x);
     MacCounter::Add(y.numel() / y.size(1) * conv_->weight.numel());
     return torch::relu(norm_.forward(y));
+  }
+  // Inference with batch norm, point-major: x (M, in) -> (M, out), the conv and the folded norm in one matrix
+  // product (no (C, N) layout, no separate norm pass).
+  torch::Tensor ForwardPointMajor(const torch::Tensor& x) {
+    torch::Tensor scale, shift;
+    if (!FoldBatchNorm(norm_, &scale, &shift)) throw std::logic_error("Conv1dBlock: point-major needs batch norm");
+    MacCounter::Add(x.size(0) * conv_->weight.numel());
+    return torch::addmm(shift, x, (conv_->weight.squeeze(2) * scale.unsqueeze(1)).t()).relu_();
   }
 
  private:

@@ -247,35 +247,38 @@ TEST(PlaneSweep, LeavingOutTheWorstSourceToleratesAnOccludedSource) {
 TEST(RestrictedKnn, EqualsBruteForceInsideTheWindow) {
   torch::manual_seed(5);
   const int P = 5, R = 7, C = 9, k = 16, window = 5, radius = 2;
-  const torch::Tensor coords = torch::rand({2, 3, P, R, C});
-  const torch::Tensor knn = RestrictedKnn(coords, k, window);  // (2, N, k)
-  ASSERT_EQ(knn.size(1), P * R * C);
-  ASSERT_EQ(knn.size(2), k);
-  const auto c = coords.accessor<float, 5>();
-  const auto n = knn.accessor<int64_t, 3>();
-  for (int b = 0; b < 2; ++b) {
-    for (int p = 0; p < P; ++p)
-      for (int r = 0; r < R; ++r)
-        for (int q = 0; q < C; ++q) {
-          auto distance = [&](int p2, int r2, int q2) {
-            double sum = 0;
-            for (int i = 0; i < 3; ++i) sum += std::pow(c[b][i][p][r][q] - c[b][i][p2][r2][q2], 2);
-            return sum;
-          };
-          std::vector<std::pair<double, int64_t>> brute;
-          for (int p2 = std::max(0, p - radius); p2 <= std::min(P - 1, p + radius); ++p2)
-            for (int r2 = std::max(0, r - radius); r2 <= std::min(R - 1, r + radius); ++r2)
-              for (int q2 = std::max(0, q - radius); q2 <= std::min(C - 1, q + radius); ++q2)
-                brute.push_back({distance(p2, r2, q2), (static_cast<int64_t>(p2) * R + r2) * C + q2});
-          std::sort(brute.begin(), brute.end());
-          const int64_t point = (static_cast<int64_t>(p) * R + r) * C + q;
-          std::vector<int64_t> expected, found;
-          for (int j = 0; j < k; ++j) {
-            expected.push_back(brute[j].second);
-            found.push_back(n[b][point][j]);
+  // Random coordinates, then coarse integer ones with many equal distances (ties go to the lower index).
+  const torch::Tensor integer_coords = torch::randint(0, 2, {2, 3, P, R, C}).to(torch::kFloat32);
+  for (const torch::Tensor& coords : {torch::rand({2, 3, P, R, C}), integer_coords}) {
+    const torch::Tensor knn = RestrictedKnn(coords, k, window);  // (2, N, k)
+    ASSERT_EQ(knn.size(1), P * R * C);
+    ASSERT_EQ(knn.size(2), k);
+    const auto c = coords.accessor<float, 5>();
+    const auto n = knn.accessor<int64_t, 3>();
+    for (int b = 0; b < 2; ++b) {
+      for (int p = 0; p < P; ++p)
+        for (int r = 0; r < R; ++r)
+          for (int q = 0; q < C; ++q) {
+            auto distance = [&](int p2, int r2, int q2) {
+              double sum = 0;
+              for (int i = 0; i < 3; ++i) sum += std::pow(c[b][i][p][r][q] - c[b][i][p2][r2][q2], 2);
+              return sum;
+            };
+            std::vector<std::pair<double, int64_t>> brute;
+            for (int p2 = std::max(0, p - radius); p2 <= std::min(P - 1, p + radius); ++p2)
+              for (int r2 = std::max(0, r - radius); r2 <= std::min(R - 1, r + radius); ++r2)
+                for (int q2 = std::max(0, q - radius); q2 <= std::min(C - 1, q + radius); ++q2)
+                  brute.push_back({distance(p2, r2, q2), (static_cast<int64_t>(p2) * R + r2) * C + q2});
+            std::sort(brute.begin(), brute.end());
+            const int64_t point = (static_cast<int64_t>(p) * R + r) * C + q;
+            std::vector<int64_t> expected, found;
+            for (int j = 0; j < k; ++j) {
+              expected.push_back(brute[j].second);
+              found.push_back(n[b][point][j]);
+            }
+            EXPECT_EQ(found, expected) << "point " << point;
           }
-          EXPECT_EQ(found, expected) << "point " << point;
-        }
+    }
   }
 }
 
@@ -313,6 +316,51 @@ TEST(EdgeConv, OutputDoesNotDependOnTheOrderOfNeighbours) {
     if (with_center) e = torch::cat({theta.unsqueeze(3).expand({2, 8, 50, 6}), e}, 1);
     const torch::Tensor expected = torch::relu(bn->forward(e)).mean(3);
     EXPECT_TRUE(torch::allclose(edge->forward(x, knn), expected, 1e-5, 1e-5));
+    // Point-major, into a column block of a wider buffer: the same values, the other columns untouched.
+    const torch::Tensor global = (knn + torch::arange(2, knn.options()).view({2, 1, 1}) * 50).reshape({100, 6});
+    torch::Tensor buffer = torch::full({100, 40}, 7.0f);
+    const int64_t channels = with_center ? 16 : 8;
+    edge->ForwardPointMajor(x.permute({0, 2, 1}).reshape({100, 12}).contiguous(), global, buffer.narrow(1, 5, channels));
+    EXPECT_TRUE(torch::allclose(buffer.narrow(1, 5, channels), expected.permute({0, 2, 1}).reshape({100, channels}),
+                                1e-5, 1e-5));
+    EXPECT_TRUE(torch::all(buffer.narrow(1, 0, 5) == 7.0f).item<bool>());
+    EXPECT_TRUE(torch::all(buffer.narrow(1, 5 + channels, 35 - channels) == 7.0f).item<bool>());
+  }
+}
+
+// A PointFlow iteration on a 5-view plane scene, random weights with non-trivial batch-norm statistics: the CPU
+// inference kernels (FusedVariance, point-major layers) give the module path's depth and confidence.
+TEST(PointFlow, InferenceKernelsEqualTheModulePath) {
+  torch::manual_seed(8);
+  const PlaneSweepViews views = RenderPlaneSweepViews();  // 160 x 128
+  PointFlow flow(16 + 32 + 64, 8, Normalization::kBatchNorm);
+  InitializeWeights(*flow);
+  torch::NoGradGuard no_grad;
+  for (auto& item : flow->named_buffers()) {
+    if (item.key().find("running_mean") != std::string::npos) item.value().uniform_(-0.3, 0.3);
+    if (item.key().find("running_var") != std::string::npos) item.value().uniform_(0.5, 2.0);
+  }
+  flow->eval();
+  FlowContext context;
+  context.cameras = views.cameras;
+  context.depth_min = torch::tensor({6.0}, torch::kFloat64);
+  context.depth_max = torch::tensor({14.0}, torch::kFloat64);
+  for (size_t v = 0; v < views.images.size(); ++v)
+    context.pyramids.push_back({torch::rand({1, 16, 64, 80}), torch::rand({1, 32, 32, 40}), torch::rand({1, 64, 16, 20})});
+  const torch::Tensor depth = 10.0 + 0.3 * torch::randn({1, 1, 64, 80});
+  const torch::Tensor interval = torch::full({1, 1, 64, 80}, 0.25f);
+  for (int drop : {0, 1}) {
+    FlowSettings settings;
+    settings.drop_worst_sources = drop;
+    settings.chunk_points = 8000;  // several tiles with halos
+    ASSERT_TRUE(flow->UsesPointMajorKernels(depth, settings));
+    const FlowResult fused = flow->forward(context, depth, interval, settings);
+    settings.fused_kernels = false;
+    ASSERT_FALSE(flow->UsesPointMajorKernels(depth, settings));
+    const FlowResult reference = flow->forward(context, depth, interval, settings);
+    EXPECT_GT((reference.depth - depth).abs().max().item<double>(), 0.01) << "the flow moves the depth";
+    EXPECT_LT((fused.depth - reference.depth).abs().max().item<double>(), 1e-4) << "drop " << drop;
+    EXPECT_LT((fused.confidence - reference.confidence).abs().max().item<double>(), 1e-4) << "drop " << drop;
   }
 }
 

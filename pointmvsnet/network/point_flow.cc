@@ -1,5 +1,6 @@
 #include "pointmvsnet/network/point_flow.h"
 
+#include "pointmvsnet/network/cpu_clones.h"
 #include "pointmvsnet/network/fused_variance.h"
 
 #include <algorithm>
@@ -12,36 +13,52 @@ using torch::indexing::Slice;
 
 namespace {
 
+// The k nearest of one point's window candidates, nearest first, ties by index: a sorted insertion into k
+// slots, since after the first few candidates most fail the comparison with the current k-th.
+MVS_CPU_CLONES void KnnRange(const float* data, int64_t P, int64_t R, int64_t C, int k, int radius, int64_t begin,
+                             int64_t end, int64_t* out) {
+  const int64_t N = P * R * C;
+  std::vector<float> best_distance(k + 1);
+  std::vector<int64_t> best_index(k + 1);
+  for (int64_t flat = begin; flat < end; ++flat) {
+    const int64_t b = flat / N, n = flat % N;
+    const int64_t p = n / (R * C), r = (n / C) % R, q = n % C;
+    const float* x = data + b * 3 * N;
+    const float cx = x[n], cy = x[N + n], cz = x[2 * N + n];
+    int filled = 0;
+    const int64_t q_begin = std::max<int64_t>(0, q - radius), q_end = std::min<int64_t>(C - 1, q + radius);
+    for (int64_t p2 = std::max<int64_t>(0, p - radius); p2 <= std::min<int64_t>(P - 1, p + radius); ++p2)
+      for (int64_t r2 = std::max<int64_t>(0, r - radius); r2 <= std::min<int64_t>(R - 1, r + radius); ++r2)
+        for (int64_t q2 = q_begin; q2 <= q_end; ++q2) {
+          const int64_t m = (p2 * R + r2) * C + q2;
+          const float dx = x[m] - cx, dy = x[N + m] - cy, dz = x[2 * N + m] - cz;
+          const float d = dx * dx + dy * dy + dz * dz;
+          // (distance, index) in lexicographic order, as sorting the pairs would give.
+          if (filled == k && !(d < best_distance[k - 1] || (d == best_distance[k - 1] && m < best_index[k - 1])))
+            continue;
+          int slot = filled < k ? filled++ : k - 1;
+          while (slot > 0 && (d < best_distance[slot - 1] || (d == best_distance[slot - 1] && m < best_index[slot - 1]))) {
+            best_distance[slot] = best_distance[slot - 1];
+            best_index[slot] = best_index[slot - 1];
+            --slot;
+          }
+          best_distance[slot] = d;
+          best_index[slot] = m;
+        }
+    std::copy_n(best_index.data(), k, out + flat * k);
+  }
+}
+
 // The same search in one pass per point on the CPU: the window's distances stay in a small local array
 // instead of a (N, window^3) tensor written and read back several times.
 torch::Tensor RestrictedKnnCpu(const torch::Tensor& coords_in, int k, int window) {
   const torch::Tensor coords = coords_in.contiguous();
   const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
-  const int64_t N = P * R * C;
-  const int radius = window / 2;
-  torch::Tensor result = torch::empty({B, N, k}, coords.options().dtype(torch::kLong));
+  torch::Tensor result = torch::empty({B, P * R * C, k}, coords.options().dtype(torch::kLong));
   const float* data = coords.data_ptr<float>();
   int64_t* out = result.data_ptr<int64_t>();
-  at::parallel_for(0, B * N, 1024, [&](int64_t begin, int64_t end) {
-    std::vector<std::pair<float, int64_t>> candidates;
-    candidates.reserve(window * window * window);
-    for (int64_t flat = begin; flat < end; ++flat) {
-      const int64_t b = flat / N, n = flat % N;
-      const int64_t p = n / (R * C), r = (n / C) % R, q = n % C;
-      const float* x = data + b * 3 * N;
-      const float cx = x[n], cy = x[N + n], cz = x[2 * N + n];
-      candidates.clear();
-      for (int64_t p2 = std::max<int64_t>(0, p - radius); p2 <= std::min<int64_t>(P - 1, p + radius); ++p2)
-        for (int64_t r2 = std::max<int64_t>(0, r - radius); r2 <= std::min<int64_t>(R - 1, r + radius); ++r2)
-          for (int64_t q2 = std::max<int64_t>(0, q - radius); q2 <= std::min<int64_t>(C - 1, q + radius); ++q2) {
-            const int64_t m = (p2 * R + r2) * C + q2;
-            const float dx = x[m] - cx, dy = x[N + m] - cy, dz = x[2 * N + m] - cz;
-            candidates.emplace_back(dx * dx + dy * dy + dz * dz, m);
-          }
-      std::partial_sort(candidates.begin(), candidates.begin() + k, candidates.end());
-      int64_t* o = out + flat * k;
-      for (int j = 0; j < k; ++j) o[j] = candidates[j].second;
-    }
+  at::parallel_for(0, B * P * R * C, 1024, [&](int64_t begin, int64_t end) {
+    KnnRange(data, P, R, C, k, window / 2, begin, end, out);
   });
   return result;
 }
@@ -80,31 +97,50 @@ torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
 namespace {
 
 // mean_j relu(rows[index[n, j]] + centre[n]) for every point n, in one pass: rows (M, C), centre (M, C),
-// index (M, k), all contiguous. LibTorch would need ~3k passes over (M, C) tensors for the same result,
-// which is memory-bound; here the k neighbour rows of a point are mostly in cache.
-torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index) {
-  const int64_t M = centre.size(0), C = centre.size(1), k = index.size(1);
-  torch::Tensor out = torch::empty_like(centre);
-  const float* row_data = rows.data_ptr<float>();
-  const float* centre_data = centre.data_ptr<float>();
-  const int64_t* index_data = index.data_ptr<int64_t>();
-  float* out_data = out.data_ptr<float>();
+// index (M, k), each row-major with its own row stride (column blocks of wider buffers). LibTorch would need
+// ~3k passes over (M, C) tensors for the same result, which is memory-bound; here the k neighbour rows of a
+// point are mostly in cache.
+struct GatherReluMeanArguments {
+  const float* rows;
+  int64_t rows_stride;
+  const float* centre;
+  int64_t centre_stride;
+  const int64_t* index;
+  float* out;
+  int64_t out_stride;
+  int64_t C, k;
+};
+
+MVS_CPU_CLONES void GatherReluMeanRange(const GatherReluMeanArguments& a, int64_t begin, int64_t end) {
+  const int64_t C = a.C, k = a.k;
   const float inverse_k = 1.0f / static_cast<float>(k);
-  at::parallel_for(0, M, 2048, [&](int64_t begin, int64_t end) {
-    for (int64_t n = begin; n < end; ++n) {
-      const float* b = centre_data + n * C;
-      float* o = out_data + n * C;
-      for (int64_t c = 0; c < C; ++c) o[c] = 0.0f;
-      for (int64_t j = 0; j < k; ++j) {
-        const float* r = row_data + index_data[n * k + j] * C;
-        for (int64_t c = 0; c < C; ++c) {
-          const float v = r[c] + b[c];
-          o[c] += v > 0.0f ? v : 0.0f;
-        }
+  for (int64_t n = begin; n < end; ++n) {
+    const float* b = a.centre + n * a.centre_stride;
+    float* o = a.out + n * a.out_stride;
+    for (int64_t c = 0; c < C; ++c) o[c] = 0.0f;
+    for (int64_t j = 0; j < k; ++j) {
+      const float* r = a.rows + a.index[n * k + j] * a.rows_stride;
+      for (int64_t c = 0; c < C; ++c) {
+        const float v = r[c] + b[c];
+        o[c] += v > 0.0f ? v : 0.0f;
       }
-      for (int64_t c = 0; c < C; ++c) o[c] *= inverse_k;
     }
-  });
+    for (int64_t c = 0; c < C; ++c) o[c] *= inverse_k;
+  }
+}
+
+// 2-D float tensors whose rows are contiguous (a column block of a row-major buffer is).
+void GatherReluMeanInto(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index,
+                        torch::Tensor& out) {
+  const GatherReluMeanArguments a{rows.data_ptr<float>(), rows.stride(0),  centre.data_ptr<float>(),
+                                  centre.stride(0),       index.data_ptr<int64_t>(), out.data_ptr<float>(),
+                                  out.stride(0),          centre.size(1),  index.size(1)};
+  at::parallel_for(0, centre.size(0), 2048, [&](int64_t begin, int64_t end) { GatherReluMeanRange(a, begin, end); });
+}
+
+torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index) {
+  torch::Tensor out = torch::empty_like(centre);
+  GatherReluMeanInto(rows, centre, index, out);
   return out;
 }
 
@@ -125,9 +161,8 @@ torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
     // Eval-mode batch norm is a per-channel affine map: fold it, and walk the k neighbours one at a time
     // so that the (C, N, k) edge tensor is never held. The centre half is constant over k, so its mean is
     // itself.
-    auto bn = std::dynamic_pointer_cast<torch::nn::BatchNorm2dImpl>(norm_.ptr());
-    const torch::Tensor scale = bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
-    const torch::Tensor shift = bn->bias - bn->running_mean * scale;
+    torch::Tensor scale, shift;
+    FoldBatchNorm(norm_, &scale, &shift);
     const int64_t offset = with_center_ ? out_ : 0;
     const torch::Tensor diff_scale = scale.narrow(0, offset, out_).view({1, out_, 1});
     const torch::Tensor diff_shift = shift.narrow(0, offset, out_).view({1, out_, 1});
@@ -160,6 +195,30 @@ torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
   return torch::relu(norm_.forward(edge)).mean(3);
 }
 
+void EdgeConvImpl::ForwardPointMajor(const torch::Tensor& x, const torch::Tensor& knn, torch::Tensor out) {
+  torch::Tensor scale, shift;
+  if (!FoldBatchNorm(norm_, &scale, &shift)) throw std::logic_error("EdgeConv: point-major needs batch norm");
+  const torch::Tensor theta = theta_->weight.squeeze(2), phi = phi_->weight.squeeze(2);  // (out, in)
+  const int64_t offset = with_center_ ? out_ : 0;
+  const torch::Tensor diff_scale = scale.narrow(0, offset, out_).unsqueeze(1);
+  // Columns of one product: the neighbour term phi x_j, the centre term -theta x_i of the difference (its
+  // norm shift as bias), and with the centre half relu(theta x_i), normed.
+  std::vector<torch::Tensor> weights = {phi * diff_scale, -(theta * diff_scale)};
+  std::vector<torch::Tensor> biases = {torch::zeros({out_}, scale.options()), shift.narrow(0, offset, out_)};
+  if (with_center_) {
+    weights.push_back(theta * scale.narrow(0, 0, out_).unsqueeze(1));
+    biases.push_back(shift.narrow(0, 0, out_));
+  }
+  const torch::Tensor terms = torch::addmm(torch::cat(biases), x, torch::cat(weights).t());  // (M, 2 or 3 out)
+  MacCounter::Add(2 * x.size(0) * theta_->weight.numel());
+  torch::Tensor mean = out.narrow(1, offset, out_);
+  GatherReluMeanInto(terms.narrow(1, 0, out_), terms.narrow(1, out_, out_), knn, mean);
+  if (with_center_) {
+    torch::Tensor centre = out.narrow(1, 0, out_);
+    torch::clamp_min_out(centre, terms.narrow(1, 2 * out_, out_), 0.0);
+  }
+}
+
 PointFlowImpl::PointFlowImpl(int feature_channels, int coordinate_tiling, Normalization n) {
   const int in = feature_channels + 3 * coordinate_tiling;
   edge1_ = register_module("edge_conv1", EdgeConv(in, 32, false, n));
@@ -172,7 +231,7 @@ PointFlowImpl::PointFlowImpl(int feature_channels, int coordinate_tiling, Normal
 
 void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor& hypothesis_depths, int row_begin,
                                  int col_begin, const FlowSettings& settings, torch::Tensor* features,
-                                 torch::Tensor* coords) const {
+                                 torch::Tensor* coords, bool point_major) const {
   const int64_t B = hypothesis_depths.size(0), P = hypothesis_depths.size(1);
   const int rows = hypothesis_depths.size(2), cols = hypothesis_depths.size(3);
   const CameraBatch& reference = context.cameras[0];
@@ -184,7 +243,10 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   FusedVarianceOptions fused;
   fused.visibility_aware = settings.visibility_aware;
   fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
+  fused.point_major = point_major;
   torch::Tensor variance;
+  if (point_major && !FusedVarianceApplies(points, fused))
+    throw std::logic_error("PointFlow: point-major features need FusedVariance");
   if (settings.fused_kernels && FusedVarianceApplies(points, fused)) {
     variance = FusedVariance(points, context.cameras, context.pyramids, level_scales, fused);
   } else {
@@ -205,6 +267,11 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   const torch::Tensor centre = torch::cat({torch::zeros_like(lo), torch::zeros_like(lo), (lo + hi) * 0.5}, 1);
   const torch::Tensor normalized = (points - centre) / ((hi - lo) * 0.5);
   *coords = normalized.view({B, 3, P, rows, cols});
+  if (point_major) {
+    *features = torch::cat({variance, normalized.permute({0, 2, 1}).repeat({1, 1, settings.coordinate_tiling})}, 2)
+                    .view({-1, variance.size(2) + 3 * settings.coordinate_tiling});
+    return;
+  }
   *features = torch::cat({variance, normalized.repeat({1, settings.coordinate_tiling, 1})}, 1);
 }
 
@@ -219,6 +286,41 @@ torch::Tensor PointFlowImpl::TileScores(const torch::Tensor& features, const tor
   MacCounter::Add(hidden.size(0) * hidden.size(2) * score_->weight.numel());
   const auto& s = coords.sizes();
   return score.view({s[0], s[2], s[3], s[4]});
+}
+
+bool PointFlowImpl::UsesPointMajorKernels(const torch::Tensor& depth, const FlowSettings& settings) const {
+  if (!settings.fused_kernels || is_training() || torch::GradMode::is_enabled() || !depth.is_cpu() ||
+      depth.scalar_type() != torch::kFloat32)
+    return false;
+  if (!edge1_->HasBatchNorm() || !edge2_->HasBatchNorm() || !edge3_->HasBatchNorm()) return false;
+  FusedVarianceOptions fused;
+  fused.visibility_aware = settings.visibility_aware;
+  fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
+  return FusedVarianceApplies(depth, fused);
+}
+
+torch::Tensor PointFlowImpl::TileScoresPointMajor(const torch::Tensor& features, const torch::Tensor& coords,
+                                                  const FlowSettings& settings) {
+  const auto& s = coords.sizes();
+  const int64_t B = s[0], N = s[2] * s[3] * s[4];
+  const torch::Tensor knn = RestrictedKnn(coords, settings.num_neighbors, settings.knn_window);  // (B, N, k)
+  const torch::Tensor global =
+      (knn + torch::arange(B, knn.options()).view({B, 1, 1}) * N).reshape({B * N, knn.size(2)}).contiguous();
+  // The three EdgeConvs write side by side into the head's input, so that no concatenation is needed.
+  const int64_t c1 = edge1_->output_channels(), c2 = edge2_->output_channels(), c3 = edge3_->output_channels();
+  torch::Tensor edges = torch::empty({B * N, c1 + c2 + c3}, features.options());
+  edge1_->ForwardPointMajor(features, global, edges.narrow(1, 0, c1));
+  edge2_->ForwardPointMajor(edges.narrow(1, 0, c1), global, edges.narrow(1, c1, c2));
+  edge3_->ForwardPointMajor(edges.narrow(1, c1, c2), global, edges.narrow(1, c1 + c2, c3));
+  torch::Tensor hidden = edges;
+  for (const auto& child : head_->children()) {
+    auto block = std::dynamic_pointer_cast<Conv1dBlockImpl>(child);
+    hidden = block->ForwardPointMajor(hidden);
+  }
+  edges = torch::Tensor();
+  const torch::Tensor score = torch::addmm(score_->bias, hidden, score_->weight.squeeze(2).t());  // (B N, 1)
+  MacCounter::Add(hidden.size(0) * score_->weight.numel());
+  return score.view({B, s[2], s[3], s[4]});
 }
 
 FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tensor& depth,
@@ -241,6 +343,7 @@ FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tenso
   }
   tile_h = std::max<int64_t>(1, std::min(h, tile_h));
 
+  const bool point_major = UsesPointMajorKernels(depth, settings);
   FlowResult result;
   result.step = step;
   result.points_full = B * P * h * w;
@@ -269,8 +372,9 @@ FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tenso
       const torch::Tensor hypotheses = depth.index(outer) + k_values * step.index(outer);  // (B, P, rows, cols)
       result.points_processed += hypotheses.numel();
       torch::Tensor features, coords;
-      TileFeatures(context, hypotheses, R0, C0, settings, &features, &coords);
-      const torch::Tensor scores = TileScores(features, coords, settings)
+      TileFeatures(context, hypotheses, R0, C0, settings, &features, &coords, point_major);
+      const torch::Tensor scores = (point_major ? TileScoresPointMajor(features, coords, settings)
+                                                : TileScores(features, coords, settings))
                                        .index({Slice(), Slice(), Slice(r0 - R0, r1 - R0), Slice(c0 - C0, c1 - C0)});
       const torch::Tensor probability = torch::softmax(-scores, 1);
       const torch::Tensor expected = (probability * k_values).sum(1, true);  // in steps, in [-m, m]

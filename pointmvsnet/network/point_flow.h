@@ -24,6 +24,10 @@ class EdgeConvImpl : public torch::nn::Module {
   EdgeConvImpl(int in, int out, bool with_center, Normalization normalization);
   // x (B, C, N), knn (B, N, k) -> (B, out or 2 out, N)
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& knn);
+  // Inference with batch norm on the CPU, point-major: x (M, C) with contiguous rows, knn (M, k) indices into
+  // its rows; writes (M, output_channels) into `out`, which may be a column block of a wider buffer.
+  void ForwardPointMajor(const torch::Tensor& x, const torch::Tensor& knn, torch::Tensor out);
+  bool HasBatchNorm() const { return normalization_ == Normalization::kBatchNorm; }
   int output_channels() const { return with_center_ ? 2 * out_ : out_; }
 
  private:
@@ -75,10 +79,18 @@ class PointFlowImpl : public torch::nn::Module {
 
   // Point features (B, 112 + 3 tiling, P, rows, cols) and normalised coordinates (B, 3, P, rows, cols) of
   // the hypotheses of one tile (exposed for tests).
+  // `point_major`: features (B P rows cols, 112 + 3 tiling) instead, through FusedVariance.
   void TileFeatures(const FlowContext& context, const torch::Tensor& hypothesis_depths, int row_begin, int col_begin,
-                    const FlowSettings& settings, torch::Tensor* features, torch::Tensor* coords) const;
+                    const FlowSettings& settings, torch::Tensor* features, torch::Tensor* coords,
+                    bool point_major = false) const;
   // Scores (B, P, rows, cols) of the hypotheses of a tile.
   torch::Tensor TileScores(const torch::Tensor& features, const torch::Tensor& coords, const FlowSettings& settings);
+  // The same from point-major features (B P rows cols, 112 + 3 tiling): inference with batch norm on the CPU,
+  // every layer one matrix product over contiguous rows.
+  torch::Tensor TileScoresPointMajor(const torch::Tensor& features, const torch::Tensor& coords,
+                                     const FlowSettings& settings);
+  // Whether forward() takes the point-major kernels (settings.fused_kernels, CPU inference, batch norm).
+  bool UsesPointMajorKernels(const torch::Tensor& depth, const FlowSettings& settings) const;
 
  private:
   EdgeConv edge1_{nullptr}, edge2_{nullptr}, edge3_{nullptr};
