@@ -131,6 +131,7 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
   RunSettings settings;
   settings.chunk_points = options.chunk_points;
   settings.fused_kernels = options.fused_kernels;
+  settings.bfloat16 = options.bfloat16;
   settings.coarse_downscale = coarse_downscale;
   settings.stage_observer = options.stage_observer;
   if (roi_mask != nullptr) {

@@ -50,11 +50,12 @@ struct DepthEstimatorOptions {
   // inference only, it costs accuracy): -1 takes the weights file's value, >= 0 overrides it.
   int drop_worst_sources = -1;
   // Points (hypotheses x pixels) per PointFlow tile: bounds memory as the image grows.
-  int64_t chunk_points = 1 << 18;
+  int64_t chunk_points = kDefaultFlowChunkPoints;
   int num_threads = 0;       // 0: std::thread::hardware_concurrency()
   // The CPU's inference kernels (network/fused_variance.h, PointFlow's point-major layers); false runs the
   // tensor path they replace, the same values to rounding (the benchmark's reference).
   bool fused_kernels = true;
+  bool bfloat16 = false;
   bool use_cuda = true;      // when LibTorch has a CUDA device
   int cuda_device_index = 0; // which one (COLMAP's gpu_index); an index LibTorch does not have is an error
   FoveationMode foveation = FoveationMode::kNone;  // a roi_mask passed to Estimate takes precedence

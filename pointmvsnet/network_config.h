@@ -3,11 +3,17 @@
 // (planes, iterations, steps, m, k) may change between training and inference.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 namespace mvs {
+
+// Points (hypotheses x pixels, halo included) per PointFlow tile. The tile's tensors take about 3 KB a point
+// at inference; 2^17 keeps them near 400 MB, and the halo of 6 rows adds ~14 % at 540 px wide
+// (docs/benchmark.md).
+constexpr int64_t kDefaultFlowChunkPoints = int64_t{1} << 17;
 
 // How activations are normalised. Batch norm is used with running (eval-mode) statistics at inference,
 // which makes a pixel's result independent of the batch and of how the image is tiled; group norm needs

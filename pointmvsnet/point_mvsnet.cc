@@ -205,6 +205,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
     flow.drop_worst_sources = config_.drop_worst_sources;
     flow.chunk_points = settings.chunk_points;
     flow.fused_kernels = settings.fused_kernels;
+    flow.bfloat16 = settings.bfloat16;
     flow.roi_tile_size = settings.foveation.tile_size;
     const int64_t h = static_cast<int64_t>(std::llround(H * flow.scale));
     const int64_t w = static_cast<int64_t>(std::llround(W * flow.scale));

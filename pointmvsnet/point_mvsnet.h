@@ -41,8 +41,9 @@ torch::Tensor UpsampleNearest(const torch::Tensor& map, int64_t h, int64_t w);
 
 struct RunSettings {
   int num_flow_iterations = -1;  // -1: all iterations of the configuration
-  int64_t chunk_points = 1 << 18;
+  int64_t chunk_points = kDefaultFlowChunkPoints;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels
+  bool bfloat16 = false;      // DepthEstimatorOptions::bfloat16, resolved for this CPU
   // Power of 2: the coarse stage sees the images decimated by this factor (its grid is then 1/(8 f) of the
   // input), so on large images its cost volume keeps the field of view per cell that training gave it; the
   // flow iterations still sample the full-resolution feature pyramid.

@@ -37,13 +37,14 @@ struct BenchmarkOptions {
   int num_iterations = 3;
   // As patch_match_stereo; sizes it decimates are also run with the coarse stage on the full image.
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;
-  int64_t chunk_points = 1 << 18;
+  int64_t chunk_points = kDefaultFlowChunkPoints;
   int num_threads = 0;
   std::string weights_path;  // empty: random weights (the cost does not depend on the values)
   // Sources left out per sample (-1: as the weights file says; random weights: 0). When > 0, every size is also
   // run with the plain variance (0) in the same process, the baseline of the ratio printed.
   int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
+  bool bfloat16 = false;
   bool reference = true;  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
 
@@ -138,6 +139,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "worst-matching sources left out per sample (-1: as the weights file says); when > 0 the plain variance "
        "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
+      ("Benchmark.bfloat16", po::value(&options.bfloat16)->default_value(options.bfloat16), "bfloat16 products")
       ("Benchmark.reference", po::value(&options.reference)->default_value(options.reference),
        "also run the tensor path the CPU kernels replace, the reference of the ratios")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
@@ -161,6 +163,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
   estimator_options.network.UseTestSchedule(options.num_iterations);
   estimator_options.chunk_points = options.chunk_points;
   estimator_options.num_threads = options.num_threads;
+  estimator_options.bfloat16 = options.bfloat16;
   std::map<std::string, int64_t> stage_peak_bytes;
   HeapPeakSampler sampler;
   estimator_options.stage_observer = [&](const std::string& stage, bool begin) {

@@ -70,6 +70,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PointMVSNet.upsample_maps", po::value<bool>(&s.upsample_maps)->default_value(s.upsample_maps),
        "write the maps at the size of the images fed to the network (the last iteration's maps upsampled without "
        "mixing surfaces), not at the last iteration's resolution (half of it with 3 iterations)")
+      ("PointMVSNet.fused_kernels", po::value<bool>(&s.fused_kernels)->default_value(s.fused_kernels),
+       "the CPU's fused inference kernels; 0 runs the tensor path they replace (the same maps to rounding, about "
+       "2x slower: for comparisons)")
       ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
        "refine only where the coarse confidence is low or the depth changes sharply")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),

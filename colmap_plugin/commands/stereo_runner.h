@@ -45,6 +45,7 @@ struct StereoOptions {
   // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /
   // 44.2 / 65.5 % (plane sweep 17.2 / 37.1 / 52.5 %), in one run (docs/quality.md).
   bool upsample_maps = true;
+  bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
 
   DepthRangeOptions depth_range;  // depth_min / depth_max overrides
 

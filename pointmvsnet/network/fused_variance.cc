@@ -76,7 +76,7 @@ inline float Project(const ViewProjection& view, const float p[3], float* u, flo
 struct FusedKernel {
   const float* points;
   float* out;
-  int64_t B, N, V, L, C_all, point_stride, channel_stride;
+  int64_t B, N, V, L, C_all, batch_stride, point_stride, channel_stride;
   bool streaming, visibility_aware, reference_on_grid;
   const ViewProjection* projections;  // [view * B + b]
   const LevelMap* levels;             // [view * L + level]
@@ -84,7 +84,8 @@ struct FusedKernel {
 
 MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin, int64_t end) {
   const int64_t B = kernel.B, N = kernel.N, V = kernel.V, L = kernel.L, C_all = kernel.C_all;
-  const int64_t point_stride = kernel.point_stride, channel_stride = kernel.channel_stride;
+  const int64_t batch_stride = kernel.batch_stride, point_stride = kernel.point_stride;
+  const int64_t channel_stride = kernel.channel_stride;
   const bool streaming = kernel.streaming;
   const float* point_data = kernel.points;
   float* out = kernel.out;
@@ -107,6 +108,8 @@ MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin,
         const float* map = m.data + b * m.h * m.w * C;
         if (on_grid) {
           std::copy_n(map + (n % (m.h * m.w)) * C, C, f);
+        } else if (v > 0 && visible == 0.0f && kernel.visibility_aware) {
+          std::fill(f, f + C, 0.0f);  // a source's invisible sample has weight 0 in every visibility-aware mode
         } else {
           const float gx = std::clamp(u * m.to_grid_x - 1.0f, -4.0f, 4.0f);
           const float gy = std::clamp(w * m.to_grid_y - 1.0f, -4.0f, 4.0f);
@@ -169,7 +172,7 @@ MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin,
         total += keep;
       }
       total = std::max(total, 1.0f);
-      float* destination = out + b * C_all * N + n * point_stride + o * channel_stride;
+      float* destination = out + b * batch_stride + n * point_stride + o * channel_stride;
       for (int64_t c = 0; c < C; ++c) {
         const float mean = s[c] / total;
         destination[c * channel_stride] = std::max(q[c] / total - mean * mean, 0.0f);
@@ -223,16 +226,18 @@ torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<Ca
     for (int64_t b = 0; b < B; ++b) projections[v * B + b] = MakeProjection(pose, cameras[v], b);
   }
 
-  torch::Tensor result = options.point_major ? torch::empty({B, N, total_channels}, points.options())
+  const int64_t columns = std::max(options.point_major_columns, total_channels);
+  torch::Tensor result = options.point_major ? torch::empty({B, N, columns}, points.options())
                                              : torch::empty({B, total_channels, N}, points.options());
-  // Where channel c of point n of batch element b goes: base + b * batch_stride + n * point_stride + c * channel_stride.
-  const int64_t point_stride = options.point_major ? total_channels : 1;
+  // Where channel c of point n of batch element b goes: b * batch_stride + n * point_stride + c * channel_stride.
+  const int64_t batch_stride = options.point_major ? N * columns : total_channels * N;
+  const int64_t point_stride = options.point_major ? columns : 1;
   const int64_t channel_stride = options.point_major ? 1 : N;
   const float* point_data = points.data_ptr<float>();
   float* out = result.data_ptr<float>();
   const bool streaming = options.drop_worst_sources == 1;
   const int64_t C_all = total_channels;
-  FusedKernel kernel{point_data, out, B, N, V, L, C_all, point_stride, channel_stride, streaming,
+  FusedKernel kernel{point_data, out, B, N, V, L, C_all, batch_stride, point_stride, channel_stride, streaming,
                      options.visibility_aware, options.reference_on_grid, projections.data(), levels.data()};
   at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) { FusedVarianceRange(kernel, begin, end); });
   return result;

@@ -22,6 +22,9 @@ struct FusedVarianceOptions {
   // (the points lie on that pixel's ray), always visible. Needs a single level.
   bool reference_on_grid = false;
   bool point_major = false;  // return (B, N, sum C_level) instead of (B, sum C_level, N)
+  // Point-major only: rows this wide (>= sum C_level), the variance in the first columns and the rest left for
+  // the caller to fill (PointFlow's coordinates), so that no concatenation copies the features. 0: sum C_level.
+  int64_t point_major_columns = 0;
 };
 
 // Whether FusedVariance computes what VarianceAccumulator would for these inputs: CPU, float32, no

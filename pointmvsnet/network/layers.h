@@ -89,7 +89,8 @@ class Conv1dBlockImpl : public torch::nn::Module {
     torch::Tensor scale, shift;
     if (!FoldBatchNorm(norm_, &scale, &shift)) throw std::logic_error("Conv1dBlock: point-major needs batch norm");
     MacCounter::Add(x.size(0) * conv_->weight.numel());
-    return torch::addmm(shift, x, (conv_->weight.squeeze(2) * scale.unsqueeze(1)).t()).relu_();
+    const torch::Tensor weight = (conv_->weight.squeeze(2) * scale.unsqueeze(1)).to(x.scalar_type());
+    return torch::addmm(shift.to(x.scalar_type()), x, weight.t()).relu_();
   }
 
  private:

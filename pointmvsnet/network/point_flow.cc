@@ -13,60 +13,80 @@ using torch::indexing::Slice;
 
 namespace {
 
-// The k nearest of one point's window candidates, nearest first, ties by index: a sorted insertion into k
-// slots, since after the first few candidates most fail the comparison with the current k-th.
-MVS_CPU_CLONES void KnnRange(const float* data, int64_t P, int64_t R, int64_t C, int k, int radius, int64_t begin,
-                             int64_t end, int64_t* out) {
-  const int64_t N = P * R * C;
-  std::vector<float> best_distance(k + 1);
-  std::vector<int64_t> best_index(k + 1);
-  for (int64_t flat = begin; flat < end; ++flat) {
-    const int64_t b = flat / N, n = flat % N;
-    const int64_t p = n / (R * C), r = (n / C) % R, q = n % C;
+// The kNN of the points of rows [row_begin, row_end) of the (B P R) x C grid. Per row, the distances to each
+// window offset are computed for the whole row at once (contiguous, so they vectorise); then per point the k
+// nearest are kept by sorted insertion in (distance, index) order, the order sorting the pairs would give.
+MVS_CPU_CLONES void KnnRows(const float* data, int64_t P, int64_t R, int64_t C, int k, int radius, int64_t row_begin,
+                            int64_t row_end, bool batch_global, int64_t* out) {
+  const int64_t N = P * R * C, width = 2 * radius + 1;
+  std::vector<float> distances(width * width * width * C);
+  std::vector<int64_t> offset_base(width * width * width), offset_shift(width * width * width);
+  std::vector<float> best_distance(k);
+  std::vector<int64_t> best_index(k);
+  for (int64_t row = row_begin; row < row_end; ++row) {
+    const int64_t b = row / (P * R), p = (row / R) % P, r = row % R;
     const float* x = data + b * 3 * N;
-    const float cx = x[n], cy = x[N + n], cz = x[2 * N + n];
-    int filled = 0;
-    const int64_t q_begin = std::max<int64_t>(0, q - radius), q_end = std::min<int64_t>(C - 1, q + radius);
+    const float *X = x, *Y = x + N, *Z = x + 2 * N;
+    const int64_t n0 = (p * R + r) * C;
+    int64_t num_offsets = 0;
     for (int64_t p2 = std::max<int64_t>(0, p - radius); p2 <= std::min<int64_t>(P - 1, p + radius); ++p2)
       for (int64_t r2 = std::max<int64_t>(0, r - radius); r2 <= std::min<int64_t>(R - 1, r + radius); ++r2)
-        for (int64_t q2 = q_begin; q2 <= q_end; ++q2) {
-          const int64_t m = (p2 * R + r2) * C + q2;
-          const float dx = x[m] - cx, dy = x[N + m] - cy, dz = x[2 * N + m] - cz;
-          const float d = dx * dx + dy * dy + dz * dz;
-          // (distance, index) in lexicographic order, as sorting the pairs would give.
-          if (filled == k && !(d < best_distance[k - 1] || (d == best_distance[k - 1] && m < best_index[k - 1])))
-            continue;
-          int slot = filled < k ? filled++ : k - 1;
-          while (slot > 0 && (d < best_distance[slot - 1] || (d == best_distance[slot - 1] && m < best_index[slot - 1]))) {
-            best_distance[slot] = best_distance[slot - 1];
-            best_index[slot] = best_index[slot - 1];
-            --slot;
+        for (int64_t shift = -radius; shift <= radius; ++shift) {
+          const int64_t m0 = (p2 * R + r2) * C + shift;  // the candidate of point q is m0 + q
+          float* d = distances.data() + num_offsets * C;
+          const int64_t q_begin = std::max<int64_t>(0, -shift), q_end = std::min<int64_t>(C, C - shift);
+          for (int64_t q = q_begin; q < q_end; ++q) {
+            const float dx = X[m0 + q] - X[n0 + q], dy = Y[m0 + q] - Y[n0 + q], dz = Z[m0 + q] - Z[n0 + q];
+            d[q] = dx * dx + dy * dy + dz * dz;
           }
-          best_distance[slot] = d;
-          best_index[slot] = m;
+          offset_base[num_offsets] = m0;
+          offset_shift[num_offsets] = shift;
+          ++num_offsets;
         }
-    std::copy_n(best_index.data(), k, out + flat * k);
+    for (int64_t q = 0; q < C; ++q) {
+      int filled = 0;
+      for (int64_t o = 0; o < num_offsets; ++o) {
+        const int64_t q2 = q + offset_shift[o];
+        if (q2 < 0 || q2 >= C) continue;  // outside the grid
+        const float d = distances[o * C + q];
+        const int64_t m = offset_base[o] + q;
+        if (filled == k && !(d < best_distance[k - 1] || (d == best_distance[k - 1] && m < best_index[k - 1])))
+          continue;
+        int slot = filled < k ? filled++ : k - 1;
+        while (slot > 0 && (d < best_distance[slot - 1] || (d == best_distance[slot - 1] && m < best_index[slot - 1]))) {
+          best_distance[slot] = best_distance[slot - 1];
+          best_index[slot] = best_index[slot - 1];
+          --slot;
+        }
+        best_distance[slot] = d;
+        best_index[slot] = m;
+      }
+      int64_t* o = out + ((b * N) + n0 + q) * k;
+      const int64_t base = batch_global ? b * N : 0;
+      for (int j = 0; j < k; ++j) o[j] = best_index[j] + base;
+    }
   }
 }
 
-// The same search in one pass per point on the CPU: the window's distances stay in a small local array
+// The same search in one pass per grid row on the CPU: the window's distances stay in a small local array
 // instead of a (N, window^3) tensor written and read back several times.
-torch::Tensor RestrictedKnnCpu(const torch::Tensor& coords_in, int k, int window) {
+torch::Tensor RestrictedKnnCpu(const torch::Tensor& coords_in, int k, int window, bool batch_global) {
   const torch::Tensor coords = coords_in.contiguous();
   const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
   torch::Tensor result = torch::empty({B, P * R * C, k}, coords.options().dtype(torch::kLong));
   const float* data = coords.data_ptr<float>();
   int64_t* out = result.data_ptr<int64_t>();
-  at::parallel_for(0, B * P * R * C, 1024, [&](int64_t begin, int64_t end) {
-    KnnRange(data, P, R, C, k, window / 2, begin, end, out);
+  at::parallel_for(0, B * P * R, 4, [&](int64_t begin, int64_t end) {
+    KnnRows(data, P, R, C, k, window / 2, begin, end, batch_global, out);
   });
   return result;
 }
 
 }  // namespace
 
-torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
-  if (coords.is_cpu() && coords.scalar_type() == torch::kFloat32) return RestrictedKnnCpu(coords, k, window);
+torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window, bool batch_global) {
+  if (coords.is_cpu() && coords.scalar_type() == torch::kFloat32)
+    return RestrictedKnnCpu(coords, k, window, batch_global);
   const int64_t B = coords.size(0), P = coords.size(2), R = coords.size(3), C = coords.size(4);
   const int radius = window / 2;
   // Candidates outside the grid sit at infinity, so they are never chosen (Check() ensures k fits a corner).
@@ -91,7 +111,9 @@ torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window) {
   const torch::Tensor r = torch::arange(R, long_options).view({1, 1, 1, R, 1}) + b - radius;
   const torch::Tensor q = torch::arange(C, long_options).view({1, 1, 1, 1, C}) + c - radius;
   const torch::Tensor linear = (p * R + r) * C + q;  // (B, k, P, R, C)
-  return linear.view({B, k, P * R * C}).permute({0, 2, 1}).contiguous();
+  torch::Tensor result = linear.view({B, k, P * R * C}).permute({0, 2, 1}).contiguous();
+  if (batch_global) result += torch::arange(B, long_options).view({B, 1, 1}) * (P * R * C);
+  return result;
 }
 
 namespace {
@@ -100,42 +122,71 @@ namespace {
 // index (M, k), each row-major with its own row stride (column blocks of wider buffers). LibTorch would need
 // ~3k passes over (M, C) tensors for the same result, which is memory-bound; here the k neighbour rows of a
 // point are mostly in cache.
+template <typename T>
 struct GatherReluMeanArguments {
-  const float* rows;
+  const T* rows;
   int64_t rows_stride;
-  const float* centre;
+  const T* centre;
   int64_t centre_stride;
   const int64_t* index;
-  float* out;
+  T* out;
   int64_t out_stride;
   int64_t C, k;
+  // Optional: relu(also[n]) into also_out[n] (the centre half of an EdgeConv), in the same pass.
+  const T* also = nullptr;
+  int64_t also_stride = 0;
+  T* also_out = nullptr;
+  int64_t also_out_stride = 0;
 };
 
-MVS_CPU_CLONES void GatherReluMeanRange(const GatherReluMeanArguments& a, int64_t begin, int64_t end) {
+// T is float or c10::BFloat16 (stored as bfloat16, summed in float).
+template <typename T>
+MVS_CPU_CLONES void GatherReluMeanRange(const GatherReluMeanArguments<T>& a, int64_t begin, int64_t end) {
   const int64_t C = a.C, k = a.k;
   const float inverse_k = 1.0f / static_cast<float>(k);
+  std::vector<float> centre(C), sum(C);
   for (int64_t n = begin; n < end; ++n) {
-    const float* b = a.centre + n * a.centre_stride;
-    float* o = a.out + n * a.out_stride;
-    for (int64_t c = 0; c < C; ++c) o[c] = 0.0f;
+    const T* b = a.centre + n * a.centre_stride;
+    for (int64_t c = 0; c < C; ++c) centre[c] = static_cast<float>(b[c]), sum[c] = 0.0f;
     for (int64_t j = 0; j < k; ++j) {
-      const float* r = a.rows + a.index[n * k + j] * a.rows_stride;
+      const T* r = a.rows + a.index[n * k + j] * a.rows_stride;
       for (int64_t c = 0; c < C; ++c) {
-        const float v = r[c] + b[c];
-        o[c] += v > 0.0f ? v : 0.0f;
+        const float v = static_cast<float>(r[c]) + centre[c];
+        sum[c] += v > 0.0f ? v : 0.0f;
       }
     }
-    for (int64_t c = 0; c < C; ++c) o[c] *= inverse_k;
+    T* o = a.out + n * a.out_stride;
+    for (int64_t c = 0; c < C; ++c) o[c] = static_cast<T>(sum[c] * inverse_k);
+    if (a.also != nullptr) {
+      const T* x = a.also + n * a.also_stride;
+      T* y = a.also_out + n * a.also_out_stride;
+      for (int64_t c = 0; c < C; ++c) {
+        const float v = static_cast<float>(x[c]);
+        y[c] = static_cast<T>(v > 0.0f ? v : 0.0f);
+      }
+    }
   }
 }
 
-// 2-D float tensors whose rows are contiguous (a column block of a row-major buffer is).
+// 2-D tensors of one dtype (float or bfloat16) whose rows are contiguous (a column block of a row-major
+// buffer is); `also`: relu(also) into also_out as well.
 void GatherReluMeanInto(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index,
-                        torch::Tensor& out) {
-  const GatherReluMeanArguments a{rows.data_ptr<float>(), rows.stride(0),  centre.data_ptr<float>(),
-                                  centre.stride(0),       index.data_ptr<int64_t>(), out.data_ptr<float>(),
-                                  out.stride(0),          centre.size(1),  index.size(1)};
-  at::parallel_for(0, centre.size(0), 2048, [&](int64_t begin, int64_t end) { GatherReluMeanRange(a, begin, end); });
+                        torch::Tensor& out, const torch::Tensor& also = {}, torch::Tensor* also_out = nullptr) {
+  const auto run = [&](auto zero) {
+    using T = decltype(zero);
+    GatherReluMeanArguments<T> a{rows.data_ptr<T>(),       rows.stride(0), centre.data_ptr<T>(), centre.stride(0),
+                                 index.data_ptr<int64_t>(), out.data_ptr<T>(), out.stride(0),      centre.size(1),
+                                 index.size(1)};
+    if (also.defined()) {
+      a.also = also.data_ptr<T>();
+      a.also_stride = also.stride(0);
+      a.also_out = also_out->data_ptr<T>();
+      a.also_out_stride = also_out->stride(0);
+    }
+    at::parallel_for(0, centre.size(0), 2048, [&](int64_t begin, int64_t end) { GatherReluMeanRange(a, begin, end); });
+  };
+  if (centre.scalar_type() == torch::kBFloat16) run(c10::BFloat16());
+  else run(0.0f);
 }
 
 torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index) {
@@ -209,14 +260,14 @@ void EdgeConvImpl::ForwardPointMajor(const torch::Tensor& x, const torch::Tensor
     weights.push_back(theta * scale.narrow(0, 0, out_).unsqueeze(1));
     biases.push_back(shift.narrow(0, 0, out_));
   }
-  const torch::Tensor terms = torch::addmm(torch::cat(biases), x, torch::cat(weights).t());  // (M, 2 or 3 out)
+  // In x's dtype: bfloat16 products run on the CPU's bfloat16 units through oneDNN.
+  const torch::Tensor terms = torch::addmm(torch::cat(biases).to(x.scalar_type()), x,
+                                           torch::cat(weights).to(x.scalar_type()).t());  // (M, 2 or 3 out)
   MacCounter::Add(2 * x.size(0) * theta_->weight.numel());
   torch::Tensor mean = out.narrow(1, offset, out_);
-  GatherReluMeanInto(terms.narrow(1, 0, out_), terms.narrow(1, out_, out_), knn, mean);
-  if (with_center_) {
-    torch::Tensor centre = out.narrow(1, 0, out_);
-    torch::clamp_min_out(centre, terms.narrow(1, 2 * out_, out_), 0.0);
-  }
+  torch::Tensor centre = with_center_ ? out.narrow(1, 0, out_) : torch::Tensor();
+  GatherReluMeanInto(terms.narrow(1, 0, out_), terms.narrow(1, out_, out_), knn, mean,
+                     with_center_ ? terms.narrow(1, 2 * out_, out_) : torch::Tensor(), &centre);
 }
 
 PointFlowImpl::PointFlowImpl(int feature_channels, int coordinate_tiling, Normalization n) {
@@ -244,6 +295,9 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   fused.visibility_aware = settings.visibility_aware;
   fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
   fused.point_major = point_major;
+  int64_t variance_channels = 0;
+  for (const torch::Tensor& map : context.pyramids[0]) variance_channels += map.size(1);
+  fused.point_major_columns = variance_channels + 3 * settings.coordinate_tiling;
   torch::Tensor variance;
   if (point_major && !FusedVarianceApplies(points, fused))
     throw std::logic_error("PointFlow: point-major features need FusedVariance");
@@ -268,8 +322,12 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   const torch::Tensor normalized = (points - centre) / ((hi - lo) * 0.5);
   *coords = normalized.view({B, 3, P, rows, cols});
   if (point_major) {
-    *features = torch::cat({variance, normalized.permute({0, 2, 1}).repeat({1, 1, settings.coordinate_tiling})}, 2)
-                    .view({-1, variance.size(2) + 3 * settings.coordinate_tiling});
+    // The coordinates fill the columns FusedVariance left after the variance.
+    const int64_t channels = variance.size(2), tiled = 3 * settings.coordinate_tiling;
+    variance.narrow(2, channels - tiled, tiled)
+        .view({B, -1, settings.coordinate_tiling, 3})
+        .copy_(normalized.permute({0, 2, 1}).unsqueeze(2));
+    *features = variance.view({-1, channels});
     return;
   }
   *features = torch::cat({variance, normalized.repeat({1, settings.coordinate_tiling, 1})}, 1);
@@ -299,17 +357,18 @@ bool PointFlowImpl::UsesPointMajorKernels(const torch::Tensor& depth, const Flow
   return FusedVarianceApplies(depth, fused);
 }
 
-torch::Tensor PointFlowImpl::TileScoresPointMajor(const torch::Tensor& features, const torch::Tensor& coords,
+torch::Tensor PointFlowImpl::TileScoresPointMajor(torch::Tensor features, const torch::Tensor& coords,
                                                   const FlowSettings& settings) {
   const auto& s = coords.sizes();
   const int64_t B = s[0], N = s[2] * s[3] * s[4];
-  const torch::Tensor knn = RestrictedKnn(coords, settings.num_neighbors, settings.knn_window);  // (B, N, k)
   const torch::Tensor global =
-      (knn + torch::arange(B, knn.options()).view({B, 1, 1}) * N).reshape({B * N, knn.size(2)}).contiguous();
+      RestrictedKnn(coords, settings.num_neighbors, settings.knn_window, /*batch_global=*/true).view({B * N, -1});
   // The three EdgeConvs write side by side into the head's input, so that no concatenation is needed.
   const int64_t c1 = edge1_->output_channels(), c2 = edge2_->output_channels(), c3 = edge3_->output_channels();
-  torch::Tensor edges = torch::empty({B * N, c1 + c2 + c3}, features.options());
-  edge1_->ForwardPointMajor(features, global, edges.narrow(1, 0, c1));
+  torch::Tensor input = settings.bfloat16 ? features.to(torch::kBFloat16) : features;
+  torch::Tensor edges = torch::empty({B * N, c1 + c2 + c3}, input.options());
+  edge1_->ForwardPointMajor(input, global, edges.narrow(1, 0, c1));
+  features = input = torch::Tensor();  // the largest tensor of the tile: freed before the next layers allocate
   edge2_->ForwardPointMajor(edges.narrow(1, 0, c1), global, edges.narrow(1, c1, c2));
   edge3_->ForwardPointMajor(edges.narrow(1, c1, c2), global, edges.narrow(1, c1 + c2, c3));
   torch::Tensor hidden = edges;
@@ -318,7 +377,9 @@ torch::Tensor PointFlowImpl::TileScoresPointMajor(const torch::Tensor& features,
     hidden = block->ForwardPointMajor(hidden);
   }
   edges = torch::Tensor();
-  const torch::Tensor score = torch::addmm(score_->bias, hidden, score_->weight.squeeze(2).t());  // (B N, 1)
+  const torch::Tensor score = torch::addmm(score_->bias.to(hidden.scalar_type()), hidden,
+                                           score_->weight.squeeze(2).to(hidden.scalar_type()).t())
+                                  .to(torch::kFloat32);  // (B N, 1)
   MacCounter::Add(hidden.size(0) * score_->weight.numel());
   return score.view({B, s[2], s[3], s[4]});
 }
@@ -373,7 +434,7 @@ FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tenso
       result.points_processed += hypotheses.numel();
       torch::Tensor features, coords;
       TileFeatures(context, hypotheses, R0, C0, settings, &features, &coords, point_major);
-      const torch::Tensor scores = (point_major ? TileScoresPointMajor(features, coords, settings)
+      const torch::Tensor scores = (point_major ? TileScoresPointMajor(std::move(features), coords, settings)
                                                 : TileScores(features, coords, settings))
                                        .index({Slice(), Slice(), Slice(r0 - R0, r1 - R0), Slice(c0 - C0, c1 - C0)});
       const torch::Tensor probability = torch::softmax(-scores, 1);

@@ -14,8 +14,9 @@ namespace mvs {
 
 // kNN by squared Euclidean distance on `coords` (B, 3, P, R, C) searched only inside the window^3 of
 // (hypothesis, row, column) offsets around each point (the point itself included). Returns (B, N, k)
-// int64 indices into the row-major flattening N = P * R * C, nearest first.
-torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window);
+// int64 indices into the row-major flattening N = P * R * C, nearest first; `batch_global`: into the
+// flattening B * N instead (rows of a point-major (B N, C) tensor).
+torch::Tensor RestrictedKnn(const torch::Tensor& coords, int k, int window, bool batch_global = false);
 
 // EdgeConv on a static graph: edge = phi(x_j) - theta(x_i), or [theta(x_i); phi(x_j) - theta(x_i)]
 // `with_center`, then norm, ReLU, mean over the k neighbours.
@@ -55,10 +56,11 @@ struct FlowSettings {
   int coordinate_tiling = 8;
   bool visibility_aware = true;
   int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
-  int64_t chunk_points = 1 << 18;  // points (hypotheses x pixels) per tile, halo included
+  int64_t chunk_points = kDefaultFlowChunkPoints;  // points (hypotheses x pixels) per tile, halo included
   torch::Tensor roi;               // (B, 1, h, w) bool at this iteration's resolution, or undefined = all
   int roi_tile_size = 32;          // tile side (pixels) when a region is given: tiles without it are skipped
   bool fused_kernels = true;       // FusedVariance for the fetching where it applies (CPU inference)
+  bool bfloat16 = false;           // the point-major layers' products in bfloat16 (RunSettings::bfloat16)
 };
 
 struct FlowResult {
@@ -87,7 +89,8 @@ class PointFlowImpl : public torch::nn::Module {
   torch::Tensor TileScores(const torch::Tensor& features, const torch::Tensor& coords, const FlowSettings& settings);
   // The same from point-major features (B P rows cols, 112 + 3 tiling): inference with batch norm on the CPU,
   // every layer one matrix product over contiguous rows.
-  torch::Tensor TileScoresPointMajor(const torch::Tensor& features, const torch::Tensor& coords,
+  // `features` is taken by value so that it is freed once the first layer has read it.
+  torch::Tensor TileScoresPointMajor(torch::Tensor features, const torch::Tensor& coords,
                                      const FlowSettings& settings);
   // Whether forward() takes the point-major kernels (settings.fused_kernels, CPU inference, batch norm).
   bool UsesPointMajorKernels(const torch::Tensor& depth, const FlowSettings& settings) const;

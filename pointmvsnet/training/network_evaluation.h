@@ -55,6 +55,7 @@ struct EvaluateNetworkOptions {
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
   int num_threads = 1;    // LibTorch threads
+  bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels
 
   // Throws std::invalid_argument naming the option (std::runtime_error for a missing weights file).
   void Check() const;
