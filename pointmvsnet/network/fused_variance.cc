@@ -75,20 +75,22 @@ inline float Project(const ViewProjection& view, const float p[3], float* u, flo
 // What one pass over points [begin, end) needs.
 struct FusedKernel {
   const float* points;
-  float* out;
+  void* out;  // float, or c10::BFloat16 where `bfloat16`
+  bool bfloat16;
   int64_t B, N, V, L, C_all, batch_stride, point_stride, channel_stride;
   bool streaming, visibility_aware, reference_on_grid;
   const ViewProjection* projections;  // [view * B + b]
   const LevelMap* levels;             // [view * L + level]
 };
 
+template <typename T>
 MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin, int64_t end) {
   const int64_t B = kernel.B, N = kernel.N, V = kernel.V, L = kernel.L, C_all = kernel.C_all;
   const int64_t batch_stride = kernel.batch_stride, point_stride = kernel.point_stride;
   const int64_t channel_stride = kernel.channel_stride;
   const bool streaming = kernel.streaming;
   const float* point_data = kernel.points;
-  float* out = kernel.out;
+  T* out = static_cast<T*>(kernel.out);
   const ViewProjection* projections = kernel.projections;
   const LevelMap* levels = kernel.levels;
   std::vector<float> sample(C_all), reference(C_all), sum(C_all), sum_squares(C_all), worst(C_all);
@@ -172,10 +174,10 @@ MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin,
         total += keep;
       }
       total = std::max(total, 1.0f);
-      float* destination = out + b * batch_stride + n * point_stride + o * channel_stride;
+      T* destination = out + b * batch_stride + n * point_stride + o * channel_stride;
       for (int64_t c = 0; c < C; ++c) {
         const float mean = s[c] / total;
-        destination[c * channel_stride] = std::max(q[c] / total - mean * mean, 0.0f);
+        destination[c * channel_stride] = static_cast<T>(std::max(q[c] / total - mean * mean, 0.0f));
       }
     }
   }
@@ -227,19 +229,24 @@ torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<Ca
   }
 
   const int64_t columns = std::max(options.point_major_columns, total_channels);
-  torch::Tensor result = options.point_major ? torch::empty({B, N, columns}, points.options())
-                                             : torch::empty({B, total_channels, N}, points.options());
+  const auto result_options = points.options().dtype(options.bfloat16_output ? torch::kBFloat16 : torch::kFloat32);
+  torch::Tensor result = options.point_major ? torch::empty({B, N, columns}, result_options)
+                                             : torch::empty({B, total_channels, N}, result_options);
   // Where channel c of point n of batch element b goes: b * batch_stride + n * point_stride + c * channel_stride.
   const int64_t batch_stride = options.point_major ? N * columns : total_channels * N;
   const int64_t point_stride = options.point_major ? columns : 1;
   const int64_t channel_stride = options.point_major ? 1 : N;
   const float* point_data = points.data_ptr<float>();
-  float* out = result.data_ptr<float>();
+  void* out = result.data_ptr();
   const bool streaming = options.drop_worst_sources == 1;
   const int64_t C_all = total_channels;
-  FusedKernel kernel{point_data, out, B, N, V, L, C_all, batch_stride, point_stride, channel_stride, streaming,
+  FusedKernel kernel{point_data, out, options.bfloat16_output, B, N, V, L, C_all, batch_stride, point_stride,
+                     channel_stride, streaming,
                      options.visibility_aware, options.reference_on_grid, projections.data(), levels.data()};
-  at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) { FusedVarianceRange(kernel, begin, end); });
+  at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) {
+    if (kernel.bfloat16) FusedVarianceRange<c10::BFloat16>(kernel, begin, end);
+    else FusedVarianceRange<float>(kernel, begin, end);
+  });
   return result;
 }
 

@@ -25,6 +25,7 @@ struct FusedVarianceOptions {
   // Point-major only: rows this wide (>= sum C_level), the variance in the first columns and the rest left for
   // the caller to fill (PointFlow's coordinates), so that no concatenation copies the features. 0: sum C_level.
   int64_t point_major_columns = 0;
+  bool bfloat16_output = false;  // the result in bfloat16 (computed in float), for bfloat16 products downstream
 };
 
 // Whether FusedVariance computes what VarianceAccumulator would for these inputs: CPU, float32, no

@@ -103,6 +103,10 @@ TEST(FusedVariance, EqualsTheTensorPathForEveryInferenceMode) {
     EXPECT_LT((fused - expected).abs().max().item<double>(), 1e-5);
     options.point_major = true;
     EXPECT_TRUE(torch::equal(FusedVariance(points, cameras, maps, scales, options), fused.permute({0, 2, 1})));
+    options.bfloat16_output = true;  // the float result, rounded to bfloat16 (8 significant bits)
+    const torch::Tensor rounded = FusedVariance(points, cameras, maps, scales, options);
+    ASSERT_EQ(rounded.scalar_type(), torch::kBFloat16);
+    EXPECT_TRUE(torch::allclose(rounded.to(torch::kFloat32), fused.permute({0, 2, 1}), 1.0 / 128, 1e-6));
   }
 }
 

@@ -361,6 +361,13 @@ TEST(PointFlow, InferenceKernelsEqualTheModulePath) {
     EXPECT_GT((reference.depth - depth).abs().max().item<double>(), 0.01) << "the flow moves the depth";
     EXPECT_LT((fused.depth - reference.depth).abs().max().item<double>(), 1e-4) << "drop " << drop;
     EXPECT_LT((fused.confidence - reference.confidence).abs().max().item<double>(), 1e-4) << "drop " << drop;
+    // bfloat16 products (8 significant bits): the depth stays within a small part of the step (0.25).
+    settings.fused_kernels = true;
+    settings.bfloat16 = true;
+    const FlowResult rounded = flow->forward(context, depth, interval, settings);
+    const torch::Tensor error = (rounded.depth - reference.depth).abs();
+    EXPECT_LT(error.max().item<double>(), 0.01) << "drop " << drop;  // measured 0.0008
+    EXPECT_LT(error.mean().item<double>(), 0.001) << "drop " << drop;  // measured 0.00014
   }
 }
 

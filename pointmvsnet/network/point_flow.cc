@@ -295,6 +295,7 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
   fused.visibility_aware = settings.visibility_aware;
   fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
   fused.point_major = point_major;
+  fused.bfloat16_output = point_major && settings.bfloat16;
   int64_t variance_channels = 0;
   for (const torch::Tensor& map : context.pyramids[0]) variance_channels += map.size(1);
   fused.point_major_columns = variance_channels + 3 * settings.coordinate_tiling;
@@ -365,7 +366,7 @@ torch::Tensor PointFlowImpl::TileScoresPointMajor(torch::Tensor features, const 
       RestrictedKnn(coords, settings.num_neighbors, settings.knn_window, /*batch_global=*/true).view({B * N, -1});
   // The three EdgeConvs write side by side into the head's input, so that no concatenation is needed.
   const int64_t c1 = edge1_->output_channels(), c2 = edge2_->output_channels(), c3 = edge3_->output_channels();
-  torch::Tensor input = settings.bfloat16 ? features.to(torch::kBFloat16) : features;
+  torch::Tensor input = settings.bfloat16 ? features.to(torch::kBFloat16) : features;  // no copy when it is
   torch::Tensor edges = torch::empty({B * N, c1 + c2 + c3}, input.options());
   edge1_->ForwardPointMajor(input, global, edges.narrow(1, 0, c1));
   features = input = torch::Tensor();  // the largest tensor of the tile: freed before the next layers allocate

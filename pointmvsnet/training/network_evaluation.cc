@@ -264,6 +264,7 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
     options.drop_worst_sources = o.drop_worst_sources;
     options.num_threads = o.num_threads;
     options.fused_kernels = o.fused_kernels;
+    options.bfloat16 = o.bfloat16;
     options.use_cuda = false;
     estimators.push_back(DepthEstimator::Create(options, o.weights_path));
     evaluation.drop_worst_sources = estimators.back()->options().network.drop_worst_sources;  // one per weights file
