@@ -9,6 +9,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -45,7 +46,8 @@ struct BenchmarkOptions {
   int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
   bool bfloat16 = false;
-  bool reference = true;  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
+  bool reference = true;
+  int repeats = 3;  // measured calls per estimator; the times are their medians  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
 
   std::vector<std::pair<int, int>> Sizes() const {
@@ -62,6 +64,7 @@ struct BenchmarkOptions {
   }
   void Check() const {
     Sizes();
+    if (repeats < 1) throw std::invalid_argument("benchmark_network: --Benchmark.repeats must be >= 1");
     if (num_views < 2) throw std::invalid_argument("benchmark_network: --Benchmark.num_views must be >= 2");
     CheckDropWorstSources(drop_worst_sources, "benchmark_network", "--Benchmark.drop_worst_sources");
     if (num_iterations < 0 || num_iterations > 4)
@@ -117,6 +120,27 @@ class HeapPeakSampler {
   std::thread thread_;
 };
 
+// `repeats` Estimate calls; the stage and whole-call times of the result are the medians (this VM's neighbours
+// make single runs vary by up to 30 %), the rest is the last call's.
+DepthEstimate MedianEstimate(DepthEstimator& estimator, const testing::PlaneScene& scene, int repeats) {
+  std::vector<DepthEstimate> runs;
+  for (int i = 0; i < repeats; ++i) runs.push_back(estimator.Estimate(scene.reference, scene.sources, 7.0, 14.0));
+  const auto median = [](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+  };
+  DepthEstimate result = runs.back();
+  std::vector<double> whole;
+  for (const DepthEstimate& run : runs) whole.push_back(run.seconds);
+  result.seconds = median(whole);
+  for (size_t s = 0; s < result.stages.size(); ++s) {
+    std::vector<double> stage;
+    for (const DepthEstimate& run : runs) stage.push_back(run.stages[s].seconds);
+    result.stages[s].seconds = median(stage);
+  }
+  return result;
+}
+
 int RunBenchmarkNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
   BenchmarkOptions options;
@@ -140,6 +164,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
       ("Benchmark.bfloat16", po::value(&options.bfloat16)->default_value(options.bfloat16), "bfloat16 products")
+      ("Benchmark.repeats", po::value(&options.repeats)->default_value(options.repeats),
+       "measured calls of each estimator (after the warm-up); the tables give the median times")
       ("Benchmark.reference", po::value(&options.reference)->default_value(options.reference),
        "also run the tensor path the CPU kernels replace, the reference of the ratios")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
@@ -172,6 +198,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
   };
   auto create = [&](int coarse_max_image_size, int drop_worst_sources, bool fused_kernels = true) {
     DepthEstimatorOptions o = estimator_options;
+    // The reference is the inference of before the CPU kernels: the tensor path, in tiles of 2^18 points.
+    if (!fused_kernels) o.chunk_points = int64_t{1} << 18;
     o.coarse_max_image_size = coarse_max_image_size;
     o.drop_worst_sources = drop_worst_sources;
     o.fused_kernels = fused_kernels;
@@ -203,7 +231,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
       cold = text;
     }
     ResetPeakMemory();
-    const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+    const DepthEstimate estimate = MedianEstimate(*estimator, scene, options.repeats);
     const int64_t whole_peak_kb = ReadKilobytes("VmHWM");
     const std::map<std::string, int64_t> estimate_peak_bytes = stage_peak_bytes;  // the runs below overwrite it
     // The reference after the measured run: jemalloc keeps pages resident, so its peak RSS is a high-water
@@ -214,7 +242,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     if (reference_estimator != nullptr) {
       if (options.warmup) reference_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
       ResetPeakMemory();
-      reference = reference_estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
+      reference = MedianEstimate(*reference_estimator, scene, options.repeats);
       reference_peak_kb = ReadKilobytes("VmHWM");
       reference_peak_bytes = stage_peak_bytes;
     }
@@ -230,7 +258,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     std::ostringstream table;
     table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
           << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
-          << ")\n\nReference: the tensor path without the CPU kernels (" << (reference_estimator ? "run" : "not run")
+          << ")\n\nReference: the tensor path without the CPU kernels, in tiles of 2^18 points ("
+          << (reference_estimator ? "run" : "not run")
           << " in the same process); ratio = this code / reference.\n\n"
           << "| stage | seconds | reference s | ratio | peak heap in use (MB) | reference MB | ratio | GMAC | GFLOP/s "
              "| % of matmul peak |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -159,6 +159,7 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   estimator.drop_worst_sources = options.drop_worst_sources;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   estimator.fused_kernels = options.fused_kernels;
+  estimator.bfloat16 = options.bfloat16;
   estimator.use_cuda = options.device != "cpu";
   estimator.cuda_device_index = options.CudaDeviceIndex();
   estimator.foveation = options.foveated ? FoveationMode::kAuto : FoveationMode::kNone;
