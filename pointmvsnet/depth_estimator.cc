@@ -10,8 +10,23 @@
 
 namespace mvs {
 
+bool CpuHasNativeBFloat16() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512bf16");
+#else
+  return false;
+#endif
+}
+
+bool DepthEstimatorOptions::UsesBFloat16() const {
+  return fused_kernels && (bfloat16 == 1 || (bfloat16 < 0 && CpuHasNativeBFloat16()));
+}
+
 void DepthEstimatorOptions::Check() const {
   network.Check();
+  if (bfloat16 < -1 || bfloat16 > 1)
+    throw std::invalid_argument("DepthEstimatorOptions: bfloat16 must be -1 (auto), 0 or 1");
   if (chunk_points < 1000) throw std::invalid_argument("DepthEstimatorOptions: chunk_points must be >= 1000");
   if (drop_worst_sources < -1)
     throw std::invalid_argument("DepthEstimatorOptions: drop_worst_sources must be >= 0 (or -1: as trained)");
@@ -110,7 +125,10 @@ int64_t DepthEstimator::NumParameters() const {
   return count;
 }
 
-std::string DepthEstimator::DeviceName() const { return impl_->device.str(); }
+std::string DepthEstimator::DeviceName() const {
+  const bool cpu = impl_->device.is_cpu();
+  return impl_->device.str() + (cpu && impl_->options.UsesBFloat16() ? " (PointFlow's products in bfloat16)" : "");
+}
 
 DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::vector<InputView>& sources,
                                        double depth_min, double depth_max, const cv::Mat* roi_mask) const {
@@ -131,7 +149,7 @@ DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::ve
   RunSettings settings;
   settings.chunk_points = options.chunk_points;
   settings.fused_kernels = options.fused_kernels;
-  settings.bfloat16 = options.bfloat16;
+  settings.bfloat16 = options.UsesBFloat16();
   settings.coarse_downscale = coarse_downscale;
   settings.stage_observer = options.stage_observer;
   if (roi_mask != nullptr) {

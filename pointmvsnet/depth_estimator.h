@@ -55,7 +55,11 @@ struct DepthEstimatorOptions {
   // The CPU's inference kernels (network/fused_variance.h, PointFlow's point-major layers); false runs the
   // tensor path they replace, the same values to rounding (the benchmark's reference).
   bool fused_kernels = true;
-  bool bfloat16 = false;
+  // PointFlow's matrix products in bfloat16 (8 significant bits, summed in float32) through oneDNN, at CPU
+  // inference with the fused kernels: 1 on, 0 off, -1 where the CPU has native bfloat16 instructions
+  // (AVX512_BF16). On the real validation it changes no F-score by more than 0.2 points (docs/benchmark.md).
+  int bfloat16 = -1;
+  bool UsesBFloat16() const;  // resolved for this CPU
   bool use_cuda = true;      // when LibTorch has a CUDA device
   int cuda_device_index = 0; // which one (COLMAP's gpu_index); an index LibTorch does not have is an error
   FoveationMode foveation = FoveationMode::kNone;  // a roi_mask passed to Estimate takes precedence

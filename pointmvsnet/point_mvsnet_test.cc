@@ -125,6 +125,22 @@ TEST(PointMVSNet, BatchingDoesNotChangeTheResult) {
   EXPECT_LE(difference.gt(1e-4).sum().item<int64_t>(), alone[0].numel() / 500);
 }
 
+TEST(DepthEstimatorOptions, BFloat16IsResolvedForTheCpuAndOnlyWithTheFusedKernels) {
+  DepthEstimatorOptions options;
+  options.bfloat16 = 1;
+  EXPECT_TRUE(options.UsesBFloat16());
+  options.fused_kernels = false;  // the tensor path has no bfloat16 products
+  EXPECT_FALSE(options.UsesBFloat16());
+  options.fused_kernels = true;
+  options.bfloat16 = 0;
+  EXPECT_FALSE(options.UsesBFloat16());
+  options.bfloat16 = -1;
+  __builtin_cpu_init();
+  EXPECT_EQ(options.UsesBFloat16(), __builtin_cpu_supports("avx512bf16") != 0);
+  options.bfloat16 = 2;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 TEST(DepthEstimator, AnyImageSizeIsPaddedAndCroppedBack) {
   DepthEstimatorOptions options = SmallOptions();
   const auto estimator = DepthEstimator::CreateRandom(options, 5);

@@ -45,7 +45,7 @@ struct BenchmarkOptions {
   // run with the plain variance (0) in the same process, the baseline of the ratio printed.
   int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
-  bool bfloat16 = false;
+  int bfloat16 = -1;  // DepthEstimatorOptions::bfloat16
   bool reference = true;
   int repeats = 3;  // measured calls per estimator; the times are their medians  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
@@ -163,7 +163,8 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "worst-matching sources left out per sample (-1: as the weights file says); when > 0 the plain variance "
        "runs too, as the baseline")
       ("Benchmark.markdown_path", po::value(&options.markdown_path)->default_value(""), "also write the tables here")
-      ("Benchmark.bfloat16", po::value(&options.bfloat16)->default_value(options.bfloat16), "bfloat16 products")
+      ("Benchmark.bfloat16", po::value(&options.bfloat16)->default_value(options.bfloat16),
+       "PointFlow's products in bfloat16: 1, 0, or -1 where the CPU has AVX512_BF16 (the reference never)")
       ("Benchmark.repeats", po::value(&options.repeats)->default_value(options.repeats),
        "measured calls of each estimator (after the warm-up); the tables give the median times")
       ("Benchmark.reference", po::value(&options.reference)->default_value(options.reference),

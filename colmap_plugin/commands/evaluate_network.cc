@@ -79,8 +79,8 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads")
       ("Evaluate.fused_kernels", po::value<bool>(&o.fused_kernels)->default_value(o.fused_kernels),
        "the CPU's fused inference kernels (0: the tensor path they replace)")
-      ("Evaluate.bfloat16", po::value<bool>(&o.bfloat16)->default_value(o.bfloat16),
-       "PointFlow's matrix products in bfloat16 (with the fused kernels)")
+      ("Evaluate.bfloat16", po::value<int>(&o.bfloat16)->default_value(o.bfloat16),
+       "PointFlow's matrix products in bfloat16: 1, 0, or -1 where the CPU has AVX512_BF16")
       ("Evaluate.dump_path", po::value<std::string>(&o.dump_path)->default_value(o.dump_path, "\"\""),
        "folder for per-view PNGs: reference image, which sources see it (black none, grey some, white all), true / "
        "network / sweep depth (colours over the view's range) "

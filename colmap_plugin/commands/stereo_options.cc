@@ -73,8 +73,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PointMVSNet.fused_kernels", po::value<bool>(&s.fused_kernels)->default_value(s.fused_kernels),
        "the CPU's fused inference kernels; 0 runs the tensor path they replace (the same maps to rounding, about "
        "2x slower: for comparisons)")
-      ("PointMVSNet.bfloat16", po::value<bool>(&s.bfloat16)->default_value(s.bfloat16),
-       "PointFlow's matrix products in bfloat16 (fast where the CPU has AVX512_BF16 or AMX; 8 significant bits)")
+      ("PointMVSNet.bfloat16", po::value<int>(&s.bfloat16)->default_value(s.bfloat16),
+       "PointFlow's matrix products in bfloat16 (8 significant bits, summed in float32): 1, 0, or -1 = where the "
+       "CPU has AVX512_BF16 (its products are then several times faster)")
       ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
        "refine only where the coarse confidence is low or the depth changes sharply")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),

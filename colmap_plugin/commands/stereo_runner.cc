@@ -272,6 +272,7 @@ void StereoOptions::Check() const {
   }
   require(device == "auto" || device == "cpu" || device == "cuda", "--PointMVSNet.device must be auto, cpu or cuda");
   require(num_threads == -1 || num_threads >= 1, "--PointMVSNet.num_threads must be -1 or >= 1");
+  require(bfloat16 >= -1 && bfloat16 <= 1, "--PointMVSNet.bfloat16 must be -1 (auto), 0 or 1");
   CudaDeviceIndex();  // throws on a malformed gpu_index
   require(first_view >= 0, "--first_view must be >= 0");
   require(last_view == -1 || last_view >= first_view, "--last_view must be -1 or >= --first_view");

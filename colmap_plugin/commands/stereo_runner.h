@@ -46,7 +46,7 @@ struct StereoOptions {
   // 44.2 / 65.5 % (plane sweep 17.2 / 37.1 / 52.5 %), in one run (docs/quality.md).
   bool upsample_maps = true;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
-  bool bfloat16 = false;      // DepthEstimatorOptions::bfloat16
+  int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 
   DepthRangeOptions depth_range;  // depth_min / depth_max overrides
 

@@ -56,7 +56,7 @@ struct EvaluateNetworkOptions {
   std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
   int num_threads = 1;    // LibTorch threads
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels
-  bool bfloat16 = false;      // DepthEstimatorOptions::bfloat16
+  int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16
 
   // Throws std::invalid_argument naming the option (std::runtime_error for a missing weights file).
   void Check() const;
