@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Time and memory of the whole `patch_match_stereo` on a Tanks-and-Temples-sized scene, and the estimate for a
-# full one: a rendered room (VIEWS views at WIDTHxHEIGHT, default 12 at 1920x1080) goes through COLMAP SfM on
+# full one: a rendered object seen from a 120-degree arc (VIEWS views at WIDTHxHEIGHT, default 12 at 1920x1080,
+# so that neighbouring views share SIFT points as a real capture's do) goes through COLMAP SfM on
 # the known poses (scripts/sparse_from_known_poses.sh), then `patch_match_stereo` with its defaults under
 # /usr/bin/time. Prints the seconds per view (network, I/O and filters included), the process's peak resident
 # memory, and the time a SCENE_VIEWS-view scene (default 300) would take at that rate on this machine.
@@ -20,9 +21,10 @@ command -v /usr/bin/time > /dev/null || { echo "ERROR: /usr/bin/time not found (
 rm -rf "$OUT"
 mkdir -p "$OUT"
 
-echo "== Render a $VIEWS-view room at ${WIDTH}x${HEIGHT}"
-$BIN render_scene --output_path "$OUT/scene" --Scene.kind room --Scene.seed 5 --Scene.num_views "$VIEWS" \
-  --Scene.width "$WIDTH" --Scene.height "$HEIGHT" --Scene.supersampling 1 | tail -1
+echo "== Render $VIEWS views of an object at ${WIDTH}x${HEIGHT}"
+$BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.trajectory ring \
+  --Scene.ring_arc_deg 120 --Scene.seed 5 --Scene.num_views "$VIEWS" --Scene.width "$WIDTH" --Scene.height "$HEIGHT" \
+  --Scene.supersampling 1 | tail -1
 echo "== COLMAP SfM on the known poses"
 SIFT_MAX_NUM_FEATURES=4096 bash scripts/sparse_from_known_poses.sh "$OUT/scene" "$OUT/dense" > "$OUT/sfm.log" 2>&1 ||
   { tail -20 "$OUT/sfm.log"; exit 1; }
