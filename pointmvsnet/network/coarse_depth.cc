@@ -25,7 +25,7 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
 
   FusedVarianceOptions fused;
   fused.visibility_aware = visibility_aware;
-  fused.drop_worst_sources = visibility_aware ? drop_worst_sources : 0;
+  fused.drop_worst_sources = drop_worst_sources;
   fused.reference_on_grid = true;
   if (fused_kernels && FusedVarianceApplies(rays, fused)) {
     const torch::Tensor depths = planes.to(torch::kFloat32);  // (B, D)

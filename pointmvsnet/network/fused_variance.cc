@@ -185,10 +185,14 @@ MVS_CPU_CLONES void FusedVarianceRange(const FusedKernel& kernel, int64_t begin,
 
 }  // namespace
 
+// As VarianceAccumulator: sources are left out only in the visibility-aware variance.
+int SourcesLeftOut(const FusedVarianceOptions& options) {
+  return options.visibility_aware ? options.drop_worst_sources : 0;
+}
+
 bool FusedVarianceApplies(const torch::Tensor& points, const FusedVarianceOptions& options) {
   if (torch::GradMode::is_enabled() || !points.is_cpu() || points.scalar_type() != torch::kFloat32) return false;
-  if (options.drop_worst_sources == 0) return true;
-  return options.drop_worst_sources == 1 && options.visibility_aware;
+  return SourcesLeftOut(options) <= 1;
 }
 
 torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<CameraBatch>& cameras,
@@ -238,7 +242,7 @@ torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<Ca
   const int64_t channel_stride = options.point_major ? 1 : N;
   const float* point_data = points.data_ptr<float>();
   void* out = result.data_ptr();
-  const bool streaming = options.drop_worst_sources == 1;
+  const bool streaming = SourcesLeftOut(options) == 1;
   const int64_t C_all = total_channels;
   FusedKernel kernel{point_data, out, options.bfloat16_output, B, N, V, L, C_all, batch_stride, point_stride,
                      channel_stride, streaming,

@@ -17,7 +17,7 @@ namespace mvs {
 
 struct FusedVarianceOptions {
   bool visibility_aware = true;
-  int drop_worst_sources = 0;  // 0 or 1 (VarianceAccumulator's streaming mode)
+  int drop_worst_sources = 0;  // 0 or 1 (VarianceAccumulator's streaming mode); ignored without visibility
   // The cost volume's form: view 0 is not projected, point n takes the reference map's pixel n mod (h w)
   // (the points lie on that pixel's ray), always visible. Needs a single level.
   bool reference_on_grid = false;

@@ -50,10 +50,13 @@ MVS_CPU_CLONES void KnnRows(const float* data, int64_t P, int64_t R, int64_t C, 
         if (q2 < 0 || q2 >= C) continue;  // outside the grid
         const float d = distances[o * C + q];
         const int64_t m = offset_base[o] + q;
-        if (filled == k && !(d < best_distance[k - 1] || (d == best_distance[k - 1] && m < best_index[k - 1])))
-          continue;
+        // (d, m) before the pair in `slot`, in lexicographic order.
+        const auto before = [&](int slot) {
+          return d < best_distance[slot] || (d == best_distance[slot] && m < best_index[slot]);
+        };
+        if (filled == k && !before(k - 1)) continue;
         int slot = filled < k ? filled++ : k - 1;
-        while (slot > 0 && (d < best_distance[slot - 1] || (d == best_distance[slot - 1] && m < best_index[slot - 1]))) {
+        while (slot > 0 && before(slot - 1)) {
           best_distance[slot] = best_distance[slot - 1];
           best_index[slot] = best_index[slot - 1];
           --slot;
@@ -195,6 +198,14 @@ torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& cen
   return out;
 }
 
+// FusedVariance in the variance mode of PointFlow's fetching.
+FusedVarianceOptions FusedOptions(const FlowSettings& settings) {
+  FusedVarianceOptions options;
+  options.visibility_aware = settings.visibility_aware;
+  options.drop_worst_sources = settings.drop_worst_sources;
+  return options;
+}
+
 }  // namespace
 
 EdgeConvImpl::EdgeConvImpl(int in, int out, bool with_center, Normalization normalization)
@@ -291,9 +302,7 @@ void PointFlowImpl::TileFeatures(const FlowContext& context, const torch::Tensor
 
   // Dynamic feature fetching: every level of every view's pyramid, sampled at its own resolution.
   const std::vector<double> level_scales = {0.5, 0.25, 0.125};
-  FusedVarianceOptions fused;
-  fused.visibility_aware = settings.visibility_aware;
-  fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
+  FusedVarianceOptions fused = FusedOptions(settings);
   fused.point_major = point_major;
   fused.bfloat16_output = point_major && settings.bfloat16;
   int64_t variance_channels = 0;
@@ -348,14 +357,9 @@ torch::Tensor PointFlowImpl::TileScores(const torch::Tensor& features, const tor
 }
 
 bool PointFlowImpl::UsesPointMajorKernels(const torch::Tensor& depth, const FlowSettings& settings) const {
-  if (!settings.fused_kernels || is_training() || torch::GradMode::is_enabled() || !depth.is_cpu() ||
-      depth.scalar_type() != torch::kFloat32)
-    return false;
+  if (!settings.fused_kernels || is_training()) return false;
   if (!edge1_->HasBatchNorm() || !edge2_->HasBatchNorm() || !edge3_->HasBatchNorm()) return false;
-  FusedVarianceOptions fused;
-  fused.visibility_aware = settings.visibility_aware;
-  fused.drop_worst_sources = settings.visibility_aware ? settings.drop_worst_sources : 0;
-  return FusedVarianceApplies(depth, fused);
+  return FusedVarianceApplies(depth, FusedOptions(settings));  // CPU, float32, no autograd
 }
 
 torch::Tensor PointFlowImpl::TileScoresPointMajor(torch::Tensor features, const torch::Tensor& coords,
