@@ -14,7 +14,10 @@
 #        STEREO_OPTIONS: extra patch_match_stereo options for both methods (e.g. filter settings);
 #        VARIANT="name|options": a third row set, the network with these extra options (one change measured
 #        against the defaults in the same run, e.g. VARIANT="network, upsampled|--PointMVSNet.upsample_maps 1";
-#        METHODS_ONLY=network: leave out the plane sweep).
+#        METHODS_ONLY=network: leave out the plane sweep);
+#        REGISTER_POSES=1 (default): the frames' poses are first registered to each other through the ground-truth
+#        depth (export_real_scene --RealScene.register_poses; TUM's poses are off by a few pixels, which would be
+#        measured instead of the stereo); 0: the poses as given.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-fused_real_comparison}
@@ -118,6 +121,7 @@ for index in $SCENES; do
   S="$OUT/scene_$index"
   mkdir -p "$S"
   $BIN export_real_scene --input_path "$DATA" --RealScene.index "$index" --output_path "$S/scene" \
+    --RealScene.register_poses "${REGISTER_POSES:-1}" \
     > "$S/export.log" 2>&1 || { cat "$S/export.log" >&2; exit 1; }
   NAME=$(awk '$1 == "scene" { print $2 }' "$S/scene/gt/scene_info.txt")
   VIEWS=$(awk '$1 == "num_views" { print $2 }' "$S/scene/gt/scene_info.txt")

@@ -4,6 +4,7 @@
 // pointmvsnet/training/network_evaluation.h; this file parses the options, resolves the run-time defaults and
 // prints (and writes) the tables.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/refinement_options.h"
 #include "colmap_plugin/commands/shipped_files.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/training/network_evaluation.h"
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 namespace mvs {
@@ -25,6 +27,7 @@ int RunEvaluateNetwork(int argc, char** argv) {
   EvaluateNetworkOptions o;  // weights_path empty: the shipped weights (shipped_files.h)
   std::string output_path;   // markdown tables; empty = print only
   std::string tum_path = "auto";  // auto: the source tree's shared data (shipped_files.h); empty: skip
+  std::string refinement_variants;  // ';'-separated
   po::options_description options("Options");
   options.add_options()
       ("weights_path", po::value<std::string>(&o.weights_path)->default_value(o.weights_path),
@@ -81,6 +84,12 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "the CPU's fused inference kernels (0: the tensor path they replace)")
       ("Evaluate.bfloat16", po::value<int>(&o.bfloat16)->default_value(o.bfloat16),
        "PointFlow's matrix products in bfloat16: 1, 0, or -1 where the CPU has AVX512_BF16")
+      ;
+  AddPhotometricRefinementOptions(&options, "Refinement", &o.refinement);
+  options.add_options()
+      ("Evaluate.refinement_variants", po::value<std::string>(&refinement_variants)->default_value(""),
+       "more NCC-refined rows from the same network maps: ';'-separated 'name=value,...' overriding --Refinement.* "
+       "(e.g. 'min_ncc=0.5;rounds=3')")
       ("Evaluate.dump_path", po::value<std::string>(&o.dump_path)->default_value(o.dump_path, "\"\""),
        "folder for per-view PNGs: reference image, which sources see it (black none, grey some, white all), true / "
        "network / sweep depth (colours over the view's range) "
@@ -89,6 +98,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   if (o.weights_path.empty()) o.weights_path = ShippedWeightsPath();
   o.tum_path = tum_path;
+  std::stringstream variants(refinement_variants);
+  for (std::string variant; std::getline(variants, variant, ';');)
+    if (!variant.empty()) o.refinement_variants.push_back(variant);
   if (tum_path == "auto") o.tum_path = std::filesystem::is_directory(DefaultTumPairsPath()) ? DefaultTumPairsPath() : "";
 
   const auto start = std::chrono::steady_clock::now();

@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -60,7 +61,8 @@ std::vector<RealScene> MultiViewScenes(const std::string& root, int min_frames) 
   return scenes;
 }
 
-void ExportScene(const RealScene& scene, const std::string& root, int index, const std::string& output_path) {
+void ExportScene(const RealScene& scene, const std::string& root, int index, const std::string& output_path,
+                 const std::string& poses_note) {
   const RealFrame& first = scene.frames.at(0);
   // sparse_from_known_poses.sh takes one PINHOLE camera for all images.
   for (const RealFrame& frame : scene.frames) {
@@ -137,6 +139,7 @@ void ExportScene(const RealScene& scene, const std::string& root, int index, con
   info << "scene " << scene.name << "\n";
   info << "index " << index << "\n";
   info << "num_views " << scene.frames.size() << "\n";
+  info << "poses " << poses_note << "\n";
   info << "width " << first.width << "\nheight " << first.height << "\n";
   info << "bbox_min " << Vector3Text(bounds.min()) << "\n";
   info << "bbox_max " << Vector3Text(bounds.max()) << "\n";
@@ -151,7 +154,7 @@ int RunExportRealScene(int argc, char** argv) {
   namespace po = boost::program_options;
   std::string input_path, output_path;
   int index = -1, min_frames = 3;
-  bool list = false;
+  bool list = false, register_poses = false;
   po::options_description options("Options");
   options.add_options()
       ("input_path", po::value<std::string>(&input_path)->required(),
@@ -162,7 +165,10 @@ int RunExportRealScene(int argc, char** argv) {
       ("RealScene.list", po::value<bool>(&list)->default_value(list),
        "print one line per scene with at least min_frames frames: index, name, frames")
       ("RealScene.min_frames", po::value<int>(&min_frames)->default_value(min_frames),
-       "frames a merged scene needs to count (3: multi-view)");
+       "frames a merged scene needs to count (3: multi-view)")
+      ("RealScene.register_poses", po::value<bool>(&register_poses)->default_value(register_poses),
+       "register the frames' poses to each other through their ground-truth depth first (Ceres; frame 0 keeps its "
+       "pose): sensor poses are off by a few pixels, which a fused comparison would otherwise measure");
   if (!ParseCommandOptions("export_real_scene", kSummary, options, argc, argv)) return 0;
   if (min_frames < 2) throw std::invalid_argument("export_real_scene: --RealScene.min_frames must be >= 2");
   if (index < -1) throw std::invalid_argument("export_real_scene: --RealScene.index must be >= 0 (or -1: none)");
@@ -186,10 +192,23 @@ int RunExportRealScene(int argc, char** argv) {
                              input_path + " has " + std::to_string(scenes.size()) + " scenes of at least " +
                              std::to_string(min_frames) + " frames" + indices);
   }
-  const RealScene& scene = scenes[index];
+  RealScene scene = scenes[index];
   std::cout << "Exporting scene " << index << " (" << scene.name << ", " << scene.frames.size() << " frames)"
             << std::endl;
-  ExportScene(scene, input_path, index, output_path);
+  std::string registration_note = "as given";
+  if (register_poses) {
+    const std::vector<RealFrameRegistration> registrations = RegisterSceneFrames(&scene, RealSampleOptions());
+    for (const RealFrameRegistration& r : registrations) {
+      std::printf("Registered frame %d through frame %d (overlap %.0f %%): pose moved %.2f deg and %.1f mm, median "
+                  "residual %.1f -> %.1f grey levels\n", r.frame, r.through, 100 * r.overlap,
+                  r.result.rotation_change_deg, 1000 * r.result.translation_change, r.result.initial_residual,
+                  r.result.final_residual);
+    }
+    std::fflush(stdout);
+    registration_note = "registered " + std::to_string(registrations.size()) + " of " +
+                        std::to_string(scene.frames.size() - 1) + " frames to frame 0";
+  }
+  ExportScene(scene, input_path, index, output_path, registration_note);
   std::cout << "Wrote " << output_path << std::endl;
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "colmap_plugin/commands/stereo_options.h"
 
+#include "colmap_plugin/commands/refinement_options.h"
 #include "fusion_bridge/photometric_filter.h"
 
 #include <iostream>
@@ -77,7 +78,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "PointFlow's matrix products in bfloat16 (8 significant bits, summed in float32): 1, 0, or -1 = where the "
        "CPU has AVX512_BF16 (its products are then several times faster)")
       ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
-       "refine only where the coarse confidence is low or the depth changes sharply")
+       "refine only where the coarse confidence is low or the depth changes sharply");
+  AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
+  options->add_options()
       ("image_names", po::value<std::string>(&image_names)->default_value(""),
        "comma-separated reference images to process (empty = all of patch-match.cfg)")
       ("first_view", po::value<int>(&s.first_view)->default_value(s.first_view),

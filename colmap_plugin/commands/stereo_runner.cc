@@ -179,12 +179,14 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
 struct WrittenMaps {
   size_t num_valid = 0;
   int width = 0, height = 0;
+  double refinement_seconds = 0, refined_fraction = 0;  // of the photometric refinement, when it ran
 };
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
 // every file is renamed into place whole.
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
-                          const StereoOptions& options) {
+                          const StereoOptions& options, const InputView& reference,
+                          const std::vector<InputView>& sources) {
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
   for (int r = 0; r < estimate.height; ++r) {
@@ -204,6 +206,16 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
       confidence = ResizeNearest(confidence, size.width, size.height);
     }
   }
+  WrittenMaps written;
+  if (options.method == "point_mvsnet" && options.refinement.Enabled()) {
+    const auto start = std::chrono::steady_clock::now();
+    cv::Mat map(depth.height(), depth.width(), CV_32F, depth.data().data());
+    const PhotometricRefinementResult refined =
+        RefineDepthMapPhotometrically(reference, sources, map, options.refinement);
+    refined.depth.copyTo(map);  // map shares depth's pixels
+    written.refinement_seconds = SecondsSince(start);
+    written.refined_fraction = refined.changed_fraction;
+  }
   if (options.filter) {
     PhotometricFilterOptions photometric;
     photometric.min_confidence = options.min_confidence;
@@ -211,7 +223,6 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
   }
   const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
   MatFile normals = ComputeNormalMap(depth, camera.K, options.geometric.normals);
-  WrittenMaps written;
   written.width = depth.width();
   written.height = depth.height();
   for (float d : depth.data()) written.num_valid += d > 0;
@@ -278,6 +289,7 @@ void StereoOptions::Check() const {
   require(last_view == -1 || last_view >= first_view, "--last_view must be -1 or >= --first_view");
   require(shard_count >= 1 && shard_index >= 0 && shard_index < shard_count, "--shard: need 0 <= i < n");
   depth_range.Check();
+  refinement.Check("--PhotometricRefinement.");
   PhotometricFilterOptions photometric;
   photometric.min_confidence = min_confidence;
   photometric.Check();
@@ -601,7 +613,12 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
-      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options);
+      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options, reference, sources);
+      if (written.refinement_seconds > 0) {
+        std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
+                  << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)
+                  << 100 * written.refined_fraction << "% of the depths moved)" << std::defaultfloat << "\n";
+      }
       view_report.num_valid = written.num_valid;
       std::cout << "  Wrote " << written.width << "x" << written.height << " maps, " << std::fixed
                 << std::setprecision(1) << 100.0 * written.num_valid / (written.width * written.height)

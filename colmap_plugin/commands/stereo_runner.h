@@ -7,6 +7,7 @@
 
 #include "fusion_bridge/geometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/photometric_refinement.h"
 #include "view_selection/depth_range.h"
 
 #include <string>
@@ -45,6 +46,9 @@ struct StereoOptions {
   // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /
   // 44.2 / 65.5 % (plane sweep 17.2 / 37.1 / 52.5 %), in one run (docs/quality.md).
   bool upsample_maps = true;
+  // The NCC search around the network's depth (pointmvsnet/methods/photometric_refinement.h), run on the maps
+  // at the size they are written (after upsample_maps); the network's maps only, the plane sweep stays as it is.
+  PhotometricRefinementOptions refinement;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 

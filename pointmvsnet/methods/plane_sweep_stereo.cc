@@ -9,10 +9,9 @@
 #include <stdexcept>
 
 namespace mvs {
-namespace {
 
-cv::Mat Gray32(const cv::Mat& image) {
-  if (image.empty()) throw std::invalid_argument("PlaneSweepStereo: empty image");
+cv::Mat GrayFloatImage(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("stereo: empty image");
   cv::Mat gray;
   if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   else if (image.channels() == 4) cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
@@ -22,14 +21,23 @@ cv::Mat Gray32(const cv::Mat& image) {
   return result;
 }
 
-cv::Mat BoxMean(const cv::Mat& image, int radius) {
+cv::Mat WindowMean(const cv::Mat& image, int radius) {
   cv::Mat mean;
   cv::boxFilter(image, mean, CV_32F, cv::Size(2 * radius + 1, 2 * radius + 1), cv::Point(-1, -1), true,
                 cv::BORDER_REFLECT);
   return mean;
 }
 
-}  // namespace
+cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                  const cv::Mat& warped, int radius) {
+  const cv::Mat warped_mean = WindowMean(warped, radius);
+  cv::Mat warped_variance = WindowMean(warped.mul(warped), radius) - warped_mean.mul(warped_mean);
+  cv::max(warped_variance, 0.0, warped_variance);
+  const cv::Mat covariance = WindowMean(reference.mul(warped), radius) - reference_mean.mul(warped_mean);
+  cv::Mat denominator;
+  cv::sqrt(reference_variance.mul(warped_variance) + 1e-3f, denominator);
+  return covariance / denominator;
+}
 
 void PlaneSweepOptions::Check() const {
   if (num_planes < 2) throw std::invalid_argument("PlaneSweepOptions: num_planes must be >= 2");
@@ -56,14 +64,14 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
   if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
   const std::vector<double> depths = PlaneSweepDepths(depth_min, depth_max, options);
   const int radius = options.window_radius;
-  const cv::Mat ref = Gray32(reference.image);
+  const cv::Mat ref = GrayFloatImage(reference.image);
   const cv::Size size = ref.size();
-  const cv::Mat ref_mean = BoxMean(ref, radius);
-  cv::Mat ref_var = BoxMean(ref.mul(ref), radius) - ref_mean.mul(ref_mean);
+  const cv::Mat ref_mean = WindowMean(ref, radius);
+  cv::Mat ref_var = WindowMean(ref.mul(ref), radius) - ref_mean.mul(ref_mean);
   cv::max(ref_var, 0.0, ref_var);
 
   std::vector<cv::Mat> source_gray;
-  for (const PlaneSweepView& source : sources) source_gray.push_back(Gray32(source.image));
+  for (const PlaneSweepView& source : sources) source_gray.push_back(GrayFloatImage(source.image));
   const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
 
   // cost[d]: mean NCC over the sources that see the whole window at plane d (-1 where none does).
@@ -94,14 +102,8 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
         for (int c = 0; c < size.width; ++c)
           if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
       }
-      const cv::Mat window_seen = BoxMean(seen, radius);
-      const cv::Mat src_mean = BoxMean(warped, radius);
-      cv::Mat src_var = BoxMean(warped.mul(warped), radius) - src_mean.mul(src_mean);
-      cv::max(src_var, 0.0, src_var);
-      const cv::Mat covariance = BoxMean(ref.mul(warped), radius) - ref_mean.mul(src_mean);
-      cv::Mat denominator;
-      cv::sqrt(ref_var.mul(src_var) + 1e-3f, denominator);
-      const cv::Mat ncc = covariance / denominator;
+      const cv::Mat window_seen = WindowMean(seen, radius);
+      const cv::Mat ncc = WindowNcc(ref, ref_mean, ref_var, warped, radius);
       const cv::Mat full = window_seen > 0.999f;  // every pixel of the window inside the source image
       cv::add(sum, ncc, sum, full);
       cv::add(count, ones_of_size, count, full);

@@ -38,6 +38,15 @@ struct PlaneSweepResult {
   cv::Mat best_ncc;    // CV_32F, mean NCC at the winning plane (-1 where no source saw the window)
 };
 
+// The image as one float grey channel (8-bit BGR, BGRA or gray in; float gray passes through).
+cv::Mat GrayFloatImage(const cv::Mat& image);
+// Mean over the (2 radius + 1)^2 window of every pixel (borders reflected): the NCC's box sums.
+cv::Mat WindowMean(const cv::Mat& image, int radius);
+// Zero-mean NCC of every window of `reference` with the same window of `warped` (a source resampled onto the
+// reference's pixels); the reference's window mean and variance are passed in since every warp reuses them.
+cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                  const cv::Mat& warped, int radius);
+
 // Depth planes the sweep tests, nearest first.
 std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options);
 

@@ -7,7 +7,9 @@
 #include "evaluation/miss_budget.h"
 #include "evaluation/photometric_pose_refinement.h"
 #include "evaluation/statistics.h"
+#include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/photometric_filter.h"
+#include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/real_scenes.h"
@@ -16,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +33,8 @@
 namespace mvs {
 
 void EvaluateNetworkOptions::Check() const {
+  refinement.Check("evaluate_network: --Refinement.");
+  for (const std::string& variant : refinement_variants) refinement.WithOverrides(variant).Check("evaluate_network: --Evaluate.refinement_variants " + variant + ": ");
   if (tum_multiview_views < -1 || tum_multiview_sources < 1)
     throw std::invalid_argument("evaluate_network: --Evaluate.tum_multiview_views must be >= -1 and "
                                 "--Evaluate.tum_multiview_sources >= 1");
@@ -251,7 +256,10 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   std::vector<std::unique_ptr<DepthEstimator>> estimators;
   // Rows: coarse, flow_1..K, plane sweep, then both after the same photometric filter.
   Evaluation evaluation;
-  std::vector<Method> methods(iterations + 4);
+  std::vector<std::pair<std::string, PhotometricRefinementOptions>> refinements;
+  if (o.refinement.Enabled()) refinements.emplace_back("", o.refinement);
+  for (const std::string& variant : o.refinement_variants) refinements.emplace_back(variant, o.refinement.WithOverrides(variant));
+  std::vector<Method> methods(iterations + 4 + refinements.size());
   for (Method& method : methods)
     method.meters.fill(DepthAccuracyMeter(thresholds));
   for (int k = 0; k <= iterations; ++k) {
@@ -276,6 +284,10 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   baseline.name = "plane sweep NCC";
   filtered_network.name = methods[iterations].name + ", filtered";
   filtered_baseline.name = "plane sweep NCC, filtered";
+  for (size_t i = 0; i < refinements.size(); ++i) {
+    const std::string& variant = refinements[i].first;
+    methods[iterations + 4 + i].name = methods[iterations].name + ", NCC-refined" + (variant.empty() ? "" : " (" + variant + ")");
+  }
   PhotometricFilterOptions filter;
   filter.min_confidence = {o.min_confidence};
   PlaneSweepOptions sweep;
@@ -300,6 +312,21 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
       methods[k].seconds += estimate.seconds;
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
+    }
+    for (size_t i = 0; i < refinements.size(); ++i) {
+      Method& refined = methods[iterations + 4 + i];
+      // As patch_match_stereo refines: on the map upsampled to the network's image size, then scored on this grid.
+      const auto start = std::chrono::steady_clock::now();
+      const cv::Size size = NetworkImageSize(view.reference.image.cols, view.reference.image.rows, max_image_size);
+      MatFile upsampled = UpsampleDepthMap(DepthVectorToMatFile(width, height, final_estimate.depth), size.width, size.height);
+      cv::Mat map(size, CV_32F, upsampled.data().data());
+      const cv::Mat refined_map = RefineDepthMapPhotometrically(view.reference, view.sources, map, refinements[i].second).depth;
+      const std::vector<float> on_grid = ResampleNearest(std::vector<float>(refined_map.begin<float>(), refined_map.end<float>()),
+                                                         size.width, size.height, width, height);
+      refined.Add(width, height, on_grid, view);
+      refined.seconds += final_estimate.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ++refined.views;
+      refined.width = width, refined.height = height;
     }
     evaluation.last_iteration_misses.Add(width, height, final_estimate.depth, coarse_on_final_grid, view.ground_truth,
                                          view.seen_ground_truth, view.all_seen_ground_truth, view.depth_min,

@@ -11,6 +11,7 @@
 
 #include "evaluation/depth_metrics.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/network_config.h"
 #include "pointmvsnet/training/training_data.h"
 
@@ -57,6 +58,11 @@ struct EvaluateNetworkOptions {
   int num_threads = 1;    // LibTorch threads
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16
+  // The NCC search around the last iteration's depth (patch_match_stereo's --PhotometricRefinement.*); when
+  // enabled, one more row scores the refined maps; each entry of refinement_variants ("name=value,...", fields of
+  // PhotometricRefinementOptions overriding these) adds another row (one network run serves them all).
+  PhotometricRefinementOptions refinement;
+  std::vector<std::string> refinement_variants;
 
   // Throws std::invalid_argument naming the option (std::runtime_error for a missing weights file).
   void Check() const;

@@ -317,6 +317,55 @@ std::vector<PhotometricPoseRefinementResult> RegisterSourcePoses(TrainingSample*
   return results;
 }
 
+std::vector<RealFrameRegistration> RegisterSceneFrames(RealScene* scene, const RealSampleOptions& options) {
+  options.Check();
+  const int n = static_cast<int>(scene->frames.size());
+  const cv::Size size = SceneSampleSize(*scene, options);
+  const std::vector<cv::Mat> depths = SceneDepths(*scene, size);
+  // overlap[i][j]: share of frame i's ground truth that frame j sees (at the given poses, within 3 %).
+  std::vector<std::vector<double>> overlap(n, std::vector<double>(n, 0.0));
+  RealSampleOptions all = options;
+  all.max_sources = n;
+  for (int i = 0; i < n; ++i) {
+    const RealSourceChoice choice = ChooseSources(*scene, i, depths, size, all);
+    for (size_t k = 0; k < choice.frames.size(); ++k) overlap[i][choice.frames[k]] = choice.overlaps[k];
+  }
+  auto gray = [](const std::string& path) {
+    const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (image.empty()) throw std::invalid_argument(path + ": cannot decode the image");
+    return image;
+  };
+  std::vector<bool> registered(n, false);
+  registered[0] = true;
+  std::vector<RealFrameRegistration> results;
+  while (true) {
+    int best_i = -1, best_j = -1;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (registered[i] && !registered[j] && overlap[i][j] > 0 && (best_i < 0 || overlap[i][j] > overlap[best_i][best_j]))
+          best_i = i, best_j = j;
+    if (best_i < 0) break;
+    RealFrame& through = scene->frames[best_i];
+    RealFrame& frame = scene->frames[best_j];
+    RealFrameRegistration registration;
+    registration.frame = best_j;
+    registration.through = best_i;
+    registration.overlap = overlap[best_i][best_j];
+    try {
+      registration.result = RefineSourcePose(gray(through.image_path), ReadRealFrameDepth(through), through.K,
+                                             through.R, through.t, gray(frame.image_path), frame.K, frame.R, frame.t);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(frame.image_path + ": cannot register its pose through " + through.image_path +
+                                  ": " + error.what());
+    }
+    frame.R = registration.result.R;
+    frame.t = registration.result.t;
+    registered[best_j] = true;
+    results.push_back(registration);
+  }
+  return results;
+}
+
 std::vector<RealViewRef> ListRealViews(const std::vector<RealScene>& scenes, const RealSampleOptions& options,
                                        int min_frames) {
   options.Check();

@@ -87,6 +87,21 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
 // std::invalid_argument naming `where` when a source cannot be registered.
 std::vector<PhotometricPoseRefinementResult> RegisterSourcePoses(TrainingSample* sample, const std::string& where);
 
+// Registers the frames of a multi-view scene to each other through their ground truth, so that a fused-cloud
+// comparison measures the stereo and not the sensor's pose error (RegisterSourcePoses does it per sample, for
+// per-pixel scores; a scene needs one pose per frame). Frame 0 keeps its pose. Then, largest overlap first, each
+// frame is registered through the already registered frame whose ground truth it sees most (at least
+// options.min_source_overlap), so every pose is chained to frame 0. Frames that see no registered frame keep
+// their pose. Returns one entry per registered frame; throws std::invalid_argument naming the frame when Ceres
+// finds too few textured pixels.
+struct RealFrameRegistration {
+  int frame = 0;    // registered
+  int through = 0;  // the frame whose ground truth registered it
+  double overlap = 0;
+  PhotometricPoseRefinementResult result;
+};
+std::vector<RealFrameRegistration> RegisterSceneFrames(RealScene* scene, const RealSampleOptions& options);
+
 // (scene, reference frame) of every frame of `scenes` that has at least one source under `options`, in scene
 // order; scenes with fewer than `min_frames` frames are skipped (3: the multi-view validation).
 struct RealViewRef {

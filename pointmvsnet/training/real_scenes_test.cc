@@ -116,6 +116,35 @@ TEST(RealScenes, DepthScaleFileAndManifestFlags) {
   EXPECT_NEAR(hi, 10.0, 0.02);  // 1 cm steps read back in metres
 }
 
+// A mis-registered frame, chained through another: its pose is registered back to the truth, frame 0 stays.
+TEST(RealScenes, SceneFramesAreRegisteredToEachOther) {
+  // Registration needs texture at a few pixels' scale: a larger rendering than the other tests'.
+  const TrainingSample sample = RenderedFacadeSample(320, 240, 3, 5);
+  RealSampleFolderOptions turn;
+  turn.turn_deg = 1.0;
+  TempDir truth, turned;
+  WriteRealSampleFolder(truth / "pair_a", sample, 0, 1);
+  WriteRealSampleFolder(truth / "pair_b", sample, 1, 2);
+  WriteRealSampleFolder(turned / "pair_a", sample, 0, 1);
+  WriteRealSampleFolder(turned / "pair_b", sample, 1, 2, turn);
+  const RealScene reference = ReadRealScenes(truth.path()).at(0);
+  RealScene scene = ReadRealScenes(turned.path()).at(0);
+  ASSERT_EQ(scene.frames.size(), 3u);
+  auto angle_deg = [](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+    return Eigen::AngleAxisd(a * b.transpose()).angle() * 180 / M_PI;
+  };
+  ASSERT_NEAR(angle_deg(scene.frames[2].R, reference.frames[2].R), 1.0, 1e-6);
+  RealSampleOptions options;
+  options.min_source_overlap = 0.05;
+  const std::vector<RealFrameRegistration> registrations = RegisterSceneFrames(&scene, options);
+  ASSERT_EQ(registrations.size(), 2u);
+  for (const RealFrameRegistration& registration : registrations) EXPECT_NE(registration.frame, 0);
+  EXPECT_EQ(scene.frames[0].R, reference.frames[0].R);
+  EXPECT_EQ(scene.frames[0].t, reference.frames[0].t);
+  EXPECT_LT(angle_deg(scene.frames[2].R, reference.frames[2].R), 0.1);
+  EXPECT_LT(angle_deg(scene.frames[1].R, reference.frames[1].R), 0.1);
+}
+
 TEST(RealScenes, BadFoldersAreNamed) {
   TempDir dir;
   EXPECT_THROW(ReadRealScenes(dir / "missing"), std::runtime_error);

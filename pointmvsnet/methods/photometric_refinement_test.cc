@@ -1,0 +1,123 @@
+// The NCC search brings a depth map that is off by up to 25 % back onto a textured plane, leaves alone what
+// it cannot see a peak for (beyond its range, no texture, no depth), and works on a half-size estimate.
+#include "pointmvsnet/methods/photometric_refinement.h"
+
+#include "pointmvsnet/methods/plane_sweep_method.h"
+#include "pointmvsnet/testing/plane_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace mvs {
+namespace {
+
+constexpr double kPlaneDepth = 4.0;
+
+testing::PlaneScene Scene() {
+  return testing::RenderPlaneScene(160, 120, kPlaneDepth, {{0.25, 0.0}, {-0.2, 0.1}, {0.0, -0.22}});
+}
+
+PlaneSweepView Full(const InputView& view) { return ToPlaneSweepView(view, view.image.size()); }
+
+std::vector<PlaneSweepView> Sources(const testing::PlaneScene& scene) {
+  std::vector<PlaneSweepView> sources;
+  for (const InputView& source : scene.sources) sources.push_back(Full(source));
+  return sources;
+}
+
+// Share of the pixels of the inner region (away from the borders no window fits) within `tolerance` of the plane.
+double ShareOnPlane(const cv::Mat& depth, double tolerance) {
+  int inside = 0, total = 0;
+  for (int r = 10; r < depth.rows - 10; ++r)
+    for (int c = 10; c < depth.cols - 10; ++c) {
+      ++total;
+      inside += std::abs(depth.at<float>(r, c) / kPlaneDepth - 1) <= tolerance;
+    }
+  return static_cast<double>(inside) / total;
+}
+
+PhotometricRefinementOptions TwoRounds() {
+  PhotometricRefinementOptions options;
+  options.rounds = 2;
+  return options;
+}
+
+TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
+  const testing::PlaneScene scene = Scene();
+  cv::Mat depth(scene.reference.image.size(), CV_32F);
+  for (int r = 0; r < depth.rows; ++r)
+    for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = kPlaneDepth * (c < depth.cols / 2 ? 1.25 : 0.8);
+  ASSERT_EQ(ShareOnPlane(depth, 0.01), 0.0);
+  const PhotometricRefinementResult result =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, TwoRounds());
+  EXPECT_GT(ShareOnPlane(result.depth, 0.005), 0.9);
+  EXPECT_GT(result.changed_fraction, 0.9);
+  EXPECT_GT(cv::mean(result.best_ncc)[0], 0.8);
+}
+
+TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
+  const testing::PlaneScene scene = Scene();
+  // Twice the depth: beyond the first round's 40 %. The mean NCC over the searched depths still peaks by chance
+  // (0.2 - 0.6 on this texture), but nowhere near the plane's 0.9: a strict min_ncc keeps the depth.
+  const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
+  PhotometricRefinementOptions strict = TwoRounds();
+  strict.min_ncc = 0.8;
+  const PhotometricRefinementResult result =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), far_off, strict);
+  EXPECT_LT(result.changed_fraction, 0.02);
+  const PhotometricRefinementResult loose =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), far_off, TwoRounds());
+  EXPECT_LT(ShareOnPlane(loose.depth, 0.05), 0.01);  // nothing comes onto the plane from beyond the range
+
+  // No texture: every view flat grey.
+  testing::PlaneScene flat = scene;
+  flat.reference.image.setTo(cv::Scalar(128, 128, 128));
+  for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
+  const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
+  const PhotometricRefinementResult untextured =
+      RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, TwoRounds());
+  EXPECT_EQ(untextured.changed_fraction, 0.0);
+  EXPECT_EQ(cv::norm(untextured.depth, near, cv::NORM_INF), 0.0);
+}
+
+TEST(PhotometricRefinement, PixelsWithoutDepthStayWithout) {
+  const testing::PlaneScene scene = Scene();
+  cv::Mat depth(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
+  depth(cv::Rect(40, 30, 20, 20)).setTo(0);
+  const PhotometricRefinementResult result =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, TwoRounds());
+  EXPECT_EQ(cv::countNonZero(result.depth(cv::Rect(40, 30, 20, 20))), 0);
+  EXPECT_GT(ShareOnPlane(result.depth, 0.005), 0.8);
+}
+
+TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
+  const testing::PlaneScene scene = Scene();
+  const cv::Mat depth(60, 80, CV_32F, cv::Scalar(kPlaneDepth * 0.96));
+  PhotometricRefinementOptions options = TwoRounds();
+  options.window_radius = 2;
+  const PhotometricRefinementResult refined =
+      RefineDepthMapPhotometrically(scene.reference, scene.sources, depth, options);
+  ASSERT_EQ(refined.depth.size(), depth.size());
+  EXPECT_GT(ShareOnPlane(refined.depth, 0.005), 0.8);
+}
+
+TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {
+  PhotometricRefinementOptions options = TwoRounds();
+  options.search_range = 0.7;
+  try {
+    options.Check("--PhotometricRefinement.");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("--PhotometricRefinement.search_range"), std::string::npos) << error.what();
+  }
+  const testing::PlaneScene scene = Scene();
+  EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), {}, cv::Mat(120, 160, CV_32F, 1.0f), TwoRounds()),
+               std::invalid_argument);
+  EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), cv::Mat(60, 80, CV_32F, 1.0f),
+                                          TwoRounds()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mvs
