@@ -24,6 +24,10 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
       ((s + "min_peak_margin").c_str(), po::value<double>(&r->min_peak_margin)->default_value(r->min_peak_margin),
        "the best NCC must exceed the mean over the searched depths by this much (edges and gradients match along "
        "themselves: no peak)")
+      ((s + "min_gain").c_str(), po::value<double>(&r->min_gain)->default_value(r->min_gain),
+       "first round: a move beyond gain_free_range must raise the NCC over that at the network's depth by this much")
+      ((s + "gain_free_range").c_str(), po::value<double>(&r->gain_free_range)->default_value(r->gain_free_range),
+       "relative moves up to this need no min_gain")
       ((s + "min_texture_sigma").c_str(),
        po::value<double>(&r->min_texture_sigma)->default_value(r->min_texture_sigma),
        "reference windows flatter than this (grey levels) keep the network's depth")

@@ -79,6 +79,8 @@ void PhotometricRefinementOptions::Check(const std::string& prefix) const {
   require(window_radius >= 1, "window_radius must be >= 1");
   require(min_ncc >= -1 && min_ncc <= 1, "min_ncc must be in [-1, 1]");
   require(min_peak_margin >= 0, "min_peak_margin must be >= 0");
+  require(min_gain >= 0, "min_gain must be >= 0");
+  require(gain_free_range >= 0, "gain_free_range must be >= 0");
   require(min_texture_sigma >= 0, "min_texture_sigma must be >= 0");
   require(num_best_sources >= 0, "num_best_sources must be >= 0");
 }
@@ -107,6 +109,8 @@ PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const s
     else if (name == "window_radius") result.window_radius = static_cast<int>(value);
     else if (name == "min_ncc") result.min_ncc = value;
     else if (name == "min_peak_margin") result.min_peak_margin = value;
+    else if (name == "min_gain") result.min_gain = value;
+    else if (name == "gain_free_range") result.gain_free_range = value;
     else if (name == "min_texture_sigma") result.min_texture_sigma = value;
     else if (name == "num_best_sources") result.num_best_sources = static_cast<int>(value);
     else throw std::invalid_argument("photometric refinement: unknown option '" + name + "'");
@@ -200,7 +204,9 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
         best_ncc[c] = best_value;
         // A winner on the searched range's edge is no peak: the match may lie further, or nowhere.
         if (best == 0 || best == hypotheses - 1 || best_value < options.min_ncc || variance[c] < min_variance ||
-            best_value - curve_sum / hypotheses < options.min_peak_margin)
+            best_value - curve_sum / hypotheses < options.min_peak_margin ||
+            (round == 0 && std::abs(best - n) * step > options.gain_free_range &&
+             best_value - score[n].ptr<float>(r)[c] < options.min_gain))
           continue;
         const double a = score[best - 1].ptr<float>(r)[c], b = best_value, e = score[best + 1].ptr<float>(r)[c];
         const double curvature = a - 2 * b + e;

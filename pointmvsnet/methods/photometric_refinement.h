@@ -21,7 +21,9 @@
 namespace mvs {
 
 struct PhotometricRefinementOptions {
-  int rounds = 0;                 // search rounds (0: no refinement)
+  // Search rounds (0: no refinement). The defaults below were chosen on the real validation with registered
+  // poses (13 TUM multi-view scenes: fused F @ 2 cm 29.9 -> 40.4 %, docs/quality.md).
+  int rounds = 2;
   double search_range = 0.4;      // first round: relative offsets in [-search_range, search_range]
   int steps_per_side = 24;        // first round: hypotheses on each side of the current depth
   // Later rounds search one step of the round before on each side, in this many steps.
@@ -31,6 +33,11 @@ struct PhotometricRefinementOptions {
   // The best NCC must exceed the mean over the searched hypotheses by this much: a window whose NCC stays high
   // along the whole search (an edge or a smooth gradient matches itself when shifted along it) has no peak.
   double min_peak_margin = 0.05;
+  // First round: a move of more than gain_free_range (relative) must raise the NCC over the NCC at the input depth
+  // by min_gain. Where the input is right its own NCC is high and a chance peak far from it rarely beats it by
+  // much; where it is wrong its NCC is low. Small moves, where the NCC curve is still rising, are free.
+  double min_gain = 0.0;
+  double gain_free_range = 0.05;
   double min_texture_sigma = 2.0; // 8-bit grey levels: flatter reference windows keep the input depth
   // NCC averaged over the best this many sources that see the window (0: all), so a source that does not see
   // the point (occlusion) does not pull the mean down.

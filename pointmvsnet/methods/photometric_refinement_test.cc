@@ -100,6 +100,9 @@ TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
       RefineDepthMapPhotometrically(scene.reference, scene.sources, depth, options);
   ASSERT_EQ(refined.depth.size(), depth.size());
   EXPECT_GT(ShareOnPlane(refined.depth, 0.005), 0.8);
+  options.rounds = 0;  // off: the map comes back as it was
+  EXPECT_EQ(cv::norm(RefineDepthMapPhotometrically(scene.reference, scene.sources, depth, options).depth, depth,
+                     cv::NORM_INF), 0.0);
 }
 
 TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {

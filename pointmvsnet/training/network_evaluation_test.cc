@@ -98,6 +98,7 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EvaluateNetworkOptions options = SmallOptions();
   options.flow_scales = "0.125,0.25";  // two iterations: the last at 1/4
   options.flow_step_fractions = "1,0.75";
+  options.refinement_variants = {"min_ncc=0.5"};
   const NetworkEvaluation evaluation = EvaluateNetwork(options);
   ASSERT_EQ(evaluation.sets.size(), 1u);
   const EvaluatedSet& set = evaluation.sets[0];
@@ -113,7 +114,8 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EXPECT_LE(set.seen_by_all_share, set.seen_by_some_share);
 
   const std::vector<std::string> names = {"coarse", "flow_1", "flow_2", "plane sweep NCC", "flow_2, filtered",
-                                          "plane sweep NCC, filtered"};
+                                          "plane sweep NCC, filtered", "flow_2, NCC-refined",
+                                          "flow_2, NCC-refined (min_ncc=0.5)"};
   ASSERT_EQ(set.methods.size(), names.size());
   for (size_t i = 0; i < names.size(); ++i) {
     const EvaluatedMethod& method = set.methods[i];
@@ -139,6 +141,11 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EXPECT_LE(set.methods[4].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
   EXPECT_LE(set.methods[5].Metrics(EvaluatedPixels::kValid).completeness,
             set.methods[3].Metrics(EvaluatedPixels::kValid).completeness);
+  // The refinement moves depths, it neither adds nor removes any.
+  EXPECT_DOUBLE_EQ(set.methods[6].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
+  EXPECT_NE(set.markdown.find("| flow_2, NCC-refined (min_ncc=0.5) |"), std::string::npos);
+  options.refinement_variants = {"min_nc=0.5"};
+  EXPECT_THROW(EvaluateNetwork(options), std::invalid_argument);
 }
 
 TEST(NetworkEvaluation, RealPairsAreScoredAtTheCoarserThresholds) {
@@ -159,7 +166,7 @@ TEST(NetworkEvaluation, RealPairsAreScoredAtTheCoarserThresholds) {
   const EvaluatedSet& set = evaluation.sets[0];
   EXPECT_EQ(set.title, "TUM RGB-D pairs (real images)");
   EXPECT_EQ(set.num_views, 1);
-  ASSERT_EQ(set.methods.size(), 5u);  // coarse, flow_1, sweep, both filtered
+  ASSERT_EQ(set.methods.size(), 6u);  // coarse, flow_1, sweep, both filtered, flow_1 refined
   EXPECT_EQ(set.methods[0].Metrics(EvaluatedPixels::kValid).relative_thresholds,
             (std::vector<double>{0.01, 0.02, 0.05, 0.1, 0.25}));
   EXPECT_NE(set.markdown.find("Source poses as given"), std::string::npos) << set.markdown;

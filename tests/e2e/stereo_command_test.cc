@@ -79,6 +79,7 @@ TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
                               &log);
   ASSERT_EQ(status, 0) << log;
   EXPECT_NE(log.find("plane-sweep NCC"), std::string::npos) << log;
+  EXPECT_EQ(log.find("of the depths moved"), std::string::npos) << "the photometric refinement is the network's";
   const Workspace workspace(workspace_path);
   std::vector<double> errors;
   size_t pixels = 0;
@@ -116,6 +117,33 @@ TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
                      &log),
             1);
   EXPECT_NE(log.find("--PointMVSNet.coarse_max_image_size must be -1 or >= 64"), std::string::npos) << log;
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
+                         " --PhotometricRefinement.search_range 0.7",
+                     &log),
+            1);
+  EXPECT_NE(log.find("--PhotometricRefinement.search_range must be in (0, 0.5)"), std::string::npos) << log;
+}
+
+TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
+  const std::string refined_path = CopyWorkspace("refined"), plain_path = CopyWorkspace("unrefined");
+  StereoOptions refined = SmallStereo(refined_path, weights_), plain = SmallStereo(plain_path, weights_);
+  ASSERT_TRUE(refined.refinement.Enabled());  // the default
+  plain.refinement.rounds = 0;
+  ASSERT_EQ(RunStereo(refined).Count(StereoViewReport::Status::kDone), 5u);
+  ASSERT_EQ(RunStereo(plain).Count(StereoViewReport::Status::kDone), 5u);
+  const Workspace a(refined_path), b(plain_path);
+  size_t moved = 0, pixels = 0;
+  for (const View& view : a.views()) {
+    const MatFile x = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
+    const MatFile y = ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1);
+    ASSERT_EQ(x.width(), y.width());
+    for (size_t i = 0; i < x.data().size(); ++i) {
+      EXPECT_EQ(x.data()[i] > 0, y.data()[i] > 0);  // it moves depths, it neither adds nor removes any
+      pixels += y.data()[i] > 0;
+      moved += x.data()[i] != y.data()[i];
+    }
+  }
+  EXPECT_GT(moved, pixels / 20) << "the textured synthetic views should move many of the random network's depths";
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
