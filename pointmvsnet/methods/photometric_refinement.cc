@@ -48,21 +48,23 @@ void WarpSource(const SourceRays& rays, const cv::Mat& depth, cv::Mat* warped, c
   cv::Mat map_x(size, CV_32F), map_y(size, CV_32F);
   *seen = cv::Mat::zeros(size, CV_32F);
   const float max_x = static_cast<float>(rays.gray.cols - 1), max_y = static_cast<float>(rays.gray.rows - 1);
-  for (int r = 0; r < size.height; ++r) {
-    const cv::Vec3f* a = rays.a.ptr<cv::Vec3f>(r);
-    const float* d = depth.ptr<float>(r);
-    float* x = map_x.ptr<float>(r);
-    float* y = map_y.ptr<float>(r);
-    float* s = seen->ptr<float>(r);
-    for (int c = 0; c < size.width; ++c) {
-      const float z = a[c][2] * d[c] + rays.b.z();
-      x[c] = y[c] = -1;
-      if (!(d[c] > 0) || !(z > 1e-6f)) continue;
-      const float u = (a[c][0] * d[c] + rays.b.x()) / z, v = (a[c][1] * d[c] + rays.b.y()) / z;
-      if (u < 0 || v < 0 || u > max_x || v > max_y) continue;
-      x[c] = u, y[c] = v, s[c] = 1;
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int r = rows.start; r < rows.end; ++r) {
+      const cv::Vec3f* a = rays.a.ptr<cv::Vec3f>(r);
+      const float* d = depth.ptr<float>(r);
+      float* x = map_x.ptr<float>(r);
+      float* y = map_y.ptr<float>(r);
+      float* s = seen->ptr<float>(r);
+      for (int c = 0; c < size.width; ++c) {
+        const float z = a[c][2] * d[c] + rays.b.z();
+        x[c] = y[c] = -1;
+        if (!(d[c] > 0) || !(z > 1e-6f)) continue;
+        const float u = (a[c][0] * d[c] + rays.b.x()) / z, v = (a[c][1] * d[c] + rays.b.y()) / z;
+        if (u < 0 || v < 0 || u > max_x || v > max_y) continue;
+        x[c] = u, y[c] = v, s[c] = 1;
+      }
     }
-  }
+  });
   cv::remap(rays.gray, *warped, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
 }
 
@@ -148,7 +150,6 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   double step = options.search_range / options.steps_per_side;
   std::vector<cv::Mat> score(max_hypotheses);   // mean NCC of the best sources per hypothesis
   std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
-  std::vector<float> values(num_sources);
   for (int round = 0; round < options.rounds; ++round) {
     const int n = round == 0 ? options.steps_per_side : options.refine_steps_per_side;
     const int hypotheses = 2 * n + 1;
@@ -165,59 +166,64 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
       }
       cv::Mat& mean = score[k + n];
       mean.create(size, CV_32F);
-      for (int r = 0; r < size.height; ++r) {
-        float* out = mean.ptr<float>(r);
+      cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+        std::vector<float> values(num_sources);
+        for (int r = rows.start; r < rows.end; ++r) {
+          float* out = mean.ptr<float>(r);
+          for (int c = 0; c < size.width; ++c) {
+            int seen_by = 0;
+            for (int s = 0; s < num_sources; ++s) {
+              const float v = source_ncc[s].ptr<float>(r)[c];
+              if (v > -1.5f) values[seen_by++] = v;
+            }
+            if (seen_by == 0) {
+              out[c] = -1;
+              continue;
+            }
+            const int used = std::min(best_count, seen_by);
+            if (used < seen_by)
+              std::partial_sort(values.begin(), values.begin() + used, values.begin() + seen_by, std::greater<float>());
+            float sum = 0;
+            for (int i = 0; i < used; ++i) sum += values[i];
+            out[c] = sum / used;
+          }
+        }
+      });
+    }
+    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+      for (int r = rows.start; r < rows.end; ++r) {
+        const float* d0 = base.ptr<float>(r);
+        const float* variance = ref_var.ptr<float>(r);
+        float* d = result.depth.ptr<float>(r);
+        float* best_ncc = result.best_ncc.ptr<float>(r);
         for (int c = 0; c < size.width; ++c) {
-          int seen_by = 0;
-          for (int s = 0; s < num_sources; ++s) {
-            const float v = source_ncc[s].ptr<float>(r)[c];
-            if (v > -1.5f) values[seen_by++] = v;
+          if (!(d0[c] > 0)) continue;
+          int best = 0;
+          float best_value = -2;
+          double curve_sum = 0;
+          for (int h = 0; h < hypotheses; ++h) {
+            const float v = score[h].ptr<float>(r)[c];
+            curve_sum += v;
+            if (v > best_value) best_value = v, best = h;
           }
-          if (seen_by == 0) {
-            out[c] = -1;
+          best_ncc[c] = best_value;
+          // A winner on the searched range's edge is no peak: the match may lie further, or nowhere.
+          if (best == 0 || best == hypotheses - 1 || best_value < options.min_ncc || variance[c] < min_variance ||
+              best_value - curve_sum / hypotheses < options.min_peak_margin ||
+              (round == 0 && std::abs(best - n) * step > options.gain_free_range &&
+               best_value - score[n].ptr<float>(r)[c] < options.min_gain))
             continue;
+          const double a = score[best - 1].ptr<float>(r)[c], b = best_value, e = score[best + 1].ptr<float>(r)[c];
+          const double curvature = a - 2 * b + e;
+          const double offset = curvature < 0 ? std::clamp(0.5 * (a - e) / curvature, -0.5, 0.5) : 0.0;
+          const double k = best - n + offset;
+          if (k != 0) {
+            d[c] = static_cast<float>(d0[c] * (1.0 + k * step));
+            moved.ptr<uchar>(r)[c] = 1;
           }
-          const int used = std::min(best_count, seen_by);
-          if (used < seen_by)
-            std::partial_sort(values.begin(), values.begin() + used, values.begin() + seen_by, std::greater<float>());
-          float sum = 0;
-          for (int i = 0; i < used; ++i) sum += values[i];
-          out[c] = sum / used;
         }
       }
-    }
-    for (int r = 0; r < size.height; ++r) {
-      const float* d0 = base.ptr<float>(r);
-      const float* variance = ref_var.ptr<float>(r);
-      float* d = result.depth.ptr<float>(r);
-      float* best_ncc = result.best_ncc.ptr<float>(r);
-      for (int c = 0; c < size.width; ++c) {
-        if (!(d0[c] > 0)) continue;
-        int best = 0;
-        float best_value = -2;
-        double curve_sum = 0;
-        for (int h = 0; h < hypotheses; ++h) {
-          const float v = score[h].ptr<float>(r)[c];
-          curve_sum += v;
-          if (v > best_value) best_value = v, best = h;
-        }
-        best_ncc[c] = best_value;
-        // A winner on the searched range's edge is no peak: the match may lie further, or nowhere.
-        if (best == 0 || best == hypotheses - 1 || best_value < options.min_ncc || variance[c] < min_variance ||
-            best_value - curve_sum / hypotheses < options.min_peak_margin ||
-            (round == 0 && std::abs(best - n) * step > options.gain_free_range &&
-             best_value - score[n].ptr<float>(r)[c] < options.min_gain))
-          continue;
-        const double a = score[best - 1].ptr<float>(r)[c], b = best_value, e = score[best + 1].ptr<float>(r)[c];
-        const double curvature = a - 2 * b + e;
-        const double offset = curvature < 0 ? std::clamp(0.5 * (a - e) / curvature, -0.5, 0.5) : 0.0;
-        const double k = best - n + offset;
-        if (k != 0) {
-          d[c] = static_cast<float>(d0[c] * (1.0 + k * step));
-          moved.ptr<uchar>(r)[c] = 1;
-        }
-      }
-    }
+    });
   }
   const int with_depth = cv::countNonZero(depth > 0);
   result.changed_fraction = with_depth > 0 ? static_cast<double>(cv::countNonZero(moved)) / with_depth : 0.0;
