@@ -81,6 +81,19 @@ TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
   EXPECT_EQ(cv::norm(untextured.depth, near, cv::NORM_INF), 0.0);
 }
 
+// A move beyond gain_free_range must raise the NCC over the input depth's by min_gain; smaller moves are free.
+TEST(PhotometricRefinement, LargeMovesNeedTheirGain) {
+  const testing::PlaneScene scene = Scene();
+  const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.25));
+  PhotometricRefinementOptions options = TwoRounds();
+  options.min_gain = 1.5;  // more than the plane's NCC (about 0.9) minus all but strongly negative NCCs 25 % off it
+  EXPECT_LT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.005),
+            0.1);
+  options.gain_free_range = 0.3;  // the 20 % move back onto the plane is now free
+  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.005),
+            0.9);
+}
+
 TEST(PhotometricRefinement, PixelsWithoutDepthStayWithout) {
   const testing::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
