@@ -174,6 +174,11 @@ TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
   kill(-child, SIGKILL);
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
+  // The shell may have forked the binary: its view lock goes only when that grandchild is gone too (a run that
+  // still sees the lock leaves the view to it, as it must), so wait until nothing of the group is left.
+  while (kill(-child, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   ASSERT_TRUE(fs::exists(first));
   ASSERT_FALSE(fs::exists(last)) << "the run finished before it could be killed";
 
