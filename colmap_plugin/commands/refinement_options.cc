@@ -20,7 +20,8 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
   options->add_options()
       ((s + "rounds").c_str(), po::value<int>(&r->rounds)->default_value(r->rounds),
        "rounds of the NCC search around the network's depth (0: none)")
-      ((s + "search_range").c_str(), po::value<double>(&r->search_range)->default_value(r->search_range, Text(r->search_range)),
+      ((s + "search_range").c_str(),
+       po::value<double>(&r->search_range)->default_value(r->search_range, Text(r->search_range)),
        "first round's relative depth offsets tested on each side")
       ((s + "steps_per_side").c_str(), po::value<int>(&r->steps_per_side)->default_value(r->steps_per_side),
        "first round's hypotheses on each side of the depth")
@@ -29,14 +30,18 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
        "later rounds search one step of the round before on each side, in this many steps")
       ((s + "window_radius").c_str(), po::value<int>(&r->window_radius)->default_value(r->window_radius),
        "NCC window radius ((2 r + 1)^2 pixels of the map)")
-      ((s + "min_ncc").c_str(), po::value<double>(&r->min_ncc)->default_value(r->min_ncc, Text(r->min_ncc)),
+      ((s + "min_ncc").c_str(),
+       po::value<double>(&r->min_ncc)->default_value(r->min_ncc, Text(r->min_ncc)),
        "best mean NCC below this keeps the network's depth")
-      ((s + "min_peak_margin").c_str(), po::value<double>(&r->min_peak_margin)->default_value(r->min_peak_margin, Text(r->min_peak_margin)),
+      ((s + "min_peak_margin").c_str(),
+       po::value<double>(&r->min_peak_margin)->default_value(r->min_peak_margin, Text(r->min_peak_margin)),
        "the best NCC must exceed the mean over the searched depths by this much (edges and gradients match along "
        "themselves: no peak)")
-      ((s + "min_gain").c_str(), po::value<double>(&r->min_gain)->default_value(r->min_gain, Text(r->min_gain)),
+      ((s + "min_gain").c_str(),
+       po::value<double>(&r->min_gain)->default_value(r->min_gain, Text(r->min_gain)),
        "first round: a move beyond gain_free_range must raise the NCC over that at the network's depth by this much")
-      ((s + "gain_free_range").c_str(), po::value<double>(&r->gain_free_range)->default_value(r->gain_free_range, Text(r->gain_free_range)),
+      ((s + "gain_free_range").c_str(),
+       po::value<double>(&r->gain_free_range)->default_value(r->gain_free_range, Text(r->gain_free_range)),
        "relative moves up to this need no min_gain")
       ((s + "min_texture_sigma").c_str(),
        po::value<double>(&r->min_texture_sigma)->default_value(r->min_texture_sigma, Text(r->min_texture_sigma)),

@@ -133,8 +133,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   const int radius = options.window_radius;
   const cv::Mat ref = GrayFloatImage(reference.image);
   const cv::Mat ref_mean = WindowMean(ref, radius);
-  cv::Mat ref_var = WindowMean(ref.mul(ref), radius) - ref_mean.mul(ref_mean);
-  cv::max(ref_var, 0.0, ref_var);
+  const cv::Mat ref_var = WindowVariance(ref, ref_mean, radius);
   std::vector<SourceRays> rays;
   for (const PlaneSweepView& source : sources) rays.push_back(MakeRays(reference, source, size));
 
@@ -233,14 +232,8 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
 PhotometricRefinementResult RefineDepthMapPhotometrically(const InputView& reference,
                                                           const std::vector<InputView>& sources, const cv::Mat& depth,
                                                           const PhotometricRefinementOptions& options) {
-  const double scale = static_cast<double>(depth.cols) / reference.image.cols;
-  std::vector<PlaneSweepView> scaled_sources;
-  for (const InputView& source : sources) {
-    scaled_sources.push_back(ToPlaneSweepView(
-        source, cv::Size(std::max(8, static_cast<int>(std::lround(source.image.cols * scale))),
-                         std::max(8, static_cast<int>(std::lround(source.image.rows * scale))))));
-  }
-  return RefineDepthPhotometrically(ToPlaneSweepView(reference, depth.size()), scaled_sources, depth, options);
+  return RefineDepthPhotometrically(ToPlaneSweepView(reference, depth.size()),
+                                    ToPlaneSweepSources(reference, sources, depth.size()), depth, options);
 }
 
 }  // namespace mvs

@@ -23,20 +23,24 @@ PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
   return out;
 }
 
+std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, const std::vector<InputView>& sources,
+                                                const cv::Size& reference_size) {
+  const double scale = static_cast<double>(reference_size.width) / reference.image.cols;
+  std::vector<PlaneSweepView> scaled;
+  for (const InputView& source : sources) {
+    scaled.push_back(ToPlaneSweepView(source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
+                                                       std::max(8, static_cast<int>(source.image.rows * scale)))));
+  }
+  return scaled;
+}
+
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size) {
   const auto start = std::chrono::steady_clock::now();
   const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
-  // Sources keep their own aspect; each is scaled by the reference's factor.
-  const double scale = static_cast<double>(size.width) / reference.image.cols;
-  std::vector<PlaneSweepView> sweep_sources;
-  for (const InputView& source : sources) {
-    sweep_sources.push_back(ToPlaneSweepView(
-        source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
-                         std::max(8, static_cast<int>(source.image.rows * scale)))));
-  }
-  const PlaneSweepResult result =
-      PlaneSweepStereo(ToPlaneSweepView(reference, size), sweep_sources, depth_min, depth_max, options);
+  const PlaneSweepResult result = PlaneSweepStereo(ToPlaneSweepView(reference, size),
+                                                   ToPlaneSweepSources(reference, sources, size), depth_min, depth_max,
+                                                   options);
   DepthEstimate estimate;
   estimate.width = size.width;
   estimate.height = size.height;

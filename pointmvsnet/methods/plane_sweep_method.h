@@ -13,6 +13,10 @@ namespace mvs {
 
 // `view` resized to `size`, with K scaled so that pixel c of the resized image is image coordinate c * W / w.
 PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size);
+// The sources of a reference scaled to `reference_size`: each keeps its own aspect, scaled by the reference's
+// factor (at least 8 pixels a side).
+std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, const std::vector<InputView>& sources,
+                                                const cv::Size& reference_size);
 
 // Depth of `reference` at NetworkImageSize (depth_estimator.h); both confidence channels carry the sweep's confidence, so a
 // photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.

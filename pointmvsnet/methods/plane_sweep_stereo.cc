@@ -28,11 +28,16 @@ cv::Mat WindowMean(const cv::Mat& image, int radius) {
   return mean;
 }
 
+cv::Mat WindowVariance(const cv::Mat& image, const cv::Mat& mean, int radius) {
+  cv::Mat variance = WindowMean(image.mul(image), radius) - mean.mul(mean);
+  cv::max(variance, 0.0, variance);  // rounding can make a flat window's variance slightly negative
+  return variance;
+}
+
 cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
                   const cv::Mat& warped, int radius) {
   const cv::Mat warped_mean = WindowMean(warped, radius);
-  cv::Mat warped_variance = WindowMean(warped.mul(warped), radius) - warped_mean.mul(warped_mean);
-  cv::max(warped_variance, 0.0, warped_variance);
+  const cv::Mat warped_variance = WindowVariance(warped, warped_mean, radius);
   const cv::Mat covariance = WindowMean(reference.mul(warped), radius) - reference_mean.mul(warped_mean);
   cv::Mat denominator;
   cv::sqrt(reference_variance.mul(warped_variance) + 1e-3f, denominator);
@@ -67,8 +72,7 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
   const cv::Mat ref = GrayFloatImage(reference.image);
   const cv::Size size = ref.size();
   const cv::Mat ref_mean = WindowMean(ref, radius);
-  cv::Mat ref_var = WindowMean(ref.mul(ref), radius) - ref_mean.mul(ref_mean);
-  cv::max(ref_var, 0.0, ref_var);
+  const cv::Mat ref_var = WindowVariance(ref, ref_mean, radius);
 
   std::vector<cv::Mat> source_gray;
   for (const PlaneSweepView& source : sources) source_gray.push_back(GrayFloatImage(source.image));

@@ -42,6 +42,8 @@ struct PlaneSweepResult {
 cv::Mat GrayFloatImage(const cv::Mat& image);
 // Mean over the (2 radius + 1)^2 window of every pixel (borders reflected): the NCC's box sums.
 cv::Mat WindowMean(const cv::Mat& image, int radius);
+// Variance over the same windows, from their mean (WindowMean of the image); never negative.
+cv::Mat WindowVariance(const cv::Mat& image, const cv::Mat& mean, int radius);
 // Zero-mean NCC of every window of `reference` with the same window of `warped` (a source resampled onto the
 // reference's pixels); the reference's window mean and variance are passed in since every warp reuses them.
 cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,

@@ -34,7 +34,8 @@ namespace mvs {
 
 void EvaluateNetworkOptions::Check() const {
   refinement.Check("evaluate_network: --Refinement.");
-  for (const std::string& variant : refinement_variants) refinement.WithOverrides(variant).Check("evaluate_network: --Evaluate.refinement_variants " + variant + ": ");
+  for (const std::string& variant : refinement_variants)
+    refinement.WithOverrides(variant).Check("evaluate_network: --Evaluate.refinement_variants " + variant + ": ");
   if (tum_multiview_views < -1 || tum_multiview_sources < 1)
     throw std::invalid_argument("evaluate_network: --Evaluate.tum_multiview_views must be >= -1 and "
                                 "--Evaluate.tum_multiview_sources >= 1");
@@ -258,7 +259,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   Evaluation evaluation;
   std::vector<std::pair<std::string, PhotometricRefinementOptions>> refinements;
   if (o.refinement.Enabled()) refinements.emplace_back("", o.refinement);
-  for (const std::string& variant : o.refinement_variants) refinements.emplace_back(variant, o.refinement.WithOverrides(variant));
+  for (const std::string& variant : o.refinement_variants)
+    refinements.emplace_back(variant, o.refinement.WithOverrides(variant));
   std::vector<Method> methods(iterations + 4 + refinements.size());
   for (Method& method : methods)
     method.meters.fill(DepthAccuracyMeter(thresholds));
@@ -286,7 +288,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   filtered_baseline.name = "plane sweep NCC, filtered";
   for (size_t i = 0; i < refinements.size(); ++i) {
     const std::string& variant = refinements[i].first;
-    methods[iterations + 4 + i].name = methods[iterations].name + ", NCC-refined" + (variant.empty() ? "" : " (" + variant + ")");
+    methods[iterations + 4 + i].name =
+        methods[iterations].name + ", NCC-refined" + (variant.empty() ? "" : " (" + variant + ")");
   }
   PhotometricFilterOptions filter;
   filter.min_confidence = {o.min_confidence};
@@ -313,18 +316,25 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
       ++methods[k].views;
       methods[k].width = estimate.width, methods[k].height = estimate.height;
     }
+    // As patch_match_stereo refines: on the map upsampled to the network's image size, then scored on this grid.
+    const cv::Size image_size = NetworkImageSize(view.reference.image.cols, view.reference.image.rows, max_image_size);
+    MatFile upsampled;
+    if (!refinements.empty()) {
+      upsampled = UpsampleDepthMap(DepthVectorToMatFile(width, height, final_estimate.depth), image_size.width,
+                                   image_size.height);
+    }
+    const cv::Mat upsampled_map(image_size, CV_32F, upsampled.data().data());
     for (size_t i = 0; i < refinements.size(); ++i) {
       Method& refined = methods[iterations + 4 + i];
-      // As patch_match_stereo refines: on the map upsampled to the network's image size, then scored on this grid.
       const auto start = std::chrono::steady_clock::now();
-      const cv::Size size = NetworkImageSize(view.reference.image.cols, view.reference.image.rows, max_image_size);
-      MatFile upsampled = UpsampleDepthMap(DepthVectorToMatFile(width, height, final_estimate.depth), size.width, size.height);
-      cv::Mat map(size, CV_32F, upsampled.data().data());
-      const cv::Mat refined_map = RefineDepthMapPhotometrically(view.reference, view.sources, map, refinements[i].second).depth;
-      const std::vector<float> on_grid = ResampleNearest(std::vector<float>(refined_map.begin<float>(), refined_map.end<float>()),
-                                                         size.width, size.height, width, height);
+      const cv::Mat refined_map =
+          RefineDepthMapPhotometrically(view.reference, view.sources, upsampled_map, refinements[i].second).depth;
+      const std::vector<float> on_grid =
+          ResampleNearest(std::vector<float>(refined_map.begin<float>(), refined_map.end<float>()), image_size.width,
+                          image_size.height, width, height);
       refined.Add(width, height, on_grid, view);
-      refined.seconds += final_estimate.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      refined.seconds += final_estimate.seconds +
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++refined.views;
       refined.width = width, refined.height = height;
     }

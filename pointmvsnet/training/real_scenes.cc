@@ -342,7 +342,8 @@ std::vector<RealFrameRegistration> RegisterSceneFrames(RealScene* scene, const R
     int best_i = -1, best_j = -1;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
-        if (registered[i] && !registered[j] && overlap[i][j] > 0 && (best_i < 0 || overlap[i][j] > overlap[best_i][best_j]))
+        if (registered[i] && !registered[j] && overlap[i][j] > 0 &&
+            (best_i < 0 || overlap[i][j] > overlap[best_i][best_j]))
           best_i = i, best_j = j;
     if (best_i < 0) break;
     RealFrame& through = scene->frames[best_i];
