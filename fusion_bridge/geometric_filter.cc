@@ -43,6 +43,13 @@ void GeometricFilterOptions::Check() const {
   };
   check_type(input_type, "input_type");
   check_type(output_type, "output_type");
+  if (!alternative_type.empty()) {
+    check_type(alternative_type, "alternative_type");
+    if (alternative_type == input_type || alternative_type == output_type) {
+      throw std::runtime_error("geometric filter: alternative_type '" + alternative_type +
+                               "' must differ from input_type and output_type");
+    }
+  }
   if (input_type == output_type) {
     throw std::runtime_error("geometric filter: input_type and output_type must differ (both '" + input_type + "')");
   }
@@ -69,6 +76,17 @@ void CheckMap(const CameraDepthMap& map, const char* what) {
   }
 }
 
+void CheckAlternative(const CameraDepthMap& map, const char* what) {
+  const MatFile& alternative = *map.alternative;
+  if (alternative.channels() != 1 || alternative.width() != map.depth->width() ||
+      alternative.height() != map.depth->height()) {
+    throw std::runtime_error(std::string("geometric filter: ") + what + " alternative depth map is " +
+                             std::to_string(alternative.width()) + "x" + std::to_string(alternative.height()) + "x" +
+                             std::to_string(alternative.channels()) + " but its depth map is " +
+                             std::to_string(map.depth->width()) + "x" + std::to_string(map.depth->height()) + "x1");
+  }
+}
+
 size_t CountValid(const MatFile& depth) {
   return static_cast<size_t>(
       std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
@@ -81,12 +99,14 @@ namespace {
 // One source view's round trip, with the transforms precomputed: reference pixel -> source -> reference.
 struct SourceCheck {
   const MatFile* depth;
+  const MatFile* alternative;
   Eigen::Matrix3d H_rs;  // K_s R_rs K_r^-1: reference pixel ray to source pixel (times depth)
   Eigen::Vector3d h_rs;  // K_s t_rs
   Eigen::Matrix3d R_sr_K_s_inv;  // R_sr K_s^-1: source pixel ray to the reference frame
   Eigen::Vector3d t_sr;
 
-  SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source) : depth(source.depth) {
+  SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source)
+      : depth(source.depth), alternative(source.alternative) {
     const Eigen::Matrix3d R_rs = source.camera.R * reference.camera.R.transpose();
     const Eigen::Vector3d t_rs = source.camera.t - R_rs * reference.camera.t;
     H_rs = source.camera.K * R_rs * reference.camera.K.inverse();
@@ -102,7 +122,14 @@ struct SourceCheck {
     if (!(q.z() > 0.0)) return false;
     const double x = q.x() / q.z();
     const double y = q.y() / q.z();
-    const double d_src = SampleDepth(*depth, x, y);
+    if (RoundTripAgrees(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq)) return true;
+    return alternative != nullptr &&
+           RoundTripAgrees(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq);
+  }
+
+  // Whether source depth d_src at source pixel (x, y) lands back on reference pixel (c, r) at about depth d.
+  bool RoundTripAgrees(double d_src, double x, double y, int c, int r, double d, const Eigen::Matrix3d& K_r,
+                       const ConsistencyOptions& options, double max_error_sq) const {
     if (!(d_src > 0.0)) return false;
     const Eigen::Vector3d back = d_src * (R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0)) + t_sr;
     if (!(back.z() > 0.0)) return false;
@@ -114,54 +141,80 @@ struct SourceCheck {
   }
 };
 
-// Consistent-view counts, each capped at `enough` (a pixel stops checking sources once it has that many).
-std::vector<int> CountConsistentViewsUpTo(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
-                                          const ConsistencyOptions& options, int enough) {
+std::vector<SourceCheck> SourceChecks(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                      const ConsistencyOptions& options) {
   options.Check();
   CheckMap(reference, "reference");
-  for (const CameraDepthMap& source : sources) CheckMap(source, "source");
-  const MatFile& ref_depth = *reference.depth;
-  const int width = ref_depth.width();
-  const int height = ref_depth.height();
+  if (reference.alternative != nullptr) CheckAlternative(reference, "reference");
+  for (const CameraDepthMap& source : sources) {
+    CheckMap(source, "source");
+    if (source.alternative != nullptr) CheckAlternative(source, "source");
+  }
   std::vector<SourceCheck> checks;
   checks.reserve(sources.size());
   for (const CameraDepthMap& source : sources) checks.emplace_back(reference, source);
+  return checks;
+}
+
+// Sources agreeing with depth d at (c, r), counting up to `enough`.
+int CountAgreeing(const std::vector<SourceCheck>& checks, int c, int r, double d, const Eigen::Matrix3d& K_r,
+                  const ConsistencyOptions& options, double max_error_sq, int enough) {
+  int count = 0;
+  if (!(d > 0.0)) return count;
+  for (const SourceCheck& check : checks) {
+    if (check.Agrees(c, r, d, K_r, options, max_error_sq) && ++count >= enough) break;
+  }
+  return count;
+}
+
+// The chosen depth of every pixel (the reference's, or its alternative where more sources agree with that)
+// and its consistent-view count, capped at `enough` where there is no alternative to compare with.
+MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                       const ConsistencyOptions& options, int enough, std::vector<int>* counts,
+                       size_t* num_alternative) {
+  const std::vector<SourceCheck> checks = SourceChecks(reference, sources, options);
+  const MatFile& ref_depth = *reference.depth;
+  const int width = ref_depth.width();
+  const int height = ref_depth.height();
   const double max_error_sq = options.max_reprojection_error * options.max_reprojection_error;
-  std::vector<int> counts(static_cast<size_t>(width) * height, 0);
+  const Eigen::Matrix3d& K_r = reference.camera.K;
+  const int all = std::numeric_limits<int>::max();
+  MatFile chosen = ref_depth;
+  counts->assign(static_cast<size_t>(width) * height, 0);
+  size_t alternatives = 0;
   for (int r = 0; r < height; ++r) {
     for (int c = 0; c < width; ++c) {
-      const double d = ref_depth.at(r, c);
-      if (!(d > 0.0)) continue;
-      int& count = counts[static_cast<size_t>(r) * width + c];
-      for (const SourceCheck& check : checks) {
-        if (check.Agrees(c, r, d, reference.camera.K, options, max_error_sq) && ++count >= enough) break;
+      float& d = chosen.at(r, c);
+      if (!(d > 0.0f)) d = 0.0f;
+      int& count = (*counts)[static_cast<size_t>(r) * width + c];
+      const float d_alt = reference.alternative != nullptr ? reference.alternative->at(r, c) : 0.0f;
+      if (!(d_alt > 0.0f) || d_alt == d) {
+        count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, enough);
+        continue;
+      }
+      count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, all);
+      const int count_alt = CountAgreeing(checks, c, r, d_alt, K_r, options, max_error_sq, all);
+      if (count_alt > count) {
+        d = d_alt;
+        count = count_alt;
+        ++alternatives;
       }
     }
   }
-  return counts;
+  if (num_alternative != nullptr) *num_alternative = alternatives;
+  return chosen;
 }
 
-}  // namespace
-
-std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
-                                      const ConsistencyOptions& options) {
-  return CountConsistentViewsUpTo(reference, sources, options, std::numeric_limits<int>::max());
-}
-
-MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
-                                    const ConsistencyOptions& options, size_t* num_kept) {
-  const std::vector<int> counts =
-      CountConsistentViewsUpTo(reference, sources, options, std::max(1, options.min_num_consistent));
-  MatFile filtered = *reference.depth;
+// `chosen` with the depths of fewer than min_num_consistent agreeing sources set to 0.
+MatFile KeepConsistent(const MatFile& chosen, const std::vector<int>& counts, int min_num_consistent,
+                       size_t* num_kept) {
+  MatFile filtered = chosen;
   size_t kept = 0;
   for (int r = 0; r < filtered.height(); ++r) {
     for (int c = 0; c < filtered.width(); ++c) {
       float& d = filtered.at(r, c);
-      if (!(d > 0.0f)) {
-        d = 0.0f;
-        continue;
-      }
-      if (counts[static_cast<size_t>(r) * filtered.width() + c] < options.min_num_consistent) {
+      if (!(d > 0.0f)) continue;
+      if (counts[static_cast<size_t>(r) * filtered.width() + c] < min_num_consistent) {
         d = 0.0f;
       } else {
         ++kept;
@@ -170,6 +223,31 @@ MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::
   }
   if (num_kept != nullptr) *num_kept = kept;
   return filtered;
+}
+
+}  // namespace
+
+std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                      const ConsistencyOptions& options) {
+  CameraDepthMap single = reference;
+  single.alternative = nullptr;
+  std::vector<int> counts;
+  ChooseAndCount(single, sources, options, std::numeric_limits<int>::max(), &counts, nullptr);
+  return counts;
+}
+
+MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                               const ConsistencyOptions& options, size_t* num_alternative) {
+  std::vector<int> counts;
+  return ChooseAndCount(reference, sources, options, 1, &counts, num_alternative);
+}
+
+MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                                    const ConsistencyOptions& options, size_t* num_kept) {
+  std::vector<int> counts;
+  const MatFile chosen =
+      ChooseAndCount(reference, sources, options, std::max(1, options.min_num_consistent), &counts, nullptr);
+  return KeepConsistent(chosen, counts, options.min_num_consistent, num_kept);
 }
 
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options) {
@@ -227,6 +305,7 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
 
   // Input depth maps, photometrically filtered in memory.
   std::map<size_t, MatFile> depths;
+  std::map<size_t, MatFile> alternatives;  // of options.alternative_type, where it exists
   std::map<size_t, size_t> num_input;
   for (const size_t index : needed) {
     const std::string& name = workspace.view(index).name;
@@ -236,8 +315,25 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
     if (options.use_photometric_filter && options.photometric.Enabled() && fs::exists(confidence_path)) {
       ApplyPhotometricFilter(ReadMatFile(confidence_path), options.photometric, &depth, confidence_path);
     }
+    if (!options.alternative_type.empty()) {
+      const std::string alternative_path = workspace.DepthMapPath(name, options.alternative_type);
+      if (fs::exists(alternative_path)) {
+        MatFile alternative = ReadMatFile(alternative_path, 1);
+        if (alternative.width() != depth.width() || alternative.height() != depth.height()) {
+          throw std::runtime_error(alternative_path + ": depth map is " + std::to_string(alternative.width()) + "x" +
+                                   std::to_string(alternative.height()) + " but " +
+                                   workspace.DepthMapPath(name, options.input_type) + " is " +
+                                   std::to_string(depth.width()) + "x" + std::to_string(depth.height()));
+        }
+        alternatives.emplace(index, std::move(alternative));
+      }
+    }
     depths.emplace(index, std::move(depth));
   }
+  const auto alternative_of = [&](size_t index) -> const MatFile* {
+    const auto found = alternatives.find(index);
+    return found == alternatives.end() ? nullptr : &found->second;
+  };
 
   GeometricFilterResult result;
   result.views.resize(references.size());
@@ -253,25 +349,34 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         const size_t ref = references[job];
         const View& view = workspace.view(ref);
         const MatFile& ref_depth = depths.at(ref);
-        CameraDepthMap reference{&ref_depth, MapCamera::FromView(view, ref_depth.width(), ref_depth.height())};
+        CameraDepthMap reference{&ref_depth, MapCamera::FromView(view, ref_depth.width(), ref_depth.height()),
+                                 alternative_of(ref)};
         std::vector<CameraDepthMap> sources;
         for (const size_t s : sources_of.at(ref)) {
           const MatFile& src_depth = depths.at(s);
-          sources.push_back({&src_depth, MapCamera::FromView(workspace.view(s), src_depth.width(), src_depth.height())});
+          sources.push_back({&src_depth, MapCamera::FromView(workspace.view(s), src_depth.width(), src_depth.height()),
+                             alternative_of(s)});
         }
         GeometricFilterViewResult& view_result = result.views[job];
         view_result.name = view.name;
         view_result.num_sources = sources.size();
         view_result.num_input = num_input.at(ref);
         view_result.num_after_photometric = CountValid(ref_depth);
+        std::vector<int> counts;
+        const MatFile chosen =
+            ChooseAndCount(reference, sources, options.consistency, std::max(1, options.consistency.min_num_consistent),
+                           &counts, &view_result.num_alternative);
         const MatFile filtered =
-            FilterDepthMapGeometrically(reference, sources, options.consistency, &view_result.num_kept);
+            KeepConsistent(chosen, counts, options.consistency.min_num_consistent, &view_result.num_kept);
 
-        // Normals of the input type, computed from the unfiltered input depth when missing (or when asked to).
+        // Normals of the input type, computed from the unfiltered input depth when missing (or when asked to);
+        // with an alternative, from the chosen depths (unfiltered, so that the kept pixels have whole windows).
         const std::string input_depth_path = workspace.DepthMapPath(view.name, options.input_type);
         const std::string input_normal_path = workspace.NormalMapPath(view.name, options.input_type);
         MatFile normals;
-        if (!options.recompute_normals && fs::exists(input_normal_path)) {
+        if (reference.alternative != nullptr) {
+          normals = ComputeNormalMap(chosen, reference.camera.K, options.normals);
+        } else if (!options.recompute_normals && fs::exists(input_normal_path)) {
           normals = ReadMatFile(input_normal_path, 3);
         } else {
           const MatFile raw = ReadMatFile(input_depth_path, 1);
@@ -291,7 +396,11 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
           const size_t finished = ++done;
           std::cout << "Geometric filter: view " << finished << " / " << references.size() << " for " << view.name
                     << " (" << view_result.num_sources << " sources): kept " << view_result.num_kept << " of "
-                    << view_result.num_input << " depths" << std::endl;
+                    << view_result.num_input << " depths";
+          if (reference.alternative != nullptr) {
+            std::cout << ", " << view_result.num_alternative << " from " << options.alternative_type;
+          }
+          std::cout << std::endl;
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);

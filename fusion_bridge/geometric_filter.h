@@ -31,6 +31,10 @@ struct ConsistencyOptions {
 struct CameraDepthMap {
   const MatFile* depth = nullptr;  // 1 channel, <= 0 invalid
   MapCamera camera;                // for the map's own resolution
+  // A second candidate depth per pixel (same size, <= 0 none), e.g. the network's depth before the photometric
+  // refinement. A source agrees with a reference depth when either of its candidates does; a reference pixel
+  // takes the candidate more sources agree with.
+  const MatFile* alternative = nullptr;
 };
 
 // Number of source views that agree with each reference pixel (0 where the reference depth is invalid),
@@ -38,7 +42,13 @@ struct CameraDepthMap {
 std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                       const ConsistencyOptions& options);
 
-// The reference depth with every pixel below min_num_consistent set to 0; `num_kept` gets the survivors.
+// Per pixel, the reference's depth or, where more source views agree with it, its alternative (the depth
+// itself where there is no alternative); `num_alternative` gets the pixels that took the alternative.
+MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
+                               const ConsistencyOptions& options, size_t* num_alternative = nullptr);
+
+// The reference depth (chosen as by ChooseConsistentDepths where it has an alternative) with every pixel below
+// min_num_consistent set to 0; `num_kept` gets the survivors.
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept = nullptr);
 
@@ -55,6 +65,10 @@ struct GeometricFilterOptions {
   bool recompute_normals = false;
   std::string input_type = "photometric";  // maps read: stereo/{depth,normal}_maps/<name>.<input_type>.bin
   std::string output_type = "geometric";   // maps written
+  // Where stereo/depth_maps/<name>.<alternative_type>.bin exists, it is each view's second candidate
+  // (CameraDepthMap::alternative) and the output normals are computed from the chosen depths. "" = none.
+  // "unrefined": the network's depth before the photometric refinement, which patch_match_stereo keeps.
+  std::string alternative_type = "unrefined";
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
   // depth maps, the first max_num_source_views of them (-1 = all).
   int max_num_source_views = -1;
@@ -71,6 +85,7 @@ struct GeometricFilterViewResult {
   size_t num_input = 0;                 // valid input depths
   size_t num_after_photometric = 0;
   size_t num_kept = 0;                  // valid after the geometric filter
+  size_t num_alternative = 0;           // pixels that took the alternative depth
 };
 
 struct GeometricFilterResult {

@@ -97,6 +97,67 @@ TEST_P(GeometricFilterSceneTest, KeepsConsistentPixelsAndRemovesOutliers) {
   for (const auto& [r, c] : outliers) EXPECT_EQ(lenient.at(r, c), 0.0f);
 }
 
+// Two candidates a pixel (the refined depth and the network's before it): the reference takes, per pixel, the one
+// the sources agree with, and a source agrees through either of its candidates.
+TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 3;
+  const SparseModel model = testing::MakePlaneSceneModel(scene);
+  const int w = scene.width, h = scene.height;
+  const std::vector<MapCamera> cameras = SceneCameras(model, w, h);
+  std::vector<MatFile> exact;
+  for (const MapCamera& camera : cameras) exact.push_back(testing::RenderPlaneDepth(camera, scene.plane));
+  const auto scaled = [](const MatFile& depth, float factor) {
+    MatFile out = depth;
+    for (float& d : out.data()) d *= factor;
+    return out;
+  };
+  // Reference: the depth is right on the left half, its alternative on the right half (4-5 % off elsewhere).
+  const size_t ref = 1;
+  MatFile depth = exact[ref], alternative = exact[ref];
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) (c < w / 2 ? alternative : depth).at(r, c) *= (c < w / 2 ? 0.95f : 1.04f);
+  }
+  // Sources: their depths are all wrong, their alternatives right.
+  const MatFile wrong0 = scaled(exact[0], 1.06f), wrong2 = scaled(exact[2], 0.94f);
+  const std::vector<CameraDepthMap> sources = {{&wrong0, cameras[0], &exact[0]}, {&wrong2, cameras[2], &exact[2]}};
+  ConsistencyOptions options;
+  options.max_relative_depth_error = 0.01;
+  size_t num_alternative = 0;
+  const MatFile chosen =
+      ChooseConsistentDepths({&depth, cameras[ref], &alternative}, sources, options, &num_alternative);
+  size_t seen = 0, right_half_seen = 0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const Eigen::Vector3d world = cameras[ref].BackprojectToWorld(c, r, exact[ref].at(r, c));
+      if (!SeesWithMargin(cameras[0], world, 1.0) || !SeesWithMargin(cameras[2], world, 1.0)) continue;
+      ++seen;
+      right_half_seen += c >= w / 2;
+      ASSERT_EQ(chosen.at(r, c), exact[ref].at(r, c)) << "pixel " << c << "," << r;
+    }
+  }
+  EXPECT_GT(seen, static_cast<size_t>(w * h / 3));
+  EXPECT_GE(num_alternative, right_half_seen);
+  EXPECT_LE(num_alternative, static_cast<size_t>(w * h / 2) + h);
+
+  // The filter keeps the chosen depths; without the sources' alternatives nothing agrees and all goes.
+  size_t kept = 0;
+  const MatFile filtered = FilterDepthMapGeometrically({&depth, cameras[ref], &alternative}, sources, options, &kept);
+  EXPECT_GE(kept, seen);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      if (filtered.at(r, c) > 0) ASSERT_EQ(filtered.at(r, c), exact[ref].at(r, c)) << c << "," << r;
+    }
+  }
+  const std::vector<CameraDepthMap> single = {{&wrong0, cameras[0]}, {&wrong2, cameras[2]}};
+  FilterDepthMapGeometrically({&depth, cameras[ref], &alternative}, single, options, &kept);
+  EXPECT_EQ(kept, 0u);
+
+  // An alternative of another size is an error.
+  const MatFile small(w / 2, h / 2, 1, 1.0f);
+  EXPECT_THROW(ChooseConsistentDepths({&depth, cameras[ref], &small}, sources, options), std::runtime_error);
+}
+
 INSTANTIATE_TEST_SUITE_P(MapScales, GeometricFilterSceneTest, ::testing::Values(1, 2));
 
 TEST(ConsistencyOptions, RejectsBadValues) {
@@ -168,6 +229,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   const std::string normal3 = workspace.NormalMapPath("view_3.png", "photometric");
   const MatFile old_normals = ReadMatFile(normal3);
   EXPECT_GT(std::abs(old_normals.at(30, 40, 2) + 1.0f), 1e-3);  // the tilted plane's normal
+  const MatFile true3 = ReadMatFile(workspace.DepthMapPath("view_3.png", "photometric"));
   WriteMatFile(workspace.DepthMapPath("view_3.png", "photometric"), MatFile(80, 60, 1, 5.0f));
   options.image_names = {"view_3.png"};
   options.use_photometric_filter = false;
@@ -177,6 +239,31 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   GeometricFilter(workspace, options);
   EXPECT_NEAR(ReadMatFile(normal3).at(30, 40, 2), -1.0f, 1e-5);
   options.recompute_normals = false;
+
+  // Alternative maps (the network's before the refinement): where a view's depth is off and its alternative is
+  // right, the geometric map takes the alternative, with normals of the chosen depths.
+  // view 3's photometric depth is the flat map written above, which no source agrees with.
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), true3);
+  options.alternative_type = "unrefined";
+  const GeometricFilterResult chosen = GeometricFilter(workspace, options);
+  ASSERT_EQ(chosen.views.size(), 1u);
+  EXPECT_GT(chosen.views[0].num_alternative, chosen.views[0].num_kept / 2);
+  const MatFile chosen3 = ReadMatFile(workspace.DepthMapPath("view_3.png", "geometric"));
+  const MatFile chosen_normals3 = ReadMatFile(workspace.NormalMapPath("view_3.png", "geometric"));
+  EXPECT_EQ(chosen3.at(30, 40), true3.at(30, 40));
+  EXPECT_GT(std::abs(chosen_normals3.at(30, 40, 2) + 1.0f), 1e-3);  // the plane's normal, not the flat map's
+  options.alternative_type = "photometric";
+  EXPECT_THROW(GeometricFilter(workspace, options), std::runtime_error);
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), MatFile(40, 30, 1, 1.0f));
+  options.alternative_type = "unrefined";
+  try {
+    GeometricFilter(workspace, options);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("view_3.png.unrefined.bin"), std::string::npos) << e.what();
+  }
+  fs::remove(workspace.DepthMapPath("view_3.png", "unrefined"));
+  options.alternative_type.clear();
 
   // A restricted run touches only the named view; a missing map is an error naming its file.
   options.image_names = {"view_3.png"};

@@ -7,7 +7,9 @@
 # thresholds: the poses and depth are in metres. Prints a markdown table (also written to OUT/fused_real_table.md):
 # one row per method and scene, then per method a pooled row (precision weighted by fused points, recall by
 # ground-truth points) and a mean row (per-scene figures averaged). Scenes whose SfM finds no points (low texture)
-# or whose fusion fails are listed as failed and left out of the pooled and mean rows.
+# or whose fusion fails are listed as failed and left out of the pooled and mean rows. A second table (also
+# OUT/pixel_real_table.md) scores the same runs' maps per pixel against the Kinect depth (evaluate_depth): the
+# network's refined, unrefined and per-pixel chosen maps, the sweep's, and each method's geometric (fused) maps.
 # Usage: [SCENES="0 3"] [THRESHOLDS="0.02 0.05 0.10"] [DATA=...] scripts/compare_fused_real.sh [OUT] [WEIGHTS]
 #        SCENES: export_real_scene indices (default: every scene of 3+ frames); THRESHOLDS: metres;
 #        DATA: the set (default ../shared/data/tum-rgbd-pairs beside the source tree); OUT: default ./fused_real_comparison;
@@ -40,6 +42,10 @@ mkdir -p "$OUT"
 # precision, recall, F (percent) per threshold. The table is written from it at the end.
 RESULTS="$OUT/results.tsv"
 : > "$RESULTS"
+# Per-pixel scores: method, map, scene index, ground-truth pixels, predicted pixels, pixels within 1 / 2 / 5 %.
+PIXELS="$OUT/pixels.tsv"
+: > "$PIXELS"
+PIXEL_THRESHOLDS="0.01,0.02,0.05"
 METHODS=("network")
 VARIANT_NAME=${VARIANT:-}
 VARIANT_NAME=${VARIANT_NAME%%|*}
@@ -65,6 +71,33 @@ fuse() {  # workspace input_type
   colmap stereo_fusion --workspace_path "$1" --input_type "$2" --output_path "$1/fused.ply" \
     --StereoFusion.min_num_pixels 2 > "$1/stereo_fusion.log" 2>&1
 }
+score_pixels() {  # workspace map_type method label index: its maps against the Kinect depth, into PIXELS
+  local log="$1/evaluate_depth.$2.txt"
+  if ! $BIN evaluate_depth --workspace_path "$1" --gt_path "$GT_DEPTH" --input_type "$2" \
+    --Evaluation.relative_thresholds "$PIXEL_THRESHOLDS" --Evaluation.per_view 0 > "$log" 2>&1; then
+    tail -3 "$log"
+    return
+  fi
+  awk -v method="$3" -v label="$4" -v scene="$5" '$1 == "ALL" && $2 == "counts:" {
+    printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", method, label, scene, $5, $7, $10, $12, $14 }' \
+    "$log" | tr -d ',' >> "$PIXELS"
+}
+score_network_pixels() {  # workspace method index: the refined, unrefined and per-pixel chosen maps
+  local ws=$1 chosen="$1.chosen"
+  score_pixels "$ws" photometric "$2" "refined (photometric)" "$3"
+  ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 || return 0
+  score_pixels "$ws" unrefined "$2" "before the refinement" "$3"
+  # The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
+  copy_workspace "$DENSE" "$chosen"
+  cp "$ws"/stereo/depth_maps/*.photometric.bin "$ws"/stereo/depth_maps/*.unrefined.bin "$chosen/stereo/depth_maps/"
+  if $BIN geometric_filter --workspace_path "$chosen" --GeometricFilter.min_num_consistent 0 \
+    > "$chosen/filter.log" 2>&1; then
+    score_pixels "$chosen" geometric "$2" "chosen per pixel (unfiltered)" "$3"
+  else
+    tail -3 "$chosen/filter.log"
+  fi
+  rm -rf "$chosen"
+}
 record_failure() {  # method index name views why
   printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" >> "$RESULTS"
 }
@@ -89,6 +122,12 @@ run_method() {  # dense index name views method stereo options...
     return
   fi
   end=$(date +%s.%N)
+  if [[ $method == "plane sweep NCC" ]]; then
+    score_pixels "$ws" photometric "$method" "photometric" "$index"
+  else
+    score_network_pixels "$ws" "$method" "$index"
+  fi
+  score_pixels "$ws" geometric "$method" "geometric (fused)" "$index"
   if ! fuse "$ws" geometric; then
     tail -5 "$ws/stereo_fusion.log"
     record_failure "$method" "$index" "$name" "$views" "failed: fusion"
@@ -142,6 +181,8 @@ for index in $SCENES; do
     continue
   fi
   echo "   $(ply_vertices "$GT_CLOUD") seen-surface points"
+  GT_DEPTH="$S/dense/gt"
+  DENSE="$S/dense"
   echo "== Scene $index: stereo"
   run_method "$S/dense" "$index" "$NAME" "$VIEWS" "network"
   [[ -z ${VARIANT:-} ]] || run_method "$S/dense" "$index" "$NAME" "$VIEWS" "$VARIANT_NAME" "${VARIANT_OPTIONS[@]}"
@@ -212,7 +253,30 @@ awk -F'\t' -v thresholds="$THRESHOLDS" -v methods="$METHOD_LIST" '
     }
   }' "$RESULTS" > "$TABLE"
 
+PIXEL_TABLE="$OUT/pixel_real_table.md"
+awk -F'\t' '
+  BEGIN {
+    print "| method | map | completeness | within 1 % | within 2 % | within 5 % | ground truth within 2 % |"
+    print "|---|---|---:|---:|---:|---:|---:|"
+  }
+  {
+    key = $1 "\t" $2
+    if (!(key in gt)) order[++n] = key
+    gt[key] += $4; predicted[key] += $5; w1[key] += $6; w2[key] += $7; w5[key] += $8; scenes[key]++
+  }
+  END {
+    for (i = 1; i <= n; ++i) {
+      k = order[i]; split(k, name, "\t"); p = predicted[k] > 0 ? predicted[k] : 1
+      printf "| %s | %s (%d scenes) | %.3f | %.3f | %.3f | %.3f | %.3f |\n", name[1], name[2], scenes[k],
+             predicted[k] / gt[k], w1[k] / p, w2[k] / p, w5[k] / p, w2[k] / gt[k]
+    }
+  }' "$PIXELS" > "$PIXEL_TABLE"
+
 echo
 echo "Data $DATA, scenes: $SCENES; thresholds (m): $THRESHOLDS; ground truth: the Kinect depth of every view fused by"
 echo "COLMAP (min_num_pixels 2). Precision, recall and F against it at each threshold."
 cat "$TABLE"
+echo
+echo "Per pixel, the same runs' maps of every view against its Kinect depth, pooled over the scenes (within: of the"
+echo "predicted pixels; the last column of the ground-truth pixels):"
+cat "$PIXEL_TABLE"

@@ -31,7 +31,8 @@ int RunEvaluateDepth(int argc, char** argv) {
   options.add_options()
       ("workspace_path", po::value<std::string>(&workspace_path)->required(), "COLMAP dense workspace")
       ("gt_path", po::value<std::string>(&gt_path)->required(), "folder with depth_maps/<name>.bin ground truth")
-      ("input_type", po::value<std::string>(&input_type)->default_value(input_type), "photometric | geometric")
+      ("input_type", po::value<std::string>(&input_type)->default_value(input_type),
+       "photometric | geometric | unrefined (any type of map in stereo/depth_maps)")
       ("Evaluation.relative_thresholds", po::value<std::string>(&relative_thresholds)->default_value(relative_thresholds),
        "report the share of pixels with |d - d_gt| / d_gt within each")
       ("Evaluation.range_thresholds", po::value<std::string>(&range_thresholds)->default_value(range_thresholds),
@@ -41,8 +42,9 @@ int RunEvaluateDepth(int argc, char** argv) {
       ("Evaluation.depth_max", po::value<double>(&evaluation.depth_max)->default_value(evaluation.depth_max), "")
       ("Evaluation.per_view", po::value<bool>(&per_view)->default_value(per_view), "print a row per view");
   if (!ParseCommandOptions("evaluate_depth", kSummary, options, argc, argv)) return 0;
-  if (input_type != "photometric" && input_type != "geometric") {
-    throw std::runtime_error("evaluate_depth: --input_type must be photometric or geometric, got '" + input_type + "'");
+  if (input_type.empty() || input_type.find_first_of("/. ") != std::string::npos) {
+    throw std::runtime_error("evaluate_depth: --input_type must be a map type such as photometric or geometric, got '" +
+                             input_type + "'");
   }
   evaluation.relative_thresholds = ParseConfidenceThresholds(relative_thresholds);
   evaluation.range_thresholds = ParseConfidenceThresholds(range_thresholds);
@@ -50,6 +52,10 @@ int RunEvaluateDepth(int argc, char** argv) {
 
   const Workspace workspace(workspace_path, /*check_images=*/false);
   const WorkspaceDepthEvaluation result = EvaluateWorkspaceDepthMaps(workspace, gt_path, input_type, evaluation);
+  if (!result.views.empty() && result.without_prediction.size() == result.views.size()) {
+    throw std::runtime_error("evaluate_depth: no view has a " + input_type + " depth map (" +
+                             workspace.DepthMapPath(result.without_prediction.front(), input_type) + " and the others)");
+  }
 
   std::printf("%-24s %7s %10s %10s %9s %9s", "view", "compl%", "mean_abs", "med_abs", "mean_rel%", "med_rel%");
   for (const double t : evaluation.relative_thresholds) std::printf(" %6.2f%%", 100.0 * t);
@@ -61,6 +67,14 @@ int RunEvaluateDepth(int argc, char** argv) {
   }
   PrintRow("ALL (" + std::to_string(result.views.size()) + " views)", result.overall);
   std::printf("(threshold columns: %% of predicted pixels within; compl = predicted / ground-truth pixels)\n");
+  // Whole counts, so that scripts can pool several workspaces exactly.
+  std::printf("ALL counts: ground truth %zu, predicted %zu, within", result.overall.num_gt_valid,
+              result.overall.num_predicted);
+  for (size_t i = 0; i < evaluation.relative_thresholds.size(); ++i) {
+    std::printf(" %g: %.0f", evaluation.relative_thresholds[i],
+                result.overall.accurate_fraction_relative[i] * static_cast<double>(result.overall.num_predicted));
+  }
+  std::printf("\n");
   if (!result.without_prediction.empty()) {
     std::cout << result.without_prediction.size() << " view(s) have ground truth but no " << input_type
               << " depth map (scored as empty), e.g. " << result.without_prediction.front() << std::endl;

@@ -66,6 +66,9 @@ TEST_F(FusionCommandsTest, FusionThenEvaluation) {
                  "geometric"}),
             0);
   EXPECT_THROW(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type", "x"}),
+               std::runtime_error);  // no view has such maps
+  EXPECT_THROW(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type",
+                           "../x"}),
                std::runtime_error);
   // Against itself as ground truth: every distance is 0.
   EXPECT_EQ(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_cloud_path", fused, "--threshold", "0.01"}), 0);

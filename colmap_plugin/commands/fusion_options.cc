@@ -34,6 +34,10 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.max_num_source_views",
        po::value<int>(&f.max_num_source_views)->default_value(f.max_num_source_views),
        "check at most this many sources of patch-match.cfg per view (-1 = all)")
+      ("GeometricFilter.alternative_type",
+       po::value<std::string>(&f.alternative_type)->default_value(f.alternative_type),
+       "second candidate maps (stereo/depth_maps/<name>.<type>.bin, where they exist): each pixel takes the depth "
+       "more sources agree with (empty = none)")
       ("GeometricFilter.num_threads", po::value<int>(&f.num_threads)->default_value(f.num_threads),
        "threads (-1 = all cores)")
       ("PhotometricFilter.enable", po::value<bool>(&f.use_photometric_filter)->default_value(f.use_photometric_filter),

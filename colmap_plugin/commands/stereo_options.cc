@@ -81,6 +81,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "refine only where the coarse confidence is low or the depth changes sharply");
   AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
   options->add_options()
+      ("PhotometricRefinement.keep_unrefined",
+       po::value<bool>(&s.keep_unrefined)->default_value(s.keep_unrefined),
+       "also write the network's depth before the refinement (*.unrefined.bin); the geometric filter takes, per "
+       "pixel, the one of the two more source views agree with")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),
        "comma-separated reference images to process (empty = all of patch-match.cfg)")
       ("first_view", po::value<int>(&s.first_view)->default_value(s.first_view),

@@ -25,6 +25,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -34,6 +35,9 @@ namespace mvs {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The network's depth before the photometric refinement: stereo/depth_maps/<name>.unrefined.bin.
+constexpr char kUnrefinedType[] = "unrefined";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -207,7 +211,10 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     }
   }
   WrittenMaps written;
+  const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedType);
+  std::optional<MatFile> unrefined;
   if (options.method == "point_mvsnet" && options.refinement.Enabled()) {
+    if (options.keep_unrefined) unrefined = depth;
     const auto start = std::chrono::steady_clock::now();
     cv::Mat map(depth.height(), depth.width(), CV_32F, depth.data().data());
     const PhotometricRefinementResult refined =
@@ -220,6 +227,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     PhotometricFilterOptions photometric;
     photometric.min_confidence = options.min_confidence;
     ApplyPhotometricFilter(confidence, photometric, &depth, workspace.ConfidenceMapPath(view.name));
+    if (unrefined) ApplyPhotometricFilter(confidence, photometric, &*unrefined, workspace.ConfidenceMapPath(view.name));
   }
   const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
   MatFile normals = ComputeNormalMap(depth, camera.K, options.geometric.normals);
@@ -227,6 +235,11 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
   written.height = depth.height();
   for (float d : depth.data()) written.num_valid += d > 0;
   WriteMatFile(workspace.ConfidenceMapPath(view.name), confidence);
+  if (unrefined) {
+    WriteMatFile(unrefined_path, *unrefined);
+  } else {
+    fs::remove(unrefined_path);  // a stale one from an earlier run would become the filter's candidate
+  }
   WriteMatFile(workspace.NormalMapPath(view.name, "photometric"), normals);
   WriteMatFile(workspace.DepthMapPath(view.name, "photometric"), depth);
   return written;

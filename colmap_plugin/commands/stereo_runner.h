@@ -49,6 +49,9 @@ struct StereoOptions {
   // The NCC search around the network's depth (pointmvsnet/methods/photometric_refinement.h), run on the maps
   // at the size they are written (after upsample_maps); the network's maps only, the plane sweep stays as it is.
   PhotometricRefinementOptions refinement;
+  // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin)
+  // and the geometric filter takes, per pixel, the one of the two more source views agree with.
+  bool keep_unrefined = true;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 

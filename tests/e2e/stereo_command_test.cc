@@ -144,6 +144,29 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
     }
   }
   EXPECT_GT(moved, pixels / 20) << "the textured synthetic views should move many of the random network's depths";
+
+  // The network's depth before the refinement is kept beside it, and each geometric depth is one of the two.
+  size_t from_unrefined = 0;
+  for (const View& view : a.views()) {
+    const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
+    EXPECT_EQ(unrefined.data(), ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1).data()) << view.name;
+    const MatFile refined_depth = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
+    const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
+    for (size_t i = 0; i < geometric.data().size(); ++i) {
+      const float d = geometric.data()[i];
+      if (!(d > 0)) continue;
+      EXPECT_TRUE(d == refined_depth.data()[i] || d == unrefined.data()[i]) << view.name << " pixel " << i;
+      from_unrefined += d != refined_depth.data()[i];
+    }
+    EXPECT_FALSE(fs::exists(b.DepthMapPath(view.name, "unrefined"))) << "no refinement, nothing to keep";
+  }
+  EXPECT_GT(from_unrefined, 0u) << "somewhere the sources should agree with the network's own depth";
+
+  // A later run without the refinement removes the kept maps: they would be stale candidates.
+  plain.workspace_path = refined_path;
+  plain.overwrite = true;
+  ASSERT_EQ(RunStereo(plain).Count(StereoViewReport::Status::kDone), 5u);
+  for (const View& view : a.views()) EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "unrefined"))) << view.name;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
