@@ -92,10 +92,6 @@ size_t CountValid(const MatFile& depth) {
       std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
 }
 
-}  // namespace
-
-namespace {
-
 // One source view's round trip, with the transforms precomputed: reference pixel -> source -> reference.
 struct SourceCheck {
   const MatFile* depth;

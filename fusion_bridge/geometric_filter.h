@@ -37,8 +37,8 @@ struct CameraDepthMap {
   const MatFile* alternative = nullptr;
 };
 
-// Number of source views that agree with each reference pixel (0 where the reference depth is invalid),
-// row-major, width * height entries.
+// Number of source views that agree with each reference pixel's depth (its alternative is not looked at; 0 where
+// the depth is invalid), row-major, width * height entries.
 std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                       const ConsistencyOptions& options);
 
