@@ -5,10 +5,12 @@
 # the scenes (precision weighted by fused points, recall by ground-truth points).
 # Usage: STEREO_OPTIONS="--PatchMatchStereo.filter 0" scripts/compare_fused_real.sh RUN_DIR
 #        scripts/compare_filters_real.sh RUN_DIR        (writes RUN_DIR/filters.tsv)
+#        CONFIGS_FILE: settings to try instead of the list below, one "name|options" a line;
+#        METHODS: the method folders re-filtered (default "network plane_sweep_NCC").
 set -uo pipefail
 RUN=${1:?usage: $0 RUN_DIR (a compare_fused_real.sh output run with STEREO_OPTIONS=\"--PatchMatchStereo.filter 0\")}
 cd "$(dirname "$0")/.."
-BIN=build/colmap_plugin/commands/colmap_pointmvsnet
+BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}  # BIN=copy: a binary a rebuild does not replace mid-run
 export QT_QPA_PLATFORM=offscreen
 OUT=$RUN/filters.tsv
 : > "$OUT"
@@ -27,10 +29,15 @@ CONFIGS=(
   "noconf_m1err0.02|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 1"
   "noconf_m1err0.03|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.03 --GeometricFilter.max_reprojection_error 1"
 )
+if [[ -n ${CONFIGS_FILE:-} ]]; then
+  mapfile -t CONFIGS < <(grep -v '^ *\(#\|$\)' "$CONFIGS_FILE")
+fi
+read -r -a METHOD_DIRS <<< "${METHODS:-network plane_sweep_NCC}"
 for scene in "$RUN"/scene_*; do
   gt=$scene/gt/fused.ply
   [[ -f $gt ]] || continue
-  for ws in "$scene/network" "$scene/plane_sweep_NCC"; do
+  for method in "${METHOD_DIRS[@]}"; do
+    ws=$scene/$method
     [[ -d $ws/stereo ]] || continue
     for config in "${CONFIGS[@]}"; do
       name=${config%%|*}

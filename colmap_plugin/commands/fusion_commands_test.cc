@@ -2,6 +2,7 @@
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/testing/run_command.h"
+#include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "colmap_plugin/formats/ply.h"
 #include "fusion_bridge/subprocess.h"
@@ -52,6 +53,26 @@ TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
                std::runtime_error);
   EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--PhotometricFilter.min_confidence", "x"}),
                std::runtime_error);
+}
+
+// The unrefined maps patch_match_stereo keeps are the filter's second candidates by default; "none" turns that off.
+TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesAgree) {
+  const fs::path maps = dir_ / "stereo/depth_maps";
+  const MatFile truth = ReadMatFile(maps / "view_0.png.photometric.bin");
+  WriteMatFile(maps / "view_0.png.unrefined.bin", truth);
+  WriteMatFile(maps / "view_0.png.photometric.bin", MatFile(truth.width(), truth.height(), 1, 5.0f));
+  const auto kept = [&]() {
+    size_t n = 0;
+    for (float d : ReadMatFile(maps / "view_0.png.geometric.bin").data()) n += d > 0;
+    return n;
+  };
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path()}), 0);
+  const size_t with_choice = kept();
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_type", "none"}),
+            0);
+  const size_t without = kept();
+  EXPECT_GT(with_choice, truth.data().size() / 2);
+  EXPECT_LT(without, with_choice / 10);
 }
 
 TEST_F(FusionCommandsTest, FusionThenEvaluation) {

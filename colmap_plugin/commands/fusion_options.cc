@@ -37,7 +37,7 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.alternative_type",
        po::value<std::string>(&f.alternative_type)->default_value(f.alternative_type),
        "second candidate maps (stereo/depth_maps/<name>.<type>.bin, where they exist): each pixel takes the depth "
-       "more sources agree with (empty = none)")
+       "more sources agree with (none: no second candidate)")
       ("GeometricFilter.num_threads", po::value<int>(&f.num_threads)->default_value(f.num_threads),
        "threads (-1 = all cores)")
       ("PhotometricFilter.enable", po::value<bool>(&f.use_photometric_filter)->default_value(f.use_photometric_filter),
@@ -54,6 +54,7 @@ void FilterCommandOptions::Add(po::options_description* options) {
 }
 
 void FilterCommandOptions::Finish() {
+  if (filter.alternative_type == "none") filter.alternative_type.clear();
   filter.photometric.min_confidence = ParseConfidenceThresholds(min_confidence);
   filter.Check();
 }
