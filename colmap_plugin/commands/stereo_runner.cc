@@ -187,9 +187,9 @@ struct WrittenMaps {
 };
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
-// every file is renamed into place whole.
+// every file is renamed into place whole. `refine`: the method's maps get the photometric refinement.
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
-                          const StereoOptions& options, const InputView& reference,
+                          const StereoOptions& options, bool refine, const InputView& reference,
                           const std::vector<InputView>& sources) {
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
@@ -213,7 +213,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
   WrittenMaps written;
   const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedType);
   std::optional<MatFile> unrefined;
-  if (options.method == "point_mvsnet" && options.refinement.Enabled()) {
+  if (refine && options.refinement.Enabled()) {
     if (options.keep_unrefined) unrefined = depth;
     const auto start = std::chrono::steady_clock::now();
     cv::Mat map(depth.height(), depth.width(), CV_32F, depth.data().data());
@@ -626,7 +626,7 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
-      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options, reference, sources);
+      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources);
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)

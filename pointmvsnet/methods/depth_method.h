@@ -27,6 +27,9 @@ class DepthMethod {
   virtual DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                  double depth_max) const = 0;
   virtual std::string Description() const = 0;  // one line for the log: what runs, on which device
+  // Whether patch_match_stereo refines this method's maps photometrically (photometric_refinement.h): a method
+  // whose depth is robust but coarse gains from it; an NCC method would only search its own cost again.
+  virtual bool RefinedPhotometrically() const { return false; }
 };
 
 using DepthMethodFactory = std::function<std::unique_ptr<DepthMethod>(const DepthMethodOptions&)>;

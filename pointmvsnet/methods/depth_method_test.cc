@@ -49,6 +49,7 @@ TEST(DepthMethod, PlaneSweepThroughTheInterfaceFindsAFrontoParallelPlane) {
   options.sweep.num_planes = 64;
   const auto method = CreateDepthMethod("plane_sweep", options);
   EXPECT_NE(method->Description().find("64 planes"), std::string::npos);
+  EXPECT_FALSE(method->RefinedPhotometrically());  // its own NCC needs no second NCC search
   const DepthEstimate estimate = method->Estimate(reference, {source}, 1.0, 4.0);
   ASSERT_EQ(estimate.width, 128);
   ASSERT_EQ(estimate.height, 96);

@@ -20,6 +20,7 @@ class PointMVSNetMethod : public DepthMethod {
                          double depth_max) const override {
     return estimator_->Estimate(reference, sources, depth_min, depth_max);
   }
+  bool RefinedPhotometrically() const override { return true; }  // coarse on real images (docs/quality.md)
   std::string Description() const override {
     return "Network: " + weights_path_ + " (" + std::to_string(estimator_->NumParameters()) + " parameters) on " +
            estimator_->DeviceName();
