@@ -229,12 +229,10 @@ namespace {
 
 // --- text ---------------------------------------------------------------------------------------------
 
-// Yields the non-comment, non-empty lines of a text model file with their line numbers.
+// Yields the non-comment, non-empty lines of a text model file (its whole text in memory) with their line numbers.
 class TextLines {
  public:
-  explicit TextLines(const std::string& path) : path_(path), file_(path) {
-    if (!file_) Fail(path, "cannot open file");
-  }
+  TextLines(const std::string& text, const std::string& path) : path_(path), file_(text) {}
   // `keep_empty` returns empty lines too (the POINTS2D line of an image may be empty).
   bool Next(std::string* line, bool keep_empty = false) {
     while (std::getline(file_, *line)) {
@@ -254,7 +252,7 @@ class TextLines {
 
  private:
   std::string path_;
-  std::ifstream file_;
+  std::istringstream file_;
   int line_number_ = 0;
 };
 
@@ -270,8 +268,10 @@ void ExpectNoTrailing(std::istringstream& stream, const TextLines& lines) {
   if (stream >> rest) lines.FailLine("unexpected trailing field '" + rest + "'");
 }
 
-std::map<uint32_t, Camera> ReadCamerasText(const std::string& path) {
-  TextLines lines(path);
+}  // namespace
+
+std::map<uint32_t, Camera> ParseCamerasText(const std::string& text, const std::string& path) {
+  TextLines lines(text, path);
   std::map<uint32_t, Camera> cameras;
   std::string line;
   while (lines.Next(&line)) {
@@ -296,8 +296,8 @@ std::map<uint32_t, Camera> ReadCamerasText(const std::string& path) {
   return cameras;
 }
 
-std::map<uint32_t, Image> ReadImagesText(const std::string& path) {
-  TextLines lines(path);
+std::map<uint32_t, Image> ParseImagesText(const std::string& text, const std::string& path) {
+  TextLines lines(text, path);
   std::map<uint32_t, Image> images;
   std::string line;
   while (lines.Next(&line)) {
@@ -331,8 +331,8 @@ std::map<uint32_t, Image> ReadImagesText(const std::string& path) {
   return images;
 }
 
-std::map<uint64_t, Point3D> ReadPoints3DText(const std::string& path) {
-  TextLines lines(path);
+std::map<uint64_t, Point3D> ParsePoints3DText(const std::string& text, const std::string& path) {
+  TextLines lines(text, path);
   std::map<uint64_t, Point3D> points;
   std::string line;
   while (lines.Next(&line)) {
@@ -362,6 +362,8 @@ std::map<uint64_t, Point3D> ReadPoints3DText(const std::string& path) {
   }
   return points;
 }
+
+namespace {
 
 std::string FormatDouble(double value) {
   std::ostringstream stream;
@@ -482,9 +484,12 @@ SparseModel ReadSparseModelBinary(const std::string& dir) {
 SparseModel ReadSparseModelText(const std::string& dir) {
   RequireFolder(dir);
   SparseModel model;
-  model.cameras = ReadCamerasText((fs::path(dir) / "cameras.txt").string());
-  model.images = ReadImagesText((fs::path(dir) / "images.txt").string());
-  model.points3D = ReadPoints3DText((fs::path(dir) / "points3D.txt").string());
+  const std::string cameras = (fs::path(dir) / "cameras.txt").string();
+  const std::string images = (fs::path(dir) / "images.txt").string();
+  const std::string points = (fs::path(dir) / "points3D.txt").string();
+  model.cameras = ParseCamerasText(ReadBinaryFile(cameras), cameras);
+  model.images = ParseImagesText(ReadBinaryFile(images), images);
+  model.points3D = ParsePoints3DText(ReadBinaryFile(points), points);
   model.CheckConsistency(dir);
   return model;
 }

@@ -99,6 +99,10 @@ SparseModel ReadSparseModelText(const std::string& dir);
 std::map<uint32_t, Camera> ParseCamerasBinary(const std::string& bytes, const std::string& source);
 std::map<uint32_t, Image> ParseImagesBinary(const std::string& bytes, const std::string& source);
 std::map<uint64_t, Point3D> ParsePoints3DBinary(const std::string& bytes, const std::string& source);
+// The same for the text files (cameras.txt, images.txt, points3D.txt), from their whole text.
+std::map<uint32_t, Camera> ParseCamerasText(const std::string& text, const std::string& source);
+std::map<uint32_t, Image> ParseImagesText(const std::string& text, const std::string& source);
+std::map<uint64_t, Point3D> ParsePoints3DText(const std::string& text, const std::string& source);
 
 // Writers create `dir` if needed; each file is written to a temporary name and renamed.
 void WriteSparseModelBinary(const SparseModel& model, const std::string& dir);

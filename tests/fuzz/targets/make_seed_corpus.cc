@@ -120,6 +120,30 @@ void SparseSeeds(Corpus& corpus) {
   cameras[8 + 4] = 99;
   corpus.Add("cameras_bin", "invalid-model-id.bin", cameras);
   fs::remove_all(scratch);
+
+  // The text files, as WriteSparseModelText writes them, and as people edit them by hand.
+  WriteSparseModelText(SmallModel(), scratch.string());
+  for (const auto& [file, target] : {std::pair<std::string, std::string>{"cameras.txt", "cameras_txt"},
+                                     {"images.txt", "images_txt"},
+                                     {"points3D.txt", "points3D_txt"}}) {
+    const std::string good = ReadBytes(scratch / file);
+    corpus.Add(target, "valid-" + file, good);
+    corpus.Add(target, "valid-comments-only.txt", "# a header\n\n   # indented comment\n");
+    std::string crlf;
+    for (char c : good) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    corpus.Add(target, "valid-crlf.txt", crlf);
+    corpus.Add(target, "invalid-truncated.txt", good.substr(0, good.size() - 4) + "x\n");
+    corpus.Add(target, "invalid-duplicated.txt", good + good);  // every id twice
+  }
+  corpus.Add("cameras_txt", "invalid-unknown-model.txt", "1 FISHEYE_MAGIC 64 48 50 32 24\n");
+  corpus.Add("cameras_txt", "invalid-duplicate-id.txt", "1 PINHOLE 64 48 50 52 32 24\n1 PINHOLE 64 48 50 52 32 24\n");
+  corpus.Add("cameras_txt", "invalid-nan-parameter.txt", "1 SIMPLE_PINHOLE 64 48 nan 32 24\n");
+  corpus.Add("images_txt", "valid-empty-points2D-and-spaced-name.txt", "3 1 0 0 0 0 0 1 1 my view 3.png\n\n");
+  corpus.Add("images_txt", "invalid-missing-points2D-line.txt", "3 1 0 0 0 0 0 1 1 view3.png\n");
+  corpus.Add("images_txt", "invalid-broken-triple.txt", "3 1 0 0 0 0 0 1 1 view3.png\n10 12 7 20.5\n");
+  corpus.Add("points3D_txt", "invalid-colour-out-of-range.txt", "7 0.5 -0.25 10 300 100 7 0.75 1 0\n");
+  corpus.Add("points3D_txt", "invalid-broken-track.txt", "7 0.5 -0.25 10 200 100 7 0.75 1 0 2\n");
+  fs::remove_all(scratch);
 }
 
 void PlySeeds(Corpus& corpus) {
@@ -225,6 +249,9 @@ int CheckSeeds(const fs::path& root) {
       {"cameras_bin", [](const std::string& bytes) { ParseCamerasBinary(bytes, "seed"); }},
       {"images_bin", [](const std::string& bytes) { ParseImagesBinary(bytes, "seed"); }},
       {"points3D_bin", [](const std::string& bytes) { ParsePoints3DBinary(bytes, "seed"); }},
+      {"cameras_txt", [](const std::string& text) { ParseCamerasText(text, "seed"); }},
+      {"images_txt", [](const std::string& text) { ParseImagesText(text, "seed"); }},
+      {"points3D_txt", [](const std::string& text) { ParsePoints3DText(text, "seed"); }},
       {"ply", [](const std::string& bytes) { ParsePly(bytes, "seed"); }},
       {"weights_file", [](const std::string& bytes) { ParseWeightsFile(bytes, "seed"); }},
   };

@@ -1,0 +1,9 @@
+// COLMAP sparse model points3D.txt: ParsePoints3DText.
+#include "colmap_plugin/formats/sparse_model.h"
+#include "tests/fuzz/targets/fuzz_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  mvs::fuzz::ParseOrThrowRuntimeError(
+      data, size, [](const std::string& text) { mvs::ParsePoints3DText(text, mvs::fuzz::kFuzzSource); });
+  return 0;
+}
