@@ -8,7 +8,8 @@ add_library(mvs_fusion_bridge
   subprocess.cc
   colmap_fusion.cc)
 target_include_directories(mvs_fusion_bridge PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mvs_fusion_bridge PUBLIC mvs_colmap_formats mvs_view_selection Eigen3::Eigen Threads::Threads)
+target_link_libraries(mvs_fusion_bridge PUBLIC mvs_colmap_formats mvs_view_selection Eigen3::Eigen Threads::Threads
+                                               opencv_core)
 
 # Analytic test scenes (textured planes seen by PINHOLE cameras), shared by this folder's and evaluation's tests.
 add_library(mvs_fusion_bridge_testing STATIC testing/plane_scene.cc)

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -36,47 +37,50 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
   }
   MatFile normals(width, height, 3, 0.0f);
   const int radius = options.window_radius;
-  for (int r = 0; r < height; ++r) {
-    for (int c = 0; c < width; ++c) {
-      const double d = depth.at(r, c);
-      if (!(d > 0.0)) continue;
-      const Eigen::Vector3d& center = points[static_cast<size_t>(r) * width + c];
-      const double max_difference = options.max_relative_depth_difference * d;
-      // Moments of the usable window points (relative to the centre, for precision) and of their pixel offsets.
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
-      double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
-      int count = 0;
-      for (int rr = std::max(0, r - radius); rr <= std::min(height - 1, r + radius); ++rr) {
-        for (int cc = std::max(0, c - radius); cc <= std::min(width - 1, c + radius); ++cc) {
-          const double dn = depth.at(rr, cc);
-          if (!(dn > 0.0) || std::abs(dn - d) > max_difference) continue;
-          const Eigen::Vector3d p = points[static_cast<size_t>(rr) * width + cc] - center;
-          sum += p;
-          sum_outer += p * p.transpose();
-          const double u = cc - c, v = rr - r;
-          su += u, sv += v, suu += u * u, svv += v * v, suv += u * v;
-          ++count;
+  // Rows are independent; OpenCV's threads (TBB) also nest inside the geometric filter's per-view workers.
+  cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
+    for (int r = rows.start; r < rows.end; ++r) {
+      for (int c = 0; c < width; ++c) {
+        const double d = depth.at(r, c);
+        if (!(d > 0.0)) continue;
+        const Eigen::Vector3d& center = points[static_cast<size_t>(r) * width + c];
+        const double max_difference = options.max_relative_depth_difference * d;
+        // Moments of the usable window points (relative to the centre, for precision) and of their pixel offsets.
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+        double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
+        int count = 0;
+        for (int rr = std::max(0, r - radius); rr <= std::min(height - 1, r + radius); ++rr) {
+          for (int cc = std::max(0, c - radius); cc <= std::min(width - 1, c + radius); ++cc) {
+            const double dn = depth.at(rr, cc);
+            if (!(dn > 0.0) || std::abs(dn - d) > max_difference) continue;
+            const Eigen::Vector3d p = points[static_cast<size_t>(rr) * width + cc] - center;
+            sum += p;
+            sum_outer += p * p.transpose();
+            const double u = cc - c, v = rr - r;
+            su += u, sv += v, suu += u * u, svv += v * v, suv += u * v;
+            ++count;
+          }
         }
+        if (count < 3) continue;
+        // The usable pixels must not lie on one image line (then the plane through them is undetermined).
+        const double cuu = suu / count - (su / count) * (su / count);
+        const double cvv = svv / count - (sv / count) * (sv / count);
+        const double cuv = suv / count - (su / count) * (sv / count);
+        if (cuu * cvv - cuv * cuv < 1e-6) continue;
+        const Eigen::Vector3d mean = sum / count;
+        const Eigen::Matrix3d covariance = sum_outer / count - mean * mean.transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+        solver.computeDirect(covariance);
+        Eigen::Vector3d n = solver.eigenvectors().col(0);  // smallest eigenvalue: the plane normal
+        const double norm = n.norm();
+        if (!(norm > 0.0) || !n.allFinite()) continue;
+        n /= norm;
+        if (n.dot(center) > 0.0) n = -n;  // face the camera: the ray to the point is `center`
+        for (int k = 0; k < 3; ++k) normals.at(r, c, k) = static_cast<float>(n[k]);
       }
-      if (count < 3) continue;
-      // The usable pixels must not lie on one image line (then the plane through them is undetermined).
-      const double cuu = suu / count - (su / count) * (su / count);
-      const double cvv = svv / count - (sv / count) * (sv / count);
-      const double cuv = suv / count - (su / count) * (sv / count);
-      if (cuu * cvv - cuv * cuv < 1e-6) continue;
-      const Eigen::Vector3d mean = sum / count;
-      const Eigen::Matrix3d covariance = sum_outer / count - mean * mean.transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-      solver.computeDirect(covariance);
-      Eigen::Vector3d n = solver.eigenvectors().col(0);  // smallest eigenvalue: the plane normal
-      const double norm = n.norm();
-      if (!(norm > 0.0) || !n.allFinite()) continue;
-      n /= norm;
-      if (n.dot(center) > 0.0) n = -n;  // face the camera: the ray to the point is `center`
-      for (int k = 0; k < 3; ++k) normals.at(r, c, k) = static_cast<float>(n[k]);
     }
-  }
+  });
   return normals;
 }
 

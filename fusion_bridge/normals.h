@@ -9,11 +9,11 @@ namespace mvs {
 
 struct NormalMapOptions {
   // Each normal is the least-squares plane through the back-projected pixels of the (2 r + 1)^2 window around
-  // it (r = window_radius): r = 1 follows the depth closely, larger windows average the noise of learned depth
-  // (fusion compares normals across views, max_normal_error 10 degrees by default). Measured on a rendered
-  // scene with 0.5 % per-pixel depth noise: fused recall 26 % with r = 1, 34 % with r = 2, 35 % with r = 3
-  // (37 % from exact depth).
-  int window_radius = 3;
+  // it (r = window_radius): r = 1 follows the depth closely, larger windows average the depth's noise (fusion
+  // compares normals across views, max_normal_error 10 degrees by default). On the registered real validation
+  // (maps at 640x480) r = 3 / 5 / 8 / 10 gave the network fused F @ 2 cm 43.2 / 43.7 / 43.7 / 43.8 % and the
+  // plane sweep 42.2 / 43.0 / 44.0 / 44.5 % (docs/quality.md); the cost grows with r^2.
+  int window_radius = 8;
   // A window pixel whose depth differs from the centre's by more than this fraction lies across a depth edge
   // and is not used. A pixel whose usable window pixels do not span both image directions gets a zero normal,
   // which makes fusion drop it.

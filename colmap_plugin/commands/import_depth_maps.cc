@@ -29,6 +29,8 @@ int RunImportDepthMaps(int argc, char** argv) {
       ("input_path", po::value<std::string>(&input_path)->required(),
        "folder with one depth map <name>.bin per image (COLMAP matrix format, camera z, 0 = invalid)")
       ("overwrite", po::value<bool>(&overwrite)->default_value(overwrite), "replace existing photometric maps")
+      ("NormalMap.window_radius", po::value<int>(&normals.window_radius)->default_value(normals.window_radius),
+       "normals are plane fits over (2 r + 1)^2 pixels")
       ("NormalMap.max_relative_depth_difference",
        po::value<double>(&normals.max_relative_depth_difference)->default_value(normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");
