@@ -13,6 +13,7 @@ namespace mvs {
 
 void NormalMapOptions::Check() const {
   if (window_radius < 1 || window_radius > 10) throw std::runtime_error("normal map: window_radius must lie in [1, 10]");
+  if (window_step < 1) throw std::runtime_error("normal map: window_step must be >= 1");
   if (!(max_relative_depth_difference > 0.0)) {
     throw std::runtime_error("normal map: max_relative_depth_difference must be > 0");
   }
@@ -37,6 +38,8 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
   }
   MatFile normals(width, height, 3, 0.0f);
   const int radius = options.window_radius;
+  const int step = std::min(options.window_step, radius);
+  const int reach = radius / step * step;  // the sampled offsets are multiples of step, so the centre is one
   // Rows are independent; OpenCV's threads (TBB) also nest inside the geometric filter's per-view workers.
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
     for (int r = rows.start; r < rows.end; ++r) {
@@ -50,8 +53,12 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
         Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
         double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
         int count = 0;
-        for (int rr = std::max(0, r - radius); rr <= std::min(height - 1, r + radius); ++rr) {
-          for (int cc = std::max(0, c - radius); cc <= std::min(width - 1, c + radius); ++cc) {
+        for (int dr = -reach; dr <= reach; dr += step) {
+          const int rr = r + dr;
+          if (rr < 0 || rr >= height) continue;
+          for (int dc = -reach; dc <= reach; dc += step) {
+            const int cc = c + dc;
+            if (cc < 0 || cc >= width) continue;
             const double dn = depth.at(rr, cc);
             if (!(dn > 0.0) || std::abs(dn - d) > max_difference) continue;
             const Eigen::Vector3d p = points[static_cast<size_t>(rr) * width + cc] - center;

@@ -12,12 +12,15 @@ struct NormalMapOptions {
   // it (r = window_radius): r = 1 follows the depth closely, larger windows average the depth's noise (fusion
   // compares normals across views, max_normal_error 10 degrees by default). On the registered real validation
   // (maps at 640x480) r = 3 / 5 / 8 / 10 gave the network fused F @ 2 cm 43.2 / 43.7 / 43.7 / 43.8 % and the
-  // plane sweep 42.2 / 43.0 / 44.0 / 44.5 % (docs/quality.md); the cost grows with r^2.
+  // plane sweep 42.2 / 43.0 / 44.0 / 44.5 %; r = 8 sampled every second pixel 44.2 and 45.0 % (docs/quality.md).
   int window_radius = 8;
   // A window pixel whose depth differs from the centre's by more than this fraction lies across a depth edge
   // and is not used. A pixel whose usable window pixels do not span both image directions gets a zero normal,
   // which makes fusion drop it.
   double max_relative_depth_difference = 0.05;
+  // Every window_step-th row and column of the window enters the fit (the centre's always do; 1: every pixel;
+  // at most window_radius): a wide window at a fraction of the cost, as COLMAP's PatchMatch samples its windows.
+  int window_step = 2;
 
   void Check() const;
 };

@@ -96,7 +96,7 @@ TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero)
 }
 
 // Median angle (degrees) between the normals of a noisy plane depth map and the true normal.
-double MedianNormalErrorDeg(int window_radius, double noise) {
+double MedianNormalErrorDeg(int window_radius, double noise, int window_step = 1) {
   const MapCamera camera = TestCamera(160, 120);
   testing::Plane plane;
   MatFile depth = testing::RenderPlaneDepth(camera, plane);
@@ -105,6 +105,7 @@ double MedianNormalErrorDeg(int window_radius, double noise) {
   for (float& d : depth.data()) d *= 1.0f + gaussian(random);
   NormalMapOptions options;
   options.window_radius = window_radius;
+  options.window_step = window_step;
   const MatFile normals = ComputeNormalMap(depth, camera.K, options);
   const Eigen::Vector3d truth = plane.normal;  // faces the camera at the origin already
   std::vector<double> errors;
@@ -125,6 +126,21 @@ TEST(ComputeNormalMap, LargerWindowsAverageDepthNoise) {
   EXPECT_LT(large, 10.0);  // within fusion's default max_normal_error
   EXPECT_THROW(ComputeNormalMap(MatFile(4, 4, 1, 1.0f), Eigen::Matrix3d::Identity(), NormalMapOptions{0, 0.05}),
                std::runtime_error);
+}
+
+// A wide window sampled every second pixel averages the noise better than a dense narrow window of as many pixels
+// and, for independent noise, about sqrt(289 / 81) = 1.9x worse than the dense wide window (a quarter of the cost).
+TEST(ComputeNormalMap, SampledWideWindowsStillAverageDepthNoise) {
+  const double dense_small = MedianNormalErrorDeg(3, 0.002);
+  const double dense_wide = MedianNormalErrorDeg(8, 0.002);
+  const double sampled_wide = MedianNormalErrorDeg(8, 0.002, 2);
+  EXPECT_LT(sampled_wide, dense_small) << "r = 3: " << dense_small << " deg, r = 8 step 2: " << sampled_wide;
+  EXPECT_LT(sampled_wide, 2.0 * dense_wide) << "r = 8: " << dense_wide << " deg, step 2: " << sampled_wide;
+  NormalMapOptions options;
+  options.window_step = 0;
+  EXPECT_THROW(options.Check(), std::runtime_error);
+  // A step beyond the radius samples the window's corners and centre: the radius, not an error.
+  EXPECT_EQ(MedianNormalErrorDeg(2, 0.002, 5), MedianNormalErrorDeg(2, 0.002, 2));
 }
 
 TEST(MaskNormalMap, ZeroesNormalsOfInvalidDepth) {

@@ -40,7 +40,7 @@ copy_workspace() {  # -> a workspace sharing images and sparse model, with empty
 
 echo "== Seen surface: the ground-truth depth maps through COLMAP fusion"
 copy_workspace "$OUT/gt"
-$BIN import_depth_maps --workspace_path "$OUT/gt" --input_path "$OUT/dense/gt/depth_maps" --NormalMap.window_radius 3 | tail -1
+$BIN import_depth_maps --workspace_path "$OUT/gt" --input_path "$OUT/dense/gt/depth_maps" --NormalMap.window_radius 3 --NormalMap.window_step 1 | tail -1
 fuse "$OUT/gt" photometric
 
 TABLE="$OUT/fused_table.md"

@@ -174,9 +174,9 @@ for index in $SCENES; do
   echo "== Scene $index: seen surface (the ground-truth depth through COLMAP fusion)"
   copy_workspace "$S/dense" "$S/gt"
   GT_CLOUD="$S/gt/fused.ply"
-  # The reference keeps the normals it was first measured with (7x7 plane fits): fusion merges by normals, so
+  # The reference keeps the normals it was first measured with (dense 7x7 plane fits): fusion merges by normals, so
   # the seen-surface cloud, and every score against it, would change with the product's normal default.
-  if ! $BIN import_depth_maps --workspace_path "$S/gt" --input_path "$S/dense/gt/depth_maps" --NormalMap.window_radius 3 \
+  if ! $BIN import_depth_maps --workspace_path "$S/gt" --input_path "$S/dense/gt/depth_maps" --NormalMap.window_radius 3 --NormalMap.window_step 1 \
        > "$S/gt/import.log" 2>&1 || ! fuse "$S/gt" photometric || [[ $(ply_vertices "$GT_CLOUD") -eq 0 ]]; then
     echo "   ground-truth fusion failed (logs in $S/gt)"
     record_failed_scene "$index" "$NAME" "$VIEWS" "failed: ground-truth fusion"

@@ -53,7 +53,7 @@ $BIN patch_match_stereo --workspace_path "$OUT/plane_sweep" --PatchMatchStereo.m
 fuse "$OUT/plane_sweep" geometric
 # The seen surface: what a perfect depth map of every view gives through the same fusion.
 copy_workspace "$OUT/seen_surface"
-$BIN import_depth_maps --workspace_path "$OUT/seen_surface" --input_path "$OUT/dense/gt/depth_maps" --NormalMap.window_radius 3 | tail -1
+$BIN import_depth_maps --workspace_path "$OUT/seen_surface" --input_path "$OUT/dense/gt/depth_maps" --NormalMap.window_radius 3 --NormalMap.window_step 1 | tail -1
 fuse "$OUT/seen_surface" photometric
 
 echo "== 6. F-score on the seen surface (threshold 0.5 % of the scene extent)"

@@ -48,6 +48,8 @@ void FilterCommandOptions::Add(po::options_description* options) {
        "compute the input normal maps from depth even where they exist")
       ("NormalMap.window_radius", po::value<int>(&f.normals.window_radius)->default_value(f.normals.window_radius),
        "normals are plane fits over (2 r + 1)^2 pixels; larger averages more depth noise")
+      ("NormalMap.window_step", po::value<int>(&f.normals.window_step)->default_value(f.normals.window_step),
+       "every window_step-th row and column of the window enters the fit (wide windows at less cost)")
       ("NormalMap.max_relative_depth_difference",
        DoubleValue(&f.normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");

@@ -31,6 +31,8 @@ int RunImportDepthMaps(int argc, char** argv) {
       ("overwrite", po::value<bool>(&overwrite)->default_value(overwrite), "replace existing photometric maps")
       ("NormalMap.window_radius", po::value<int>(&normals.window_radius)->default_value(normals.window_radius),
        "normals are plane fits over (2 r + 1)^2 pixels")
+      ("NormalMap.window_step", po::value<int>(&normals.window_step)->default_value(normals.window_step),
+       "every window_step-th row and column of the window enters the fit")
       ("NormalMap.max_relative_depth_difference",
        po::value<double>(&normals.max_relative_depth_difference)->default_value(normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");
