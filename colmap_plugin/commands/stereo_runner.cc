@@ -227,7 +227,9 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     PhotometricFilterOptions photometric;
     photometric.min_confidence = options.min_confidence;
     ApplyPhotometricFilter(confidence, photometric, &depth, workspace.ConfidenceMapPath(view.name));
-    if (unrefined) ApplyPhotometricFilter(confidence, photometric, &*unrefined, workspace.ConfidenceMapPath(view.name));
+    if (unrefined) {
+      ApplyPhotometricFilter(confidence, photometric, &*unrefined, workspace.ConfidenceMapPath(view.name));
+    }
   }
   const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
   MatFile normals = ComputeNormalMap(depth, camera.K, options.geometric.normals);
@@ -626,7 +628,8 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
-      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources);
+      const WrittenMaps written =
+          WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources);
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)
