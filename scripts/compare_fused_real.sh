@@ -16,7 +16,7 @@
 #        STEREO_OPTIONS: extra patch_match_stereo options for both methods (e.g. filter settings);
 #        VARIANT="name|options": a third row set, the network with these extra options (one change measured
 #        against the defaults in the same run, e.g. VARIANT="network, upsampled|--PointMVSNet.upsample_maps 1";
-#        METHODS_ONLY=network: leave out the plane sweep);
+#        VARIANT2: a fourth row set, the same way; METHODS_ONLY=network: leave out the plane sweep);
 #        REGISTER_POSES=1 (default): the frames' poses are first registered to each other through the ground-truth
 #        depth (export_real_scene --RealScene.register_poses; TUM's poses are off by a few pixels, which would be
 #        measured instead of the stereo); 0: the poses as given.
@@ -47,14 +47,16 @@ PIXELS="$OUT/pixels.tsv"
 : > "$PIXELS"
 PIXEL_THRESHOLDS="0.01,0.02,0.05"
 METHODS=("network")
-VARIANT_NAME=${VARIANT:-}
-VARIANT_NAME=${VARIANT_NAME%%|*}
-VARIANT_OPTIONS=()
-if [[ -n ${VARIANT:-} ]]; then
-  [[ $VARIANT == *"|"* && -n $VARIANT_NAME ]] || { echo "ERROR: VARIANT must be 'name|options'" >&2; exit 1; }
-  read -r -a VARIANT_OPTIONS <<< "${VARIANT#*|}"
-  METHODS+=("$VARIANT_NAME")
-fi
+VARIANT_NAMES=()
+VARIANT_OPTION_LINES=()
+for variant in "${VARIANT:-}" "${VARIANT2:-}"; do
+  [[ -n $variant ]] || continue
+  name=${variant%%|*}
+  [[ $variant == *"|"* && -n $name ]] || { echo "ERROR: VARIANT and VARIANT2 must be 'name|options'" >&2; exit 1; }
+  VARIANT_NAMES+=("$name")
+  VARIANT_OPTION_LINES+=("${variant#*|}")
+  METHODS+=("$name")
+done
 [[ ${METHODS_ONLY:-} == network ]] || METHODS+=("plane sweep NCC")
 
 ply_vertices() {  # file -> its vertex count (0 when the file is missing)
@@ -187,7 +189,10 @@ for index in $SCENES; do
   DENSE="$S/dense"
   echo "== Scene $index: stereo"
   run_method "$S/dense" "$index" "$NAME" "$VIEWS" "network"
-  [[ -z ${VARIANT:-} ]] || run_method "$S/dense" "$index" "$NAME" "$VIEWS" "$VARIANT_NAME" "${VARIANT_OPTIONS[@]}"
+  for v in "${!VARIANT_NAMES[@]}"; do
+    read -r -a variant_options <<< "${VARIANT_OPTION_LINES[$v]}"
+    run_method "$S/dense" "$index" "$NAME" "$VIEWS" "${VARIANT_NAMES[$v]}" "${variant_options[@]}"
+  done
   [[ ${METHODS_ONLY:-} == network ]] ||
     run_method "$S/dense" "$index" "$NAME" "$VIEWS" "plane sweep NCC" --PatchMatchStereo.method plane_sweep
 done

@@ -47,7 +47,15 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
        po::value<double>(&r->min_texture_sigma)->default_value(r->min_texture_sigma, Text(r->min_texture_sigma)),
        "reference windows flatter than this (grey levels) keep the network's depth")
       ((s + "num_best_sources").c_str(), po::value<int>(&r->num_best_sources)->default_value(r->num_best_sources),
-       "NCC averaged over the best this many sources that see the window (0: all)");
+       "NCC averaged over the best this many sources that see the window (0: all)")
+      ((s + "shape_median_size").c_str(),
+       po::value<int>(&r->shape_median_size)->default_value(r->shape_median_size),
+       "later rounds: windows follow this median (3 or 5) of the round before's map and search twice the range "
+       "around it (0: the map itself)")
+      ((s + "drop_unconfirmed").c_str(),
+       po::value<int>(&r->drop_unconfirmed)->default_value(r->drop_unconfirmed),
+       "pixels no round found an NCC peak for: 0 keep the network's depth, 1 drop it where the window has texture, "
+       "2 drop it everywhere (also the unrefined candidate)");
 }
 
 }  // namespace mvs

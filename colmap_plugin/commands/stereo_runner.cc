@@ -220,6 +220,10 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     const PhotometricRefinementResult refined =
         RefineDepthMapPhotometrically(reference, sources, map, options.refinement);
     refined.depth.copyTo(map);  // map shares depth's pixels
+    if (unrefined) {  // a dropped depth must not come back as the filter's other candidate
+      for (size_t i = 0; i < depth.data().size(); ++i)
+        if (depth.data()[i] == 0) unrefined->data()[i] = 0;
+    }
     written.refinement_seconds = SecondsSince(start);
     written.refined_fraction = refined.changed_fraction;
   }

@@ -85,6 +85,9 @@ void PhotometricRefinementOptions::Check(const std::string& prefix) const {
   require(gain_free_range >= 0, "gain_free_range must be >= 0");
   require(min_texture_sigma >= 0, "min_texture_sigma must be >= 0");
   require(num_best_sources >= 0, "num_best_sources must be >= 0");
+  require(drop_unconfirmed >= 0 && drop_unconfirmed <= 2, "drop_unconfirmed must be 0, 1 or 2");
+  require(shape_median_size == 0 || shape_median_size == 3 || shape_median_size == 5,
+          "shape_median_size must be 0, 3 or 5");
 }
 
 PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const std::string& overrides) const {
@@ -115,6 +118,8 @@ PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const s
     else if (name == "gain_free_range") result.gain_free_range = value;
     else if (name == "min_texture_sigma") result.min_texture_sigma = value;
     else if (name == "num_best_sources") result.num_best_sources = static_cast<int>(value);
+    else if (name == "drop_unconfirmed") result.drop_unconfirmed = static_cast<int>(value);
+    else if (name == "shape_median_size") result.shape_median_size = static_cast<int>(value);
     else throw std::invalid_argument("photometric refinement: unknown option '" + name + "'");
   }
   return result;
@@ -146,16 +151,25 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   result.depth = depth.clone();
   result.best_ncc = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
   cv::Mat moved = cv::Mat::zeros(size, CV_8U);
+  cv::Mat confirmed = cv::Mat::zeros(size, CV_8U);  // some round accepted an NCC peak
   double step = options.search_range / options.steps_per_side;
   std::vector<cv::Mat> score(max_hypotheses);   // mean NCC of the best sources per hypothesis
   std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
   for (int round = 0; round < options.rounds; ++round) {
-    const int n = round == 0 ? options.steps_per_side : options.refine_steps_per_side;
-    const int hypotheses = 2 * n + 1;
+    const bool follow_median = round > 0 && options.shape_median_size > 0;
+    int n = round == 0 ? options.steps_per_side : options.refine_steps_per_side;
     if (round > 0) step /= n;  // the last round's step, in n steps per side
+    if (follow_median) n *= 2;
+    const int hypotheses = 2 * n + 1;
     const cv::Mat base = result.depth.clone();
+    // Hypotheses are relative to `shape`; pixels without a peak keep `base`.
+    cv::Mat shape = base;
+    if (follow_median) {
+      cv::medianBlur(base, shape, options.shape_median_size);
+      base.copyTo(shape, shape <= 0);
+    }
     for (int k = -n; k <= n; ++k) {
-      const cv::Mat hypothesis = base * (1.0 + k * step);
+      const cv::Mat hypothesis = shape * (1.0 + k * step);
       for (int s = 0; s < num_sources; ++s) {
         cv::Mat warped, seen;
         WarpSource(rays[s], hypothesis, &warped, &seen);
@@ -192,6 +206,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
       for (int r = rows.start; r < rows.end; ++r) {
         const float* d0 = base.ptr<float>(r);
+        const float* center = shape.ptr<float>(r);
         const float* variance = ref_var.ptr<float>(r);
         float* d = result.depth.ptr<float>(r);
         float* best_ncc = result.best_ncc.ptr<float>(r);
@@ -212,12 +227,14 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
               (round == 0 && std::abs(best - n) * step > options.gain_free_range &&
                best_value - score[n].ptr<float>(r)[c] < options.min_gain))
             continue;
+          confirmed.ptr<uchar>(r)[c] = 1;
           const double a = score[best - 1].ptr<float>(r)[c], b = best_value, e = score[best + 1].ptr<float>(r)[c];
           const double curvature = a - 2 * b + e;
           const double offset = curvature < 0 ? std::clamp(0.5 * (a - e) / curvature, -0.5, 0.5) : 0.0;
           const double k = best - n + offset;
-          if (k != 0) {
-            d[c] = static_cast<float>(d0[c] * (1.0 + k * step));
+          const float refined = static_cast<float>(center[c] * (1.0 + k * step));
+          if (refined != d0[c]) {
+            d[c] = refined;
             moved.ptr<uchar>(r)[c] = 1;
           }
         }
@@ -226,6 +243,12 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   }
   const int with_depth = cv::countNonZero(depth > 0);
   result.changed_fraction = with_depth > 0 ? static_cast<double>(cv::countNonZero(moved)) / with_depth : 0.0;
+  if (options.Enabled() && options.drop_unconfirmed > 0) {  // rounds 0 is off: nothing was searched
+    cv::Mat drop = (confirmed == 0) & (depth > 0);
+    if (options.drop_unconfirmed == 1) drop &= ref_var >= min_variance;
+    result.depth.setTo(0.0f, drop);
+    result.dropped_fraction = with_depth > 0 ? static_cast<double>(cv::countNonZero(drop)) / with_depth : 0.0;
+  }
   return result;
 }
 

@@ -44,6 +44,14 @@ struct PhotometricRefinementOptions {
   // NCC averaged over the best this many sources that see the window (0: all), so a source that does not see
   // the point (occlusion) does not pull the mean down.
   int num_best_sources = 0;
+  // Later rounds: the windows follow this median of the round before's map (3 or 5; 0: that map itself), and
+  // each pixel searches twice the range around the median's depth. The first round's moves are per pixel, so
+  // the map they leave is jagged, and a window following it samples the sources off the surface.
+  int shape_median_size = 5;
+  // Pixels no round found an NCC peak for: 0 keep the input depth; 1 drop it (depth 0) where the reference window
+  // has texture (min_texture_sigma), since a textured window without a peak near the input is likely a wrong
+  // input; 2 drop it also on flat windows.
+  int drop_unconfirmed = 1;
 
   bool Enabled() const { return rounds > 0; }
   // These options with fields replaced by "name=value,name=value" (the field names above); throws
@@ -57,6 +65,7 @@ struct PhotometricRefinementResult {
   cv::Mat depth;             // CV_32F, the input's size; 0 where the input was 0
   cv::Mat best_ncc;          // CV_32F, mean NCC at the last round's winner (-1 where no source saw the window)
   double changed_fraction = 0;  // of the pixels with a depth, those the search moved
+  double dropped_fraction = 0;  // of the pixels with a depth, those drop_unconfirmed set to 0
 };
 
 // `depth` (CV_32F, 0 = none) is the reference's depth at the reference image's size; sources keep their own

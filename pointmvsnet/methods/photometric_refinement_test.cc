@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace mvs {
 namespace {
@@ -63,6 +64,7 @@ TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
   const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
   PhotometricRefinementOptions strict = TwoRounds();
   strict.min_ncc = 0.8;
+  strict.drop_unconfirmed = 0;
   const PhotometricRefinementResult result =
       RefineDepthPhotometrically(Full(scene.reference), Sources(scene), far_off, strict);
   EXPECT_LT(result.changed_fraction, 0.02);
@@ -75,8 +77,10 @@ TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
   flat.reference.image.setTo(cv::Scalar(128, 128, 128));
   for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
   const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
+  PhotometricRefinementOptions keep = TwoRounds();
+  keep.drop_unconfirmed = 0;
   const PhotometricRefinementResult untextured =
-      RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, TwoRounds());
+      RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, keep);
   EXPECT_EQ(untextured.changed_fraction, 0.0);
   EXPECT_EQ(cv::norm(untextured.depth, near, cv::NORM_INF), 0.0);
 }
@@ -118,9 +122,68 @@ TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
                      cv::NORM_INF), 0.0);
 }
 
+// A window follows the map's surface, so an isolated wrong pixel is judged by its neighbours' depths: its NCC
+// peaks where it already is. Later rounds that follow the median bring it onto the plane.
+TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
+  const testing::PlaneScene scene = Scene();
+  cv::Mat depth(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth));
+  std::vector<cv::Point> isolated;
+  for (int r = 12; r < depth.rows - 12; r += 6)
+    for (int c = 12; c < depth.cols - 12; c += 6) {
+      depth.at<float>(r, c) = static_cast<float>(kPlaneDepth * 1.012);
+      isolated.emplace_back(c, r);
+    }
+  auto share_mended = [&](const cv::Mat& refined) {
+    int mended = 0;
+    for (const cv::Point& p : isolated) mended += std::abs(refined.at<float>(p) / kPlaneDepth - 1) <= 0.004;
+    return static_cast<double>(mended) / isolated.size();
+  };
+  PhotometricRefinementOptions options = TwoRounds();
+  options.shape_median_size = 0;
+  EXPECT_LT(share_mended(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth),
+            0.2);
+  options.shape_median_size = 5;
+  const PhotometricRefinementResult mended =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options);
+  EXPECT_GT(share_mended(mended.depth), 0.8);
+  EXPECT_GT(ShareOnPlane(mended.depth, 0.005), 0.95);
+}
+
+TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
+  const testing::PlaneScene scene = Scene();
+  const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
+  PhotometricRefinementOptions strict = TwoRounds();
+  strict.min_ncc = 0.8;  // no peak: see KeepsDepthsItFindsNoPeakFor
+  strict.drop_unconfirmed = 1;
+  const PhotometricRefinementResult textured =
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), far_off, strict);
+  EXPECT_GT(textured.dropped_fraction, 0.9);
+  EXPECT_NEAR(1.0 - cv::countNonZero(textured.depth) / static_cast<double>(far_off.total()),
+              textured.dropped_fraction, 1e-9);
+
+  testing::PlaneScene flat = scene;
+  flat.reference.image.setTo(cv::Scalar(128, 128, 128));
+  for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
+  const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
+  const PhotometricRefinementResult kept = RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, strict);
+  EXPECT_EQ(kept.dropped_fraction, 0.0);  // flat windows keep their depth under 1
+  EXPECT_EQ(cv::norm(kept.depth, near, cv::NORM_INF), 0.0);
+  strict.drop_unconfirmed = 2;
+  const PhotometricRefinementResult dropped =
+      RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, strict);
+  EXPECT_EQ(dropped.dropped_fraction, 1.0);
+  EXPECT_EQ(cv::countNonZero(dropped.depth), 0);
+}
+
 TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {
   PhotometricRefinementOptions options = TwoRounds();
   options.search_range = 0.7;
+  PhotometricRefinementOptions median = TwoRounds();
+  median.shape_median_size = 4;
+  EXPECT_THROW(median.Check(), std::invalid_argument);
+  PhotometricRefinementOptions drop = TwoRounds();
+  drop.drop_unconfirmed = 3;
+  EXPECT_THROW(drop.Check(), std::invalid_argument);
   try {
     options.Check("--PhotometricRefinement.");
     FAIL() << "no error";

@@ -98,7 +98,7 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EvaluateNetworkOptions options = SmallOptions();
   options.flow_scales = "0.125,0.25";  // two iterations: the last at 1/4
   options.flow_step_fractions = "1,0.75";
-  options.refinement_variants = {"min_ncc=0.5"};
+  options.refinement_variants = {"min_ncc=0.5,drop_unconfirmed=0"};
   const NetworkEvaluation evaluation = EvaluateNetwork(options);
   ASSERT_EQ(evaluation.sets.size(), 1u);
   const EvaluatedSet& set = evaluation.sets[0];
@@ -115,7 +115,7 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
 
   const std::vector<std::string> names = {"coarse", "flow_1", "flow_2", "plane sweep NCC", "flow_2, filtered",
                                           "plane sweep NCC, filtered", "flow_2, NCC-refined",
-                                          "flow_2, NCC-refined (min_ncc=0.5)"};
+                                          "flow_2, NCC-refined (min_ncc=0.5,drop_unconfirmed=0)"};
   ASSERT_EQ(set.methods.size(), names.size());
   for (size_t i = 0; i < names.size(); ++i) {
     const EvaluatedMethod& method = set.methods[i];
@@ -141,9 +141,11 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EXPECT_LE(set.methods[4].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
   EXPECT_LE(set.methods[5].Metrics(EvaluatedPixels::kValid).completeness,
             set.methods[3].Metrics(EvaluatedPixels::kValid).completeness);
-  // The refinement moves depths, it neither adds nor removes any.
-  EXPECT_DOUBLE_EQ(set.methods[6].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
-  EXPECT_NE(set.markdown.find("| flow_2, NCC-refined (min_ncc=0.5) |"), std::string::npos);
+  // The refinement moves depths and drops those it finds no NCC peak for; told to keep them, it removes none.
+  EXPECT_LT(set.methods[6].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
+  EXPECT_GT(set.methods[6].Metrics(EvaluatedPixels::kValid).completeness, 0.3);
+  EXPECT_DOUBLE_EQ(set.methods[7].Metrics(EvaluatedPixels::kValid).completeness, 1.0);
+  EXPECT_NE(set.markdown.find("| flow_2, NCC-refined (min_ncc=0.5,drop_unconfirmed=0) |"), std::string::npos);
   options.refinement_variants = {"min_nc=0.5"};
   EXPECT_THROW(EvaluateNetwork(options), std::invalid_argument);
 }

@@ -132,25 +132,33 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   ASSERT_EQ(RunStereo(refined).Count(StereoViewReport::Status::kDone), 5u);
   ASSERT_EQ(RunStereo(plain).Count(StereoViewReport::Status::kDone), 5u);
   const Workspace a(refined_path), b(plain_path);
-  size_t moved = 0, pixels = 0;
+  size_t moved = 0, dropped = 0, pixels = 0;
   for (const View& view : a.views()) {
     const MatFile x = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
     const MatFile y = ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1);
     ASSERT_EQ(x.width(), y.width());
     for (size_t i = 0; i < x.data().size(); ++i) {
-      EXPECT_EQ(x.data()[i] > 0, y.data()[i] > 0);  // it moves depths, it neither adds nor removes any
+      EXPECT_TRUE(!(x.data()[i] > 0) || y.data()[i] > 0) << "the refinement adds no depth";
       pixels += y.data()[i] > 0;
-      moved += x.data()[i] != y.data()[i];
+      dropped += y.data()[i] > 0 && !(x.data()[i] > 0);
+      moved += x.data()[i] > 0 && x.data()[i] != y.data()[i];
     }
   }
   EXPECT_GT(moved, pixels / 20) << "the textured synthetic views should move many of the random network's depths";
+  EXPECT_GT(dropped, 0u) << "somewhere the random network's depth should have no NCC peak near it";
+  EXPECT_LT(dropped, pixels - moved);
 
-  // The network's depth before the refinement is kept beside it, and each geometric depth is one of the two.
+  // The network's depth before the refinement is kept beside it, without the depths the refinement dropped, and
+  // each geometric depth is one of the two.
   size_t from_unrefined = 0;
   for (const View& view : a.views()) {
     const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
-    EXPECT_EQ(unrefined.data(), ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1).data()) << view.name;
+    const MatFile plain_depth = ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1);
     const MatFile refined_depth = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
+    for (size_t i = 0; i < unrefined.data().size(); ++i) {
+      ASSERT_EQ(unrefined.data()[i], refined_depth.data()[i] > 0 ? plain_depth.data()[i] : 0.0f)
+          << view.name << " pixel " << i;
+    }
     const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
     for (size_t i = 0; i < geometric.data().size(); ++i) {
       const float d = geometric.data()[i];
