@@ -48,6 +48,9 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
        "reference windows flatter than this (grey levels) keep the network's depth")
       ((s + "num_best_sources").c_str(), po::value<int>(&r->num_best_sources)->default_value(r->num_best_sources),
        "NCC averaged over the best this many sources that see the window (0: all)")
+      ((s + "first_shape_sigma").c_str(),
+       po::value<double>(&r->first_shape_sigma)->default_value(r->first_shape_sigma, Text(r->first_shape_sigma)),
+       "first round: windows follow the network's depth blurred by a Gaussian of this sigma (map pixels; 0: none)")
       ((s + "shape_median_size").c_str(),
        po::value<int>(&r->shape_median_size)->default_value(r->shape_median_size),
        "later rounds: windows follow this median (3 or 5) of the round before's map and search twice the range "

@@ -86,6 +86,7 @@ void PhotometricRefinementOptions::Check(const std::string& prefix) const {
   require(min_texture_sigma >= 0, "min_texture_sigma must be >= 0");
   require(num_best_sources >= 0, "num_best_sources must be >= 0");
   require(drop_unconfirmed >= 0 && drop_unconfirmed <= 2, "drop_unconfirmed must be 0, 1 or 2");
+  require(first_shape_sigma >= 0, "first_shape_sigma must be >= 0");
   require(shape_median_size == 0 || shape_median_size == 3 || shape_median_size == 5,
           "shape_median_size must be 0, 3 or 5");
 }
@@ -119,6 +120,7 @@ PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const s
     else if (name == "min_texture_sigma") result.min_texture_sigma = value;
     else if (name == "num_best_sources") result.num_best_sources = static_cast<int>(value);
     else if (name == "drop_unconfirmed") result.drop_unconfirmed = static_cast<int>(value);
+    else if (name == "first_shape_sigma") result.first_shape_sigma = value;
     else if (name == "shape_median_size") result.shape_median_size = static_cast<int>(value);
     else throw std::invalid_argument("photometric refinement: unknown option '" + name + "'");
   }
@@ -163,10 +165,20 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     const int hypotheses = 2 * n + 1;
     const cv::Mat base = result.depth.clone();
     // Hypotheses are relative to `shape`; pixels without a peak keep `base`.
+    // (Smoothed shapes get buffers of their own: written into base's, which `shape = base` shares, they would give
+    // depths to pixels without.)
     cv::Mat shape = base;
     if (follow_median) {
+      shape = cv::Mat();
       cv::medianBlur(base, shape, options.shape_median_size);
       base.copyTo(shape, shape <= 0);
+    } else if (round == 0 && options.first_shape_sigma > 0) {  // normalised: pixels without depth do not pull it down
+      cv::Mat valid, blurred, weight;
+      cv::Mat(base > 0).convertTo(valid, CV_32F, 1.0 / 255);
+      cv::GaussianBlur(base, blurred, cv::Size(), options.first_shape_sigma);
+      cv::GaussianBlur(valid, weight, cv::Size(), options.first_shape_sigma);
+      cv::divide(blurred, cv::max(weight, 1e-6), shape = cv::Mat());
+      shape.setTo(0.0f, base <= 0);
     }
     for (int k = -n; k <= n; ++k) {
       const cv::Mat hypothesis = shape * (1.0 + k * step);

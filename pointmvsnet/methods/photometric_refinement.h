@@ -48,6 +48,9 @@ struct PhotometricRefinementOptions {
   // each pixel searches twice the range around the median's depth. The first round's moves are per pixel, so
   // the map they leave is jagged, and a window following it samples the sources off the surface.
   int shape_median_size = 5;
+  // First round: the windows follow the input blurred with a Gaussian of this sigma (map pixels; 0: the input
+  // itself), and each pixel searches around the blurred depth.
+  double first_shape_sigma = 12;
   // Pixels no round found an NCC peak for: 0 keep the input depth; 1 drop it (depth 0) where the reference window
   // has texture (min_texture_sigma), since a textured window without a peak near the input is likely a wrong
   // input; 2 drop it also on flat windows.

@@ -50,8 +50,15 @@ TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
   for (int r = 0; r < depth.rows; ++r)
     for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = kPlaneDepth * (c < depth.cols / 2 ? 1.25 : 0.8);
   ASSERT_EQ(ShareOnPlane(depth, 0.01), 0.0);
+  PhotometricRefinementOptions options = TwoRounds();
+  // The blurred first-round shape straddles the input's step for 2 sigma on each side, and there windows follow a
+  // slope the plane does not have: 87 % come onto the plane with it, against over 90 % without.
+  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth,
+                         0.005),
+            0.8);
+  options.first_shape_sigma = 0;
   const PhotometricRefinementResult result =
-      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, TwoRounds());
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options);
   EXPECT_GT(ShareOnPlane(result.depth, 0.005), 0.9);
   EXPECT_GT(result.changed_fraction, 0.9);
   EXPECT_GT(cv::mean(result.best_ncc)[0], 0.8);
@@ -139,6 +146,7 @@ TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
     return static_cast<double>(mended) / isolated.size();
   };
   PhotometricRefinementOptions options = TwoRounds();
+  options.first_shape_sigma = 0;  // the blurred first round would mend them too
   options.shape_median_size = 0;
   EXPECT_LT(share_mended(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth),
             0.2);
@@ -147,6 +155,28 @@ TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
       RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options);
   EXPECT_GT(share_mended(mended.depth), 0.8);
   EXPECT_GT(ShareOnPlane(mended.depth, 0.005), 0.95);
+}
+
+// A window follows the input's shape. Where that shape is wrong at a fine scale (here a ripple of 3 % on a plane),
+// it matches nowhere and the pixel keeps its part of the ripple; following the input blurred, the first round
+// brings the ripple onto the plane.
+TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFineShape) {
+  const testing::PlaneScene scene = Scene();
+  cv::Mat depth(scene.reference.image.size(), CV_32F);
+  for (int r = 0; r < depth.rows; ++r)
+    for (int c = 0; c < depth.cols; ++c)
+      depth.at<float>(r, c) = static_cast<float>(kPlaneDepth * (1 + 0.03 * std::sin(2 * M_PI * c / 6.0)));
+  PhotometricRefinementOptions options = TwoRounds();
+  options.rounds = 1;
+  options.shape_median_size = 0;
+  options.drop_unconfirmed = 0;
+  options.first_shape_sigma = 0;
+  const double rippled = ShareOnPlane(depth, 0.005);
+  EXPECT_LT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth, 0.005),
+            rippled + 0.2);
+  options.first_shape_sigma = 12;
+  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth, 0.005),
+            0.9);
 }
 
 TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
@@ -184,6 +214,9 @@ TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {
   PhotometricRefinementOptions drop = TwoRounds();
   drop.drop_unconfirmed = 3;
   EXPECT_THROW(drop.Check(), std::invalid_argument);
+  PhotometricRefinementOptions blur = TwoRounds();
+  blur.first_shape_sigma = -1;
+  EXPECT_THROW(blur.Check(), std::invalid_argument);
   try {
     options.Check("--PhotometricRefinement.");
     FAIL() << "no error";
