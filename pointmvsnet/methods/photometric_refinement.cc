@@ -68,6 +68,26 @@ void WarpSource(const SourceRays& rays, const cv::Mat& depth, cv::Mat* warped, c
   cv::remap(rays.gray, *warped, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
 }
 
+// The surface a round's windows follow and its hypotheses are relative to: the round's input itself, or (in a
+// buffer of its own, never the input's) its median or its blur normalised over the pixels with a depth.
+cv::Mat SearchShape(const cv::Mat& base, int round, const PhotometricRefinementOptions& options) {
+  cv::Mat shape;
+  if (round > 0 && options.shape_median_size > 0) {
+    cv::medianBlur(base, shape, options.shape_median_size);
+    base.copyTo(shape, shape <= 0);
+  } else if (round == 0 && options.first_shape_sigma > 0) {
+    cv::Mat valid, blurred, weight;
+    cv::Mat(base > 0).convertTo(valid, CV_32F, 1.0 / 255);
+    cv::GaussianBlur(base, blurred, cv::Size(), options.first_shape_sigma);
+    cv::GaussianBlur(valid, weight, cv::Size(), options.first_shape_sigma);
+    cv::divide(blurred, cv::max(weight, 1e-6), shape);
+    shape.setTo(0.0f, base <= 0);
+  } else {
+    shape = base;
+  }
+  return shape;
+}
+
 }  // namespace
 
 void PhotometricRefinementOptions::Check(const std::string& prefix) const {
@@ -144,7 +164,8 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   std::vector<SourceRays> rays;
   for (const PlaneSweepView& source : sources) rays.push_back(MakeRays(reference, source, size));
 
-  const int max_hypotheses = 2 * std::max(options.steps_per_side, options.refine_steps_per_side) + 1;
+  const int later_steps = options.refine_steps_per_side * (options.shape_median_size > 0 ? 2 : 1);
+  const int max_hypotheses = 2 * std::max(options.steps_per_side, later_steps) + 1;
   const int num_sources = static_cast<int>(sources.size());
   const int best_count = options.num_best_sources > 0 ? std::min(options.num_best_sources, num_sources) : num_sources;
   const float min_variance = static_cast<float>(options.min_texture_sigma * options.min_texture_sigma);
@@ -164,22 +185,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     if (follow_median) n *= 2;
     const int hypotheses = 2 * n + 1;
     const cv::Mat base = result.depth.clone();
-    // Hypotheses are relative to `shape`; pixels without a peak keep `base`.
-    // (Smoothed shapes get buffers of their own: written into base's, which `shape = base` shares, they would give
-    // depths to pixels without.)
-    cv::Mat shape = base;
-    if (follow_median) {
-      shape = cv::Mat();
-      cv::medianBlur(base, shape, options.shape_median_size);
-      base.copyTo(shape, shape <= 0);
-    } else if (round == 0 && options.first_shape_sigma > 0) {  // normalised: pixels without depth do not pull it down
-      cv::Mat valid, blurred, weight;
-      cv::Mat(base > 0).convertTo(valid, CV_32F, 1.0 / 255);
-      cv::GaussianBlur(base, blurred, cv::Size(), options.first_shape_sigma);
-      cv::GaussianBlur(valid, weight, cv::Size(), options.first_shape_sigma);
-      cv::divide(blurred, cv::max(weight, 1e-6), shape = cv::Mat());
-      shape.setTo(0.0f, base <= 0);
-    }
+    const cv::Mat shape = SearchShape(base, round, options);  // pixels without a peak keep `base`
     for (int k = -n; k <= n; ++k) {
       const cv::Mat hypothesis = shape * (1.0 + k * step);
       for (int s = 0; s < num_sources; ++s) {

@@ -179,6 +179,21 @@ TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFine
             0.9);
 }
 
+// Following the median doubles the later rounds' hypotheses; with few first-round steps they outnumber the
+// first round's, and the per-hypothesis scores must have room for them.
+TEST(PhotometricRefinement, LaterRoundsMayTestMoreHypothesesThanTheFirst) {
+  const testing::PlaneScene scene = Scene();
+  const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.04));
+  PhotometricRefinementOptions options = TwoRounds();
+  options.steps_per_side = 2;  // 5 first-round hypotheses, 17 in the second
+  options.refine_steps_per_side = 4;
+  ASSERT_EQ(options.shape_median_size, 5);
+  ASSERT_EQ(ShareOnPlane(off, 0.01), 0.0);
+  // The coarse first round leaves part of the pixels off (about half come within 1 %).
+  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.01),
+            0.4);
+}
+
 TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
   const testing::PlaneScene scene = Scene();
   const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
