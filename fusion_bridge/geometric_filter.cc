@@ -15,7 +15,9 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <mutex>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -43,12 +45,14 @@ void GeometricFilterOptions::Check() const {
   };
   check_type(input_type, "input_type");
   check_type(output_type, "output_type");
-  if (!alternative_type.empty()) {
-    check_type(alternative_type, "alternative_type");
-    if (alternative_type == input_type || alternative_type == output_type) {
-      throw std::runtime_error("geometric filter: alternative_type '" + alternative_type +
+  std::set<std::string> seen;
+  for (const std::string& type : alternative_types) {
+    check_type(type, "alternative type");
+    if (type == input_type || type == output_type) {
+      throw std::runtime_error("geometric filter: alternative type '" + type +
                                "' must differ from input_type and output_type");
     }
+    if (!seen.insert(type).second) throw std::runtime_error("geometric filter: alternative type '" + type + "' listed twice");
   }
   if (input_type == output_type) {
     throw std::runtime_error("geometric filter: input_type and output_type must differ (both '" + input_type + "')");
@@ -76,14 +80,16 @@ void CheckMap(const CameraDepthMap& map, const char* what) {
   }
 }
 
-void CheckAlternative(const CameraDepthMap& map, const char* what) {
-  const MatFile& alternative = *map.alternative;
-  if (alternative.channels() != 1 || alternative.width() != map.depth->width() ||
-      alternative.height() != map.depth->height()) {
-    throw std::runtime_error(std::string("geometric filter: ") + what + " alternative depth map is " +
-                             std::to_string(alternative.width()) + "x" + std::to_string(alternative.height()) + "x" +
-                             std::to_string(alternative.channels()) + " but its depth map is " +
-                             std::to_string(map.depth->width()) + "x" + std::to_string(map.depth->height()) + "x1");
+void CheckAlternatives(const CameraDepthMap& map, const char* what) {
+  for (const MatFile* alternative : map.alternatives) {
+    if (alternative == nullptr) continue;
+    if (alternative->channels() != 1 || alternative->width() != map.depth->width() ||
+        alternative->height() != map.depth->height()) {
+      throw std::runtime_error(std::string("geometric filter: ") + what + " alternative depth map is " +
+                               std::to_string(alternative->width()) + "x" + std::to_string(alternative->height()) +
+                               "x" + std::to_string(alternative->channels()) + " but its depth map is " +
+                               std::to_string(map.depth->width()) + "x" + std::to_string(map.depth->height()) + "x1");
+    }
   }
 }
 
@@ -95,14 +101,17 @@ size_t CountValid(const MatFile& depth) {
 // One source view's round trip, with the transforms precomputed: reference pixel -> source -> reference.
 struct SourceCheck {
   const MatFile* depth;
-  const MatFile* alternative;
+  std::vector<const MatFile*> alternatives;  // the non-null ones
   Eigen::Matrix3d H_rs;  // K_s R_rs K_r^-1: reference pixel ray to source pixel (times depth)
   Eigen::Vector3d h_rs;  // K_s t_rs
   Eigen::Matrix3d R_sr_K_s_inv;  // R_sr K_s^-1: source pixel ray to the reference frame
   Eigen::Vector3d t_sr;
 
   SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source)
-      : depth(source.depth), alternative(source.alternative) {
+      : depth(source.depth) {
+    for (const MatFile* alternative : source.alternatives) {
+      if (alternative != nullptr) alternatives.push_back(alternative);
+    }
     const Eigen::Matrix3d R_rs = source.camera.R * reference.camera.R.transpose();
     const Eigen::Vector3d t_rs = source.camera.t - R_rs * reference.camera.t;
     H_rs = source.camera.K * R_rs * reference.camera.K.inverse();
@@ -119,8 +128,10 @@ struct SourceCheck {
     const double x = q.x() / q.z();
     const double y = q.y() / q.z();
     if (RoundTripAgrees(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq)) return true;
-    return alternative != nullptr &&
-           RoundTripAgrees(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq);
+    for (const MatFile* alternative : alternatives) {
+      if (RoundTripAgrees(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq)) return true;
+    }
+    return false;
   }
 
   // Whether source depth d_src at source pixel (x, y) lands back on reference pixel (c, r) at about depth d.
@@ -141,10 +152,10 @@ std::vector<SourceCheck> SourceChecks(const CameraDepthMap& reference, const std
                                       const ConsistencyOptions& options) {
   options.Check();
   CheckMap(reference, "reference");
-  if (reference.alternative != nullptr) CheckAlternative(reference, "reference");
+  CheckAlternatives(reference, "reference");
   for (const CameraDepthMap& source : sources) {
     CheckMap(source, "source");
-    if (source.alternative != nullptr) CheckAlternative(source, "source");
+    CheckAlternatives(source, "source");
   }
   std::vector<SourceCheck> checks;
   checks.reserve(sources.size());
@@ -163,11 +174,12 @@ int CountAgreeing(const std::vector<SourceCheck>& checks, int c, int r, double d
   return count;
 }
 
-// The chosen depth of every pixel (the reference's, or its alternative where more sources agree with that)
-// and its consistent-view count, capped at `enough` where there is no alternative to compare with.
+// The chosen depth of every pixel (the candidate most sources agree with, the earliest on a tie) and its
+// consistent-view count, capped at `enough` where there is no other candidate to compare with.
+// `num_from_alternatives` (when given) gets, per entry of reference.alternatives, the pixels that took it.
 MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                        const ConsistencyOptions& options, int enough, std::vector<int>* counts,
-                       size_t* num_alternative) {
+                       std::vector<size_t>* num_from_alternatives) {
   const std::vector<SourceCheck> checks = SourceChecks(reference, sources, options);
   const MatFile& ref_depth = *reference.depth;
   const int width = ref_depth.width();
@@ -177,27 +189,44 @@ MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<Camera
   const int all = std::numeric_limits<int>::max();
   MatFile chosen = ref_depth;
   counts->assign(static_cast<size_t>(width) * height, 0);
-  size_t alternatives = 0;
+  const size_t num_alternatives = reference.alternatives.size();
+  std::vector<size_t> taken(num_alternatives, 0);
+  std::vector<float> others(num_alternatives);  // this pixel's alternatives that differ from the candidates before
+  std::vector<size_t> other_index(num_alternatives);
   for (int r = 0; r < height; ++r) {
     for (int c = 0; c < width; ++c) {
       float& d = chosen.at(r, c);
       if (!(d > 0.0f)) d = 0.0f;
       int& count = (*counts)[static_cast<size_t>(r) * width + c];
-      const float d_alt = reference.alternative != nullptr ? reference.alternative->at(r, c) : 0.0f;
-      if (!(d_alt > 0.0f) || d_alt == d) {
+      size_t num_others = 0;
+      for (size_t a = 0; a < num_alternatives; ++a) {
+        if (reference.alternatives[a] == nullptr) continue;
+        const float d_alt = reference.alternatives[a]->at(r, c);
+        if (!(d_alt > 0.0f) || d_alt == d) continue;
+        if (std::find(others.begin(), others.begin() + num_others, d_alt) != others.begin() + num_others) continue;
+        others[num_others] = d_alt;
+        other_index[num_others++] = a;
+      }
+      if (num_others == 0) {
         count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, enough);
         continue;
       }
       count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, all);
-      const int count_alt = CountAgreeing(checks, c, r, d_alt, K_r, options, max_error_sq, all);
-      if (count_alt > count) {
-        d = d_alt;
-        count = count_alt;
-        ++alternatives;
+      size_t best = num_alternatives;  // none: the depth itself
+      for (size_t k = 0; k < num_others; ++k) {
+        const int count_alt = CountAgreeing(checks, c, r, others[k], K_r, options, max_error_sq, all);
+        if (count_alt > count) {
+          count = count_alt;
+          best = k;
+        }
+      }
+      if (best < num_alternatives) {
+        d = others[best];
+        ++taken[other_index[best]];
       }
     }
   }
-  if (num_alternative != nullptr) *num_alternative = alternatives;
+  if (num_from_alternatives != nullptr) *num_from_alternatives = taken;
   return chosen;
 }
 
@@ -226,7 +255,7 @@ MatFile KeepConsistent(const MatFile& chosen, const std::vector<int>& counts, in
 std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                       const ConsistencyOptions& options) {
   CameraDepthMap single = reference;
-  single.alternative = nullptr;
+  single.alternatives.clear();
   std::vector<int> counts;
   ChooseAndCount(single, sources, options, std::numeric_limits<int>::max(), &counts, nullptr);
   return counts;
@@ -235,7 +264,10 @@ std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std
 MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                const ConsistencyOptions& options, size_t* num_alternative) {
   std::vector<int> counts;
-  return ChooseAndCount(reference, sources, options, 1, &counts, num_alternative);
+  std::vector<size_t> taken;
+  MatFile chosen = ChooseAndCount(reference, sources, options, 1, &counts, &taken);
+  if (num_alternative != nullptr) *num_alternative = std::accumulate(taken.begin(), taken.end(), size_t{0});
+  return chosen;
 }
 
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
@@ -301,7 +333,8 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
 
   // Input depth maps, photometrically filtered in memory.
   std::map<size_t, MatFile> depths;
-  std::map<size_t, MatFile> alternatives;  // of options.alternative_type, where it exists
+  // Per view, one map per entry of options.alternative_types, where it exists.
+  std::map<size_t, std::vector<std::optional<MatFile>>> alternatives;
   std::map<size_t, size_t> num_input;
   for (const size_t index : needed) {
     const std::string& name = workspace.view(index).name;
@@ -311,24 +344,27 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
     if (options.use_photometric_filter && options.photometric.Enabled() && fs::exists(confidence_path)) {
       ApplyPhotometricFilter(ReadMatFile(confidence_path), options.photometric, &depth, confidence_path);
     }
-    if (!options.alternative_type.empty()) {
-      const std::string alternative_path = workspace.DepthMapPath(name, options.alternative_type);
-      if (fs::exists(alternative_path)) {
-        MatFile alternative = ReadMatFile(alternative_path, 1);
-        if (alternative.width() != depth.width() || alternative.height() != depth.height()) {
-          throw std::runtime_error(alternative_path + ": depth map is " + std::to_string(alternative.width()) + "x" +
-                                   std::to_string(alternative.height()) + " but " +
-                                   workspace.DepthMapPath(name, options.input_type) + " is " +
-                                   std::to_string(depth.width()) + "x" + std::to_string(depth.height()));
-        }
-        alternatives.emplace(index, std::move(alternative));
+    std::vector<std::optional<MatFile>>& view_alternatives = alternatives[index];
+    for (const std::string& type : options.alternative_types) {
+      std::optional<MatFile>& alternative = view_alternatives.emplace_back();
+      const std::string alternative_path = workspace.DepthMapPath(name, type);
+      if (!fs::exists(alternative_path)) continue;
+      alternative = ReadMatFile(alternative_path, 1);
+      if (alternative->width() != depth.width() || alternative->height() != depth.height()) {
+        throw std::runtime_error(alternative_path + ": depth map is " + std::to_string(alternative->width()) + "x" +
+                                 std::to_string(alternative->height()) + " but " +
+                                 workspace.DepthMapPath(name, options.input_type) + " is " +
+                                 std::to_string(depth.width()) + "x" + std::to_string(depth.height()));
       }
     }
     depths.emplace(index, std::move(depth));
   }
-  const auto alternative_of = [&](size_t index) -> const MatFile* {
-    const auto found = alternatives.find(index);
-    return found == alternatives.end() ? nullptr : &found->second;
+  const auto alternatives_of = [&](size_t index) {
+    std::vector<const MatFile*> maps;
+    for (const std::optional<MatFile>& alternative : alternatives.at(index)) {
+      maps.push_back(alternative ? &*alternative : nullptr);
+    }
+    return maps;
   };
 
   GeometricFilterResult result;
@@ -346,12 +382,12 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         const View& view = workspace.view(ref);
         const MatFile& ref_depth = depths.at(ref);
         CameraDepthMap reference{&ref_depth, MapCamera::FromView(view, ref_depth.width(), ref_depth.height()),
-                                 alternative_of(ref)};
+                                 alternatives_of(ref)};
         std::vector<CameraDepthMap> sources;
         for (const size_t s : sources_of.at(ref)) {
           const MatFile& src_depth = depths.at(s);
           sources.push_back({&src_depth, MapCamera::FromView(workspace.view(s), src_depth.width(), src_depth.height()),
-                             alternative_of(s)});
+                             alternatives_of(s)});
         }
         GeometricFilterViewResult& view_result = result.views[job];
         view_result.name = view.name;
@@ -361,7 +397,11 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         std::vector<int> counts;
         const MatFile chosen =
             ChooseAndCount(reference, sources, options.consistency, std::max(1, options.consistency.min_num_consistent),
-                           &counts, &view_result.num_alternative);
+                           &counts, &view_result.num_from_alternatives);
+        view_result.num_alternative = std::accumulate(view_result.num_from_alternatives.begin(),
+                                                      view_result.num_from_alternatives.end(), size_t{0});
+        const bool has_alternative = std::any_of(reference.alternatives.begin(), reference.alternatives.end(),
+                                                 [](const MatFile* map) { return map != nullptr; });
         const MatFile filtered =
             KeepConsistent(chosen, counts, options.consistency.min_num_consistent, &view_result.num_kept);
 
@@ -370,7 +410,7 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         const std::string input_depth_path = workspace.DepthMapPath(view.name, options.input_type);
         const std::string input_normal_path = workspace.NormalMapPath(view.name, options.input_type);
         MatFile normals;
-        if (reference.alternative != nullptr) {
+        if (has_alternative) {
           normals = ComputeNormalMap(chosen, reference.camera.K, options.normals);
         } else if (!options.recompute_normals && fs::exists(input_normal_path)) {
           normals = ReadMatFile(input_normal_path, 3);
@@ -393,8 +433,9 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
           std::cout << "Geometric filter: view " << finished << " / " << references.size() << " for " << view.name
                     << " (" << view_result.num_sources << " sources): kept " << view_result.num_kept << " of "
                     << view_result.num_input << " depths";
-          if (reference.alternative != nullptr) {
-            std::cout << ", " << view_result.num_alternative << " from " << options.alternative_type;
+          for (size_t a = 0; a < options.alternative_types.size(); ++a) {
+            if (reference.alternatives[a] == nullptr) continue;
+            std::cout << ", " << view_result.num_from_alternatives[a] << " from " << options.alternative_types[a];
           }
           std::cout << std::endl;
         }

@@ -31,23 +31,24 @@ struct ConsistencyOptions {
 struct CameraDepthMap {
   const MatFile* depth = nullptr;  // 1 channel, <= 0 invalid
   MapCamera camera;                // for the map's own resolution
-  // A second candidate depth per pixel (same size, <= 0 none), e.g. the network's depth before the photometric
-  // refinement. A source agrees with a reference depth when either of its candidates does; a reference pixel
-  // takes the candidate more sources agree with.
-  const MatFile* alternative = nullptr;
+  // Further candidate depths per pixel (each the size of `depth`, <= 0 none; a null entry is a missing map),
+  // e.g. the network's depth before the photometric refinement and the plane sweep's. A source agrees with a
+  // reference depth when any of its candidates does; a reference pixel takes the candidate most sources agree
+  // with, the earliest on a tie (`depth` first).
+  std::vector<const MatFile*> alternatives;
 };
 
-// Number of source views that agree with each reference pixel's depth (its alternative is not looked at; 0 where
+// Number of source views that agree with each reference pixel's depth (its alternatives are not looked at; 0 where
 // the depth is invalid), row-major, width * height entries.
 std::vector<int> CountConsistentViews(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                       const ConsistencyOptions& options);
 
-// Per pixel, the reference's depth or, where more source views agree with it, its alternative (the depth
-// itself where there is no alternative); `num_alternative` gets the pixels that took the alternative.
+// Per pixel, the candidate (the reference's depth or one of its alternatives) most source views agree with;
+// `num_alternative` gets the pixels that took an alternative.
 MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                const ConsistencyOptions& options, size_t* num_alternative = nullptr);
 
-// The reference depth (chosen as by ChooseConsistentDepths where it has an alternative) with every pixel below
+// The reference depth (chosen as by ChooseConsistentDepths where it has alternatives) with every pixel below
 // min_num_consistent set to 0; `num_kept` gets the survivors.
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept = nullptr);
@@ -65,10 +66,11 @@ struct GeometricFilterOptions {
   bool recompute_normals = false;
   std::string input_type = "photometric";  // maps read: stereo/{depth,normal}_maps/<name>.<input_type>.bin
   std::string output_type = "geometric";   // maps written
-  // Where stereo/depth_maps/<name>.<alternative_type>.bin exists, it is each view's second candidate
-  // (CameraDepthMap::alternative) and the output normals are computed from the chosen depths. "" = none.
-  // "unrefined": the network's depth before the photometric refinement, which patch_match_stereo keeps.
-  std::string alternative_type = "unrefined";
+  // Where stereo/depth_maps/<name>.<type>.bin exists for a type listed here, it is a further candidate of the
+  // view (CameraDepthMap::alternatives) and the output normals are computed from the chosen depths. Empty = none.
+  // patch_match_stereo writes "unrefined" (the network's depth before the photometric refinement) and "sweep"
+  // (the plane sweep's depth, --PatchMatchStereo.sweep_candidate).
+  std::vector<std::string> alternative_types = {"unrefined", "sweep"};
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
   // depth maps, the first max_num_source_views of them (-1 = all).
   int max_num_source_views = -1;
@@ -85,7 +87,8 @@ struct GeometricFilterViewResult {
   size_t num_input = 0;                 // valid input depths
   size_t num_after_photometric = 0;
   size_t num_kept = 0;                  // valid after the geometric filter
-  size_t num_alternative = 0;           // pixels that took the alternative depth
+  size_t num_alternative = 0;           // pixels that took an alternative depth
+  std::vector<size_t> num_from_alternatives;  // of them, per alternative type (options' order)
 };
 
 struct GeometricFilterResult {

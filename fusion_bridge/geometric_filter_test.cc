@@ -120,12 +120,12 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
   }
   // Sources: their depths are all wrong, their alternatives right.
   const MatFile wrong0 = scaled(exact[0], 1.06f), wrong2 = scaled(exact[2], 0.94f);
-  const std::vector<CameraDepthMap> sources = {{&wrong0, cameras[0], &exact[0]}, {&wrong2, cameras[2], &exact[2]}};
+  const std::vector<CameraDepthMap> sources = {{&wrong0, cameras[0], {&exact[0]}}, {&wrong2, cameras[2], {&exact[2]}}};
   ConsistencyOptions options;
   options.max_relative_depth_error = 0.01;
   size_t num_alternative = 0;
   const MatFile chosen =
-      ChooseConsistentDepths({&depth, cameras[ref], &alternative}, sources, options, &num_alternative);
+      ChooseConsistentDepths({&depth, cameras[ref], {&alternative}}, sources, options, &num_alternative);
   size_t seen = 0, right_half_seen = 0;
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
@@ -142,7 +142,7 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
 
   // The filter keeps the chosen depths; without the sources' alternatives nothing agrees and all goes.
   size_t kept = 0;
-  const MatFile filtered = FilterDepthMapGeometrically({&depth, cameras[ref], &alternative}, sources, options, &kept);
+  const MatFile filtered = FilterDepthMapGeometrically({&depth, cameras[ref], {&alternative}}, sources, options, &kept);
   EXPECT_GE(kept, seen);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
@@ -150,12 +150,33 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
     }
   }
   const std::vector<CameraDepthMap> single = {{&wrong0, cameras[0]}, {&wrong2, cameras[2]}};
-  FilterDepthMapGeometrically({&depth, cameras[ref], &alternative}, single, options, &kept);
+  FilterDepthMapGeometrically({&depth, cameras[ref], {&alternative}}, single, options, &kept);
   EXPECT_EQ(kept, 0u);
 
   // An alternative of another size is an error.
   const MatFile small(w / 2, h / 2, 1, 1.0f);
-  EXPECT_THROW(ChooseConsistentDepths({&depth, cameras[ref], &small}, sources, options), std::runtime_error);
+  EXPECT_THROW(ChooseConsistentDepths({&depth, cameras[ref], {&small}}, sources, options), std::runtime_error);
+
+  // A third candidate (the plane sweep's): where neither the depth nor the first alternative is right, the
+  // second is taken; a missing (null) alternative is passed over.
+  MatFile third = scaled(exact[ref], 1.05f);
+  for (int r = 0; r < h; ++r) {
+    for (int c = w / 2; c < w; ++c) third.at(r, c) = exact[ref].at(r, c);
+  }
+  MatFile wrong_alternative = scaled(exact[ref], 0.95f);  // wrong everywhere now
+  size_t num_third = 0;
+  const MatFile chosen3 = ChooseConsistentDepths({&depth, cameras[ref], {nullptr, &wrong_alternative, &third}},
+                                                 sources, options, &num_third);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const Eigen::Vector3d world = cameras[ref].BackprojectToWorld(c, r, exact[ref].at(r, c));
+      if (!SeesWithMargin(cameras[0], world, 1.0) || !SeesWithMargin(cameras[2], world, 1.0)) continue;
+      // Left: only the depth itself is right; right: only the third candidate.
+      ASSERT_EQ(chosen3.at(r, c), exact[ref].at(r, c)) << "pixel " << c << "," << r;
+    }
+  }
+  EXPECT_GE(num_third, right_half_seen);
+  EXPECT_LE(num_third, static_cast<size_t>(w * h / 2) + h);
 }
 
 INSTANTIATE_TEST_SUITE_P(MapScales, GeometricFilterSceneTest, ::testing::Values(1, 2));
@@ -244,7 +265,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   // right, the geometric map takes the alternative, with normals of the chosen depths.
   // view 3's photometric depth is the flat map written above, which no source agrees with.
   WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), true3);
-  options.alternative_type = "unrefined";
+  options.alternative_types = {"unrefined", "sweep"};  // no sweep maps: the unrefined candidates alone
   const GeometricFilterResult chosen = GeometricFilter(workspace, options);
   ASSERT_EQ(chosen.views.size(), 1u);
   EXPECT_GT(chosen.views[0].num_alternative, chosen.views[0].num_kept / 2);
@@ -252,10 +273,34 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   const MatFile chosen_normals3 = ReadMatFile(workspace.NormalMapPath("view_3.png", "geometric"));
   EXPECT_EQ(chosen3.at(30, 40), true3.at(30, 40));
   EXPECT_GT(std::abs(chosen_normals3.at(30, 40, 2) + 1.0f), 1e-3);  // the plane's normal, not the flat map's
-  options.alternative_type = "photometric";
+  ASSERT_EQ(chosen.views[0].num_from_alternatives.size(), 2u);
+  EXPECT_EQ(chosen.views[0].num_from_alternatives[0], chosen.views[0].num_alternative);
+  EXPECT_EQ(chosen.views[0].num_from_alternatives[1], 0u);
+
+  // A second alternative: taken where it alone is right; on a tie the earlier one is kept.
+  MatFile off3 = true3;
+  for (float& d : off3.data()) d *= 1.06f;
+  MatFile near3 = true3;
+  for (float& d : near3.data()) d *= 1.001f;
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), off3);
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "sweep"), true3);
+  const GeometricFilterResult from_sweep = GeometricFilter(workspace, options);
+  EXPECT_GT(from_sweep.views[0].num_from_alternatives[1], from_sweep.views[0].num_kept / 2);
+  EXPECT_EQ(from_sweep.views[0].num_from_alternatives[0], 0u);
+  EXPECT_EQ(ReadMatFile(workspace.DepthMapPath("view_3.png", "geometric")).at(30, 40), true3.at(30, 40));
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), true3);
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "sweep"), near3);
+  const GeometricFilterResult tie = GeometricFilter(workspace, options);
+  EXPECT_GT(tie.views[0].num_from_alternatives[0], tie.views[0].num_kept / 2);
+  EXPECT_EQ(tie.views[0].num_from_alternatives[1], 0u);
+  fs::remove(workspace.DepthMapPath("view_3.png", "sweep"));
+
+  options.alternative_types = {"photometric"};
+  EXPECT_THROW(GeometricFilter(workspace, options), std::runtime_error);
+  options.alternative_types = {"unrefined", "unrefined"};
   EXPECT_THROW(GeometricFilter(workspace, options), std::runtime_error);
   WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), MatFile(40, 30, 1, 1.0f));
-  options.alternative_type = "unrefined";
+  options.alternative_types = {"unrefined"};
   try {
     GeometricFilter(workspace, options);
     FAIL() << "expected an error";
@@ -263,7 +308,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
     EXPECT_NE(std::string(e.what()).find("view_3.png.unrefined.bin"), std::string::npos) << e.what();
   }
   fs::remove(workspace.DepthMapPath("view_3.png", "unrefined"));
-  options.alternative_type.clear();
+  options.alternative_types.clear();
 
   // A restricted run touches only the named view; a missing map is an error naming its file.
   options.image_names = {"view_3.png"};

@@ -84,7 +84,7 @@ score_pixels() {  # workspace map_type method label index: its maps against the 
     printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", method, label, scene, $5, $7, $10, $12, $14 }' \
     "$log" | tr -d ',' >> "$PIXELS"
 }
-score_network_pixels() {  # workspace method index: the refined, unrefined and per-pixel chosen maps
+score_network_pixels() {  # workspace method index: the refined, unrefined and per-pixel chosen maps (of all candidates)
   local ws=$1 chosen="$1.chosen"
   score_pixels "$ws" photometric "$2" "refined (photometric)" "$3"
   ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 || return 0
@@ -92,6 +92,9 @@ score_network_pixels() {  # workspace method index: the refined, unrefined and p
   # The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
   copy_workspace "$DENSE" "$chosen"
   cp "$ws"/stereo/depth_maps/*.photometric.bin "$ws"/stereo/depth_maps/*.unrefined.bin "$chosen/stereo/depth_maps/"
+  if ls "$ws"/stereo/depth_maps/*.sweep.bin > /dev/null 2>&1; then  # the plane sweep's candidates
+    cp "$ws"/stereo/depth_maps/*.sweep.bin "$chosen/stereo/depth_maps/"
+  fi
   if $BIN geometric_filter --workspace_path "$chosen" --GeometricFilter.min_num_consistent 0 \
     > "$chosen/filter.log" 2>&1; then
     score_pixels "$chosen" geometric "$2" "chosen per pixel (unfiltered)" "$3"

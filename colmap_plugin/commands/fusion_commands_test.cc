@@ -63,16 +63,26 @@ TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesA
   WriteMatFile(maps / "view_0.png.photometric.bin", MatFile(truth.width(), truth.height(), 1, 5.0f));
   const auto kept = [&]() {
     size_t n = 0;
-    for (float d : ReadMatFile(maps / "view_0.png.geometric.bin").data()) n += d > 0;
+    const MatFile geometric = ReadMatFile(maps / "view_0.png.geometric.bin");  // data() of a temporary would dangle
+    for (float d : geometric.data()) n += d > 0;
     return n;
   };
   ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path()}), 0);
   const size_t with_choice = kept();
-  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_type", "none"}),
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types", "none"}),
             0);
   const size_t without = kept();
   EXPECT_GT(with_choice, truth.data().size() / 2);
   EXPECT_LT(without, with_choice / 10);
+  // A list: the same map as a later candidate ("sweep") is found under its own name.
+  fs::rename(maps / "view_0.png.unrefined.bin", maps / "view_0.png.sweep.bin");
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types",
+                        "unrefined,sweep"}),
+            0);
+  EXPECT_EQ(kept(), with_choice);
+  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types",
+                           "unrefined,"}),
+               std::exception);
 }
 
 TEST_F(FusionCommandsTest, FusionThenEvaluation) {

@@ -21,6 +21,9 @@ po::typed_value<double>* DoubleValue(double* target) {
 
 void FilterCommandOptions::Add(po::options_description* options) {
   GeometricFilterOptions& f = filter;
+  alternative_types.clear();
+  for (const std::string& type : f.alternative_types) alternative_types += (alternative_types.empty() ? "" : ",") + type;
+  if (alternative_types.empty()) alternative_types = "none";
   options->add_options()
       ("GeometricFilter.max_reprojection_error",
        DoubleValue(&f.consistency.max_reprojection_error),
@@ -34,10 +37,10 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.max_num_source_views",
        po::value<int>(&f.max_num_source_views)->default_value(f.max_num_source_views),
        "check at most this many sources of patch-match.cfg per view (-1 = all)")
-      ("GeometricFilter.alternative_type",
-       po::value<std::string>(&f.alternative_type)->default_value(f.alternative_type),
-       "second candidate maps (stereo/depth_maps/<name>.<type>.bin, where they exist): each pixel takes the depth "
-       "more sources agree with (none: no second candidate)")
+      ("GeometricFilter.alternative_types",
+       po::value<std::string>(&alternative_types)->default_value(alternative_types),
+       "comma-separated further candidate maps (stereo/depth_maps/<name>.<type>.bin, where they exist): each pixel "
+       "takes the candidate most sources agree with (none: the input depth only)")
       ("GeometricFilter.num_threads", po::value<int>(&f.num_threads)->default_value(f.num_threads),
        "threads (-1 = all cores)")
       ("PhotometricFilter.enable", po::value<bool>(&f.use_photometric_filter)->default_value(f.use_photometric_filter),
@@ -56,7 +59,13 @@ void FilterCommandOptions::Add(po::options_description* options) {
 }
 
 void FilterCommandOptions::Finish() {
-  if (filter.alternative_type == "none") filter.alternative_type.clear();
+  filter.alternative_types.clear();
+  if (alternative_types != "none") {
+    std::stringstream in(alternative_types);
+    std::string type;
+    while (std::getline(in, type, ',')) filter.alternative_types.push_back(type);  // Check() rejects empty items
+    if (!alternative_types.empty() && alternative_types.back() == ',') filter.alternative_types.push_back("");
+  }
   filter.photometric.min_confidence = ParseConfidenceThresholds(min_confidence);
   filter.Check();
 }

@@ -38,6 +38,8 @@ namespace fs = std::filesystem;
 
 // The network's depth before the photometric refinement: stereo/depth_maps/<name>.unrefined.bin.
 constexpr char kUnrefinedType[] = "unrefined";
+// The plane sweep's depth of a network view (StereoOptions::sweep_candidate): stereo/depth_maps/<name>.sweep.bin.
+constexpr char kSweepType[] = "sweep";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -188,9 +190,10 @@ struct WrittenMaps {
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
 // every file is renamed into place whole. `refine`: the method's maps get the photometric refinement.
+// `sweep`: the plane sweep's estimate of the same view, written as the filter's further candidate.
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
                           const StereoOptions& options, bool refine, const InputView& reference,
-                          const std::vector<InputView>& sources) {
+                          const std::vector<InputView>& sources, const DepthEstimate* sweep) {
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
   for (int r = 0; r < estimate.height; ++r) {
@@ -241,6 +244,20 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
   written.height = depth.height();
   for (float d : depth.data()) written.num_valid += d > 0;
   WriteMatFile(workspace.ConfidenceMapPath(view.name), confidence);
+  const std::string sweep_path = workspace.DepthMapPath(view.name, kSweepType);
+  if (sweep != nullptr) {
+    MatFile sweep_depth(sweep->width, sweep->height, 1);
+    for (size_t i = 0; i < sweep->depth.size(); ++i) {
+      const float d = sweep->depth[i];
+      sweep_depth.data()[i] = std::isfinite(d) && d > 0 ? d : 0.0f;
+    }
+    if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
+      sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
+    }
+    WriteMatFile(sweep_path, sweep_depth);
+  } else {
+    fs::remove(sweep_path);  // a stale one would become the filter's candidate
+  }
   if (unrefined) {
     WriteMatFile(unrefined_path, *unrefined);
   } else {
@@ -562,9 +579,14 @@ StereoReport RunStereo(const StereoOptions& options) {
   const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
+  std::unique_ptr<DepthMethod> sweep_method;  // the sweep candidate's, for a method the sweep is not
   if (needs_method) {
     method = CreateDepthMethod(options.method, MethodOptions(options));
     std::cout << method->Description() << std::endl;
+    if (options.sweep_candidate && options.method != "plane_sweep") {
+      sweep_method = CreateDepthMethod("plane_sweep", MethodOptions(options));
+      std::cout << "Further candidates: " << sweep_method->Description() << std::endl;
+    }
   }
 
   std::set<std::string> selected, busy;
@@ -623,7 +645,12 @@ StereoReport RunStereo(const StereoOptions& options) {
       const InputView reference = LoadInputView(view);
       std::vector<InputView> sources;
       for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
-      const DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
+      DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
+      std::optional<DepthEstimate> sweep;
+      if (sweep_method) {
+        sweep = sweep_method->Estimate(reference, sources, plan.range.min, plan.range.max);
+        estimate.stages.insert(estimate.stages.end(), sweep->stages.begin(), sweep->stages.end());
+      }
       for (const auto& stage : estimate.stages) {
         std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
                   << std::setprecision(3) << stage.seconds << " s" << std::defaultfloat;
@@ -633,7 +660,8 @@ StereoReport RunStereo(const StereoOptions& options) {
         std::cout << "\n";
       }
       const WrittenMaps written =
-          WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources);
+          WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
+                        sweep ? &*sweep : nullptr);
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)

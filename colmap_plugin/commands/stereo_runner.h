@@ -52,6 +52,10 @@ struct StereoOptions {
   // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin)
   // and the geometric filter takes, per pixel, the one of the two more source views agree with.
   bool keep_unrefined = true;
+  // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
+  // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
+  // start is wrong the sweep is often right, and the sources' agreement tells which.
+  bool sweep_candidate = true;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 

@@ -149,7 +149,7 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   EXPECT_LT(dropped, pixels - moved);
 
   // The network's depth before the refinement is kept beside it, without the depths the refinement dropped, and
-  // each geometric depth is one of the two.
+  // each geometric depth is one of the candidates (the refined, the unrefined, the sweep's).
   size_t from_unrefined = 0;
   for (const View& view : a.views()) {
     const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
@@ -160,11 +160,13 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
           << view.name << " pixel " << i;
     }
     const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
+    const MatFile sweep = ReadMatFile(a.DepthMapPath(view.name, "sweep"), 1);
     for (size_t i = 0; i < geometric.data().size(); ++i) {
       const float d = geometric.data()[i];
       if (!(d > 0)) continue;
-      EXPECT_TRUE(d == refined_depth.data()[i] || d == unrefined.data()[i]) << view.name << " pixel " << i;
-      from_unrefined += d != refined_depth.data()[i];
+      EXPECT_TRUE(d == refined_depth.data()[i] || d == unrefined.data()[i] || d == sweep.data()[i])
+          << view.name << " pixel " << i;
+      from_unrefined += d != refined_depth.data()[i] && d == unrefined.data()[i];
     }
     EXPECT_FALSE(fs::exists(b.DepthMapPath(view.name, "unrefined"))) << "no refinement, nothing to keep";
   }
@@ -175,6 +177,43 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   plain.overwrite = true;
   ASSERT_EQ(RunStereo(plain).Count(StereoViewReport::Status::kDone), 5u);
   for (const View& view : a.views()) EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "unrefined"))) << view.name;
+}
+
+// The plane sweep's depth of every network view is written beside the network's (the sweep method's own map,
+// exactly) and the geometric filter takes it where the sources agree with it more; turned off, it is removed.
+TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
+  const std::string network_path = CopyWorkspace("with_sweep"), sweep_path = CopyWorkspace("sweep_only");
+  StereoOptions network = SmallStereo(network_path, weights_), sweep = SmallStereo(sweep_path, weights_);
+  ASSERT_TRUE(network.sweep_candidate);  // the default
+  sweep.method = "plane_sweep";
+  ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
+  ASSERT_EQ(RunStereo(sweep).Count(StereoViewReport::Status::kDone), 5u);
+  const Workspace a(network_path), b(sweep_path);
+  size_t from_sweep = 0, kept = 0;
+  for (const View& view : a.views()) {
+    const MatFile candidate = ReadMatFile(a.DepthMapPath(view.name, "sweep"), 1);
+    const MatFile sweep_depth = ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1);
+    ASSERT_EQ(candidate.width(), ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1).width());
+    EXPECT_EQ(candidate.data(), sweep_depth.data()) << view.name;
+    EXPECT_FALSE(fs::exists(b.DepthMapPath(view.name, "sweep"))) << "the sweep is no candidate of itself";
+    const MatFile refined = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
+    const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
+    const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
+    for (size_t i = 0; i < geometric.data().size(); ++i) {
+      const float d = geometric.data()[i];
+      if (!(d > 0)) continue;
+      ++kept;
+      from_sweep += d != refined.data()[i] && d != unrefined.data()[i] && d == candidate.data()[i];
+    }
+  }
+  // The random network's depths are wrong; the refinement mends some, the sweep's candidate many others
+  // (measured: 20 % of the kept depths are the sweep's alone).
+  EXPECT_GT(from_sweep, kept / 10) << from_sweep << " of " << kept;
+
+  network.sweep_candidate = false;
+  network.overwrite = true;
+  ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
+  for (const View& view : a.views()) EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "sweep"))) << view.name;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
