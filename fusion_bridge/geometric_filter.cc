@@ -98,6 +98,8 @@ size_t CountValid(const MatFile& depth) {
       std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
 }
 
+constexpr double kNoAgreement = std::numeric_limits<double>::infinity();
+
 // One source view's round trip, with the transforms precomputed: reference pixel -> source -> reference.
 struct SourceCheck {
   const MatFile* depth;
@@ -120,31 +122,39 @@ struct SourceCheck {
     t_sr = -R_rs.transpose() * t_rs;
   }
 
-  // Whether the source agrees with depth d at reference pixel (c, r); K_r maps the result back to pixels.
-  bool Agrees(int c, int r, double d, const Eigen::Matrix3d& K_r, const ConsistencyOptions& options,
-              double max_error_sq) const {
+  // How far the source is from depth d at reference pixel (c, r) (K_r maps the round trip back to pixels): the
+  // smallest RoundTripDisagreement of its candidates, kNoAgreement where none agrees. `first`: the first agreeing
+  // candidate's, which is enough to count agreement.
+  double Disagreement(int c, int r, double d, const Eigen::Matrix3d& K_r, const ConsistencyOptions& options,
+                      double max_error_sq, bool first) const {
     const Eigen::Vector3d q = d * (H_rs * Eigen::Vector3d(c, r, 1.0)) + h_rs;  // source pixel * its depth
-    if (!(q.z() > 0.0)) return false;
+    if (!(q.z() > 0.0)) return kNoAgreement;
     const double x = q.x() / q.z();
     const double y = q.y() / q.z();
-    if (RoundTripAgrees(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq)) return true;
+    double best = RoundTripDisagreement(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq);
     for (const MatFile* alternative : alternatives) {
-      if (RoundTripAgrees(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq)) return true;
+      if (first && best < kNoAgreement) return best;
+      best = std::min(best, RoundTripDisagreement(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options,
+                                                  max_error_sq));
     }
-    return false;
+    return best;
   }
 
-  // Whether source depth d_src at source pixel (x, y) lands back on reference pixel (c, r) at about depth d.
-  bool RoundTripAgrees(double d_src, double x, double y, int c, int r, double d, const Eigen::Matrix3d& K_r,
-                       const ConsistencyOptions& options, double max_error_sq) const {
-    if (!(d_src > 0.0)) return false;
+  // Where source depth d_src at source pixel (x, y) lands back on reference pixel (c, r) at about depth d, the
+  // relative depth error and the reprojection error, each over its limit, summed (0..2); else kNoAgreement.
+  double RoundTripDisagreement(double d_src, double x, double y, int c, int r, double d, const Eigen::Matrix3d& K_r,
+                               const ConsistencyOptions& options, double max_error_sq) const {
+    if (!(d_src > 0.0)) return kNoAgreement;
     const Eigen::Vector3d back = d_src * (R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0)) + t_sr;
-    if (!(back.z() > 0.0)) return false;
-    if (std::abs(back.z() - d) > options.max_relative_depth_error * d) return false;
+    if (!(back.z() > 0.0)) return kNoAgreement;
+    const double depth_error = std::abs(back.z() - d) / (options.max_relative_depth_error * d);
+    if (depth_error > 1.0) return kNoAgreement;
     const Eigen::Vector3d p = K_r * back;
     const double dx = p.x() / p.z() - c;
     const double dy = p.y() / p.z() - r;
-    return dx * dx + dy * dy <= max_error_sq;
+    const double error_sq = dx * dx + dy * dy;
+    if (error_sq > max_error_sq) return kNoAgreement;
+    return depth_error + std::sqrt(error_sq / max_error_sq);
   }
 };
 
@@ -169,12 +179,39 @@ int CountAgreeing(const std::vector<SourceCheck>& checks, int c, int r, double d
   int count = 0;
   if (!(d > 0.0)) return count;
   for (const SourceCheck& check : checks) {
-    if (check.Agrees(c, r, d, K_r, options, max_error_sq) && ++count >= enough) break;
+    if (check.Disagreement(c, r, d, K_r, options, max_error_sq, true) < kNoAgreement && ++count >= enough) break;
   }
   return count;
 }
 
-// The chosen depth of every pixel (the candidate most sources agree with, the earliest on a tie) and its
+// How well one candidate depth is confirmed: the sources agreeing with it and their summed disagreement.
+struct Agreement {
+  int count = 0;
+  double disagreement = 0.0;
+
+  // More sources, or as many (some) with less disagreement when ties are broken so.
+  bool BetterThan(const Agreement& other, bool break_ties) const {
+    if (count != other.count) return count > other.count;
+    return break_ties && count > 0 && disagreement < other.disagreement;
+  }
+};
+
+Agreement MeasureAgreement(const std::vector<SourceCheck>& checks, int c, int r, double d, const Eigen::Matrix3d& K_r,
+                           const ConsistencyOptions& options, double max_error_sq) {
+  Agreement agreement;
+  if (!(d > 0.0)) return agreement;
+  for (const SourceCheck& check : checks) {
+    const double disagreement = check.Disagreement(c, r, d, K_r, options, max_error_sq, false);
+    if (disagreement < kNoAgreement) {
+      ++agreement.count;
+      agreement.disagreement += disagreement;
+    }
+  }
+  return agreement;
+}
+
+// The chosen depth of every pixel (the candidate most sources agree with; on a tie the one they disagree with
+// least, or the earliest) and its
 // consistent-view count, capped at `enough` where there is no other candidate to compare with.
 // `num_from_alternatives` (when given) gets, per entry of reference.alternatives, the pixels that took it.
 MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
@@ -211,15 +248,16 @@ MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<Camera
         count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, enough);
         continue;
       }
-      count = CountAgreeing(checks, c, r, d, K_r, options, max_error_sq, all);
+      Agreement best_agreement = MeasureAgreement(checks, c, r, d, K_r, options, max_error_sq);
       size_t best = num_alternatives;  // none: the depth itself
       for (size_t k = 0; k < num_others; ++k) {
-        const int count_alt = CountAgreeing(checks, c, r, others[k], K_r, options, max_error_sq, all);
-        if (count_alt > count) {
-          count = count_alt;
+        const Agreement agreement = MeasureAgreement(checks, c, r, others[k], K_r, options, max_error_sq);
+        if (agreement.BetterThan(best_agreement, options.break_ties_by_disagreement)) {
+          best_agreement = agreement;
           best = k;
         }
       }
+      count = best_agreement.count;
       if (best < num_alternatives) {
         d = others[best];
         ++taken[other_index[best]];

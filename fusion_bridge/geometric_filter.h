@@ -24,6 +24,9 @@ struct ConsistencyOptions {
   double max_reprojection_error = 1.0;      // pixels of the reference map
   double max_relative_depth_error = 0.02;   // |d_back - d| / d
   int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
+  // Between candidate depths as many sources agree with, take the one they disagree with least (the sum of
+  // their relative depth and reprojection errors, each over its limit); false: the earliest candidate.
+  bool break_ties_by_disagreement = true;
 
   void Check() const;
 };
@@ -34,7 +37,7 @@ struct CameraDepthMap {
   // Further candidate depths per pixel (each the size of `depth`, <= 0 none; a null entry is a missing map),
   // e.g. the network's depth before the photometric refinement and the plane sweep's. A source agrees with a
   // reference depth when any of its candidates does; a reference pixel takes the candidate most sources agree
-  // with, the earliest on a tie (`depth` first).
+  // with (ties: ConsistencyOptions::break_ties_by_disagreement, else the earliest, `depth` first).
   std::vector<const MatFile*> alternatives;
 };
 

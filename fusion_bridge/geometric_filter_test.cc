@@ -277,7 +277,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   EXPECT_EQ(chosen.views[0].num_from_alternatives[0], chosen.views[0].num_alternative);
   EXPECT_EQ(chosen.views[0].num_from_alternatives[1], 0u);
 
-  // A second alternative: taken where it alone is right; on a tie the earlier one is kept.
+  // A second alternative: taken where it alone is right.
   MatFile off3 = true3;
   for (float& d : off3.data()) d *= 1.06f;
   MatFile near3 = true3;
@@ -288,11 +288,17 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   EXPECT_GT(from_sweep.views[0].num_from_alternatives[1], from_sweep.views[0].num_kept / 2);
   EXPECT_EQ(from_sweep.views[0].num_from_alternatives[0], 0u);
   EXPECT_EQ(ReadMatFile(workspace.DepthMapPath("view_3.png", "geometric")).at(30, 40), true3.at(30, 40));
-  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), true3);
-  WriteMatFile(workspace.DepthMapPath("view_3.png", "sweep"), near3);
+  // Both within the limits of every source (0.1 % apart): the one the sources disagree with least, the exact one,
+  // or without that tie-break the earlier one.
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), near3);
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "sweep"), true3);
   const GeometricFilterResult tie = GeometricFilter(workspace, options);
-  EXPECT_GT(tie.views[0].num_from_alternatives[0], tie.views[0].num_kept / 2);
-  EXPECT_EQ(tie.views[0].num_from_alternatives[1], 0u);
+  EXPECT_GT(tie.views[0].num_from_alternatives[1], tie.views[0].num_kept * 9 / 10);
+  options.consistency.break_ties_by_disagreement = false;
+  const GeometricFilterResult earliest = GeometricFilter(workspace, options);
+  EXPECT_GT(earliest.views[0].num_from_alternatives[0], earliest.views[0].num_kept * 9 / 10);
+  EXPECT_LT(earliest.views[0].num_from_alternatives[1], earliest.views[0].num_kept / 100);  // where only it agrees
+  options.consistency.break_ties_by_disagreement = true;
   fs::remove(workspace.DepthMapPath("view_3.png", "sweep"));
 
   options.alternative_types = {"photometric"};

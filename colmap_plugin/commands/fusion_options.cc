@@ -34,6 +34,11 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.min_num_consistent",
        po::value<int>(&f.consistency.min_num_consistent)->default_value(f.consistency.min_num_consistent),
        "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent)")
+      ("GeometricFilter.break_ties_by_disagreement",
+       po::value<bool>(&f.consistency.break_ties_by_disagreement)
+           ->default_value(f.consistency.break_ties_by_disagreement),
+       "between candidate depths as many sources agree with, take the one they disagree with least (0: the "
+       "earliest of input, alternative_types)")
       ("GeometricFilter.max_num_source_views",
        po::value<int>(&f.max_num_source_views)->default_value(f.max_num_source_views),
        "check at most this many sources of patch-match.cfg per view (-1 = all)")

@@ -56,6 +56,9 @@ struct StereoOptions {
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
   // start is wrong the sweep is often right, and the sources' agreement tells which.
   bool sweep_candidate = true;
+  // The sweep candidate gets the same photometric refinement as the network's map (slanted windows following
+  // its surface, a continuous depth instead of the sweep's planes).
+  bool refine_sweep_candidate = false;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 
