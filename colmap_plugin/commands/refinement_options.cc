@@ -39,7 +39,8 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
        "themselves: no peak)")
       ((s + "min_gain").c_str(),
        po::value<double>(&r->min_gain)->default_value(r->min_gain, Text(r->min_gain)),
-       "first round: a move beyond gain_free_range must raise the NCC over that at the network's depth by this much")
+       "first round: a move beyond gain_free_range must raise the NCC over that at the search's centre (the "
+       "network's depth, blurred with first_shape_sigma) by this much")
       ((s + "gain_free_range").c_str(),
        po::value<double>(&r->gain_free_range)->default_value(r->gain_free_range, Text(r->gain_free_range)),
        "relative moves up to this need no min_gain")

@@ -89,9 +89,6 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<bool>(&s.sweep_candidate)->default_value(s.sweep_candidate),
        "with the network, also run the plane sweep on each view (*.sweep.bin, about half the network's time); the "
        "geometric filter takes, per pixel, the candidate most source views agree with")
-      ("PatchMatchStereo.refine_sweep_candidate",
-       po::value<bool>(&s.refine_sweep_candidate)->default_value(s.refine_sweep_candidate),
-       "the sweep candidate gets the network's photometric refinement too (--PhotometricRefinement.*)")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),
        "comma-separated reference images to process (empty = all of patch-match.cfg)")
       ("first_view", po::value<int>(&s.first_view)->default_value(s.first_view),

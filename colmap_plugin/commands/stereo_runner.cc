@@ -186,7 +186,6 @@ struct WrittenMaps {
   size_t num_valid = 0;
   int width = 0, height = 0;
   double refinement_seconds = 0, refined_fraction = 0;  // of the photometric refinement, when it ran
-  double sweep_refinement_seconds = 0;                    // of the sweep candidate's, when it ran
 };
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
@@ -254,12 +253,6 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     }
     if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
       sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
-    }
-    if (options.refine_sweep_candidate && options.refinement.Enabled()) {
-      const auto start = std::chrono::steady_clock::now();
-      cv::Mat map(sweep_depth.height(), sweep_depth.width(), CV_32F, sweep_depth.data().data());
-      RefineDepthMapPhotometrically(reference, sources, map, options.refinement).depth.copyTo(map);
-      written.sweep_refinement_seconds = SecondsSince(start);
     }
     WriteMatFile(sweep_path, sweep_depth);
   } else {
@@ -673,11 +666,6 @@ StereoReport RunStereo(const StereoOptions& options) {
         std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)
                   << 100 * written.refined_fraction << "% of the depths moved)" << std::defaultfloat << "\n";
-      }
-      if (written.sweep_refinement_seconds > 0) {
-        std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
-                  << std::setprecision(3) << written.sweep_refinement_seconds << " s  (of the sweep's depths)"
-                  << std::defaultfloat << "\n";
       }
       view_report.num_valid = written.num_valid;
       std::cout << "  Wrote " << written.width << "x" << written.height << " maps, " << std::fixed

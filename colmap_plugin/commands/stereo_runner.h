@@ -54,11 +54,9 @@ struct StereoOptions {
   bool keep_unrefined = true;
   // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
-  // start is wrong the sweep is often right, and the sources' agreement tells which.
+  // start is wrong the sweep is often right, and the sources' agreement tells which. (Refining this candidate
+  // photometrically too gained nothing on the real validation and cost 1.2 s a view: docs/quality.md.)
   bool sweep_candidate = true;
-  // The sweep candidate gets the same photometric refinement as the network's map (slanted windows following
-  // its surface, a continuous depth instead of the sweep's planes).
-  bool refine_sweep_candidate = false;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 

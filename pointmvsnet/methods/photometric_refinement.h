@@ -33,8 +33,8 @@ struct PhotometricRefinementOptions {
   // The best NCC must exceed the mean over the searched hypotheses by this much: a window whose NCC stays high
   // along the whole search (an edge or a smooth gradient matches itself when shifted along it) has no peak.
   double min_peak_margin = 0.05;
-  // First round: a move of more than gain_free_range (relative) must raise the NCC over the NCC at the input depth
-  // by min_gain. Where the input is right its own NCC is high and a chance peak far from it rarely beats it by
+  // First round: a move of more than gain_free_range (relative) must raise the NCC over the NCC at the search's
+  // centre by min_gain (the input depth; with first_shape_sigma, the input blurred, where the search is centred). Where the input is right its own NCC is high and a chance peak far from it rarely beats it by
   // much; where it is wrong its NCC is low. Small moves, where the NCC curve is still rising, are free.
   double min_gain = 0.0;
   double gain_free_range = 0.05;
