@@ -17,16 +17,24 @@
 
 namespace mvs {
 
-// Defaults chosen on the real validation (docs/quality.md, "Filters"): on the TUM multi-view scenes, with 2-5
-// sources a view and sensor poses, COLMAP's 2 agreeing sources within 1 % kept a tenth of the depths and halved
-// the fused F-score of both methods.
+// Defaults chosen on the real validation (docs/quality.md, "Filters on real images"): on the TUM multi-view
+// scenes, with 2-5 sources a view, 2 agreeing sources everywhere (COLMAP's rule) lose the pixels only one of
+// two or three sources sees; with 4 or more sources they gain.
 struct ConsistencyOptions {
   double max_reprojection_error = 1.0;      // pixels of the reference map
-  double max_relative_depth_error = 0.02;   // |d_back - d| / d
+  double max_relative_depth_error = 0.01;   // |d_back - d| / d
   int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
+  // A view checked against at least many_sources sources needs many_sources_min_num_consistent of them instead
+  // (when that is larger): with 2-3 sources a second one sees only part of the view, with 4 or more a lone
+  // confirmation is more often the network's own bias, repeated in every view.
+  int many_sources = 4;
+  int many_sources_min_num_consistent = 2;
   // Between candidate depths as many sources agree with, take the one they disagree with least (the sum of
   // their relative depth and reprojection errors, each over its limit); false: the earliest candidate.
   bool break_ties_by_disagreement = true;
+
+  // The agreeing sources a depth of a view with num_sources sources needs.
+  int MinNumConsistent(size_t num_sources) const;
 
   void Check() const;
 };

@@ -181,6 +181,39 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
 
 INSTANTIATE_TEST_SUITE_P(MapScales, GeometricFilterSceneTest, ::testing::Values(1, 2));
 
+// A view checked against many sources needs more of them to agree: one exact source of four keeps nothing when
+// four sources call for two, and keeps its pixels when the view has only three sources.
+TEST(FilterDepthMapGeometrically, ViewsWithManySourcesNeedMoreOfThemToAgree) {
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 5;
+  const SparseModel model = testing::MakePlaneSceneModel(scene);
+  const std::vector<MapCamera> cameras = SceneCameras(model, scene.width, scene.height);
+  std::vector<MatFile> exact, wrong;
+  for (const MapCamera& camera : cameras) {
+    exact.push_back(testing::RenderPlaneDepth(camera, scene.plane));
+    wrong.push_back(exact.back());
+    for (float& d : wrong.back().data()) d *= 1.1f;
+  }
+  const std::vector<CameraDepthMap> four = {
+      {&exact[0], cameras[0]}, {&wrong[1], cameras[1]}, {&wrong[3], cameras[3]}, {&wrong[4], cameras[4]}};
+  const std::vector<CameraDepthMap> three(four.begin(), four.end() - 1);
+  ConsistencyOptions options;
+  options.many_sources_min_num_consistent = 2;
+  ASSERT_EQ(options.many_sources, 4);
+  EXPECT_EQ(options.MinNumConsistent(3), 1);
+  EXPECT_EQ(options.MinNumConsistent(4), 2);
+  size_t kept = 0;
+  FilterDepthMapGeometrically({&exact[2], cameras[2]}, four, options, &kept);
+  EXPECT_EQ(kept, 0u);
+  FilterDepthMapGeometrically({&exact[2], cameras[2]}, three, options, &kept);
+  EXPECT_GT(kept, exact[2].data().size() / 3);
+  options.many_sources_min_num_consistent = 1;
+  FilterDepthMapGeometrically({&exact[2], cameras[2]}, four, options, &kept);
+  EXPECT_GT(kept, exact[2].data().size() / 3);
+  options.many_sources = 0;
+  EXPECT_THROW(options.Check(), std::runtime_error);
+}
+
 TEST(ConsistencyOptions, RejectsBadValues) {
   ConsistencyOptions options;
   options.max_reprojection_error = 0;

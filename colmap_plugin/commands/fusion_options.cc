@@ -34,6 +34,13 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.min_num_consistent",
        po::value<int>(&f.consistency.min_num_consistent)->default_value(f.consistency.min_num_consistent),
        "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent)")
+      ("GeometricFilter.many_sources", po::value<int>(&f.consistency.many_sources)->default_value(f.consistency.many_sources),
+       "views checked against at least this many sources need many_sources_min_num_consistent")
+      ("GeometricFilter.many_sources_min_num_consistent",
+       po::value<int>(&f.consistency.many_sources_min_num_consistent)
+           ->default_value(f.consistency.many_sources_min_num_consistent),
+       "source views that must agree to keep a pixel of a view with many sources (when more than "
+       "min_num_consistent)")
       ("GeometricFilter.break_ties_by_disagreement",
        po::value<bool>(&f.consistency.break_ties_by_disagreement)
            ->default_value(f.consistency.break_ties_by_disagreement),

@@ -135,6 +135,7 @@ void StereoCommandOptions::Finish() {
       throw std::invalid_argument("--PatchMatchStereo.filter_min_num_consistent must be -1 or >= 0");
     }
     stereo.geometric.consistency.min_num_consistent = colmap_min_num_consistent;
+    stereo.geometric.consistency.many_sources_min_num_consistent = colmap_min_num_consistent;  // COLMAP's: one rule
   }
   for (const auto& [name, value] : colmap_only_values) {
     if (value.empty()) continue;
