@@ -1,33 +1,28 @@
 #!/usr/bin/env bash
-# The filter table of docs/quality.md ("Filters on real images"): re-filters the unconfidence-filtered maps of a
-# compare_fused_real.sh run with each setting below (`geometric_filter`), fuses them with `colmap stereo_fusion`
+# The filter table of docs/quality.md ("Filters on real images"): re-filters the maps of a compare_fused_real.sh run
+# (every candidate the run wrote) with each setting below (`geometric_filter`), fuses them with `colmap stereo_fusion`
 # and scores them against that run's seen surface at 2, 5 and 10 cm; prints per setting the F-scores pooled over
 # the scenes (precision weighted by fused points, recall by ground-truth points).
-# Usage: STEREO_OPTIONS="--PatchMatchStereo.filter 0" scripts/compare_fused_real.sh RUN_DIR
+# Usage: scripts/compare_fused_real.sh RUN_DIR          (the defaults write no confidence-filtered maps)
 #        scripts/compare_filters_real.sh RUN_DIR        (writes RUN_DIR/filters.tsv)
 #        CONFIGS_FILE: settings to try instead of the list below, one "name|options" a line;
 #        METHODS: the method folders re-filtered (default "network plane_sweep_NCC").
 set -uo pipefail
-RUN=${1:?usage: $0 RUN_DIR (a compare_fused_real.sh output run with STEREO_OPTIONS=\"--PatchMatchStereo.filter 0\")}
+RUN=${1:?usage: $0 RUN_DIR (a compare_fused_real.sh output folder)}
 cd "$(dirname "$0")/.."
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}  # BIN=copy: a binary a rebuild does not replace mid-run
 export QT_QPA_PLATFORM=offscreen
 OUT=$RUN/filters.tsv
 : > "$OUT"
-# name|options: every setting spelled out, whatever the defaults are (COLMAP's filter is the first row).
+# name|options: the settings of the table, each against today's other defaults.
 CONFIGS=(
-  "default|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 2 --GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.max_reprojection_error 1"
-  "conf0.1,0.05|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.1,0.05 --GeometricFilter.min_num_consistent 2 --GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.max_reprojection_error 1"
-  "noconf|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 2 --GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.max_reprojection_error 1"
-  "err0.02|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 2 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 1"
-  "err0.03|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 2 --GeometricFilter.max_relative_depth_error 0.03 --GeometricFilter.max_reprojection_error 1"
-  "m1|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.max_reprojection_error 1"
-  "m1err0.02|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 1"
-  "m1err0.02rep2|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 2"
-  "conf0.05,0.02_m1err0.02|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.05,0.02 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 1"
-  "noconf_m1|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.max_reprojection_error 1"
-  "noconf_m1err0.02|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.max_reprojection_error 1"
-  "noconf_m1err0.03|--PhotometricFilter.enable 0 --GeometricFilter.min_num_consistent 1 --GeometricFilter.max_relative_depth_error 0.03 --GeometricFilter.max_reprojection_error 1"
+  "1src_2pct|--GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.many_sources_min_num_consistent 1"
+  "1src_1pct|--GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.many_sources_min_num_consistent 1"
+  "2of4plus_2pct|--GeometricFilter.max_relative_depth_error 0.02 --GeometricFilter.many_sources_min_num_consistent 2"
+  "2of4plus_1pct|--GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.many_sources_min_num_consistent 2"
+  "colmap_2src_1pct|--GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.min_num_consistent 2"
+  "1src_1pct_0.5px|--GeometricFilter.max_relative_depth_error 0.01 --GeometricFilter.many_sources_min_num_consistent 1 --GeometricFilter.max_reprojection_error 0.5"
+  "confidence_0.2,0.1|--PhotometricFilter.enable 1 --PhotometricFilter.min_confidence 0.2,0.1"
 )
 if [[ -n ${CONFIGS_FILE:-} ]]; then
   mapfile -t CONFIGS < <(grep -v '^ *\(#\|$\)' "$CONFIGS_FILE")
