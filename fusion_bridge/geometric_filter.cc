@@ -221,8 +221,8 @@ Agreement MeasureAgreement(const std::vector<SourceCheck>& checks, int c, int r,
 }
 
 // The chosen depth of every pixel (the candidate most sources agree with; on a tie the one they disagree with
-// least, or the earliest) and its
-// consistent-view count, capped at `enough` where there is no other candidate to compare with.
+// least, or the earliest) and its consistent-view count, capped at `enough` where there is no other candidate
+// to compare with.
 // `num_from_alternatives` (when given) gets, per entry of reference.alternatives, the pixels that took it.
 MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                        const ConsistencyOptions& options, int enough, std::vector<int>* counts,
@@ -233,7 +233,6 @@ MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<Camera
   const int height = ref_depth.height();
   const double max_error_sq = options.max_reprojection_error * options.max_reprojection_error;
   const Eigen::Matrix3d& K_r = reference.camera.K;
-  const int all = std::numeric_limits<int>::max();
   MatFile chosen = ref_depth;
   counts->assign(static_cast<size_t>(width) * height, 0);
   const size_t num_alternatives = reference.alternatives.size();

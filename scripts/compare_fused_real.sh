@@ -96,6 +96,7 @@ score_network_pixels() {  # workspace method index: the refined, unrefined and p
     cp "$ws"/stereo/depth_maps/*.sweep.bin "$chosen/stereo/depth_maps/"
   fi
   if $BIN geometric_filter --workspace_path "$chosen" --GeometricFilter.min_num_consistent 0 \
+    --GeometricFilter.many_sources_min_num_consistent 0 \
     > "$chosen/filter.log" 2>&1; then
     score_pixels "$chosen" geometric "$2" "chosen per pixel (unfiltered)" "$3"
   else

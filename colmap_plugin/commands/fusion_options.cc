@@ -33,7 +33,8 @@ void FilterCommandOptions::Add(po::options_description* options) {
        "relative depth error |d_back - d| / d for a source view to agree")
       ("GeometricFilter.min_num_consistent",
        po::value<int>(&f.consistency.min_num_consistent)->default_value(f.consistency.min_num_consistent),
-       "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent)")
+       "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent; views with many_sources "
+       "or more take many_sources_min_num_consistent where that is larger: set both to 0 to keep every depth)")
       ("GeometricFilter.many_sources", po::value<int>(&f.consistency.many_sources)->default_value(f.consistency.many_sources),
        "views checked against at least this many sources need many_sources_min_num_consistent")
       ("GeometricFilter.many_sources_min_num_consistent",
