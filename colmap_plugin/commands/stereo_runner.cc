@@ -108,12 +108,17 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
   }
   try {
     const MatFile depth = ReadMatFile(depth_path, 1);
-    const MatFile normals = ReadMatFile(normal_path, 3);
-    const MatFile confidence = ReadMatFile(confidence_path, 2);
-    for (const auto& [path, map] : {std::pair<std::string, const MatFile*>{normal_path, &normals},
-                                    std::pair<std::string, const MatFile*>{confidence_path, &confidence}}) {
-      if (map->width() != depth.width() || map->height() != depth.height()) {
-        return path + ": is " + std::to_string(map->width()) + "x" + std::to_string(map->height()) +
+    std::vector<std::pair<std::string, MatFile>> maps;
+    maps.emplace_back(normal_path, ReadMatFile(normal_path, 3));
+    maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
+    // The filter's further candidates, where this view has them: a damaged one would stop the filter.
+    for (const char* type : {kUnrefinedType, kSweepType}) {
+      const std::string path = workspace.DepthMapPath(name, type);
+      if (fs::exists(path)) maps.emplace_back(path, ReadMatFile(path, 1));
+    }
+    for (const auto& [path, map] : maps) {
+      if (map.width() != depth.width() || map.height() != depth.height()) {
+        return path + ": is " + std::to_string(map.width()) + "x" + std::to_string(map.height()) +
                " but its depth map is " + std::to_string(depth.width()) + "x" + std::to_string(depth.height());
       }
     }

@@ -61,13 +61,17 @@ TEST_F(StereoCommand, ResumeRecomputesMapsThatDoNotReadBackAndSaysSo) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&confidence_bytes[confidence_bytes.size() - sizeof(float)], &nan, sizeof(float));
   WriteFileBytes(nan_path, confidence_bytes);
+  // A candidate of the geometric filter (the plane sweep's depth), truncated.
+  const std::string sweep = workspace.DepthMapPath(workspace.view(3).name, "sweep");
+  const std::string sweep_bytes = ReadFileBytes(sweep);
+  WriteFileBytes(sweep, sweep_bytes.substr(0, sweep_bytes.size() - 7));
 
   std::string log;
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
-  for (const std::string& path : {truncated, lying, nan_path}) {
+  for (const std::string& path : {truncated, lying, nan_path, sweep}) {
     EXPECT_NE(log.find("Recomputing: " + path), std::string::npos) << path << "\n" << log;
   }
-  EXPECT_NE(log.find("3 views done, 2 skipped"), std::string::npos) << log;
+  EXPECT_NE(log.find("4 views done, 1 skipped"), std::string::npos) << log;
   // The repaired workspace equals the undamaged run, geometric maps included.
   EXPECT_EQ(MapBytes(workspace_path), MapBytes(reference_path));
 }
