@@ -319,11 +319,11 @@ MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vecto
 
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept) {
+  const int min_num_consistent = options.MinNumConsistent(sources.size());
   std::vector<int> counts;
   const MatFile chosen =
-      ChooseAndCount(reference, sources, options, std::max(1, options.MinNumConsistent(sources.size())), &counts,
-                     nullptr);
-  return KeepConsistent(chosen, counts, options.MinNumConsistent(sources.size()), num_kept);
+      ChooseAndCount(reference, sources, options, std::max(1, min_num_consistent), &counts, nullptr);
+  return KeepConsistent(chosen, counts, min_num_consistent, num_kept);
 }
 
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options) {

@@ -38,6 +38,13 @@ double ShareOnPlane(const cv::Mat& depth, double tolerance) {
   return static_cast<double>(inside) / total;
 }
 
+// The share of `depth` refined with `options` that ends within `tolerance` of the plane.
+double RefinedShareOnPlane(const testing::PlaneScene& scene, const cv::Mat& depth,
+                           const PhotometricRefinementOptions& options, double tolerance) {
+  return ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth,
+                      tolerance);
+}
+
 PhotometricRefinementOptions TwoRounds() {
   PhotometricRefinementOptions options;
   options.rounds = 2;
@@ -53,8 +60,7 @@ TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
   PhotometricRefinementOptions options = TwoRounds();
   // The blurred first-round shape straddles the input's step for 2 sigma on each side, and there windows follow a
   // slope the plane does not have: 87 % come onto the plane with it, against over 90 % without.
-  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth,
-                         0.005),
+  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005),
             0.8);
   options.first_shape_sigma = 0;
   const PhotometricRefinementResult result =
@@ -98,10 +104,10 @@ TEST(PhotometricRefinement, LargeMovesNeedTheirGain) {
   const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.25));
   PhotometricRefinementOptions options = TwoRounds();
   options.min_gain = 1.5;  // more than the plane's NCC (about 0.9) minus all but strongly negative NCCs 25 % off it
-  EXPECT_LT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.005),
+  EXPECT_LT(RefinedShareOnPlane(scene, off, options, 0.005),
             0.1);
   options.gain_free_range = 0.3;  // the 20 % move back onto the plane is now free
-  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.005),
+  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.005),
             0.9);
 }
 
@@ -172,10 +178,10 @@ TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFine
   options.drop_unconfirmed = 0;
   options.first_shape_sigma = 0;
   const double rippled = ShareOnPlane(depth, 0.005);
-  EXPECT_LT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth, 0.005),
+  EXPECT_LT(RefinedShareOnPlane(scene, depth, options, 0.005),
             rippled + 0.2);
   options.first_shape_sigma = 12;
-  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth, 0.005),
+  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005),
             0.9);
 }
 
@@ -190,7 +196,7 @@ TEST(PhotometricRefinement, LaterRoundsMayTestMoreHypothesesThanTheFirst) {
   ASSERT_EQ(options.shape_median_size, 5);
   ASSERT_EQ(ShareOnPlane(off, 0.01), 0.0);
   // The coarse first round leaves part of the pixels off (about half come within 1 %).
-  EXPECT_GT(ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), off, options).depth, 0.01),
+  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.01),
             0.4);
 }
 
