@@ -1,13 +1,18 @@
 // colmap_pointmvsnet benchmark_network: time, peak memory, multiply-accumulates and achieved GFLOP/s of each
 // stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane scene,
 // against this CPU's peak measured with a large matrix product in the same run. Sizes above the coarse
-// stage's limit are run a second time with the coarse stage on the full image, and the ratio is printed.
+// stage's limit are run a second time with the coarse stage on the full image, and the ratio is printed. The
+// plane sweep (the network views' sweep candidate) is timed on the same scene, all threads against one.
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/compute_peak.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/plane_sweep_method.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/testing/plane_scene.h"
 
 #include <malloc.h>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -49,6 +54,9 @@ struct BenchmarkOptions {
   bool reference = true;
   int repeats = 3;  // measured calls per estimator; the times are their medians  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
+  // Also time the plane sweep on the same scene and planes, on OpenCV's threads against one thread (the
+  // baseline: the sweep before its planes ran in parallel), and check that both give the same maps.
+  bool plane_sweep = true;
 
   std::vector<std::pair<int, int>> Sizes() const {
     std::vector<std::pair<int, int>> result;
@@ -141,6 +149,47 @@ DepthEstimate MedianEstimate(DepthEstimator& estimator, const testing::PlaneScen
   return result;
 }
 
+// The plane sweep of `scene` over the network's depth planes, the median of `repeats` calls on `num_threads`
+// OpenCV threads.
+PlaneSweepResult TimePlaneSweep(const testing::PlaneScene& scene, const BenchmarkOptions& options, int num_threads,
+                                double* seconds) {
+  const cv::Size size = scene.reference.image.size();
+  const PlaneSweepView reference = ToPlaneSweepView(scene.reference, size);
+  std::vector<PlaneSweepView> sources;
+  for (const InputView& source : scene.sources) sources.push_back(ToPlaneSweepView(source, size));
+  PlaneSweepOptions sweep;
+  sweep.num_planes = options.num_depth_planes;
+  const int threads_before = cv::getNumThreads();
+  cv::setNumThreads(num_threads);
+  std::vector<double> times;
+  PlaneSweepResult result;
+  for (int i = 0; i < options.repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    result = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  cv::setNumThreads(threads_before);
+  std::sort(times.begin(), times.end());
+  *seconds = times[times.size() / 2];
+  return result;
+}
+
+std::string PlaneSweepTimes(const testing::PlaneScene& scene, const BenchmarkOptions& options) {
+  const int threads = options.num_threads > 0 ? options.num_threads : cv::getNumberOfCPUs();
+  double parallel_seconds = 0, serial_seconds = 0;
+  const PlaneSweepResult parallel = TimePlaneSweep(scene, options, threads, &parallel_seconds);
+  const PlaneSweepResult serial = TimePlaneSweep(scene, options, 1, &serial_seconds);
+  const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0 &&
+                         cv::norm(parallel.confidence, serial.confidence, cv::NORM_INF) == 0;
+  char line[320];
+  std::snprintf(line, sizeof(line),
+                "\nPlane sweep (%d planes, %zu sources, 7x7 NCC; median of %d calls): %.2f s on %d threads; the "
+                "baseline, one thread: %.2f s; ratio %.2f. The maps are %s.\n",
+                options.num_depth_planes, scene.sources.size(), options.repeats, parallel_seconds, threads,
+                serial_seconds, parallel_seconds / serial_seconds, identical ? "identical" : "NOT identical");
+  return line;
+}
+
 int RunBenchmarkNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
   BenchmarkOptions options;
@@ -170,7 +219,10 @@ int RunBenchmarkNetwork(int argc, char** argv) {
       ("Benchmark.reference", po::value(&options.reference)->default_value(options.reference),
        "also run the tensor path the CPU kernels replace, the reference of the ratios")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
-       "estimate each size once before the measured run (reports both)");
+       "estimate each size once before the measured run (reports both)")
+      ("Benchmark.plane_sweep", po::value(&options.plane_sweep)->default_value(options.plane_sweep),
+       "also time the plane sweep (patch_match_stereo's sweep candidate and its plane_sweep method) on the same "
+       "scene: all threads against one, the baseline");
   if (!ParseCommandOptions("benchmark_network", kSummary, description, argc, argv)) return 0;
   options.Check();
 
@@ -328,6 +380,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
                     static_cast<double>(dropping_heap) / std::max<int64_t>(1, plain_heap));
       table << line;
     }
+    if (options.plane_sweep) table << PlaneSweepTimes(scene, options);
     std::cout << table.str() << std::flush;
     report << table.str();
   }

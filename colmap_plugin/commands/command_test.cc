@@ -32,6 +32,22 @@ TEST(CommandChecks, NumberListsParseOrNameTheBadItem) {
   }
 }
 
+TEST(CommandChecks, NameListsAreTrimmedAndRejectEmptyItems) {
+  EXPECT_EQ(ParseNameList("unrefined, sweep", "c", "--o"), (std::vector<std::string>{"unrefined", "sweep"}));
+  EXPECT_EQ(ParseNameList(" my image.jpg ,b.png", "c", "--o"), (std::vector<std::string>{"my image.jpg", "b.png"}));
+  EXPECT_EQ(ParseNameList("a", "c", "--o"), (std::vector<std::string>{"a"}));
+  EXPECT_TRUE(ParseNameList("", "c", "--o").empty());
+  for (const std::string text : {"a,", ",a", "a,,b", "a, ,b", " ", ","}) {
+    try {
+      ParseNameList(text, "geometric_filter", "--GeometricFilter.alternative_types");
+      ADD_FAILURE() << "accepted '" << text << "'";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_EQ(std::string(error.what()),
+                "geometric_filter: empty name in --GeometricFilter.alternative_types '" + text + "'");
+    }
+  }
+}
+
 TEST(CommandChecks, ImageSizeLimitsAreNoneOrAtLeast64) {
   for (const int ok : {-1, 64, 640, 100000}) EXPECT_EQ(ErrorOf(CheckImageSizeLimit, ok), "") << ok;
   for (const int bad : {0, -2, 63, 8}) {

@@ -83,7 +83,7 @@ int RunDense(int argc, char** argv) {
                         "fused point cloud (empty = <workspace>/fused.ply)");
   AddStereoFusionOptions(&options, &fusion);
   if (!ParseCommandOptions("dense", kDenseSummary, options, argc, argv)) return 0;
-  stereo.Finish();
+  stereo.Finish("dense");
   const SceneResult result = RunDenseScene(stereo.stereo, fusion, stereo.stereo.workspace_path);
   if (!result.error.empty() && result.num_points == 0) throw std::runtime_error(result.error);
   return result.ok ? 0 : 2;
@@ -100,7 +100,7 @@ int RunBatch(int argc, char** argv) {
   AddStereoFusionOptions(&options, &fusion);
   stereo.stereo.workspace_path = "(per scene)";
   if (!ParseCommandOptions("batch", kBatchSummary, options, argc, argv)) return 0;
-  stereo.Finish();
+  stereo.Finish("dense");
   if (!fs::is_directory(root)) throw std::runtime_error(root + ": batch root folder does not exist");
   std::vector<std::string> scenes;
   for (const auto& entry : fs::directory_iterator(root)) {

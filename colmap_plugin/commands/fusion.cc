@@ -31,7 +31,7 @@ int RunFusion(int argc, char** argv) {
   filter.Add(&options);
   AddStereoFusionOptions(&options, &fusion);
   if (!ParseCommandOptions("fusion", kSummary, options, argc, argv)) return 0;
-  filter.Finish();
+  filter.Finish("fusion");
   fusion.workspace_path = workspace_path;
   if (fusion.output_path.empty()) fusion.output_path = (fs::path(workspace_path) / "fused.ply").string();
   fusion.echo_output = true;  // COLMAP's own progress ("Fusing image [i/N] ...")

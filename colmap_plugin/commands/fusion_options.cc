@@ -1,5 +1,7 @@
 #include "colmap_plugin/commands/fusion_options.h"
 
+#include "colmap_plugin/formats/option_values.h"
+
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -71,13 +73,10 @@ void FilterCommandOptions::Add(po::options_description* options) {
        "neighbours beyond this relative depth jump are not used for normals");
 }
 
-void FilterCommandOptions::Finish() {
+void FilterCommandOptions::Finish(const std::string& command) {
   filter.alternative_types.clear();
   if (alternative_types != "none") {
-    std::stringstream in(alternative_types);
-    std::string type;
-    while (std::getline(in, type, ',')) filter.alternative_types.push_back(type);  // Check() rejects empty items
-    if (!alternative_types.empty() && alternative_types.back() == ',') filter.alternative_types.push_back("");
+    filter.alternative_types = ParseNameList(alternative_types, command, "--GeometricFilter.alternative_types");
   }
   filter.photometric.min_confidence = ParseConfidenceThresholds(min_confidence);
   filter.Check();

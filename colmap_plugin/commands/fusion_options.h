@@ -17,8 +17,8 @@ struct FilterCommandOptions {
   std::string alternative_types;  // text form of filter.alternative_types ("none": empty), set by Add()
 
   void Add(boost::program_options::options_description* options);
-  // Parses the text options into `filter` and checks everything.
-  void Finish();
+  // Parses the text options into `filter` and checks everything; errors name `command`.
+  void Finish(const std::string& command);
 };
 
 void AddStereoFusionOptions(boost::program_options::options_description* options, StereoFusionOptions* fusion);

@@ -20,7 +20,7 @@ int RunGeometricFilter(int argc, char** argv) {
                         "COLMAP dense workspace (image_undistorter output)");
   filter.Add(&options);
   if (!ParseCommandOptions("geometric_filter", kSummary, options, argc, argv)) return 0;
-  filter.Finish();
+  filter.Finish("geometric_filter");
 
   std::cout << "\n==============================================================================\n"
                "Geometric filter\n"

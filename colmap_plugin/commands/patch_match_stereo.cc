@@ -14,7 +14,7 @@ int RunPatchMatchStereo(int argc, char** argv) {
   StereoCommandOptions stereo;
   stereo.Add(&options);
   if (!ParseCommandOptions("patch_match_stereo", kSummary, options, argc, argv)) return 0;
-  stereo.Finish();
+  stereo.Finish("patch_match_stereo");
   const StereoReport report = RunStereo(stereo.stereo);
   PrintStereoReport(report);
   return report.ExitCode();

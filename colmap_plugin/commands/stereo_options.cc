@@ -1,10 +1,10 @@
 #include "colmap_plugin/commands/stereo_options.h"
 
 #include "colmap_plugin/commands/refinement_options.h"
+#include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/photometric_filter.h"
 
 #include <iostream>
-#include <sstream>
 
 namespace mvs {
 
@@ -115,20 +115,13 @@ const std::vector<std::string>& StereoCommandOptions::ColmapOnlyOptionNames() {
   return names;
 }
 
-void StereoCommandOptions::Finish() {
-  filter.Finish();
+void StereoCommandOptions::Finish(const std::string& command) {
+  filter.Finish(command);
   stereo.geometric = filter.filter;
   // Either option turns the confidence filter on (both are off by default).
   stereo.filter = stereo.filter || filter.filter.use_photometric_filter;
   stereo.min_confidence = filter.filter.photometric.min_confidence;
-  stereo.image_names.clear();
-  std::stringstream names(image_names);
-  std::string name;
-  while (std::getline(names, name, ',')) {
-    const size_t first = name.find_first_not_of(' ');
-    if (first == std::string::npos) continue;
-    stereo.image_names.push_back(name.substr(first, name.find_last_not_of(' ') - first + 1));
-  }
+  stereo.image_names = ParseNameList(image_names, command, "--image_names");
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {
     if (colmap_min_num_consistent < 0) {

@@ -27,7 +27,8 @@ struct StereoCommandOptions {
   StereoCommandOptions();
   // `with_workspace` = false for batch, which sets the workspace per scene.
   void Add(boost::program_options::options_description* options, bool with_workspace = true);
-  void Finish();  // parses the text forms, copies the filter options in and checks everything
+  // Parses the text forms, copies the filter options in and checks everything; errors name `command`.
+  void Finish(const std::string& command);
   // The names of COLMAP 3.8's --PatchMatchStereo.* options accepted without effect.
   static const std::vector<std::string>& ColmapOnlyOptionNames();
 };

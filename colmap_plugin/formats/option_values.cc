@@ -1,5 +1,6 @@
 #include "colmap_plugin/formats/option_values.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,6 +24,20 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
   if (!text.empty() && text.back() == ',')
     throw std::invalid_argument(command + ": bad number '' (a trailing comma) in " + option);
   return values;
+}
+
+std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option) {
+  std::vector<std::string> names;
+  if (text.empty()) return names;
+  size_t begin = 0;
+  while (true) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const size_t first = text.find_first_not_of(' ', begin);
+    if (first >= end) throw std::invalid_argument(command + ": empty name in " + option + " '" + text + "'");
+    names.push_back(text.substr(first, text.find_last_not_of(' ', end - 1) - first + 1));
+    if (end == text.size()) return names;
+    begin = end + 1;
+  }
 }
 
 void CheckImageSizeLimit(int value, const std::string& command, const std::string& option) {

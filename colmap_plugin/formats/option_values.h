@@ -11,6 +11,10 @@ namespace mvs {
 // "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
 std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
 
+// "a, b,c" -> {"a", "b", "c"}: items split at commas, spaces around each trimmed (inner ones are part of a
+// name); "" -> {}. Throws naming `command` and `option` on an empty item ("a,,b", "a,", " ").
+std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option);
+
 // Checks several commands share; each throws std::invalid_argument "<command>: <option> must be ...".
 // An image size limit: -1 (none) or >= 64 pixels (the network's smallest input).
 void CheckImageSizeLimit(int value, const std::string& command, const std::string& option);

@@ -1,6 +1,7 @@
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <Eigen/Dense>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -82,7 +83,8 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
   const int planes = static_cast<int>(depths.size());
   std::vector<cv::Mat> ncc_of_plane(planes);
   const Eigen::Matrix3d K_ref_inv = reference.K.inverse();
-  for (int d = 0; d < planes; ++d) {
+  // Planes are independent: each is one task on OpenCV's threads (the OpenCV calls inside then run serially).
+  const auto sweep_plane = [&](int d) {
     cv::Mat sum = cv::Mat::zeros(size, CV_32F), count = cv::Mat::zeros(size, CV_32F);
     for (size_t s = 0; s < sources.size(); ++s) {
       const PlaneSweepView& source = sources[s];
@@ -99,9 +101,13 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
                           cv::BORDER_CONSTANT, 0);
       cv::warpPerspective(cv::Mat::ones(source_gray[s].size(), CV_32F), seen, M, size,
                           cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
-      // Points behind the source camera map through the homography too: mask them out.
+      // Points behind the source camera map through the homography too: mask them out. The homography's third
+      // row is linear in (c, r), so when it is positive at the image's four corners it is positive everywhere.
       const Eigen::Vector3d third = H.row(2).transpose();
-      for (int r = 0; r < size.height; ++r) {
+      const double w = size.width - 1, h = size.height - 1;
+      const bool all_in_front = third.dot(Eigen::Vector3d(0, 0, 1)) > 0 && third.dot(Eigen::Vector3d(w, 0, 1)) > 0 &&
+                                third.dot(Eigen::Vector3d(0, h, 1)) > 0 && third.dot(Eigen::Vector3d(w, h, 1)) > 0;
+      for (int r = 0; r < size.height && !all_in_front; ++r) {
         float* row = seen.ptr<float>(r);
         for (int c = 0; c < size.width; ++c)
           if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
@@ -117,7 +123,10 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
     cv::Mat divided = sum / cv::max(count, 1.0f);
     divided.copyTo(mean, any);
     ncc_of_plane[d] = mean;
-  }
+  };
+  cv::parallel_for_(cv::Range(0, planes), [&](const cv::Range& range) {
+    for (int d = range.start; d < range.end; ++d) sweep_plane(d);
+  });
 
   PlaneSweepResult result;
   result.depth = cv::Mat::zeros(size, CV_32F);
@@ -125,38 +134,41 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
   result.best_ncc = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
   const float min_variance = static_cast<float>(options.min_texture_sigma * options.min_texture_sigma);
   const double temperature = options.confidence_temperature;
-  std::vector<float> curve(planes);
-  for (int r = 0; r < size.height; ++r) {
-    for (int c = 0; c < size.width; ++c) {
-      int best = -1;
-      float best_value = -std::numeric_limits<float>::infinity();
-      for (int d = 0; d < planes; ++d) {
-        curve[d] = ncc_of_plane[d].at<float>(r, c);
-        if (curve[d] > best_value) best_value = curve[d], best = d;
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    std::vector<float> curve(planes);
+    for (int r = rows.start; r < rows.end; ++r) {
+      for (int c = 0; c < size.width; ++c) {
+        int best = -1;
+        float best_value = -std::numeric_limits<float>::infinity();
+        for (int d = 0; d < planes; ++d) {
+          curve[d] = ncc_of_plane[d].at<float>(r, c);
+          if (curve[d] > best_value) best_value = curve[d], best = d;
+        }
+        result.best_ncc.at<float>(r, c) = best_value;
+        if (best_value <= -1.0f || best_value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
+        double mass = 0, total = 0;
+        for (int d = 0; d < planes; ++d) {
+          const double w = std::exp((curve[d] - best_value) / temperature);
+          total += w;
+          if (std::abs(d - best) <= 1) mass += w;
+        }
+        result.confidence.at<float>(r, c) = static_cast<float>(mass / total);
+        // Parabola through the winner and its neighbours, in plane-index units.
+        double offset = 0;
+        if (best > 0 && best < planes - 1) {
+          const double a = curve[best - 1], b = curve[best], n = curve[best + 1];
+          const double curvature = a - 2 * b + n;
+          if (curvature < 0) offset = std::clamp(0.5 * (a - n) / curvature, -0.5, 0.5);
+        }
+        const double position = best + offset;
+        const int lo = std::clamp(static_cast<int>(std::floor(position)), 0, planes - 2);
+        const double f = position - lo;
+        result.depth.at<float>(r, c) =
+            static_cast<float>(options.inverse_depth ? 1.0 / ((1 - f) / depths[lo] + f / depths[lo + 1])
+                                                     : (1 - f) * depths[lo] + f * depths[lo + 1]);
       }
-      result.best_ncc.at<float>(r, c) = best_value;
-      if (best_value <= -1.0f || best_value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
-      double mass = 0, total = 0;
-      for (int d = 0; d < planes; ++d) {
-        const double w = std::exp((curve[d] - best_value) / temperature);
-        total += w;
-        if (std::abs(d - best) <= 1) mass += w;
-      }
-      result.confidence.at<float>(r, c) = static_cast<float>(mass / total);
-      // Parabola through the winner and its neighbours, in plane-index units.
-      double offset = 0;
-      if (best > 0 && best < planes - 1) {
-        const double a = curve[best - 1], b = curve[best], n = curve[best + 1];
-        const double curvature = a - 2 * b + n;
-        if (curvature < 0) offset = std::clamp(0.5 * (a - n) / curvature, -0.5, 0.5);
-      }
-      const double position = best + offset;
-      const int lo = std::clamp(static_cast<int>(std::floor(position)), 0, planes - 2);
-      const double f = position - lo;
-      result.depth.at<float>(r, c) = static_cast<float>(
-          options.inverse_depth ? 1.0 / ((1 - f) / depths[lo] + f / depths[lo + 1]) : (1 - f) * depths[lo] + f * depths[lo + 1]);
     }
-  }
+  });
   return result;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -70,6 +71,24 @@ TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
     for (int c = 12; c < width - 12; ++c) errors.push_back(std::abs(result.depth.at<float>(r, c) - depth));
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
   EXPECT_LT(errors[errors.size() / 2], plane_step / 3);
+}
+
+// The planes and the winner's rows run on OpenCV's threads; the maps must not depend on how many there are.
+TEST(PlaneSweepStereo, GivesTheSameMapsOnOneThreadAndOnSeveral) {
+  const int width = 96, height = 72;
+  const std::vector<PlaneSweepView> views =
+      PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
+  const int threads_before = cv::getNumThreads();
+  std::vector<PlaneSweepResult> results;
+  for (const int threads : {1, 4}) {
+    cv::setNumThreads(threads);
+    results.push_back(PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0));
+  }
+  cv::setNumThreads(threads_before);
+  EXPECT_GT(cv::countNonZero(results[0].depth), width * height / 2);
+  EXPECT_EQ(cv::norm(results[0].depth, results[1].depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(results[0].confidence, results[1].confidence, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(results[0].best_ncc, results[1].best_ncc, cv::NORM_INF), 0.0);
 }
 
 TEST(PlaneSweepStereo, FlatImagesGetNoDepthAndBadInputThrows) {
