@@ -2,10 +2,11 @@
 // stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane scene,
 // against this CPU's peak measured with a large matrix product in the same run. Sizes above the coarse
 // stage's limit are run a second time with the coarse stage on the full image, and the ratio is printed. The
-// plane sweep (the network views' sweep candidate) is timed on the same scene, all threads against one.
+// plane sweep and the photometric refinement are timed on the same scene, all threads against one.
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/compute_peak.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/testing/plane_scene.h"
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -32,6 +34,8 @@ extern "C" int mallctl(const char* name, void* oldp, size_t* oldlenp, void* newp
 
 namespace mvs {
 namespace {
+
+constexpr double kBenchmarkPlaneDepth = 10.0;  // the rendered plane; every depth range below is 7-14
 
 constexpr const char* kSummary =
     "benchmark the network per stage (time, peak memory, MACs, GFLOP/s vs a matmul peak) at given image sizes";
@@ -54,9 +58,8 @@ struct BenchmarkOptions {
   bool reference = true;
   int repeats = 3;  // measured calls per estimator; the times are their medians  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
   bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
-  // Also time the plane sweep on the same scene and planes, on OpenCV's threads against one thread (the
-  // baseline: the sweep before its planes ran in parallel), and check that both give the same maps.
-  bool plane_sweep = true;
+  // Also time the plane sweep and the photometric refinement on the same scene (ClassicalStageTimes).
+  bool classical_stages = true;
 
   std::vector<std::pair<int, int>> Sizes() const {
     std::vector<std::pair<int, int>> result;
@@ -149,45 +152,68 @@ DepthEstimate MedianEstimate(DepthEstimator& estimator, const testing::PlaneScen
   return result;
 }
 
-// The plane sweep of `scene` over the network's depth planes, the median of `repeats` calls on `num_threads`
-// OpenCV threads.
-PlaneSweepResult TimePlaneSweep(const testing::PlaneScene& scene, const BenchmarkOptions& options, int num_threads,
-                                double* seconds) {
-  const cv::Size size = scene.reference.image.size();
-  const PlaneSweepView reference = ToPlaneSweepView(scene.reference, size);
-  std::vector<PlaneSweepView> sources;
-  for (const InputView& source : scene.sources) sources.push_back(ToPlaneSweepView(source, size));
-  PlaneSweepOptions sweep;
-  sweep.num_planes = options.num_depth_planes;
+// The median seconds of `repeats` calls of `run` on `num_threads` OpenCV threads.
+double MedianSecondsOnThreads(const std::function<void()>& run, int num_threads, int repeats) {
   const int threads_before = cv::getNumThreads();
   cv::setNumThreads(num_threads);
   std::vector<double> times;
-  PlaneSweepResult result;
-  for (int i = 0; i < options.repeats; ++i) {
+  for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
-    result = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep);
+    run();
     times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   cv::setNumThreads(threads_before);
   std::sort(times.begin(), times.end());
-  *seconds = times[times.size() / 2];
-  return result;
+  return times[times.size() / 2];
 }
 
-std::string PlaneSweepTimes(const testing::PlaneScene& scene, const BenchmarkOptions& options) {
+// The classical stages patch_match_stereo runs beside the network, on the same scene: the plane sweep (its
+// sweep candidate, and the plane_sweep method) over the network's planes, and the photometric refinement of a
+// depth 5 % off the plane at the image's size. Each on all threads, then on one (the baseline: both before
+// their hypotheses ran in parallel), with a check that both give the same maps.
+std::string ClassicalStageTimes(const testing::PlaneScene& scene, const BenchmarkOptions& options) {
   const int threads = options.num_threads > 0 ? options.num_threads : cv::getNumberOfCPUs();
-  double parallel_seconds = 0, serial_seconds = 0;
-  const PlaneSweepResult parallel = TimePlaneSweep(scene, options, threads, &parallel_seconds);
-  const PlaneSweepResult serial = TimePlaneSweep(scene, options, 1, &serial_seconds);
-  const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0 &&
-                         cv::norm(parallel.confidence, serial.confidence, cv::NORM_INF) == 0;
-  char line[320];
-  std::snprintf(line, sizeof(line),
-                "\nPlane sweep (%d planes, %zu sources, 7x7 NCC; median of %d calls): %.2f s on %d threads; the "
-                "baseline, one thread: %.2f s; ratio %.2f. The maps are %s.\n",
-                options.num_depth_planes, scene.sources.size(), options.repeats, parallel_seconds, threads,
-                serial_seconds, parallel_seconds / serial_seconds, identical ? "identical" : "NOT identical");
-  return line;
+  const cv::Size size = scene.reference.image.size();
+  const PlaneSweepView reference = ToPlaneSweepView(scene.reference, size);
+  std::vector<PlaneSweepView> sources;
+  for (const InputView& source : scene.sources) sources.push_back(ToPlaneSweepView(source, size));
+  PlaneSweepOptions sweep_options;
+  sweep_options.num_planes = options.num_depth_planes;
+  const cv::Mat start_depth(size, CV_32F, cv::Scalar(1.05 * kBenchmarkPlaneDepth));
+  const PhotometricRefinementOptions refinement_options;
+  std::ostringstream text;
+  text << "\nClassical stages (" << sources.size() << " sources, median of " << options.repeats
+       << " calls), on " << threads << " threads against one thread (the baseline):\n\n"
+       << "| stage | seconds | one thread s | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
+  char line[256];
+  {
+    PlaneSweepResult parallel, serial;
+    const double parallel_seconds = MedianSecondsOnThreads(
+        [&] { parallel = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options); }, threads, options.repeats);
+    const double serial_seconds = MedianSecondsOnThreads(
+        [&] { serial = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options); }, 1, options.repeats);
+    const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0 &&
+                           cv::norm(parallel.confidence, serial.confidence, cv::NORM_INF) == 0;
+    const int window = 2 * sweep_options.WindowRadiusFor(size) + 1;
+    std::snprintf(line, sizeof(line), "| plane sweep (%d planes, %dx%d NCC) | %.2f | %.2f | %.2f | %s |\n",
+                  options.num_depth_planes, window, window, parallel_seconds, serial_seconds,
+                  parallel_seconds / serial_seconds, identical ? "yes" : "NO");
+    text << line;
+  }
+  {
+    PhotometricRefinementResult parallel, serial;
+    const auto refine = [&](PhotometricRefinementResult* result) {
+      *result = RefineDepthPhotometrically(reference, sources, start_depth, refinement_options);
+    };
+    const double parallel_seconds = MedianSecondsOnThreads([&] { refine(&parallel); }, threads, options.repeats);
+    const double serial_seconds = MedianSecondsOnThreads([&] { refine(&serial); }, 1, options.repeats);
+    const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0;
+    std::snprintf(line, sizeof(line), "| photometric refinement (%d rounds, at %dx%d) | %.2f | %.2f | %.2f | %s |\n",
+                  refinement_options.rounds, size.width, size.height, parallel_seconds, serial_seconds,
+                  parallel_seconds / serial_seconds, identical ? "yes" : "NO");
+    text << line;
+  }
+  return text.str();
 }
 
 int RunBenchmarkNetwork(int argc, char** argv) {
@@ -220,9 +246,9 @@ int RunBenchmarkNetwork(int argc, char** argv) {
        "also run the tensor path the CPU kernels replace, the reference of the ratios")
       ("Benchmark.warmup", po::value(&options.warmup)->default_value(options.warmup),
        "estimate each size once before the measured run (reports both)")
-      ("Benchmark.plane_sweep", po::value(&options.plane_sweep)->default_value(options.plane_sweep),
-       "also time the plane sweep (patch_match_stereo's sweep candidate and its plane_sweep method) on the same "
-       "scene: all threads against one, the baseline");
+      ("Benchmark.classical_stages", po::value(&options.classical_stages)->default_value(options.classical_stages),
+       "also time the plane sweep and the photometric refinement that patch_match_stereo runs beside the network, "
+       "on the same scene: all threads against one, the baseline");
   if (!ParseCommandOptions("benchmark_network", kSummary, description, argc, argv)) return 0;
   options.Check();
 
@@ -272,7 +298,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
     std::vector<Eigen::Vector2d> baselines;
     for (int v = 1; v < options.num_views; ++v)
       baselines.emplace_back(0.05 * std::cos(v * 2.0), 0.05 * std::sin(v * 2.0));
-    const testing::PlaneScene scene = testing::RenderPlaneScene(width, height, 10.0, baselines);
+    const testing::PlaneScene scene = testing::RenderPlaneScene(width, height, kBenchmarkPlaneDepth, baselines);
     std::cout << "\nRunning " << width << "x" << height << ", " << options.num_views << " views, "
               << options.num_depth_planes << " planes, " << options.num_iterations << " iterations..." << std::endl;
     std::string cold;
@@ -380,7 +406,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
                     static_cast<double>(dropping_heap) / std::max<int64_t>(1, plain_heap));
       table << line;
     }
-    if (options.plane_sweep) table << PlaneSweepTimes(scene, options);
+    if (options.classical_stages) table << ClassicalStageTimes(scene, options);
     std::cout << table.str() << std::flush;
     report << table.str();
   }

@@ -307,7 +307,8 @@ void StereoOptions::Check() const {
     for (const std::string& name : DepthMethodNames()) known += (known.empty() ? "" : " or ") + name;
     require(false, "--PatchMatchStereo.method must be " + known + ", got '" + method + "'");
   }
-  require(plane_sweep_window_radius >= 1, "--PlaneSweep.window_radius must be >= 1");
+  require(plane_sweep_window_radius >= 1 || plane_sweep_window_radius == -1,
+          "--PlaneSweep.window_radius must be -1 (3 % of the image's side) or >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");

@@ -8,6 +8,7 @@
 #include "fusion_bridge/geometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "view_selection/depth_range.h"
 
 #include <string>
@@ -23,7 +24,7 @@ struct StereoOptions {
   // (the classical NCC baseline over the same sources and num_depth_planes planes, at the full processing
   // size; no weights needed).
   std::string method = "point_mvsnet";
-  int plane_sweep_window_radius = 3;  // (2 r + 1)^2 NCC windows
+  int plane_sweep_window_radius = -1;  // (2 r + 1)^2 NCC windows; -1: PlaneSweepOptions::WindowRadiusFor
 
   // Network and inference (--PointMVSNet.*).
   int max_image_size = -1;      // longest side fed to the network, -1 = image size

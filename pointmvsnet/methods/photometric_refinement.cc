@@ -177,7 +177,6 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   cv::Mat confirmed = cv::Mat::zeros(size, CV_8U);  // some round accepted an NCC peak
   double step = options.search_range / options.steps_per_side;
   std::vector<cv::Mat> score(max_hypotheses);   // mean NCC of the best sources per hypothesis
-  std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
   for (int round = 0; round < options.rounds; ++round) {
     const bool follow_median = round > 0 && options.shape_median_size > 0;
     int n = round == 0 ? options.steps_per_side : options.refine_steps_per_side;
@@ -186,8 +185,10 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     const int hypotheses = 2 * n + 1;
     const cv::Mat base = result.depth.clone();
     const cv::Mat shape = SearchShape(base, round, options);  // pixels without a peak keep `base`
-    for (int k = -n; k <= n; ++k) {
+    // Hypotheses are independent: each is one task on OpenCV's threads (the OpenCV calls inside run serially).
+    const auto score_hypothesis = [&](int k) {
       const cv::Mat hypothesis = shape * (1.0 + k * step);
+      std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
       for (int s = 0; s < num_sources; ++s) {
         cv::Mat warped, seen;
         WarpSource(rays[s], hypothesis, &warped, &seen);
@@ -197,30 +198,31 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
       }
       cv::Mat& mean = score[k + n];
       mean.create(size, CV_32F);
-      cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-        std::vector<float> values(num_sources);
-        for (int r = rows.start; r < rows.end; ++r) {
-          float* out = mean.ptr<float>(r);
-          for (int c = 0; c < size.width; ++c) {
-            int seen_by = 0;
-            for (int s = 0; s < num_sources; ++s) {
-              const float v = source_ncc[s].ptr<float>(r)[c];
-              if (v > -1.5f) values[seen_by++] = v;
-            }
-            if (seen_by == 0) {
-              out[c] = -1;
-              continue;
-            }
-            const int used = std::min(best_count, seen_by);
-            if (used < seen_by)
-              std::partial_sort(values.begin(), values.begin() + used, values.begin() + seen_by, std::greater<float>());
-            float sum = 0;
-            for (int i = 0; i < used; ++i) sum += values[i];
-            out[c] = sum / used;
+      std::vector<float> values(num_sources);
+      for (int r = 0; r < size.height; ++r) {
+        float* out = mean.ptr<float>(r);
+        for (int c = 0; c < size.width; ++c) {
+          int seen_by = 0;
+          for (int s = 0; s < num_sources; ++s) {
+            const float v = source_ncc[s].ptr<float>(r)[c];
+            if (v > -1.5f) values[seen_by++] = v;
           }
+          if (seen_by == 0) {
+            out[c] = -1;
+            continue;
+          }
+          const int used = std::min(best_count, seen_by);
+          if (used < seen_by)
+            std::partial_sort(values.begin(), values.begin() + used, values.begin() + seen_by, std::greater<float>());
+          float sum = 0;
+          for (int i = 0; i < used; ++i) sum += values[i];
+          out[c] = sum / used;
         }
-      });
-    }
+      }
+    };
+    cv::parallel_for_(cv::Range(-n, n + 1), [&](const cv::Range& range) {
+      for (int k = range.start; k < range.end; ++k) score_hypothesis(k);
+    });
     cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
       for (int r = rows.start; r < rows.end; ++r) {
         const float* d0 = base.ptr<float>(r);

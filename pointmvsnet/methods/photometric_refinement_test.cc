@@ -6,6 +6,7 @@
 #include "pointmvsnet/testing/plane_scene.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include <cmath>
 #include <vector>
@@ -68,6 +69,26 @@ TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
   EXPECT_GT(ShareOnPlane(result.depth, 0.005), 0.9);
   EXPECT_GT(result.changed_fraction, 0.9);
   EXPECT_GT(cv::mean(result.best_ncc)[0], 0.8);
+}
+
+// The hypotheses of a round run on OpenCV's threads; the refined map must not depend on how many there are.
+TEST(PhotometricRefinement, GivesTheSameMapOnOneThreadAndOnSeveral) {
+  const testing::PlaneScene scene = Scene();
+  cv::Mat depth(scene.reference.image.size(), CV_32F);
+  for (int r = 0; r < depth.rows; ++r)
+    for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = kPlaneDepth * (1.1 + 0.1 * std::sin(0.1 * c + r));
+  const int threads_before = cv::getNumThreads();
+  std::vector<PhotometricRefinementResult> results;
+  for (const int threads : {1, 4}) {
+    cv::setNumThreads(threads);
+    results.push_back(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, TwoRounds()));
+  }
+  cv::setNumThreads(threads_before);
+  EXPECT_GT(results[0].changed_fraction, 0.5);
+  EXPECT_EQ(cv::norm(results[0].depth, results[1].depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(results[0].best_ncc, results[1].best_ncc, cv::NORM_INF), 0.0);
+  EXPECT_EQ(results[0].changed_fraction, results[1].changed_fraction);
+  EXPECT_EQ(results[0].dropped_fraction, results[1].dropped_fraction);
 }
 
 TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {

@@ -68,9 +68,8 @@ class PlaneSweepMethod : public DepthMethod {
     return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep_, max_image_size_);
   }
   std::string Description() const override {
-    const std::string window = std::to_string(2 * sweep_.window_radius + 1);
-    return "Method: plane-sweep NCC stereo (" + std::to_string(sweep_.num_planes) + " planes, " + window + "x" +
-           window + " windows)";
+    return "Method: plane-sweep NCC stereo (" + std::to_string(sweep_.num_planes) + " planes, " +
+           sweep_.WindowDescription() + ")";
   }
 
  private:

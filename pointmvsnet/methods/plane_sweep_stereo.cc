@@ -47,9 +47,26 @@ cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const
 
 void PlaneSweepOptions::Check() const {
   if (num_planes < 2) throw std::invalid_argument("PlaneSweepOptions: num_planes must be >= 2");
-  if (window_radius < 1) throw std::invalid_argument("PlaneSweepOptions: window_radius must be >= 1");
+  if (window_radius < 1 && window_radius != -1) {
+    throw std::invalid_argument("PlaneSweepOptions: window_radius must be -1 (scaled with the image) or >= 1");
+  }
   if (min_texture_sigma < 0) throw std::invalid_argument("PlaneSweepOptions: min_texture_sigma must be >= 0");
   if (!(confidence_temperature > 0)) throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be > 0");
+}
+
+int PlaneSweepOptions::WindowRadiusFor(const cv::Size& image_size) const {
+  if (window_radius != -1) return window_radius;
+  const double side = kPlaneSweepWindowShare * std::max(image_size.width, image_size.height);
+  return std::max(2, static_cast<int>(std::lround((side - 1) / 2)));  // NCC over 3x3 pixels is mostly noise
+}
+
+std::string PlaneSweepOptions::WindowDescription() const {
+  if (window_radius != -1) {
+    const std::string side = std::to_string(2 * window_radius + 1);
+    return side + "x" + side + " windows";
+  }
+  return "windows of " + std::to_string(static_cast<int>(std::lround(100 * kPlaneSweepWindowShare))) +
+         " % of the image's side";
 }
 
 std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options) {
@@ -69,9 +86,9 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
   options.Check();
   if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
   const std::vector<double> depths = PlaneSweepDepths(depth_min, depth_max, options);
-  const int radius = options.window_radius;
   const cv::Mat ref = GrayFloatImage(reference.image);
   const cv::Size size = ref.size();
+  const int radius = options.WindowRadiusFor(size);
   const cv::Mat ref_mean = WindowMean(ref, radius);
   const cv::Mat ref_var = WindowVariance(ref, ref_mean, radius);
 

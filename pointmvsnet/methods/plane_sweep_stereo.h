@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include <string>
 #include <vector>
 
 namespace mvs {
@@ -21,13 +22,24 @@ struct PlaneSweepView {
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
 };
 
+// The default window's side as a share of the image's longest side: 19x19 at 640 px, 9x9 at 320. On the real
+// validation (13 TUM scenes, docs/quality.md, "The plane sweep's window") the sweep's fused F at 2 cm peaked at
+// 15x15-19x19 on the 640x480 images and at 9x9 on the same images at 320x240; 7x7 at 640 was 4 points lower.
+constexpr double kPlaneSweepWindowShare = 0.03;
+
 struct PlaneSweepOptions {
   int num_planes = 48;          // D, planes evenly spaced in depth between depth_min and depth_max (as the network)
   bool inverse_depth = false;   // space planes evenly in 1 / depth instead
-  int window_radius = 3;        // (2r+1)^2 NCC window
+  int window_radius = -1;       // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
   double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
   double min_ncc = -1.0;        // best mean NCC below this gets no depth
   double confidence_temperature = 0.1;  // of the softmax over NCC that gives the confidence
+
+  // window_radius, or where it is -1 the radius whose window side is kPlaneSweepWindowShare of the longest side
+  // of `image_size` (at least 2: 5x5).
+  int WindowRadiusFor(const cv::Size& image_size) const;
+  // "19x19 windows", or for -1 "windows of 3 % of the image's side".
+  std::string WindowDescription() const;
 
   void Check() const;  // throws std::invalid_argument
 };

@@ -54,6 +54,7 @@ TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
       PlaneViews(Texture(width, height), width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
   PlaneSweepOptions options;
   options.num_planes = 32;
+  options.window_radius = 3;  // 7x7; the default for 96 px would be 5x5
   const PlaneSweepResult result = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options);
   ASSERT_EQ(result.depth.size(), cv::Size(width, height));
   const double plane_step = 3.0 / 31;
@@ -89,6 +90,25 @@ TEST(PlaneSweepStereo, GivesTheSameMapsOnOneThreadAndOnSeveral) {
   EXPECT_EQ(cv::norm(results[0].depth, results[1].depth, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(results[0].confidence, results[1].confidence, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(results[0].best_ncc, results[1].best_ncc, cv::NORM_INF), 0.0);
+}
+
+TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
+  const PlaneSweepOptions scaled;
+  EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(640, 480)), 9);  // 19x19
+  EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(480, 640)), 9);  // the longest side, either way round
+  EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(320, 240)), 4);  // 9x9
+  EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(1280, 960)), 19);
+  EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(96, 72)), 2);  // never below 5x5
+  EXPECT_EQ(scaled.WindowDescription(), "windows of 3 % of the image's side");
+  PlaneSweepOptions fixed;
+  fixed.window_radius = 3;
+  EXPECT_EQ(fixed.WindowRadiusFor(cv::Size(640, 480)), 3);
+  EXPECT_EQ(fixed.WindowDescription(), "7x7 windows");
+  fixed.window_radius = 0;
+  EXPECT_THROW(fixed.Check(), std::invalid_argument);
+  fixed.window_radius = -2;
+  EXPECT_THROW(fixed.Check(), std::invalid_argument);
+  EXPECT_NO_THROW(scaled.Check());
 }
 
 TEST(PlaneSweepStereo, FlatImagesGetNoDepthAndBadInputThrows) {

@@ -12,6 +12,7 @@
 #include "evaluation/depth_metrics.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/network_config.h"
 #include "pointmvsnet/training/training_data.h"
 
@@ -52,7 +53,7 @@ struct EvaluateNetworkOptions {
   int tum_multiview_sources = 4;
   // The given poses register the images only to a few pixels (docs/training.md, "TUM ground truth").
   bool tum_register_poses = true;
-  int window_radius = 3;        // of the plane sweep's NCC
+  int window_radius = -1;       // of the plane sweep's NCC (-1: PlaneSweepOptions::WindowRadiusFor)
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
   int num_threads = 1;    // LibTorch threads
