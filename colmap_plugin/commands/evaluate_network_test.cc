@@ -194,13 +194,22 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   EXPECT_NE(a.find("| coarse | 24x16 |"), std::string::npos) << a;  // 192 px is under the default limit
   EXPECT_THROW(RunEvaluate({"--Evaluate.coarse_max_image_size", "32"}), std::invalid_argument);
 
-  // Planes in inverse depth (the network's and the sweep's): other planes, and the note names them.
+  // The network's planes in inverse depth: other planes, and the note names them. The sweep's planes have an
+  // option of their own (even in inverse depth by default, as patch_match_stereo's).
   const std::string inverse = dir / "inverse.md";
   ASSERT_EQ(RunEvaluate({"--output_path", inverse, "--Evaluate.depth_spacing", "inverse"}), 0);
   const std::string d = ReadFile(inverse);
   EXPECT_NE(d.find("D = 48 planes in inverse depth"), std::string::npos) << d;
+  EXPECT_NE(a.find("the plane sweep's planes even in inverse depth, windows of 3 % of the image's side"),
+            std::string::npos) << a;
   EXPECT_NE(Cell(d, "coarse", 2), Cell(a, "coarse", 2));
-  EXPECT_NE(Cell(d, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
+  EXPECT_EQ(Cell(d, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
+  const std::string even = dir / "even.md";
+  ASSERT_EQ(RunEvaluate({"--output_path", even, "--Evaluate.sweep_inverse_depth", "0"}), 0);
+  const std::string e = ReadFile(even);
+  EXPECT_NE(e.find("the plane sweep's planes even in depth"), std::string::npos) << e;
+  EXPECT_NE(Cell(e, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
+  EXPECT_EQ(Cell(e, "coarse", 2), Cell(a, "coarse", 2));
   EXPECT_THROW(RunEvaluate({"--Evaluate.depth_spacing", "log"}), std::invalid_argument);
 }
 

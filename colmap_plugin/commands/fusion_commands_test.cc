@@ -55,7 +55,8 @@ TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
                std::runtime_error);
 }
 
-// The unrefined maps patch_match_stereo keeps are the filter's second candidates by default; "none" turns that off.
+// Unrefined maps (patch_match_stereo --PhotometricRefinement.keep_unrefined 1) are read as candidates by default where
+// they exist; "none" turns that off.
 TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesAgree) {
   const fs::path maps = dir_ / "stereo/depth_maps";
   const MatFile truth = ReadMatFile(maps / "view_0.png.photometric.bin");

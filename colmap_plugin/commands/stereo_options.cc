@@ -46,6 +46,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
        "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
        "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
+      ("PlaneSweep.inverse_depth", po::value<bool>(&s.plane_sweep_inverse_depth)->default_value(s.plane_sweep_inverse_depth),
+       "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
+       "network's")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
        "network weights (empty = the shipped ones: share/colmap_pointmvsnet/weights/ beside an installed binary, "
        "else weights/ of the source tree)")
@@ -84,8 +87,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
   options->add_options()
       ("PhotometricRefinement.keep_unrefined",
        po::value<bool>(&s.keep_unrefined)->default_value(s.keep_unrefined),
-       "also write the network's depth before the refinement (*.unrefined.bin); the geometric filter takes, per "
-       "pixel, the one of the two more source views agree with")
+       "also write the network's depth before the refinement (*.unrefined.bin), a further candidate of the "
+       "geometric filter (worth it without the sweep candidate; beside it, it cost the real validation)")
       ("PatchMatchStereo.sweep_candidate",
        po::value<bool>(&s.sweep_candidate)->default_value(s.sweep_candidate),
        "with the network, also run the plane sweep on each view (*.sweep.bin, about half the network's time); the "

@@ -184,6 +184,7 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   method.weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
   method.sweep.num_planes = options.num_depth_planes;
   method.sweep.window_radius = options.plane_sweep_window_radius;
+  method.sweep.inverse_depth = options.plane_sweep_inverse_depth;
   return method;
 }
 

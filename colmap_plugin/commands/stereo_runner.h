@@ -25,6 +25,7 @@ struct StereoOptions {
   // size; no weights needed).
   std::string method = "point_mvsnet";
   int plane_sweep_window_radius = -1;  // (2 r + 1)^2 NCC windows; -1: PlaneSweepOptions::WindowRadiusFor
+  bool plane_sweep_inverse_depth = true;  // PlaneSweepOptions::inverse_depth
 
   // Network and inference (--PointMVSNet.*).
   int max_image_size = -1;      // longest side fed to the network, -1 = image size
@@ -50,9 +51,11 @@ struct StereoOptions {
   // The NCC search around the network's depth (pointmvsnet/methods/photometric_refinement.h), run on the maps
   // at the size they are written (after upsample_maps); the network's maps only, the plane sweep stays as it is.
   PhotometricRefinementOptions refinement;
-  // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin)
-  // and the geometric filter takes, per pixel, the one of the two more source views agree with.
-  bool keep_unrefined = true;
+  // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin),
+  // a further candidate of the geometric filter. Off by default: beside the plane sweep's candidate (1 / depth
+  // planes, 19x19 windows) it cost the real validation 0.6 points of fused F at 2 cm (docs/quality.md); without
+  // the sweep's candidate (sweep_candidate false) it adds 3-4 points.
+  bool keep_unrefined = false;
   // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
   // start is wrong the sweep is often right, and the sources' agreement tells which. (Refining this candidate

@@ -28,8 +28,12 @@ struct PlaneSweepView {
 constexpr double kPlaneSweepWindowShare = 0.03;
 
 struct PlaneSweepOptions {
-  int num_planes = 48;          // D, planes evenly spaced in depth between depth_min and depth_max (as the network)
-  bool inverse_depth = false;   // space planes evenly in 1 / depth instead
+  int num_planes = 48;          // D planes between depth_min and depth_max
+  // Planes evenly spaced in 1 / depth, i.e. in even steps of disparity (false: evenly in depth, as the network's).
+  // Evenly in depth, a near surface moves several pixels from one plane to the next and its NCC peak falls
+  // between them: on the real validation (docs/quality.md, "The plane sweep's planes") the sweep's fused F at
+  // 2 cm rose from 48.2 to 53.0 % with 1 / depth.
+  bool inverse_depth = true;
   int window_radius = -1;       // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
   double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
   double min_ncc = -1.0;        // best mean NCC below this gets no depth

@@ -55,6 +55,7 @@ TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
   PlaneSweepOptions options;
   options.num_planes = 32;
   options.window_radius = 3;  // 7x7; the default for 96 px would be 5x5
+  options.inverse_depth = false;  // the planes' step below is in depth
   const PlaneSweepResult result = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options);
   ASSERT_EQ(result.depth.size(), cv::Size(width, height));
   const double plane_step = 3.0 / 31;
@@ -122,6 +123,21 @@ TEST(PlaneSweepStereo, FlatImagesGetNoDepthAndBadInputThrows) {
   EXPECT_THROW(PlaneSweepStereo(flat, {}, 1.0, 3.0), std::invalid_argument);
   EXPECT_THROW(PlaneSweepStereo(flat, {source}, 3.0, 1.0), std::invalid_argument);
   EXPECT_EQ(PlaneSweepDepths(1.0, 2.0, PlaneSweepOptions{}).size(), 48u);
+}
+
+// By default the planes are even in 1 / depth (even disparity steps), nearest first, from depth_min to depth_max.
+TEST(PlaneSweepStereo, PlanesAreEvenInInverseDepthByDefault) {
+  const std::vector<double> inverse = PlaneSweepDepths(1.0, 4.0, PlaneSweepOptions{});
+  ASSERT_EQ(inverse.size(), 48u);
+  EXPECT_DOUBLE_EQ(inverse.front(), 1.0);
+  EXPECT_DOUBLE_EQ(inverse.back(), 4.0);
+  for (size_t i = 1; i < inverse.size(); ++i) {
+    EXPECT_NEAR(1 / inverse[i - 1] - 1 / inverse[i], 0.75 / 47, 1e-12) << i;
+  }
+  PlaneSweepOptions even;
+  even.inverse_depth = false;
+  const std::vector<double> linear = PlaneSweepDepths(1.0, 4.0, even);
+  for (size_t i = 1; i < linear.size(); ++i) EXPECT_NEAR(linear[i] - linear[i - 1], 3.0 / 47, 1e-12) << i;
 }
 
 }  // namespace

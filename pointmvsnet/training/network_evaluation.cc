@@ -166,6 +166,14 @@ std::string CoarseSizeText(const EvaluateNetworkOptions& o) {
              : "";
 }
 
+// For the table notes: the plane sweep's planes and windows.
+std::string SweepText(const EvaluateNetworkOptions& o) {
+  PlaneSweepOptions sweep;
+  sweep.window_radius = o.window_radius;
+  return std::string(", the plane sweep's planes ") + (o.sweep_inverse_depth ? "even in inverse depth" : "even in depth") +
+         ", " + sweep.WindowDescription();
+}
+
 // The rows of one evaluation, and how the network's variance treated the sources (resolved from the weights).
 struct Evaluation {
   std::vector<EvaluatedMethod> methods;
@@ -295,7 +303,7 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   filter.min_confidence = {o.min_confidence};
   PlaneSweepOptions sweep;
   sweep.num_planes = o.num_depth_planes;
-  sweep.inverse_depth = schedule.depth_spacing == DepthSpacing::kInverse;
+  sweep.inverse_depth = o.sweep_inverse_depth;
   sweep.window_radius = o.window_radius;
 
   for (size_t v = 0; v < views.size(); ++v) {
@@ -587,6 +595,7 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes
          << (schedule.depth_spacing == DepthSpacing::kInverse ? " planes in inverse depth" : "") << CoarseSizeText(o)
+         << SweepText(o)
          << DropText(evaluation)
          << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
@@ -615,7 +624,7 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
     const std::vector<EvaluatedMethod>& methods = evaluation.methods;
     std::ostringstream note;
     note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << DropText(evaluation)
+         << " px" << CoarseSizeText(o) << SweepText(o) << DropText(evaluation)
          << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
     note << RegistrationText(o.tum_register_poses, registration);
     const std::string title = "TUM RGB-D pairs (real images)";
@@ -640,7 +649,8 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
     note << views.size() << " reference views of " << num_scenes
          << " real multi-view scenes (TUM RGB-D pairs that share a frame, merged: 3-6 frames of one sequence; "
             "validation only), 640x480 scaled to "
-         << o.tum_max_image_size << " px" << CoarseSizeText(o) << DropText(evaluation) << ", " << std::fixed
+         << o.tum_max_image_size << " px" << CoarseSizeText(o) << SweepText(o) << DropText(evaluation) << ", "
+         << std::fixed
          << static_cast<double>(sources) / views.size()
          << " sources a view on average (the frames that see most of the reference, at most "
          << o.tum_multiview_sources

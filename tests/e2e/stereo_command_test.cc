@@ -128,6 +128,8 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   const std::string refined_path = CopyWorkspace("refined"), plain_path = CopyWorkspace("unrefined");
   StereoOptions refined = SmallStereo(refined_path, weights_), plain = SmallStereo(plain_path, weights_);
   ASSERT_TRUE(refined.refinement.Enabled());  // the default
+  ASSERT_FALSE(refined.keep_unrefined);      // the default, beside the sweep's candidate
+  refined.keep_unrefined = true;
   plain.refinement.rounds = 0;
   ASSERT_EQ(RunStereo(refined).Count(StereoViewReport::Status::kDone), 5u);
   ASSERT_EQ(RunStereo(plain).Count(StereoViewReport::Status::kDone), 5u);
@@ -196,14 +198,15 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
     ASSERT_EQ(candidate.width(), ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1).width());
     EXPECT_EQ(candidate.data(), sweep_depth.data()) << view.name;
     EXPECT_FALSE(fs::exists(b.DepthMapPath(view.name, "sweep"))) << "the sweep is no candidate of itself";
+    EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "unrefined"))) << "the default keeps no unrefined map";
     const MatFile refined = ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1);
-    const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
     const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
     for (size_t i = 0; i < geometric.data().size(); ++i) {
       const float d = geometric.data()[i];
       if (!(d > 0)) continue;
       ++kept;
-      from_sweep += d != refined.data()[i] && d != unrefined.data()[i] && d == candidate.data()[i];
+      EXPECT_TRUE(d == refined.data()[i] || d == candidate.data()[i]) << view.name << " pixel " << i;
+      from_sweep += d != refined.data()[i] && d == candidate.data()[i];
     }
   }
   // The random network's depths are wrong; the refinement mends some, the sweep's candidate many others
