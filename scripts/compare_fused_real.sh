@@ -87,14 +87,16 @@ score_pixels() {  # workspace map_type method label index: its maps against the 
 score_network_pixels() {  # workspace method index: the refined, unrefined and per-pixel chosen maps (of all candidates)
   local ws=$1 chosen="$1.chosen"
   score_pixels "$ws" photometric "$2" "refined (photometric)" "$3"
-  ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 || return 0
-  score_pixels "$ws" unrefined "$2" "before the refinement" "$3"
+  local has_unrefined=0 has_sweep=0
+  ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 && has_unrefined=1
+  ls "$ws"/stereo/depth_maps/*.sweep.bin > /dev/null 2>&1 && has_sweep=1
+  [[ $has_unrefined == 1 ]] && score_pixels "$ws" unrefined "$2" "before the refinement" "$3"
+  [[ $has_unrefined == 1 || $has_sweep == 1 ]] || return 0  # no candidates: nothing to choose between
   # The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
   copy_workspace "$DENSE" "$chosen"
-  cp "$ws"/stereo/depth_maps/*.photometric.bin "$ws"/stereo/depth_maps/*.unrefined.bin "$chosen/stereo/depth_maps/"
-  if ls "$ws"/stereo/depth_maps/*.sweep.bin > /dev/null 2>&1; then  # the plane sweep's candidates
-    cp "$ws"/stereo/depth_maps/*.sweep.bin "$chosen/stereo/depth_maps/"
-  fi
+  cp "$ws"/stereo/depth_maps/*.photometric.bin "$chosen/stereo/depth_maps/"
+  [[ $has_unrefined == 1 ]] && cp "$ws"/stereo/depth_maps/*.unrefined.bin "$chosen/stereo/depth_maps/"
+  [[ $has_sweep == 1 ]] && cp "$ws"/stereo/depth_maps/*.sweep.bin "$chosen/stereo/depth_maps/"
   if $BIN geometric_filter --workspace_path "$chosen" --GeometricFilter.min_num_consistent 0 \
     --GeometricFilter.many_sources_min_num_consistent 0 \
     > "$chosen/filter.log" 2>&1; then

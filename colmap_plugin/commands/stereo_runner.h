@@ -54,7 +54,7 @@ struct StereoOptions {
   // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin),
   // a further candidate of the geometric filter. Off by default: beside the plane sweep's candidate (1 / depth
   // planes, 19x19 windows) it cost the real validation 0.6 points of fused F at 2 cm (docs/quality.md); without
-  // the sweep's candidate (sweep_candidate false) it adds 3-4 points.
+  // the sweep's candidate (sweep_candidate false) it added 2.6 points (session 12).
   bool keep_unrefined = false;
   // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
