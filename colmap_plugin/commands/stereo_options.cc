@@ -22,7 +22,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
        "COLMAP (the only format)")
       ("PatchMatchStereo.method", po::value<std::string>(&s.method)->default_value(s.method),
-       "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources and planes; no weights)")
+       "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources, depth range and number of "
+       "planes; no weights)")
       ("PatchMatchStereo.max_image_size", po::value<int>(&s.max_image_size)->default_value(s.max_image_size),
        "longest image side fed to the network (-1 = full size)")
       ("PatchMatchStereo.depth_min", po::value<double>(&s.depth_range.depth_min)->default_value(s.depth_range.depth_min),

@@ -1,7 +1,8 @@
 // The classical baseline every network figure is measured against: fronto-parallel plane-sweep stereo with
 // zero-mean normalised cross-correlation (NCC) over square windows, averaged over the source views that see
-// the window, winner-take-all over the same depth planes the network sweeps, a sub-plane parabola fit and a
-// confidence from the cost curve.
+// the window, winner-take-all over as many depth planes as the network sweeps in the same depth range (even in
+// 1 / depth by default, the network's are even in depth), a sub-plane parabola fit and a confidence from the
+// cost curve.
 //
 // Pixel convention: pixel (c, r) of an image is the point K^-1 [c, r, 1] of its camera (as in the network and
 // in COLMAP's depth maps).

@@ -1,6 +1,6 @@
 // The run behind `colmap_pointmvsnet evaluate_network`: the paper's per-iteration table on held-out data. For
 // every test view it runs the network up to each PointFlow iteration (coarse, flow_1, ...) and the classical
-// baseline (plane-sweep NCC stereo over the same source views and the same depth planes,
+// baseline (plane-sweep NCC stereo over the same source views, depth range and number of planes,
 // pointmvsnet/methods/plane_sweep_method.h), brings every map to the final iteration's resolution and scores it
 // with the evaluation library's depth metrics: mean and median absolute error relative to the depth range, the
 // fractions of pixels within a few per cent of the true depth, completeness and time per view. Both methods are
