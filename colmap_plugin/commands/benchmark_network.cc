@@ -185,34 +185,23 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
   text << "\nClassical stages (" << sources.size() << " sources, median of " << options.repeats
        << " calls), on " << threads << " threads against one thread (the baseline):\n\n"
        << "| stage | seconds | one thread s | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
-  char line[256];
-  {
-    PlaneSweepResult parallel, serial;
-    const double parallel_seconds = MedianSecondsOnThreads(
-        [&] { parallel = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options); }, threads, options.repeats);
-    const double serial_seconds = MedianSecondsOnThreads(
-        [&] { serial = PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options); }, 1, options.repeats);
-    const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0 &&
-                           cv::norm(parallel.confidence, serial.confidence, cv::NORM_INF) == 0;
-    const int window = 2 * sweep_options.WindowRadiusFor(size) + 1;
-    std::snprintf(line, sizeof(line), "| plane sweep (%d planes, %dx%d NCC) | %.2f | %.2f | %.2f | %s |\n",
-                  options.num_depth_planes, window, window, parallel_seconds, serial_seconds,
-                  parallel_seconds / serial_seconds, identical ? "yes" : "NO");
+  // One table row: `run` timed on all threads and on one, and whether both gave the same depth map.
+  const auto row = [&](const std::string& stage, const std::function<cv::Mat()>& run) {
+    cv::Mat parallel, serial;
+    const double parallel_seconds = MedianSecondsOnThreads([&] { parallel = run(); }, threads, options.repeats);
+    const double serial_seconds = MedianSecondsOnThreads([&] { serial = run(); }, 1, options.repeats);
+    const bool identical = cv::norm(parallel, serial, cv::NORM_INF) == 0;
+    char line[256];
+    std::snprintf(line, sizeof(line), "| %s | %.2f | %.2f | %.2f | %s |\n", stage.c_str(), parallel_seconds,
+                  serial_seconds, parallel_seconds / serial_seconds, identical ? "yes" : "NO");
     text << line;
-  }
-  {
-    PhotometricRefinementResult parallel, serial;
-    const auto refine = [&](PhotometricRefinementResult* result) {
-      *result = RefineDepthPhotometrically(reference, sources, start_depth, refinement_options);
-    };
-    const double parallel_seconds = MedianSecondsOnThreads([&] { refine(&parallel); }, threads, options.repeats);
-    const double serial_seconds = MedianSecondsOnThreads([&] { refine(&serial); }, 1, options.repeats);
-    const bool identical = cv::norm(parallel.depth, serial.depth, cv::NORM_INF) == 0;
-    std::snprintf(line, sizeof(line), "| photometric refinement (%d rounds, at %dx%d) | %.2f | %.2f | %.2f | %s |\n",
-                  refinement_options.rounds, size.width, size.height, parallel_seconds, serial_seconds,
-                  parallel_seconds / serial_seconds, identical ? "yes" : "NO");
-    text << line;
-  }
+  };
+  const std::string window = std::to_string(2 * sweep_options.WindowRadiusFor(size) + 1);
+  row("plane sweep (" + std::to_string(options.num_depth_planes) + " planes, " + window + "x" + window + " NCC)",
+      [&] { return PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options).depth; });
+  row("photometric refinement (" + std::to_string(refinement_options.rounds) + " rounds, at " +
+          std::to_string(size.width) + "x" + std::to_string(size.height) + ")",
+      [&] { return RefineDepthPhotometrically(reference, sources, start_depth, refinement_options).depth; });
   return text.str();
 }
 

@@ -75,9 +75,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "multi-view scenes)")
       ("Evaluate.tum_max_image_size", po::value<int>(&o.tum_max_image_size)->default_value(o.tum_max_image_size),
        "longest side the TUM images are scaled to")
-      ("Evaluate.window_radius", po::value<int>(&o.window_radius)->default_value(o.window_radius),
+      ("Evaluate.window_radius", po::value<int>(&o.sweep.window_radius)->default_value(o.sweep.window_radius),
        "plane sweep NCC window radius (-1: a side of 3 % of the image's longest side, as patch_match_stereo)")
-      ("Evaluate.sweep_inverse_depth", po::value<bool>(&o.sweep_inverse_depth)->default_value(o.sweep_inverse_depth),
+      ("Evaluate.sweep_inverse_depth", po::value<bool>(&o.sweep.inverse_depth)->default_value(o.sweep.inverse_depth),
        "the plane sweep's planes evenly in 1 / depth, as patch_match_stereo (0: evenly in depth, as the network's)")
       ("Evaluate.min_confidence", po::value<double>(&o.min_confidence)->default_value(o.min_confidence, "0.2"),
        "photometric filter threshold applied to both methods for the filtered rows")

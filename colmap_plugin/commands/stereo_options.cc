@@ -44,10 +44,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PatchMatchStereo.filter_min_num_consistent",
        po::value<int>(&colmap_min_num_consistent)->default_value(colmap_min_num_consistent),
        "as GeometricFilter.min_num_consistent, which it overrides when given (-1 = not given)")
-      ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep_window_radius)->default_value(s.plane_sweep_window_radius),
+      ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep.window_radius)->default_value(s.plane_sweep.window_radius),
        "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
        "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
-      ("PlaneSweep.inverse_depth", po::value<bool>(&s.plane_sweep_inverse_depth)->default_value(s.plane_sweep_inverse_depth),
+      ("PlaneSweep.inverse_depth", po::value<bool>(&s.plane_sweep.inverse_depth)->default_value(s.plane_sweep.inverse_depth),
        "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
        "network's")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),

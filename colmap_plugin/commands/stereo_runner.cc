@@ -182,9 +182,8 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   DepthMethodOptions method;
   method.network = EstimatorOptions(options);
   method.weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
+  method.sweep = options.plane_sweep;
   method.sweep.num_planes = options.num_depth_planes;
-  method.sweep.window_radius = options.plane_sweep_window_radius;
-  method.sweep.inverse_depth = options.plane_sweep_inverse_depth;
   return method;
 }
 
@@ -308,7 +307,7 @@ void StereoOptions::Check() const {
     for (const std::string& name : DepthMethodNames()) known += (known.empty() ? "" : " or ") + name;
     require(false, "--PatchMatchStereo.method must be " + known + ", got '" + method + "'");
   }
-  require(plane_sweep_window_radius >= 1 || plane_sweep_window_radius == -1,
+  require(plane_sweep.window_radius >= 1 || plane_sweep.window_radius == -1,
           "--PlaneSweep.window_radius must be -1 (3 % of the image's side) or >= 1");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");

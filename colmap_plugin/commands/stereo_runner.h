@@ -24,8 +24,8 @@ struct StereoOptions {
   // (the classical NCC baseline over the same sources and num_depth_planes planes, at the full processing
   // size; no weights needed).
   std::string method = "point_mvsnet";
-  int plane_sweep_window_radius = -1;  // (2 r + 1)^2 NCC windows; -1: PlaneSweepOptions::WindowRadiusFor
-  bool plane_sweep_inverse_depth = true;  // PlaneSweepOptions::inverse_depth
+  // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is num_depth_planes.
+  PlaneSweepOptions plane_sweep;
 
   // Network and inference (--PointMVSNet.*).
   int max_image_size = -1;      // longest side fed to the network, -1 = image size

@@ -168,10 +168,8 @@ std::string CoarseSizeText(const EvaluateNetworkOptions& o) {
 
 // For the table notes: the plane sweep's planes and windows.
 std::string SweepText(const EvaluateNetworkOptions& o) {
-  PlaneSweepOptions sweep;
-  sweep.window_radius = o.window_radius;
-  return std::string(", the plane sweep's planes ") + (o.sweep_inverse_depth ? "even in inverse depth" : "even in depth") +
-         ", " + sweep.WindowDescription();
+  return std::string(", the plane sweep's planes ") + (o.sweep.inverse_depth ? "even in inverse depth" : "even in depth") +
+         ", " + o.sweep.WindowDescription();
 }
 
 // The rows of one evaluation, and how the network's variance treated the sources (resolved from the weights).
@@ -301,10 +299,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   }
   PhotometricFilterOptions filter;
   filter.min_confidence = {o.min_confidence};
-  PlaneSweepOptions sweep;
+  PlaneSweepOptions sweep = o.sweep;
   sweep.num_planes = o.num_depth_planes;
-  sweep.inverse_depth = o.sweep_inverse_depth;
-  sweep.window_radius = o.window_radius;
 
   for (size_t v = 0; v < views.size(); ++v) {
     const EvalView& view = views[v];

@@ -53,8 +53,7 @@ struct EvaluateNetworkOptions {
   int tum_multiview_sources = 4;
   // The given poses register the images only to a few pixels (docs/training.md, "TUM ground truth").
   bool tum_register_poses = true;
-  int window_radius = -1;       // of the plane sweep's NCC (-1: PlaneSweepOptions::WindowRadiusFor)
-  bool sweep_inverse_depth = true;  // the plane sweep's planes evenly in 1 / depth (PlaneSweepOptions::inverse_depth)
+  PlaneSweepOptions sweep;      // the plane sweep's window and planes; its number of planes is num_depth_planes
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
   std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
   int num_threads = 1;    // LibTorch threads
