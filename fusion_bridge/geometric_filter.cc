@@ -31,11 +31,18 @@ void ConsistencyOptions::Check() const {
   if (!(max_relative_depth_error > 0.0)) {
     throw std::runtime_error("geometric filter: max_relative_depth_error must be > 0");
   }
+  if (!(candidates_max_relative_depth_error > 0.0)) {
+    throw std::runtime_error("geometric filter: candidates_max_relative_depth_error must be > 0");
+  }
   if (min_num_consistent < 0) throw std::runtime_error("geometric filter: min_num_consistent must be >= 0");
   if (many_sources < 1) throw std::runtime_error("geometric filter: many_sources must be >= 1");
   if (many_sources_min_num_consistent < 0) {
     throw std::runtime_error("geometric filter: many_sources_min_num_consistent must be >= 0");
   }
+}
+
+double ConsistencyOptions::MaxRelativeDepthError(bool has_alternatives) const {
+  return has_alternatives ? candidates_max_relative_depth_error : max_relative_depth_error;
 }
 
 int ConsistencyOptions::MinNumConsistent(size_t num_sources) const {
@@ -225,8 +232,11 @@ Agreement MeasureAgreement(const std::vector<SourceCheck>& checks, int c, int r,
 // to compare with.
 // `num_from_alternatives` (when given) gets, per entry of reference.alternatives, the pixels that took it.
 MatFile ChooseAndCount(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
-                       const ConsistencyOptions& options, int enough, std::vector<int>* counts,
+                       const ConsistencyOptions& given_options, int enough, std::vector<int>* counts,
                        std::vector<size_t>* num_from_alternatives) {
+  ConsistencyOptions options = given_options;
+  options.max_relative_depth_error = given_options.MaxRelativeDepthError(std::any_of(
+      reference.alternatives.begin(), reference.alternatives.end(), [](const MatFile* map) { return map != nullptr; }));
   const std::vector<SourceCheck> checks = SourceChecks(reference, sources, options);
   const MatFile& ref_depth = *reference.depth;
   const int width = ref_depth.width();

@@ -23,6 +23,11 @@ namespace mvs {
 struct ConsistencyOptions {
   double max_reprojection_error = 1.0;      // pixels of the reference map
   double max_relative_depth_error = 0.01;   // |d_back - d| / d
+  // Instead of max_relative_depth_error for a view with further candidate depths (CameraDepthMap::alternatives):
+  // with the refined depth and three sweeps a pixel, and as many per source, a loose check lets chance agreements
+  // through. On the real validation (docs/quality.md, "Filters on real images") 0.4 % gave the best fused F;
+  // the plane sweep alone is best near 1 % (0.4 % cost it 4.5 points at 2 cm).
+  double candidates_max_relative_depth_error = 0.004;
   int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
   // A view checked against at least many_sources sources needs many_sources_min_num_consistent of them instead
   // (when that is larger): with 2-3 sources a second one sees only part of the view, with 4 or more a lone
@@ -35,6 +40,8 @@ struct ConsistencyOptions {
 
   // The agreeing sources a depth of a view with num_sources sources needs.
   int MinNumConsistent(size_t num_sources) const;
+  // The depth error a view is checked with: candidates_max_relative_depth_error where it has alternatives.
+  double MaxRelativeDepthError(bool has_alternatives) const;
 
   void Check() const;
 };
@@ -79,9 +86,10 @@ struct GeometricFilterOptions {
   std::string output_type = "geometric";   // maps written
   // Where stereo/depth_maps/<name>.<type>.bin exists for a type listed here, it is a further candidate of the
   // view (CameraDepthMap::alternatives) and the output normals are computed from the chosen depths. Empty = none.
-  // patch_match_stereo writes "unrefined" (the network's depth before the photometric refinement) and "sweep"
-  // (the plane sweep's depth, --PatchMatchStereo.sweep_candidate).
-  std::vector<std::string> alternative_types = {"unrefined", "sweep"};
+  // patch_match_stereo writes "unrefined" (the network's depth before the photometric refinement, when kept),
+  // "sweep" (the plane sweep's depth, --PatchMatchStereo.sweep_candidate) and "sweep_1", "sweep_2" (the sweeps with
+  // a fine and a wide window, --PatchMatchStereo.sweep_candidate_extra_window_shares).
+  std::vector<std::string> alternative_types = {"unrefined", "sweep", "sweep_1", "sweep_2"};
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
   // depth maps, the first max_num_source_views of them (-1 = all).
   int max_num_source_views = -1;

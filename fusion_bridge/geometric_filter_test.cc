@@ -214,6 +214,36 @@ TEST(FilterDepthMapGeometrically, ViewsWithManySourcesNeedMoreOfThemToAgree) {
   EXPECT_THROW(options.Check(), std::runtime_error);
 }
 
+// A view with further candidate depths is checked within candidates_max_relative_depth_error (0.4 %), one with
+// none within max_relative_depth_error (1 %): a source 0.7 % off confirms only the second.
+TEST(FilterDepthMapGeometrically, ViewsWithCandidatesAreCheckedMoreTightly) {
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 2;
+  const SparseModel model = testing::MakePlaneSceneModel(scene);
+  const std::vector<MapCamera> cameras = SceneCameras(model, scene.width, scene.height);
+  const MatFile reference = testing::RenderPlaneDepth(cameras[0], scene.plane);
+  MatFile source = testing::RenderPlaneDepth(cameras[1], scene.plane);
+  for (float& d : source.data()) d *= 1.007f;
+  const MatFile no_depth(reference.width(), reference.height(), 1);  // a candidate map without a depth
+  ConsistencyOptions options;
+  ASSERT_EQ(options.max_relative_depth_error, 0.01);
+  ASSERT_EQ(options.candidates_max_relative_depth_error, 0.004);
+  EXPECT_EQ(options.MaxRelativeDepthError(false), 0.01);
+  EXPECT_EQ(options.MaxRelativeDepthError(true), 0.004);
+  size_t alone = 0, with_candidate = 0;
+  FilterDepthMapGeometrically({&reference, cameras[0]}, {{&source, cameras[1]}}, options, &alone);
+  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options,
+                              &with_candidate);
+  EXPECT_GT(alone, reference.data().size() / 3);
+  EXPECT_EQ(with_candidate, 0u);
+  options.candidates_max_relative_depth_error = 0.01;
+  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options,
+                              &with_candidate);
+  EXPECT_EQ(with_candidate, alone);
+  options.candidates_max_relative_depth_error = 0;
+  EXPECT_THROW(options.Check(), std::runtime_error);
+}
+
 TEST(ConsistencyOptions, RejectsBadValues) {
   ConsistencyOptions options;
   options.max_reprojection_error = 0;

@@ -33,6 +33,8 @@ TEST(CommandChecks, NumberListsParseOrNameTheBadItem) {
 }
 
 TEST(CommandChecks, NameListsAreTrimmedAndRejectEmptyItems) {
+  EXPECT_EQ(SplitCommaList(" a ,\tb c,,"), (std::vector<std::string>{"a", "b c", "", ""}));
+  EXPECT_TRUE(SplitCommaList("").empty());
   EXPECT_EQ(ParseNameList("unrefined, sweep", "c", "--o"), (std::vector<std::string>{"unrefined", "sweep"}));
   EXPECT_EQ(ParseNameList(" my image.jpg ,b.png", "c", "--o"), (std::vector<std::string>{"my image.jpg", "b.png"}));
   EXPECT_EQ(ParseNameList("a", "c", "--o"), (std::vector<std::string>{"a"}));

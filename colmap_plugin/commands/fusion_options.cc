@@ -33,6 +33,10 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("GeometricFilter.max_relative_depth_error",
        DoubleValue(&f.consistency.max_relative_depth_error),
        "relative depth error |d_back - d| / d for a source view to agree")
+      ("GeometricFilter.candidates_max_relative_depth_error",
+       DoubleValue(&f.consistency.candidates_max_relative_depth_error),
+       "instead of max_relative_depth_error for a view with further candidate depths (alternative_types: the "
+       "network's sweeps), where a loose check lets chance agreements through")
       ("GeometricFilter.min_num_consistent",
        po::value<int>(&f.consistency.min_num_consistent)->default_value(f.consistency.min_num_consistent),
        "source views that must agree to keep a pixel (COLMAP's filter_min_num_consistent; views with many_sources "

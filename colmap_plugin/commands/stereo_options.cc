@@ -1,5 +1,7 @@
 #include "colmap_plugin/commands/stereo_options.h"
 
+#include <sstream>
+
 #include "colmap_plugin/commands/refinement_options.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/photometric_filter.h"
@@ -10,7 +12,14 @@ namespace mvs {
 
 namespace po = boost::program_options;
 
-StereoCommandOptions::StereoCommandOptions() { filter.min_confidence = "0.2,0.1"; }
+StereoCommandOptions::StereoCommandOptions() {
+  filter.min_confidence = "0.2,0.1";
+  std::ostringstream shares;
+  for (size_t i = 0; i < stereo.extra_sweep_window_shares.size(); ++i) {
+    shares << (i ? "," : "") << stereo.extra_sweep_window_shares[i];
+  }
+  extra_sweep_window_shares = shares.str().empty() ? "none" : shares.str();
+}
 
 void StereoCommandOptions::Add(po::options_description* options, bool with_workspace) {
   StereoOptions& s = stereo;
@@ -94,6 +103,11 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<bool>(&s.sweep_candidate)->default_value(s.sweep_candidate),
        "with the network, also run the plane sweep on each view (*.sweep.bin, about half the network's time); the "
        "geometric filter takes, per pixel, the candidate most source views agree with")
+      ("PatchMatchStereo.sweep_candidate_extra_window_shares",
+       po::value<std::string>(&extra_sweep_window_shares)->default_value(extra_sweep_window_shares),
+       "with sweep_candidate, further sweeps with windows of these shares of the image's longest side "
+       "(*.sweep_1.bin, *.sweep_2.bin, ...; 0.014,0.048: 9x9 and 31x31 at 640 px), further candidates of the "
+       "geometric filter; none: no further sweeps")
       ("image_names", po::value<std::string>(&image_names)->default_value(""),
        "comma-separated reference images to process (empty = all of patch-match.cfg)")
       ("first_view", po::value<int>(&s.first_view)->default_value(s.first_view),
@@ -127,6 +141,10 @@ void StereoCommandOptions::Finish(const std::string& command) {
   stereo.filter = stereo.filter || filter.filter.use_photometric_filter;
   stereo.min_confidence = filter.filter.photometric.min_confidence;
   stereo.image_names = ParseNameList(image_names, command, "--image_names");
+  stereo.extra_sweep_window_shares =
+      extra_sweep_window_shares == "none"
+          ? std::vector<double>()
+          : ParseNumberList(extra_sweep_window_shares, command, "--PatchMatchStereo.sweep_candidate_extra_window_shares");
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {
     if (colmap_min_num_consistent < 0) {

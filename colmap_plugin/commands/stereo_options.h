@@ -17,6 +17,7 @@ struct StereoCommandOptions {
   StereoOptions stereo;
   FilterCommandOptions filter;
   std::string image_names;  // comma-separated
+  std::string extra_sweep_window_shares;  // comma-separated numbers
   std::string shard = "0/1";
   // COLMAP's filter_min_num_consistent, when given (-1: GeometricFilter.min_num_consistent decides).
   int colmap_min_num_consistent = -1;

@@ -38,8 +38,6 @@ namespace fs = std::filesystem;
 
 // The network's depth before the photometric refinement: stereo/depth_maps/<name>.unrefined.bin.
 constexpr char kUnrefinedType[] = "unrefined";
-// The plane sweep's depth of a network view (StereoOptions::sweep_candidate): stereo/depth_maps/<name>.sweep.bin.
-constexpr char kSweepType[] = "sweep";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -112,7 +110,11 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
     maps.emplace_back(normal_path, ReadMatFile(normal_path, 3));
     maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
     // The filter's further candidates, where this view has them: a damaged one would stop the filter.
-    for (const char* type : {kUnrefinedType, kSweepType}) {
+    std::vector<std::string> types = {kUnrefinedType};
+    for (size_t k = 0; fs::exists(workspace.DepthMapPath(name, SweepCandidateType(k))); ++k) {
+      types.push_back(SweepCandidateType(k));
+    }
+    for (const std::string& type : types) {
       const std::string path = workspace.DepthMapPath(name, type);
       if (fs::exists(path)) maps.emplace_back(path, ReadMatFile(path, 1));
     }
@@ -195,10 +197,10 @@ struct WrittenMaps {
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
 // every file is renamed into place whole. `refine`: the method's maps get the photometric refinement.
-// `sweep`: the plane sweep's estimate of the same view, written as the filter's further candidate.
+// `sweeps`: the plane sweep's estimates of the same view, written as the filter's further candidates.
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
                           const StereoOptions& options, bool refine, const InputView& reference,
-                          const std::vector<InputView>& sources, const DepthEstimate* sweep) {
+                          const std::vector<InputView>& sources, const std::vector<DepthEstimate>& sweeps) {
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
   for (int r = 0; r < estimate.height; ++r) {
@@ -229,8 +231,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
         RefineDepthMapPhotometrically(reference, sources, map, options.refinement);
     refined.depth.copyTo(map);  // map shares depth's pixels
     if (unrefined) {  // a dropped depth must not come back as the filter's other candidate
-      for (size_t i = 0; i < depth.data().size(); ++i)
-        if (depth.data()[i] == 0) unrefined->data()[i] = 0;
+      cv::Mat(unrefined->height(), unrefined->width(), CV_32F, unrefined->data().data()).setTo(0.0f, map == 0);
     }
     written.refinement_seconds = SecondsSince(start);
     written.refined_fraction = refined.changed_fraction;
@@ -249,19 +250,21 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
   written.height = depth.height();
   for (float d : depth.data()) written.num_valid += d > 0;
   WriteMatFile(workspace.ConfidenceMapPath(view.name), confidence);
-  const std::string sweep_path = workspace.DepthMapPath(view.name, kSweepType);
-  if (sweep != nullptr) {
-    MatFile sweep_depth(sweep->width, sweep->height, 1);
-    for (size_t i = 0; i < sweep->depth.size(); ++i) {
-      const float d = sweep->depth[i];
+  for (size_t k = 0; k < sweeps.size(); ++k) {
+    const DepthEstimate& sweep = sweeps[k];
+    MatFile sweep_depth(sweep.width, sweep.height, 1);
+    for (size_t i = 0; i < sweep.depth.size(); ++i) {
+      const float d = sweep.depth[i];
       sweep_depth.data()[i] = std::isfinite(d) && d > 0 ? d : 0.0f;
     }
     if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
       sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
     }
-    WriteMatFile(sweep_path, sweep_depth);
-  } else {
-    fs::remove(sweep_path);  // a stale one would become the filter's candidate
+    WriteMatFile(workspace.DepthMapPath(view.name, SweepCandidateType(k)), sweep_depth);
+  }
+  // Stale ones of an earlier run with more sweeps would become the filter's candidates.
+  for (size_t k = sweeps.size(); fs::exists(workspace.DepthMapPath(view.name, SweepCandidateType(k))); ++k) {
+    fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
   }
   if (unrefined) {
     WriteMatFile(unrefined_path, *unrefined);
@@ -280,6 +283,8 @@ std::string JoinNames(const std::vector<ScoredView>& views) {
 }
 
 }  // namespace
+
+std::string SweepCandidateType(size_t k) { return k == 0 ? "sweep" : "sweep_" + std::to_string(k); }
 
 void ParseShard(const std::string& text, int* index, int* count) {
   const size_t slash = text.find('/');
@@ -309,6 +314,10 @@ void StereoOptions::Check() const {
   }
   require(plane_sweep.window_radius >= 1 || plane_sweep.window_radius == -1,
           "--PlaneSweep.window_radius must be -1 (3 % of the image's side) or >= 1");
+  for (const double share : extra_sweep_window_shares) {
+    require(share > 0 && share < 0.5, "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
+                                      "in (0, 0.5), got " + std::to_string(share));
+  }
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
@@ -585,13 +594,26 @@ StereoReport RunStereo(const StereoOptions& options) {
   const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
-  std::unique_ptr<DepthMethod> sweep_method;  // the sweep candidate's, for a method the sweep is not
+  // The sweep candidates' methods (SweepCandidateType's order), for a method the sweep is not.
+  std::vector<std::unique_ptr<DepthMethod>> sweep_methods;
+  std::vector<PlaneSweepOptions> sweep_method_options;  // theirs, in the same order
   if (needs_method) {
     method = CreateDepthMethod(options.method, MethodOptions(options));
     std::cout << method->Description() << std::endl;
     if (options.sweep_candidate && options.method != "plane_sweep") {
-      sweep_method = CreateDepthMethod("plane_sweep", MethodOptions(options));
-      std::cout << "Further candidates: " << sweep_method->Description() << std::endl;
+      DepthMethodOptions sweep_options = MethodOptions(options);
+      sweep_methods.push_back(CreateDepthMethod("plane_sweep", sweep_options));
+      sweep_method_options.push_back(sweep_options.sweep);
+      for (const double share : options.extra_sweep_window_shares) {
+        sweep_options.sweep.window_radius = -1;
+        sweep_options.sweep.window_share = share;
+        sweep_methods.push_back(CreateDepthMethod("plane_sweep", sweep_options));
+        sweep_method_options.push_back(sweep_options.sweep);
+      }
+      for (size_t k = 0; k < sweep_methods.size(); ++k) {
+        std::cout << "Further candidate " << SweepCandidateType(k) << ": " << sweep_methods[k]->Description()
+                  << std::endl;
+      }
     }
   }
 
@@ -652,10 +674,23 @@ StereoReport RunStereo(const StereoOptions& options) {
       std::vector<InputView> sources;
       for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
       DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
-      std::optional<DepthEstimate> sweep;
-      if (sweep_method) {
-        sweep = sweep_method->Estimate(reference, sources, plan.range.min, plan.range.max);
-        estimate.stages.insert(estimate.stages.end(), sweep->stages.begin(), sweep->stages.end());
+      std::vector<DepthEstimate> sweeps;
+      // On small images two shares can round to one window: that sweep is made once and written under both names.
+      const cv::Size sweep_size = NetworkImageSize(view.width, view.height, options.max_image_size);
+      std::vector<int> sweep_radii;
+      for (size_t k = 0; k < sweep_methods.size(); ++k) {
+        sweep_radii.push_back(sweep_method_options[k].WindowRadiusFor(sweep_size));
+        const size_t same = std::find(sweep_radii.begin(), sweep_radii.end(), sweep_radii.back()) - sweep_radii.begin();
+        if (same < k) {
+          sweeps.push_back(sweeps[same]);
+          continue;
+        }
+        DepthEstimate& sweep =
+            sweeps.emplace_back(sweep_methods[k]->Estimate(reference, sources, plan.range.min, plan.range.max));
+        for (StageReport stage : sweep.stages) {
+          if (k > 0) stage.name = SweepCandidateType(k);
+          estimate.stages.push_back(stage);
+        }
       }
       for (const auto& stage : estimate.stages) {
         std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
@@ -667,7 +702,7 @@ StereoReport RunStereo(const StereoOptions& options) {
       }
       const WrittenMaps written =
           WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
-                        sweep ? &*sweep : nullptr);
+                        sweeps);
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)

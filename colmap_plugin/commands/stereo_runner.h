@@ -61,6 +61,14 @@ struct StereoOptions {
   // start is wrong the sweep is often right, and the sources' agreement tells which. (Refining this candidate
   // photometrically too gained nothing on the real validation and cost 1.2 s a view: docs/quality.md.)
   bool sweep_candidate = true;
+  // With sweep_candidate, further sweeps of each network view with windows of these shares of the image's longest
+  // side (PlaneSweepOptions::window_share; 9x9 and 31x31 at 640 px), written as <name>.sweep_1.bin, sweep_2, ...:
+  // further candidates of the per-pixel choice. The fine window follows small shapes, the wide one matches weak
+  // texture; the sources' agreement picks the one that fits. On the real validation (docs/quality.md) the two,
+  // with the filter's 0.4 % depth error for views with candidates, lifted fused F @ 2 / 5 / 10 cm pooled from
+  // 55.1 / 75.9 / 85.5 to 56.4 / 77.2 / 86.5 % (the same maps re-filtered), for two more sweeps a view. A fourth
+  // window (13x13 or 45x45) lost 0.5-1.6 points at 2 cm.
+  std::vector<double> extra_sweep_window_shares = {0.014, 0.048};
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 
@@ -89,6 +97,10 @@ struct StereoOptions {
   std::vector<double> FlowStepFractions() const;
   int CudaDeviceIndex() const;  // from gpu_index
 };
+
+// The depth map type of the network view's k-th plane-sweep candidate: "sweep" (k = 0, the --PlaneSweep.* window),
+// then "sweep_1", "sweep_2", ... (StereoOptions::extra_sweep_window_shares).
+std::string SweepCandidateType(size_t k);
 
 // "i/n" -> (i, n); throws on malformed text.
 void ParseShard(const std::string& text, int* index, int* count);

@@ -26,18 +26,30 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
   return values;
 }
 
-std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option) {
-  std::vector<std::string> names;
-  if (text.empty()) return names;
+std::vector<std::string> SplitCommaList(const std::string& text) {
+  std::vector<std::string> items;
+  if (text.empty()) return items;
+  constexpr const char* kWhiteSpace = " \t\r\n";
   size_t begin = 0;
   while (true) {
     const size_t end = std::min(text.find(',', begin), text.size());
-    const size_t first = text.find_first_not_of(' ', begin);
-    if (first >= end) throw std::invalid_argument(command + ": empty name in " + option + " '" + text + "'");
-    names.push_back(text.substr(first, text.find_last_not_of(' ', end - 1) - first + 1));
-    if (end == text.size()) return names;
+    const size_t first = text.find_first_not_of(kWhiteSpace, begin);
+    if (first >= end) {
+      items.emplace_back();
+    } else {
+      items.push_back(text.substr(first, text.find_last_not_of(kWhiteSpace, end - 1) - first + 1));
+    }
+    if (end == text.size()) return items;
     begin = end + 1;
   }
+}
+
+std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option) {
+  std::vector<std::string> names = SplitCommaList(text);
+  if (std::find(names.begin(), names.end(), std::string()) != names.end()) {
+    throw std::invalid_argument(command + ": empty name in " + option + " '" + text + "'");
+  }
+  return names;
 }
 
 void CheckImageSizeLimit(int value, const std::string& command, const std::string& option) {

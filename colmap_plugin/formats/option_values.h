@@ -11,8 +11,12 @@ namespace mvs {
 // "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
 std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
 
-// "a, b,c" -> {"a", "b", "c"}: items split at commas, spaces around each trimmed (inner ones are part of a
-// name); "" -> {}. Throws naming `command` and `option` on an empty item ("a,,b", "a,", " ").
+// "a, b,,c " -> {"a", "b", "", "c"}: every item between commas, white space around it trimmed (inner spaces are
+// part of a name); "" -> {}. The one splitter of comma lists: options reject empty items (ParseNameList),
+// patch-match.cfg's source lines skip them, as COLMAP's reader does.
+std::vector<std::string> SplitCommaList(const std::string& text);
+
+// SplitCommaList's items; throws naming `command` and `option` on an empty item ("a,,b", "a,", " ").
 std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option);
 
 // Checks several commands share; each throws std::invalid_argument "<command>: <option> must be ...".

@@ -1,5 +1,7 @@
 #include "colmap_plugin/formats/workspace.h"
 
+#include "colmap_plugin/formats/option_values.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -23,17 +25,6 @@ std::string Trim(const std::string& text) {
   if (first == std::string::npos) return "";
   const size_t last = text.find_last_not_of(" \t\r\n");
   return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> SplitCommaList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    item = Trim(item);
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
 }
 
 constexpr const char* kTemporaryInfix = ".tmp.";
@@ -133,7 +124,8 @@ std::vector<PatchMatchEntry> ReadPatchMatchConfig(const std::string& path) {
     entry.reference = lines[i].second;
     const std::string& sources = lines[i + 1].second;
     const int line_number = lines[i + 1].first;
-    const std::vector<std::string> items = SplitCommaList(sources);
+    std::vector<std::string> items = SplitCommaList(sources);
+    items.erase(std::remove(items.begin(), items.end(), std::string()), items.end());  // "a,,b" as COLMAP reads it
     if (items.empty()) {
       throw std::runtime_error(path + ": line " + std::to_string(line_number) + ": empty source list");
     }

@@ -119,6 +119,14 @@ TEST(PatchMatchConfig, ParsesAllForms) {
   EXPECT_EQ(copy[0].auto_count, 5);
 }
 
+TEST(PatchMatchConfig, EmptySourceItemsAreSkippedAsColmapDoes) {
+  TempDir dir;
+  WriteFileBytes(dir / "patch-match.cfg", "view1.png\nview2.png,, \tview3.png ,\n");
+  const auto entries = ReadPatchMatchConfig(dir / "patch-match.cfg");
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].source_names, (std::vector<std::string>{"view2.png", "view3.png"}));
+}
+
 TEST(PatchMatchConfig, MalformedLinesNameFileAndLine) {
   TempDir dir;
   WriteFileBytes(dir / "a.cfg", "view1.png\n__auto__, many\n");

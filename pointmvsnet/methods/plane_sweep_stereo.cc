@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -50,13 +51,16 @@ void PlaneSweepOptions::Check() const {
   if (window_radius < 1 && window_radius != -1) {
     throw std::invalid_argument("PlaneSweepOptions: window_radius must be -1 (scaled with the image) or >= 1");
   }
+  if (!(window_share > 0 && window_share < 0.5)) {
+    throw std::invalid_argument("PlaneSweepOptions: window_share must be in (0, 0.5)");
+  }
   if (min_texture_sigma < 0) throw std::invalid_argument("PlaneSweepOptions: min_texture_sigma must be >= 0");
   if (!(confidence_temperature > 0)) throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be > 0");
 }
 
 int PlaneSweepOptions::WindowRadiusFor(const cv::Size& image_size) const {
   if (window_radius != -1) return window_radius;
-  const double side = kPlaneSweepWindowShare * std::max(image_size.width, image_size.height);
+  const double side = window_share * std::max(image_size.width, image_size.height);
   return std::max(2, static_cast<int>(std::lround((side - 1) / 2)));  // NCC over 3x3 pixels is mostly noise
 }
 
@@ -65,8 +69,9 @@ std::string PlaneSweepOptions::WindowDescription() const {
     const std::string side = std::to_string(2 * window_radius + 1);
     return side + "x" + side + " windows";
   }
-  return "windows of " + std::to_string(static_cast<int>(std::lround(100 * kPlaneSweepWindowShare))) +
-         " % of the image's side";
+  std::ostringstream share;
+  share << 100 * window_share;
+  return "windows of " + share.str() + " % of the image's side";
 }
 
 std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options) {

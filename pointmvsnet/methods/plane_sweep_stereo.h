@@ -36,14 +36,15 @@ struct PlaneSweepOptions {
   // 2 cm rose from 48.2 to 53.0 % with 1 / depth.
   bool inverse_depth = true;
   int window_radius = -1;       // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
+  double window_share = kPlaneSweepWindowShare;  // with window_radius -1: the window's side over the longest side
   double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
   double min_ncc = -1.0;        // best mean NCC below this gets no depth
   double confidence_temperature = 0.1;  // of the softmax over NCC that gives the confidence
 
-  // window_radius, or where it is -1 the radius whose window side is kPlaneSweepWindowShare of the longest side
-  // of `image_size` (at least 2: 5x5).
+  // window_radius, or where it is -1 the radius whose window side is window_share of the longest side of
+  // `image_size` (at least 2: 5x5).
   int WindowRadiusFor(const cv::Size& image_size) const;
-  // "19x19 windows", or for -1 "windows of 3 % of the image's side".
+  // "19x19 windows", or for -1 "windows of 3 % of the image's side" (window_share).
   std::string WindowDescription() const;
 
   void Check() const;  // throws std::invalid_argument

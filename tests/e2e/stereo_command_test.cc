@@ -151,7 +151,7 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   EXPECT_LT(dropped, pixels - moved);
 
   // The network's depth before the refinement is kept beside it, without the depths the refinement dropped, and
-  // each geometric depth is one of the candidates (the refined, the unrefined, the sweep's).
+  // each geometric depth is one of the candidates (the refined, the unrefined, the sweeps').
   size_t from_unrefined = 0;
   for (const View& view : a.views()) {
     const MatFile unrefined = ReadMatFile(a.DepthMapPath(view.name, "unrefined"), 1);
@@ -163,10 +163,13 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
     }
     const MatFile geometric = ReadMatFile(a.DepthMapPath(view.name, "geometric"), 1);
     const MatFile sweep = ReadMatFile(a.DepthMapPath(view.name, "sweep"), 1);
+    const MatFile fine = ReadMatFile(a.DepthMapPath(view.name, "sweep_1"), 1);
+    const MatFile wide = ReadMatFile(a.DepthMapPath(view.name, "sweep_2"), 1);
     for (size_t i = 0; i < geometric.data().size(); ++i) {
       const float d = geometric.data()[i];
       if (!(d > 0)) continue;
-      EXPECT_TRUE(d == refined_depth.data()[i] || d == unrefined.data()[i] || d == sweep.data()[i])
+      EXPECT_TRUE(d == refined_depth.data()[i] || d == unrefined.data()[i] || d == sweep.data()[i] ||
+                  d == fine.data()[i] || d == wide.data()[i])
           << view.name << " pixel " << i;
       from_unrefined += d != refined_depth.data()[i] && d == unrefined.data()[i];
     }
@@ -181,19 +184,27 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   for (const View& view : a.views()) EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "unrefined"))) << view.name;
 }
 
-// The plane sweep's depth of every network view is written beside the network's (the sweep method's own map,
-// exactly) and the geometric filter takes it where the sources agree with it more; turned off, it is removed.
+// The plane sweep's depths of every network view are written beside the network's (the sweep method's own map,
+// exactly, and two more with a fine and a wide window) and the geometric filter takes one where the sources agree
+// with it more; with fewer windows, or turned off, the ones no longer made are removed.
 TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
   const std::string network_path = CopyWorkspace("with_sweep"), sweep_path = CopyWorkspace("sweep_only");
   StereoOptions network = SmallStereo(network_path, weights_), sweep = SmallStereo(sweep_path, weights_);
   ASSERT_TRUE(network.sweep_candidate);  // the default
+  ASSERT_EQ(network.extra_sweep_window_shares.size(), 2u);
+  // At 128 px the default fine window (1.4 %) rounds to the main one's 5x5: these give 11x11 and 19x19.
+  network.extra_sweep_window_shares = {0.09, 0.15};
   sweep.method = "plane_sweep";
   ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
   ASSERT_EQ(RunStereo(sweep).Count(StereoViewReport::Status::kDone), 5u);
   const Workspace a(network_path), b(sweep_path);
-  size_t from_sweep = 0, kept = 0;
+  size_t from_sweep = 0, from_extra = 0, kept = 0;
   for (const View& view : a.views()) {
     const MatFile candidate = ReadMatFile(a.DepthMapPath(view.name, "sweep"), 1);
+    const MatFile fine = ReadMatFile(a.DepthMapPath(view.name, "sweep_1"), 1);
+    const MatFile wide = ReadMatFile(a.DepthMapPath(view.name, "sweep_2"), 1);
+    EXPECT_NE(fine.data(), candidate.data()) << view.name << ": another window, other depths";
+    EXPECT_NE(wide.data(), candidate.data()) << view.name;
     const MatFile sweep_depth = ReadMatFile(b.DepthMapPath(view.name, "photometric"), 1);
     ASSERT_EQ(candidate.width(), ReadMatFile(a.DepthMapPath(view.name, "photometric"), 1).width());
     EXPECT_EQ(candidate.data(), sweep_depth.data()) << view.name;
@@ -205,18 +216,31 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
       const float d = geometric.data()[i];
       if (!(d > 0)) continue;
       ++kept;
-      EXPECT_TRUE(d == refined.data()[i] || d == candidate.data()[i]) << view.name << " pixel " << i;
+      EXPECT_TRUE(d == refined.data()[i] || d == candidate.data()[i] || d == fine.data()[i] || d == wide.data()[i])
+          << view.name << " pixel " << i;
       from_sweep += d != refined.data()[i] && d == candidate.data()[i];
+      from_extra += d != refined.data()[i] && d != candidate.data()[i];
     }
   }
+  EXPECT_GT(from_extra, 0u) << "somewhere the sources should agree best with a fine or a wide window";
   // The random network's depths are wrong; the refinement mends some, the sweep's candidate many others
   // (measured: 20 % of the kept depths are the sweep's alone).
   EXPECT_GT(from_sweep, kept / 10) << from_sweep << " of " << kept;
 
-  network.sweep_candidate = false;
+  network.extra_sweep_window_shares = {0.014};
   network.overwrite = true;
   ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
-  for (const View& view : a.views()) EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "sweep"))) << view.name;
+  for (const View& view : a.views()) {
+    EXPECT_TRUE(fs::exists(a.DepthMapPath(view.name, "sweep_1"))) << view.name;
+    EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "sweep_2"))) << view.name << ": stale, it would be a candidate";
+  }
+  network.sweep_candidate = false;
+  ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
+  for (const View& view : a.views()) {
+    for (const char* type : {"sweep", "sweep_1", "sweep_2"}) {
+      EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, type))) << view.name << " " << type;
+    }
+  }
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
