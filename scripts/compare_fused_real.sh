@@ -84,23 +84,29 @@ score_pixels() {  # workspace map_type method label index: its maps against the 
     printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", method, label, scene, $5, $7, $10, $12, $14 }' \
     "$log" | tr -d ',' >> "$PIXELS"
 }
-score_network_pixels() {  # workspace method index: the refined, unrefined and per-pixel chosen maps (of all candidates)
-  local ws=$1 chosen="$1.chosen"
-  score_pixels "$ws" photometric "$2" "refined (photometric)" "$3"
-  local has_unrefined=0 has_sweep=0
-  ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 && has_unrefined=1
-  ls "$ws"/stereo/depth_maps/*.sweep.bin > /dev/null 2>&1 && has_sweep=1
-  [[ $has_unrefined == 1 ]] && score_pixels "$ws" unrefined "$2" "before the refinement" "$3"
-  [[ $has_unrefined == 1 || $has_sweep == 1 ]] || return 0  # no candidates: nothing to choose between
+score_network_pixels() {  # workspace method index [options]: the refined, unrefined and per-pixel chosen maps
+  local ws=$1 method=$2 index=$3 chosen="$1.chosen"
+  shift 3
+  # The run's --GeometricFilter.* options (a variant's filter), for the choice below.
+  local filter_options=() option
+  while [[ $# -gt 0 ]]; do
+    option=$1; shift
+    if [[ $option == --GeometricFilter.* && $# -gt 0 ]]; then filter_options+=("$option" "$1"); shift; fi
+  done
+  score_pixels "$ws" photometric "$method" "refined (photometric)" "$index"
+  ls "$ws"/stereo/depth_maps/*.unrefined.bin > /dev/null 2>&1 &&
+    score_pixels "$ws" unrefined "$method" "before the refinement" "$index"
+  # Every candidate map the run wrote (unrefined, sweep, sweep_1, ...), as the filter reads them.
+  local candidates=()
+  mapfile -t candidates < <(ls "$ws"/stereo/depth_maps/*.bin | grep -v -e '\.photometric\.bin$' -e '\.geometric\.bin$')
+  [[ ${#candidates[@]} -gt 0 ]] || return 0  # no candidates: nothing to choose between
   # The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
   copy_workspace "$DENSE" "$chosen"
-  cp "$ws"/stereo/depth_maps/*.photometric.bin "$chosen/stereo/depth_maps/"
-  [[ $has_unrefined == 1 ]] && cp "$ws"/stereo/depth_maps/*.unrefined.bin "$chosen/stereo/depth_maps/"
-  [[ $has_sweep == 1 ]] && cp "$ws"/stereo/depth_maps/*.sweep.bin "$chosen/stereo/depth_maps/"
-  if $BIN geometric_filter --workspace_path "$chosen" --GeometricFilter.min_num_consistent 0 \
+  cp "$ws"/stereo/depth_maps/*.photometric.bin "${candidates[@]}" "$chosen/stereo/depth_maps/"
+  if $BIN geometric_filter --workspace_path "$chosen" "${filter_options[@]}" --GeometricFilter.min_num_consistent 0 \
     --GeometricFilter.many_sources_min_num_consistent 0 \
     > "$chosen/filter.log" 2>&1; then
-    score_pixels "$chosen" geometric "$2" "chosen per pixel (unfiltered)" "$3"
+    score_pixels "$chosen" geometric "$method" "chosen per pixel (unfiltered)" "$index"
   else
     tail -3 "$chosen/filter.log"
   fi
@@ -133,7 +139,7 @@ run_method() {  # dense index name views method stereo options...
   if [[ $method == "plane sweep NCC" ]]; then
     score_pixels "$ws" photometric "$method" "photometric" "$index"
   else
-    score_network_pixels "$ws" "$method" "$index"
+    score_network_pixels "$ws" "$method" "$index" "$@" "${extra[@]}"
   fi
   score_pixels "$ws" geometric "$method" "geometric (fused)" "$index"
   if ! fuse "$ws" geometric; then
