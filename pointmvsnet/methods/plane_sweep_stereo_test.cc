@@ -101,6 +101,21 @@ TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
   EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(1280, 960)), 19);
   EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(96, 72)), 2);  // never below 5x5
   EXPECT_EQ(scaled.WindowDescription(), "windows of 3 % of the image's side");
+  // The network's further sweep candidates (StereoOptions::extra_sweep_window_shares): 9x9 and 31x31 at 640 px,
+  // 7x7 and 25x25 at 540.
+  PlaneSweepOptions fine, wide;
+  fine.window_share = 0.014;
+  wide.window_share = 0.048;
+  EXPECT_EQ(fine.WindowRadiusFor(cv::Size(640, 480)), 4);
+  EXPECT_EQ(wide.WindowRadiusFor(cv::Size(640, 480)), 15);
+  EXPECT_EQ(fine.WindowRadiusFor(cv::Size(540, 405)), 3);
+  EXPECT_EQ(wide.WindowRadiusFor(cv::Size(540, 405)), 12);
+  EXPECT_EQ(fine.WindowRadiusFor(cv::Size(128, 96)), 2);  // as the default one there: the runner sweeps once
+  EXPECT_EQ(fine.WindowDescription(), "windows of 1.4 % of the image's side");
+  for (const double bad : {0.0, -0.01, 0.5}) {
+    fine.window_share = bad;
+    EXPECT_THROW(fine.Check(), std::invalid_argument) << bad;
+  }
   PlaneSweepOptions fixed;
   fixed.window_radius = 3;
   EXPECT_EQ(fixed.WindowRadiusFor(cv::Size(640, 480)), 3);

@@ -273,6 +273,13 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
         << log;
     EXPECT_NE(log.find("num_threads must be -1 (all cores) or >= 1"), std::string::npos) << log;
   }
+  for (const char* shares : {"0.01,x", "0.6", "0.01,"}) {
+    log.clear();
+    EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) +
+                           " --PatchMatchStereo.sweep_candidate_extra_window_shares " + shares, &log), 1)
+        << log;
+    EXPECT_NE(log.find("--PatchMatchStereo.sweep_candidate_extra_window_shares"), std::string::npos) << log;
+  }
   // A byte-order mark before the first name (Windows editors) is read through; one inside the file is shown.
   const Workspace workspace(workspace_path);
   WriteFileBytes(workspace.PatchMatchConfigPath(), "\xEF\xBB\xBF" + workspace.view(0).name + "\n__auto__, 2\n\xEF\xBB\xBF" +
