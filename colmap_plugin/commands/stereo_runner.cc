@@ -682,7 +682,8 @@ StereoReport RunStereo(const StereoOptions& options) {
         sweep_radii.push_back(sweep_method_options[k].WindowRadiusFor(sweep_size));
         const size_t same = std::find(sweep_radii.begin(), sweep_radii.end(), sweep_radii.back()) - sweep_radii.begin();
         if (same < k) {
-          sweeps.push_back(sweeps[same]);
+          DepthEstimate copy = sweeps[same];
+          sweeps.push_back(std::move(copy));
           continue;
         }
         DepthEstimate& sweep =
