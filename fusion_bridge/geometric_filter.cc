@@ -218,7 +218,9 @@ Agreement MeasureAgreement(const std::vector<SourceCheck>& checks, int c, int r,
   Agreement agreement;
   if (!(d > 0.0)) return agreement;
   for (const SourceCheck& check : checks) {
-    const double disagreement = check.Disagreement(c, r, d, K_r, options, max_error_sq, false);
+    // Without the tie-break only the count matters: the first agreeing candidate of each source is enough.
+    const double disagreement =
+        check.Disagreement(c, r, d, K_r, options, max_error_sq, !options.break_ties_by_disagreement);
     if (disagreement < kNoAgreement) {
       ++agreement.count;
       agreement.disagreement += disagreement;
