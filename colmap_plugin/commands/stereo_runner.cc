@@ -1,5 +1,7 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
+#include "pointmvsnet/methods/plane_sweep_method.h"
+
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
 #include "colmap_plugin/formats/file_lock.h"
@@ -187,6 +189,43 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   method.sweep = options.plane_sweep;
   method.sweep.num_planes = options.num_depth_planes;
   return method;
+}
+
+// The plane sweep candidates of a view, one per entry of `candidates` (SweepCandidateType's order), in one pass
+// that shares the warps (PlaneSweepStereoWindows) while their cost volumes fit in kMaxSharedSweepBytes, else one
+// pass per window. Two entries whose windows round to one size at this image size share one sweep.
+constexpr size_t kMaxSharedSweepBytes = size_t{1} << 30;
+std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std::vector<InputView>& sources,
+                                           const DepthRange& range, const View& view, const StereoOptions& options,
+                                           const std::vector<PlaneSweepOptions>& candidates) {
+  if (candidates.empty()) return {};
+  const cv::Size size = NetworkImageSize(view.width, view.height, options.max_image_size);
+  std::vector<int> radii;     // distinct, in order of first use
+  std::vector<size_t> which;  // per candidate, its entry of radii
+  for (const PlaneSweepOptions& candidate : candidates) {
+    const int radius = candidate.WindowRadiusFor(size);
+    const size_t k = std::find(radii.begin(), radii.end(), radius) - radii.begin();
+    if (k == radii.size()) radii.push_back(radius);
+    which.push_back(k);
+  }
+  std::vector<DepthEstimate> unique;
+  if (radii.size() * PlaneSweepVolumeBytes(size, candidates.front()) <= kMaxSharedSweepBytes) {
+    unique = EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(), radii,
+                                         options.max_image_size);
+  } else {
+    for (const int radius : radii) {
+      unique.push_back(EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(),
+                                                   {radius}, options.max_image_size).front());
+    }
+  }
+  std::vector<DepthEstimate> sweeps;
+  std::vector<bool> reported(radii.size(), false);
+  for (const size_t k : which) {
+    DepthEstimate& sweep = sweeps.emplace_back(unique[k]);
+    if (reported[k]) sweep.stages.clear();  // one sweep, its time counted once
+    reported[k] = true;
+  }
+  return sweeps;
 }
 
 struct WrittenMaps {
@@ -594,25 +633,23 @@ StereoReport RunStereo(const StereoOptions& options) {
   const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
-  // The sweep candidates' methods (SweepCandidateType's order), for a method the sweep is not.
-  std::vector<std::unique_ptr<DepthMethod>> sweep_methods;
-  std::vector<PlaneSweepOptions> sweep_method_options;  // theirs, in the same order
+  // The sweep candidates' options (SweepCandidateType's order), for a method the sweep is not.
+  std::vector<PlaneSweepOptions> sweep_candidate_options;
   if (needs_method) {
     method = CreateDepthMethod(options.method, MethodOptions(options));
     std::cout << method->Description() << std::endl;
     if (options.sweep_candidate && options.method != "plane_sweep") {
-      DepthMethodOptions sweep_options = MethodOptions(options);
-      sweep_methods.push_back(CreateDepthMethod("plane_sweep", sweep_options));
-      sweep_method_options.push_back(sweep_options.sweep);
+      PlaneSweepOptions sweep = MethodOptions(options).sweep;
+      sweep_candidate_options.push_back(sweep);
       for (const double share : options.extra_sweep_window_shares) {
-        sweep_options.sweep.window_radius = -1;
-        sweep_options.sweep.window_share = share;
-        sweep_methods.push_back(CreateDepthMethod("plane_sweep", sweep_options));
-        sweep_method_options.push_back(sweep_options.sweep);
+        sweep.window_radius = -1;
+        sweep.window_share = share;
+        sweep_candidate_options.push_back(sweep);
       }
-      for (size_t k = 0; k < sweep_methods.size(); ++k) {
-        std::cout << "Further candidate " << SweepCandidateType(k) << ": " << sweep_methods[k]->Description()
-                  << std::endl;
+      for (size_t k = 0; k < sweep_candidate_options.size(); ++k) {
+        std::cout << "Further candidate " << SweepCandidateType(k) << ": plane-sweep NCC stereo ("
+                  << sweep_candidate_options[k].num_planes << " planes, "
+                  << sweep_candidate_options[k].WindowDescription() << ")" << std::endl;
       }
     }
   }
@@ -674,27 +711,13 @@ StereoReport RunStereo(const StereoOptions& options) {
       std::vector<InputView> sources;
       for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
       DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
-      std::vector<DepthEstimate> sweeps;
-      // On small images two shares can round to one window: that sweep is made once and written under both names.
-      const cv::Size sweep_size = NetworkImageSize(view.width, view.height, options.max_image_size);
-      std::vector<int> sweep_radii;
-      for (size_t k = 0; k < sweep_methods.size(); ++k) {
-        sweep_radii.push_back(sweep_method_options[k].WindowRadiusFor(sweep_size));
-        const size_t same = std::find(sweep_radii.begin(), sweep_radii.end(), sweep_radii.back()) - sweep_radii.begin();
-        if (same < k) {
-          DepthEstimate copy = sweeps[same];
-          sweeps.push_back(std::move(copy));
-          continue;
-        }
-        DepthEstimate& sweep =
-            sweeps.emplace_back(sweep_methods[k]->Estimate(reference, sources, plan.range.min, plan.range.max));
-        for (StageReport stage : sweep.stages) {
-          if (k > 0) stage.name = SweepCandidateType(k);
-          estimate.stages.push_back(stage);
-        }
+      const std::vector<DepthEstimate> sweeps =
+          SweepCandidates(reference, sources, plan.range, view, options, sweep_candidate_options);
+      for (const DepthEstimate& sweep : sweeps) {
+        estimate.stages.insert(estimate.stages.end(), sweep.stages.begin(), sweep.stages.end());
       }
       for (const auto& stage : estimate.stages) {
-        std::cout << "  " << std::left << std::setw(12) << stage.name << std::right << std::fixed
+        std::cout << "  " << std::left << std::setw(15) << stage.name << std::right << std::fixed
                   << std::setprecision(3) << stage.seconds << " s" << std::defaultfloat;
         if (stage.points_full > 0 && stage.points_processed < stage.points_full) {
           std::cout << "  (" << stage.points_processed << " of " << stage.points_full << " points)";
@@ -705,7 +728,7 @@ StereoReport RunStereo(const StereoOptions& options) {
           WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
                         sweeps);
       if (written.refinement_seconds > 0) {
-        std::cout << "  " << std::left << std::setw(12) << "refinement" << std::right << std::fixed
+        std::cout << "  " << std::left << std::setw(15) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)
                   << 100 * written.refined_fraction << "% of the depths moved)" << std::defaultfloat << "\n";
       }

@@ -55,6 +55,32 @@ DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector
   return estimate;
 }
 
+std::vector<DepthEstimate> EstimateByPlaneSweepWindows(const InputView& reference,
+                                                       const std::vector<InputView>& sources, double depth_min,
+                                                       double depth_max, const PlaneSweepOptions& options,
+                                                       const std::vector<int>& window_radii, int max_image_size) {
+  const auto start = std::chrono::steady_clock::now();
+  const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
+  const std::vector<PlaneSweepResult> results =
+      PlaneSweepStereoWindows(ToPlaneSweepView(reference, size), ToPlaneSweepSources(reference, sources, size),
+                              depth_min, depth_max, options, window_radii);
+  std::vector<DepthEstimate> estimates;
+  for (const PlaneSweepResult& result : results) {
+    DepthEstimate& estimate = estimates.emplace_back();
+    estimate.width = size.width;
+    estimate.height = size.height;
+    estimate.depth.assign(result.depth.begin<float>(), result.depth.end<float>());
+    estimate.coarse_confidence.assign(result.confidence.begin<float>(), result.confidence.end<float>());
+    estimate.flow_confidence = estimate.coarse_confidence;
+  }
+  StageReport stage;
+  stage.name = window_radii.size() == 1 ? "plane_sweep" : "plane_sweep x" + std::to_string(window_radii.size());
+  stage.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  estimates.front().stages.push_back(stage);
+  estimates.front().seconds = stage.seconds;
+  return estimates;
+}
+
 namespace {
 
 class PlaneSweepMethod : public DepthMethod {

@@ -22,5 +22,11 @@ std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, cons
 // photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size);
+// The same with several windows in one pass (PlaneSweepStereoWindows), one estimate per radius; the pass's time is
+// one stage of the first estimate ("plane_sweep", or "plane_sweep xN" for N windows).
+std::vector<DepthEstimate> EstimateByPlaneSweepWindows(const InputView& reference,
+                                                       const std::vector<InputView>& sources, double depth_min,
+                                                       double depth_max, const PlaneSweepOptions& options,
+                                                       const std::vector<int>& window_radii, int max_image_size);
 
 }  // namespace mvs

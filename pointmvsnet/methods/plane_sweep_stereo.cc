@@ -86,70 +86,13 @@ std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const P
   return depths;
 }
 
-PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
-                                  double depth_min, double depth_max, const PlaneSweepOptions& options) {
-  options.Check();
-  if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
-  const std::vector<double> depths = PlaneSweepDepths(depth_min, depth_max, options);
-  const cv::Mat ref = GrayFloatImage(reference.image);
-  const cv::Size size = ref.size();
-  const int radius = options.WindowRadiusFor(size);
-  const cv::Mat ref_mean = WindowMean(ref, radius);
-  const cv::Mat ref_var = WindowVariance(ref, ref_mean, radius);
+namespace {
 
-  std::vector<cv::Mat> source_gray;
-  for (const PlaneSweepView& source : sources) source_gray.push_back(GrayFloatImage(source.image));
-  const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
-
-  // cost[d]: mean NCC over the sources that see the whole window at plane d (-1 where none does).
+// Winner-take-all over one window's NCC volume, with the sub-plane parabola and the softmax confidence.
+PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const cv::Mat& ref_var,
+                             const std::vector<double>& depths, const PlaneSweepOptions& options) {
+  const cv::Size size = ref_var.size();
   const int planes = static_cast<int>(depths.size());
-  std::vector<cv::Mat> ncc_of_plane(planes);
-  const Eigen::Matrix3d K_ref_inv = reference.K.inverse();
-  // Planes are independent: each is one task on OpenCV's threads (the OpenCV calls inside then run serially).
-  const auto sweep_plane = [&](int d) {
-    cv::Mat sum = cv::Mat::zeros(size, CV_32F), count = cv::Mat::zeros(size, CV_32F);
-    for (size_t s = 0; s < sources.size(); ++s) {
-      const PlaneSweepView& source = sources[s];
-      // X_src = R_rel X_ref + t_rel; on the plane z_ref = depth: X_src = (R_rel + t_rel [0 0 1] / depth) X_ref.
-      const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
-      const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
-      const Eigen::Matrix3d H =
-          source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) * K_ref_inv;  // ref pixel -> source pixel
-      cv::Mat M(3, 3, CV_64F);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
-      cv::Mat warped, seen;
-      cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                          cv::BORDER_CONSTANT, 0);
-      cv::warpPerspective(cv::Mat::ones(source_gray[s].size(), CV_32F), seen, M, size,
-                          cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
-      // Points behind the source camera map through the homography too: mask them out. The homography's third
-      // row is linear in (c, r), so when it is positive at the image's four corners it is positive everywhere.
-      const Eigen::Vector3d third = H.row(2).transpose();
-      const double w = size.width - 1, h = size.height - 1;
-      const bool all_in_front = third.dot(Eigen::Vector3d(0, 0, 1)) > 0 && third.dot(Eigen::Vector3d(w, 0, 1)) > 0 &&
-                                third.dot(Eigen::Vector3d(0, h, 1)) > 0 && third.dot(Eigen::Vector3d(w, h, 1)) > 0;
-      for (int r = 0; r < size.height && !all_in_front; ++r) {
-        float* row = seen.ptr<float>(r);
-        for (int c = 0; c < size.width; ++c)
-          if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
-      }
-      const cv::Mat window_seen = WindowMean(seen, radius);
-      const cv::Mat ncc = WindowNcc(ref, ref_mean, ref_var, warped, radius);
-      const cv::Mat full = window_seen > 0.999f;  // every pixel of the window inside the source image
-      cv::add(sum, ncc, sum, full);
-      cv::add(count, ones_of_size, count, full);
-    }
-    cv::Mat mean = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
-    cv::Mat any = count > 0;
-    cv::Mat divided = sum / cv::max(count, 1.0f);
-    divided.copyTo(mean, any);
-    ncc_of_plane[d] = mean;
-  };
-  cv::parallel_for_(cv::Range(0, planes), [&](const cv::Range& range) {
-    for (int d = range.start; d < range.end; ++d) sweep_plane(d);
-  });
-
   PlaneSweepResult result;
   result.depth = cv::Mat::zeros(size, CV_32F);
   result.confidence = cv::Mat::zeros(size, CV_32F);
@@ -192,6 +135,112 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
     }
   });
   return result;
+}
+
+}  // namespace
+
+size_t PlaneSweepVolumeBytes(const cv::Size& size, const PlaneSweepOptions& options) {
+  return static_cast<size_t>(options.num_planes) * size.area() * sizeof(float);
+}
+
+PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
+                                  double depth_min, double depth_max, const PlaneSweepOptions& options) {
+  options.Check();
+  const int radius = options.WindowRadiusFor(reference.image.size());
+  return PlaneSweepStereoWindows(reference, sources, depth_min, depth_max, options, {radius}).front();
+}
+
+std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& reference,
+                                                      const std::vector<PlaneSweepView>& sources, double depth_min,
+                                                      double depth_max, const PlaneSweepOptions& options,
+                                                      const std::vector<int>& window_radii) {
+  options.Check();
+  if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
+  if (window_radii.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one window");
+  for (const int radius : window_radii) {
+    if (radius < 1) throw std::invalid_argument("PlaneSweepStereo: window radii must be >= 1");
+  }
+  const std::vector<double> depths = PlaneSweepDepths(depth_min, depth_max, options);
+  const cv::Mat ref = GrayFloatImage(reference.image);
+  const cv::Size size = ref.size();
+  const size_t num_windows = window_radii.size();
+  std::vector<cv::Mat> ref_mean(num_windows), ref_var(num_windows);
+  for (size_t k = 0; k < num_windows; ++k) {
+    ref_mean[k] = WindowMean(ref, window_radii[k]);
+    ref_var[k] = WindowVariance(ref, ref_mean[k], window_radii[k]);
+  }
+
+  std::vector<cv::Mat> source_gray, source_ones;
+  for (const PlaneSweepView& source : sources) {
+    source_gray.push_back(GrayFloatImage(source.image));
+    source_ones.push_back(cv::Mat::ones(source_gray.back().size(), CV_32F));
+  }
+  const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
+
+  // ncc_of_plane[k][d]: mean NCC of window k over the sources that see the whole window at plane d (-1 where
+  // none does). The warps are shared by the windows; only the box sums differ.
+  const int planes = static_cast<int>(depths.size());
+  std::vector<std::vector<cv::Mat>> ncc_of_plane(num_windows, std::vector<cv::Mat>(planes));
+  const Eigen::Matrix3d K_ref_inv = reference.K.inverse();
+  // Planes are independent: each is one task on OpenCV's threads (the OpenCV calls inside then run serially).
+  const auto sweep_plane = [&](int d) {
+    std::vector<cv::Mat> sum(num_windows), count(num_windows);
+    for (size_t k = 0; k < num_windows; ++k) {
+      sum[k] = cv::Mat::zeros(size, CV_32F);
+      count[k] = cv::Mat::zeros(size, CV_32F);
+    }
+    for (size_t s = 0; s < sources.size(); ++s) {
+      const PlaneSweepView& source = sources[s];
+      // X_src = R_rel X_ref + t_rel; on the plane z_ref = depth: X_src = (R_rel + t_rel [0 0 1] / depth) X_ref.
+      const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
+      const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
+      const Eigen::Matrix3d H =
+          source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) * K_ref_inv;  // ref pixel -> source pixel
+      cv::Mat M(3, 3, CV_64F);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
+      cv::Mat warped, seen;
+      cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                          cv::BORDER_CONSTANT, 0);
+      cv::warpPerspective(source_ones[s], seen, M, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                          cv::BORDER_CONSTANT, 0);
+      // Points behind the source camera map through the homography too: mask them out. The homography's third
+      // row is linear in (c, r), so when it is positive at the image's four corners it is positive everywhere.
+      const Eigen::Vector3d third = H.row(2).transpose();
+      const double w = size.width - 1, h = size.height - 1;
+      const bool all_in_front = third.dot(Eigen::Vector3d(0, 0, 1)) > 0 && third.dot(Eigen::Vector3d(w, 0, 1)) > 0 &&
+                                third.dot(Eigen::Vector3d(0, h, 1)) > 0 && third.dot(Eigen::Vector3d(w, h, 1)) > 0;
+      for (int r = 0; r < size.height && !all_in_front; ++r) {
+        float* row = seen.ptr<float>(r);
+        for (int c = 0; c < size.width; ++c)
+          if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
+      }
+      for (size_t k = 0; k < num_windows; ++k) {
+        const cv::Mat window_seen = WindowMean(seen, window_radii[k]);
+        const cv::Mat ncc = WindowNcc(ref, ref_mean[k], ref_var[k], warped, window_radii[k]);
+        const cv::Mat full = window_seen > 0.999f;  // every pixel of the window inside the source image
+        cv::add(sum[k], ncc, sum[k], full);
+        cv::add(count[k], ones_of_size, count[k], full);
+      }
+    }
+    for (size_t k = 0; k < num_windows; ++k) {
+      cv::Mat mean = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
+      cv::Mat any = count[k] > 0;
+      cv::Mat divided = sum[k] / cv::max(count[k], 1.0f);
+      divided.copyTo(mean, any);
+      ncc_of_plane[k][d] = mean;
+    }
+  };
+  cv::parallel_for_(cv::Range(0, planes), [&](const cv::Range& range) {
+    for (int d = range.start; d < range.end; ++d) sweep_plane(d);
+  });
+
+  std::vector<PlaneSweepResult> results;
+  for (size_t k = 0; k < num_windows; ++k) {
+    results.push_back(TakeWinners(ncc_of_plane[k], ref_var[k], depths, options));
+    std::vector<cv::Mat>().swap(ncc_of_plane[k]);  // free each volume once its winners are taken
+  }
+  return results;
 }
 
 }  // namespace mvs

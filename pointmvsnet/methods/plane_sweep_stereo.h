@@ -74,4 +74,14 @@ std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const P
 PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
                                   double depth_min, double depth_max, const PlaneSweepOptions& options = {});
 
+// The same sweep with several windows at once (options' window ignored): each plane's warps are made once and
+// shared, so k windows cost less than k sweeps, and each result is exactly PlaneSweepStereo's with that window.
+// It holds k cost volumes of PlaneSweepVolumeBytes each at once.
+std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& reference,
+                                                      const std::vector<PlaneSweepView>& sources, double depth_min,
+                                                      double depth_max, const PlaneSweepOptions& options,
+                                                      const std::vector<int>& window_radii);
+// Bytes of one window's cost volume (num_planes maps of `size`).
+size_t PlaneSweepVolumeBytes(const cv::Size& size, const PlaneSweepOptions& options);
+
 }  // namespace mvs

@@ -93,6 +93,28 @@ TEST(PlaneSweepStereo, GivesTheSameMapsOnOneThreadAndOnSeveral) {
   EXPECT_EQ(cv::norm(results[0].best_ncc, results[1].best_ncc, cv::NORM_INF), 0.0);
 }
 
+// Several windows in one pass share the warps: each result is exactly the sweep with that window alone.
+TEST(PlaneSweepStereo, SeveralWindowsInOnePassGiveEachWindowsOwnMaps) {
+  const int width = 96, height = 72;
+  const std::vector<PlaneSweepView> views =
+      PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
+  const std::vector<int> radii = {2, 4, 7};
+  const std::vector<PlaneSweepResult> together =
+      PlaneSweepStereoWindows(views[0], {views[1], views[2]}, 3.0, 6.0, PlaneSweepOptions(), radii);
+  ASSERT_EQ(together.size(), radii.size());
+  for (size_t k = 0; k < radii.size(); ++k) {
+    PlaneSweepOptions alone;
+    alone.window_radius = radii[k];
+    const PlaneSweepResult single = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, alone);
+    EXPECT_EQ(cv::norm(together[k].depth, single.depth, cv::NORM_INF), 0.0) << radii[k];
+    EXPECT_EQ(cv::norm(together[k].confidence, single.confidence, cv::NORM_INF), 0.0) << radii[k];
+    EXPECT_EQ(cv::norm(together[k].best_ncc, single.best_ncc, cv::NORM_INF), 0.0) << radii[k];
+  }
+  EXPECT_GT(cv::norm(together[0].depth, together[2].depth, cv::NORM_INF), 0.0) << "other windows, other maps";
+  EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {}), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {0}), std::invalid_argument);
+}
+
 TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
   const PlaneSweepOptions scaled;
   EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(640, 480)), 9);  // 19x19
