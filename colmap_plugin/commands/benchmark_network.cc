@@ -7,6 +7,7 @@
 #include "pointmvsnet/compute_peak.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
+#include "colmap_plugin/commands/stereo_runner.h"
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/testing/plane_scene.h"
@@ -202,6 +203,43 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
   row("photometric refinement (" + std::to_string(refinement_options.rounds) + " rounds, at " +
           std::to_string(size.width) + "x" + std::to_string(size.height) + ")",
       [&] { return RefineDepthPhotometrically(reference, sources, start_depth, refinement_options).depth; });
+
+  // The network's sweep candidates (the default window and StereoOptions' further shares): one pass that shares
+  // the warps against one sweep per window (the baseline), both on all threads.
+  std::vector<int> radii = {sweep_options.WindowRadiusFor(size)};
+  std::string windows = window + "x" + window;
+  for (const double share : StereoOptions().extra_sweep_window_shares) {
+    PlaneSweepOptions extra = sweep_options;
+    extra.window_share = share;
+    radii.push_back(extra.WindowRadiusFor(size));
+    windows += ", " + std::to_string(2 * radii.back() + 1) + "x" + std::to_string(2 * radii.back() + 1);
+  }
+  std::vector<PlaneSweepResult> shared, separate;
+  const double shared_seconds = MedianSecondsOnThreads(
+      [&] { shared = PlaneSweepStereoWindows(reference, sources, 7.0, 14.0, sweep_options, radii); }, threads,
+      options.repeats);
+  const double separate_seconds = MedianSecondsOnThreads(
+      [&] {
+        separate.clear();
+        for (const int radius : radii) {
+          PlaneSweepOptions alone = sweep_options;
+          alone.window_radius = radius;
+          separate.push_back(PlaneSweepStereo(reference, sources, 7.0, 14.0, alone));
+        }
+      },
+      threads, options.repeats);
+  bool identical = shared.size() == separate.size();
+  for (size_t k = 0; identical && k < shared.size(); ++k) {
+    identical = cv::norm(shared[k].depth, separate[k].depth, cv::NORM_INF) == 0 &&
+                cv::norm(shared[k].confidence, separate[k].confidence, cv::NORM_INF) == 0;
+  }
+  text << "\nThe network's " << radii.size() << " sweep candidates (" << windows << "), on " << threads
+       << " threads: one pass sharing the warps against one sweep per window (the baseline):\n\n"
+       << "| stage | one pass s | one sweep per window s | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
+  char line[256];
+  std::snprintf(line, sizeof(line), "| %zu plane sweeps | %.2f | %.2f | %.2f | %s |\n", radii.size(),
+                shared_seconds, separate_seconds, shared_seconds / separate_seconds, identical ? "yes" : "NO");
+  text << line;
   return text.str();
 }
 
