@@ -647,9 +647,8 @@ StereoReport RunStereo(const StereoOptions& options) {
         sweep_candidate_options.push_back(sweep);
       }
       for (size_t k = 0; k < sweep_candidate_options.size(); ++k) {
-        std::cout << "Further candidate " << SweepCandidateType(k) << ": plane-sweep NCC stereo ("
-                  << sweep_candidate_options[k].num_planes << " planes, "
-                  << sweep_candidate_options[k].WindowDescription() << ")" << std::endl;
+        std::cout << "Further candidate " << SweepCandidateType(k) << ": "
+                  << PlaneSweepDescription(sweep_candidate_options[k]) << std::endl;
       }
     }
   }

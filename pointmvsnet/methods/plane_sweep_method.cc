@@ -34,25 +34,17 @@ std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, cons
   return scaled;
 }
 
+std::string PlaneSweepDescription(const PlaneSweepOptions& options) {
+  return "plane-sweep NCC stereo (" + std::to_string(options.num_planes) + " planes, " + options.WindowDescription() +
+         ")";
+}
+
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size) {
-  const auto start = std::chrono::steady_clock::now();
   const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
-  const PlaneSweepResult result = PlaneSweepStereo(ToPlaneSweepView(reference, size),
-                                                   ToPlaneSweepSources(reference, sources, size), depth_min, depth_max,
-                                                   options);
-  DepthEstimate estimate;
-  estimate.width = size.width;
-  estimate.height = size.height;
-  estimate.depth.assign(result.depth.begin<float>(), result.depth.end<float>());
-  estimate.coarse_confidence.assign(result.confidence.begin<float>(), result.confidence.end<float>());
-  estimate.flow_confidence = estimate.coarse_confidence;
-  StageReport stage;
-  stage.name = "plane_sweep";
-  stage.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  estimate.stages.push_back(stage);
-  estimate.seconds = stage.seconds;
-  return estimate;
+  return EstimateByPlaneSweepWindows(reference, sources, depth_min, depth_max, options,
+                                     {options.WindowRadiusFor(size)}, max_image_size)
+      .front();
 }
 
 std::vector<DepthEstimate> EstimateByPlaneSweepWindows(const InputView& reference,
@@ -93,10 +85,7 @@ class PlaneSweepMethod : public DepthMethod {
                          double depth_max) const override {
     return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep_, max_image_size_);
   }
-  std::string Description() const override {
-    return "Method: plane-sweep NCC stereo (" + std::to_string(sweep_.num_planes) + " planes, " +
-           sweep_.WindowDescription() + ")";
-  }
+  std::string Description() const override { return "Method: " + PlaneSweepDescription(sweep_); }
 
  private:
   PlaneSweepOptions sweep_;

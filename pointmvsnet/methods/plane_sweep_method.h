@@ -7,6 +7,7 @@
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/depth_estimator.h"
 
+#include <string>
 #include <vector>
 
 namespace mvs {
@@ -17,6 +18,9 @@ PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size);
 // factor (at least 8 pixels a side).
 std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, const std::vector<InputView>& sources,
                                                 const cv::Size& reference_size);
+
+// "plane-sweep NCC stereo (96 planes, windows of 3 % of the image's side)": the method's and each sweep candidate's.
+std::string PlaneSweepDescription(const PlaneSweepOptions& options);
 
 // Depth of `reference` at NetworkImageSize (depth_estimator.h); both confidence channels carry the sweep's confidence, so a
 // photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.
