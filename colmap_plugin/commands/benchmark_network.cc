@@ -240,6 +240,21 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
   std::snprintf(line, sizeof(line), "| %zu plane sweeps | %.2f | %.2f | %.2f | %s |\n", radii.size(),
                 shared_seconds, separate_seconds, shared_seconds / separate_seconds, identical ? "yes" : "NO");
   text << line;
+
+  // --PlaneSweep.semi_global 1 against the default winner-take-all (the baseline), one window, all threads.
+  PlaneSweepOptions semi_global = sweep_options;
+  semi_global.semi_global = true;
+  const double semi_global_seconds = MedianSecondsOnThreads(
+      [&] { PlaneSweepStereo(reference, sources, 7.0, 14.0, semi_global); }, threads, options.repeats);
+  const double winner_seconds = MedianSecondsOnThreads(
+      [&] { PlaneSweepStereo(reference, sources, 7.0, 14.0, sweep_options); }, threads, options.repeats);
+  text << "\nThe plane sweep (" << window << "x" << window << ") with semi-global aggregation over "
+       << semi_global.semi_global_options.num_paths << " paths (--PlaneSweep.semi_global 1), on " << threads
+       << " threads, against winner-take-all (the baseline):\n\n"
+       << "| stage | semi-global s | winner-take-all s | ratio |\n|---|---:|---:|---:|\n";
+  std::snprintf(line, sizeof(line), "| plane sweep | %.2f | %.2f | %.2f |\n", semi_global_seconds, winner_seconds,
+                semi_global_seconds / winner_seconds);
+  text << line;
   return text.str();
 }
 

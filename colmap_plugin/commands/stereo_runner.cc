@@ -353,6 +353,14 @@ void StereoOptions::Check() const {
   }
   require(plane_sweep.window_radius >= 1 || plane_sweep.window_radius == -1,
           "--PlaneSweep.window_radius must be -1 (3 % of the image's side) or >= 1");
+  try {  // the library's rules, with the option's name: each field is --PlaneSweep.semi_global_<field>
+    plane_sweep.semi_global_options.Check();
+  } catch (const std::invalid_argument& error) {
+    const std::string prefix = "SemiGlobalOptions: ";
+    std::string what = error.what();
+    if (what.rfind(prefix, 0) == 0) what = "--PlaneSweep.semi_global_" + what.substr(prefix.size());
+    throw std::invalid_argument(what);
+  }
   for (const double share : extra_sweep_window_shares) {
     require(share > 0 && share < 0.5, "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
                                       "in (0, 0.5), got " + std::to_string(share));

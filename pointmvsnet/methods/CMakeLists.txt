@@ -5,6 +5,7 @@ add_library(mvs_depth_methods STATIC
   depth_method.cc
   point_mvsnet_method.cc
   plane_sweep_stereo.cc
+  semi_global_aggregation.cc
   plane_sweep_method.cc
   photometric_refinement.cc)
 target_include_directories(mvs_depth_methods PUBLIC ${PROJECT_SOURCE_DIR})
@@ -12,5 +13,6 @@ target_link_libraries(mvs_depth_methods PUBLIC mvs_pointmvsnet opencv_core PRIVA
 add_library(mvs_depth_methods_whole INTERFACE)
 target_link_libraries(mvs_depth_methods_whole INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,mvs_depth_methods>")
 
-mvs_add_test(depth_methods_test SOURCES plane_sweep_stereo_test.cc depth_method_test.cc photometric_refinement_test.cc
+mvs_add_test(depth_methods_test SOURCES plane_sweep_stereo_test.cc semi_global_aggregation_test.cc depth_method_test.cc
+             photometric_refinement_test.cc
              LIBS mvs_depth_methods_whole opencv_imgcodecs LABELS unit)

@@ -36,6 +36,9 @@ std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, cons
 
 std::string PlaneSweepDescription(const PlaneSweepOptions& options) {
   return "plane-sweep NCC stereo (" + std::to_string(options.num_planes) + " planes, " + options.WindowDescription() +
+         (options.semi_global ? ", semi-global aggregation over " + std::to_string(options.semi_global_options.num_paths) +
+                                    " paths"
+                              : std::string()) +
          ")";
 }
 

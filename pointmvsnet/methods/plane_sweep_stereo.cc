@@ -56,6 +56,7 @@ void PlaneSweepOptions::Check() const {
   }
   if (min_texture_sigma < 0) throw std::invalid_argument("PlaneSweepOptions: min_texture_sigma must be >= 0");
   if (!(confidence_temperature > 0)) throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be > 0");
+  if (semi_global) semi_global_options.Check();
 }
 
 int PlaneSweepOptions::WindowRadiusFor(const cv::Size& image_size) const {
@@ -88,9 +89,13 @@ std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const P
 
 namespace {
 
-// Winner-take-all over one window's NCC volume, with the sub-plane parabola and the softmax confidence.
-PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const cv::Mat& ref_var,
-                             const std::vector<double>& depths, const PlaneSweepOptions& options) {
+// Winner-take-all over one window's NCC volume, with the sub-plane parabola and the softmax confidence. With
+// `choice_of_plane` (the semi-global aggregate) each pixel's plane is its best there, and the parabola, the
+// confidence and best_ncc are those of the NCC curve around that plane: the aggregate's own curve is biased
+// towards whole planes, which would terrace slanted surfaces.
+PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const std::vector<cv::Mat>* choice_of_plane,
+                             const cv::Mat& ref_var, const std::vector<double>& depths,
+                             const PlaneSweepOptions& options) {
   const cv::Size size = ref_var.size();
   const int planes = static_cast<int>(depths.size());
   PlaneSweepResult result;
@@ -108,6 +113,15 @@ PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const cv:
         for (int d = 0; d < planes; ++d) {
           curve[d] = ncc_of_plane[d].at<float>(r, c);
           if (curve[d] > best_value) best_value = curve[d], best = d;
+        }
+        if (best_value <= -1.0f) continue;  // no source saw the window at any plane
+        if (choice_of_plane != nullptr) {
+          float best_choice = -std::numeric_limits<float>::infinity();
+          for (int d = 0; d < planes; ++d) {
+            const float choice = (*choice_of_plane)[d].at<float>(r, c);
+            if (choice > best_choice) best_choice = choice, best = d;
+          }
+          best_value = curve[best];
         }
         result.best_ncc.at<float>(r, c) = best_value;
         if (best_value <= -1.0f || best_value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
@@ -135,6 +149,18 @@ PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const cv:
     }
   });
   return result;
+}
+
+// The NCC volume's semi-global aggregate (AggregateSemiGlobally of the costs (1 - NCC) / 2; where no source saw a
+// window the worst cost, 1), as 1 - 2 cost, so that it reads as NCC: higher is better.
+std::vector<cv::Mat> AggregateNccSemiGlobally(const std::vector<cv::Mat>& ncc_of_plane, const cv::Mat& reference,
+                                              const SemiGlobalOptions& options) {
+  std::vector<cv::Mat> costs(ncc_of_plane.size());
+  for (size_t d = 0; d < costs.size(); ++d) costs[d] = (1.0f - ncc_of_plane[d]) * 0.5f;
+  std::vector<cv::Mat> aggregated = AggregateSemiGlobally(costs, reference, options);
+  costs.clear();
+  for (cv::Mat& plane : aggregated) plane = 1.0f - plane * 2.0f;
+  return aggregated;
 }
 
 }  // namespace
@@ -237,7 +263,10 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
 
   std::vector<PlaneSweepResult> results;
   for (size_t k = 0; k < num_windows; ++k) {
-    results.push_back(TakeWinners(ncc_of_plane[k], ref_var[k], depths, options));
+    std::vector<cv::Mat> choice;
+    if (options.semi_global) choice = AggregateNccSemiGlobally(ncc_of_plane[k], ref, options.semi_global_options);
+    results.push_back(
+        TakeWinners(ncc_of_plane[k], options.semi_global ? &choice : nullptr, ref_var[k], depths, options));
     std::vector<cv::Mat>().swap(ncc_of_plane[k]);  // free each volume once its winners are taken
   }
   return results;

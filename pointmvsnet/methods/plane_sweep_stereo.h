@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "pointmvsnet/methods/semi_global_aggregation.h"
+
 #include <string>
 #include <vector>
 
@@ -40,6 +42,10 @@ struct PlaneSweepOptions {
   double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
   double min_ncc = -1.0;        // best mean NCC below this gets no depth
   double confidence_temperature = 0.1;  // of the softmax over NCC that gives the confidence
+  // Semi-global aggregation of the costs (1 - NCC) / 2 before the winners are taken (semi_global_aggregation.h).
+  // The winners' NCC, the parabola and the confidence are then those of the aggregated curve, as 1 - 2 cost.
+  bool semi_global = false;
+  SemiGlobalOptions semi_global_options;
 
   // window_radius, or where it is -1 the radius whose window side is window_share of the longest side of
   // `image_size` (at least 2: 5x5).

@@ -115,6 +115,48 @@ TEST(PlaneSweepStereo, SeveralWindowsInOnePassGiveEachWindowsOwnMaps) {
   EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {0}), std::invalid_argument);
 }
 
+// A plane whose middle is nearly flat: winner-take-all over small windows scatters there, the semi-global
+// aggregation carries the textured surround's depth in.
+TEST(PlaneSweepStereo, SemiGlobalAggregationFillsAWeaklyTexturedPatch) {
+  const int width = 96, height = 72;
+  cv::Mat texture = Texture(width, height);
+  const cv::Rect patch(texture.cols / 3, texture.rows / 3, texture.cols / 3, texture.rows / 3);
+  cv::Mat weak;  // the photo at 4 % of its contrast: a grey level or two
+  texture(patch).convertTo(weak, CV_8UC3, 0.04, 128 * (1 - 0.04));
+  weak.copyTo(texture(patch));
+  const double depth = 4.37;
+  std::vector<PlaneSweepView> views =
+      PlaneViews(texture, width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
+  cv::RNG random(3);
+  for (PlaneSweepView& view : views) {  // each camera's own sensor noise, as strong as the patch's texture
+    cv::Mat noisy;
+    view.image.convertTo(noisy, CV_32FC3);
+    cv::Mat noise(noisy.size(), noisy.type());
+    random.fill(noise, cv::RNG::NORMAL, 0, 1.0);
+    noisy += noise;
+    noisy.convertTo(view.image, CV_8UC3);
+  }
+  PlaneSweepOptions options;
+  options.num_planes = 32;
+  options.window_radius = 2;
+  options.min_texture_sigma = 0.5;
+  const auto share_within = [&](const PlaneSweepResult& result) {
+    int good = 0, total = 0;
+    for (int r = height / 3 + 2; r < 2 * height / 3 - 2; ++r)
+      for (int c = width / 3 + 2; c < 2 * width / 3 - 2; ++c)
+        ++total, good += std::abs(result.depth.at<float>(r, c) - depth) < 0.05 * depth;
+    return static_cast<double>(good) / total;
+  };
+  const double winner_take_all = share_within(PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options));
+  options.semi_global = true;
+  const PlaneSweepResult aggregated = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options);
+  // Measured: 0.63 and 0.78 of the patch's pixels within 5 %.
+  EXPECT_LT(winner_take_all, 0.7);
+  EXPECT_GT(share_within(aggregated), winner_take_all + 0.1);
+  options.semi_global_options.num_paths = 5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
 TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
   const PlaneSweepOptions scaled;
   EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(640, 480)), 9);  // 19x19

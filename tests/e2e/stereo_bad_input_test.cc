@@ -20,6 +20,8 @@
 #include <set>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace mvs {
 namespace {
@@ -279,6 +281,15 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
                            " --PatchMatchStereo.sweep_candidate_extra_window_shares " + shares, &log), 1)
         << log;
     EXPECT_NE(log.find("--PatchMatchStereo.sweep_candidate_extra_window_shares"), std::string::npos) << log;
+  }
+  for (const auto& [option, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"--PlaneSweep.semi_global_num_paths 6", "--PlaneSweep.semi_global_num_paths must be 4 or 8"},
+           {"--PlaneSweep.semi_global_large_penalty 0.01",
+            "--PlaneSweep.semi_global_large_penalty must be >= small_penalty"}}) {
+    log.clear();
+    EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PlaneSweep.semi_global 1 " + option, &log), 1)
+        << log;
+    EXPECT_NE(log.find(expected), std::string::npos) << log;
   }
   // A byte-order mark before the first name (Windows editors) is read through; one inside the file is shown.
   const Workspace workspace(workspace_path);
