@@ -241,6 +241,37 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
                 shared_seconds, separate_seconds, shared_seconds / separate_seconds, identical ? "yes" : "NO");
   text << line;
 
+  // The same one pass, folding each batch of planes into the winners as it is swept, against holding every plane's
+  // maps and taking the winners after (the baseline): time and the heap's peak above what it held before.
+  std::vector<PlaneSweepResult> held;
+  PlaneSweepOptions hold = sweep_options;
+  hold.hold_cost_volumes = true;
+  const auto heap_peak_megabytes = [&](const std::function<void()>& run) {
+    HeapPeakSampler sampler;
+    const int64_t before = HeapPeakSampler::InUse();
+    sampler.Reset();
+    run();
+    return (sampler.Peak() - before) / 1e6;
+  };
+  const double held_seconds = MedianSecondsOnThreads(
+      [&] { held = PlaneSweepStereoWindows(reference, sources, 7.0, 14.0, hold, radii); }, threads, options.repeats);
+  const double folded_megabytes = heap_peak_megabytes(
+      [&] { shared = PlaneSweepStereoWindows(reference, sources, 7.0, 14.0, sweep_options, radii); });
+  const double held_megabytes =
+      heap_peak_megabytes([&] { held = PlaneSweepStereoWindows(reference, sources, 7.0, 14.0, hold, radii); });
+  bool same_depth = held.size() == shared.size();
+  for (size_t k = 0; same_depth && k < held.size(); ++k)
+    same_depth = cv::norm(held[k].depth, shared[k].depth, cv::NORM_INF) == 0;
+  text << "\nThe same pass folding each batch of planes into the winners as it is swept, against holding every "
+          "plane's maps (the baseline), on "
+       << threads << " threads (heap: its peak above what it held before):\n\n"
+       << "| stage | folded s | held s | ratio | folded heap MB | held heap MB | ratio | depth identical |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---|\n";
+  std::snprintf(line, sizeof(line), "| %zu plane sweeps | %.2f | %.2f | %.2f | %.0f | %.0f | %.2f | %s |\n",
+                radii.size(), shared_seconds, held_seconds, shared_seconds / held_seconds, folded_megabytes,
+                held_megabytes, folded_megabytes / held_megabytes, same_depth ? "yes" : "NO");
+  text << line;
+
   // --PlaneSweep.semi_global 1 against the default winner-take-all (the baseline), one window, all threads.
   PlaneSweepOptions semi_global = sweep_options;
   semi_global.semi_global = true;

@@ -192,7 +192,7 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
 }
 
 // The plane sweep candidates of a view, one per entry of `candidates` (SweepCandidateType's order), in one pass
-// that shares the warps (PlaneSweepStereoWindows) while their cost volumes fit in kMaxSharedSweepBytes, else one
+// that shares the warps (PlaneSweepStereoWindows) while what it holds fits in kMaxSharedSweepBytes, else one
 // pass per window. Two entries whose windows round to one size at this image size share one sweep.
 constexpr size_t kMaxSharedSweepBytes = size_t{1} << 30;
 std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std::vector<InputView>& sources,
@@ -209,7 +209,7 @@ std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std
     which.push_back(k);
   }
   std::vector<DepthEstimate> unique;
-  if (radii.size() * PlaneSweepVolumeBytes(size, candidates.front()) <= kMaxSharedSweepBytes) {
+  if (PlaneSweepPassBytes(size, candidates.front(), radii.size()) <= kMaxSharedSweepBytes) {
     unique = EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(), radii,
                                          options.max_image_size);
   } else {

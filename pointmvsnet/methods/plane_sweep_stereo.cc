@@ -55,7 +55,9 @@ void PlaneSweepOptions::Check() const {
     throw std::invalid_argument("PlaneSweepOptions: window_share must be in (0, 0.5)");
   }
   if (min_texture_sigma < 0) throw std::invalid_argument("PlaneSweepOptions: min_texture_sigma must be >= 0");
-  if (!(confidence_temperature > 0)) throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be > 0");
+  // The confidence sums exp(NCC / temperature) in doubles: at 0.01, at most e^100 a plane.
+  if (!(confidence_temperature >= 0.01))
+    throw std::invalid_argument("PlaneSweepOptions: confidence_temperature must be >= 0.01");
   if (semi_global) semi_global_options.Check();
 }
 
@@ -89,67 +91,100 @@ std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const P
 
 namespace {
 
-// Winner-take-all over one window's NCC volume, with the sub-plane parabola and the softmax confidence. With
-// `choice_of_plane` (the semi-global aggregate) each pixel's plane is its best there, and the parabola, the
-// confidence and best_ncc are those of the NCC curve around that plane: the aggregate's own curve is biased
-// towards whole planes, which would terrace slanted surfaces.
-PlaneSweepResult TakeWinners(const std::vector<cv::Mat>& ncc_of_plane, const std::vector<cv::Mat>* choice_of_plane,
-                             const cv::Mat& ref_var, const std::vector<double>& depths,
-                             const PlaneSweepOptions& options) {
-  const cv::Size size = ref_var.size();
-  const int planes = static_cast<int>(depths.size());
-  PlaneSweepResult result;
-  result.depth = cv::Mat::zeros(size, CV_32F);
-  result.confidence = cv::Mat::zeros(size, CV_32F);
-  result.best_ncc = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
-  const float min_variance = static_cast<float>(options.min_texture_sigma * options.min_texture_sigma);
-  const double temperature = options.confidence_temperature;
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-    std::vector<float> curve(planes);
-    for (int r = rows.start; r < rows.end; ++r) {
-      for (int c = 0; c < size.width; ++c) {
-        int best = -1;
-        float best_value = -std::numeric_limits<float>::infinity();
-        for (int d = 0; d < planes; ++d) {
-          curve[d] = ncc_of_plane[d].at<float>(r, c);
-          if (curve[d] > best_value) best_value = curve[d], best = d;
+// Winner-take-all over one window's NCC curves, fed plane by plane in plane order, so that no cost volume has to
+// be held: per pixel it keeps the best plane so far and the NCC on either side of it (for the sub-plane parabola)
+// and the softmax's sum (for the confidence). With a choice (the semi-global aggregate) the plane is the
+// choice's best, and the parabola, the confidence and best_ncc are those of the NCC curve around it: the
+// aggregate's own curve is biased towards whole planes, which would terrace slanted surfaces.
+class WinnerFold {
+ public:
+  WinnerFold(const cv::Size& size, double temperature)
+      : size_(size), inverse_temperature_(1.0 / temperature) {
+    const size_t pixels = static_cast<size_t>(size.area());
+    best_choice_.assign(pixels, -std::numeric_limits<float>::infinity());
+    max_ncc_.assign(pixels, -std::numeric_limits<float>::infinity());
+    before_best_.assign(pixels, kNone);
+    at_best_.assign(pixels, kNone);
+    after_best_.assign(pixels, kNone);
+    previous_.assign(pixels, kNone);
+    best_plane_.assign(pixels, -1);
+    softmax_sum_.assign(pixels, 0.0);
+  }
+
+  // Plane `d` (the next in order) of rows [row_begin, row_end): its NCC, and the choice's value (nullptr: the NCC).
+  void Add(int d, const cv::Mat& ncc, const cv::Mat* choice, int row_begin, int row_end) {
+    for (int r = row_begin; r < row_end; ++r) {
+      const float* ncc_row = ncc.ptr<float>(r);
+      const float* choice_row = choice != nullptr ? choice->ptr<float>(r) : ncc_row;
+      const size_t first = static_cast<size_t>(r) * size_.width;
+      for (int c = 0; c < size_.width; ++c) {
+        const size_t i = first + c;
+        const float value = ncc_row[c];
+        softmax_sum_[i] += std::exp(value * inverse_temperature_);
+        max_ncc_[i] = std::max(max_ncc_[i], value);
+        if (best_plane_[i] == d - 1) after_best_[i] = value;
+        if (choice_row[c] > best_choice_[i]) {  // strictly: the first of equal planes wins
+          best_choice_[i] = choice_row[c];
+          best_plane_[i] = d;
+          before_best_[i] = previous_[i];
+          at_best_[i] = value;
+          after_best_[i] = kNone;
         }
-        if (best_value <= -1.0f) continue;  // no source saw the window at any plane
-        if (choice_of_plane != nullptr) {
-          float best_choice = -std::numeric_limits<float>::infinity();
-          for (int d = 0; d < planes; ++d) {
-            const float choice = (*choice_of_plane)[d].at<float>(r, c);
-            if (choice > best_choice) best_choice = choice, best = d;
-          }
-          best_value = curve[best];
-        }
-        result.best_ncc.at<float>(r, c) = best_value;
-        if (best_value <= -1.0f || best_value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
-        double mass = 0, total = 0;
-        for (int d = 0; d < planes; ++d) {
-          const double w = std::exp((curve[d] - best_value) / temperature);
-          total += w;
-          if (std::abs(d - best) <= 1) mass += w;
-        }
-        result.confidence.at<float>(r, c) = static_cast<float>(mass / total);
-        // Parabola through the winner and its neighbours, in plane-index units.
-        double offset = 0;
-        if (best > 0 && best < planes - 1) {
-          const double a = curve[best - 1], b = curve[best], n = curve[best + 1];
-          const double curvature = a - 2 * b + n;
-          if (curvature < 0) offset = std::clamp(0.5 * (a - n) / curvature, -0.5, 0.5);
-        }
-        const double position = best + offset;
-        const int lo = std::clamp(static_cast<int>(std::floor(position)), 0, planes - 2);
-        const double f = position - lo;
-        result.depth.at<float>(r, c) =
-            static_cast<float>(options.inverse_depth ? 1.0 / ((1 - f) / depths[lo] + f / depths[lo + 1])
-                                                     : (1 - f) * depths[lo] + f * depths[lo + 1]);
+        previous_[i] = value;
       }
     }
-  });
-  return result;
-}
+  }
+
+  PlaneSweepResult Finish(const cv::Mat& ref_var, const std::vector<double>& depths,
+                          const PlaneSweepOptions& options) const {
+    const int planes = static_cast<int>(depths.size());
+    PlaneSweepResult result;
+    result.depth = cv::Mat::zeros(size_, CV_32F);
+    result.confidence = cv::Mat::zeros(size_, CV_32F);
+    result.best_ncc = cv::Mat(size_, CV_32F, cv::Scalar(-1.0f));
+    const float min_variance = static_cast<float>(options.min_texture_sigma * options.min_texture_sigma);
+    cv::parallel_for_(cv::Range(0, size_.height), [&](const cv::Range& rows) {
+      for (int r = rows.start; r < rows.end; ++r) {
+        for (int c = 0; c < size_.width; ++c) {
+          const size_t i = static_cast<size_t>(r) * size_.width + c;
+          if (max_ncc_[i] <= -1.0f) continue;  // no source saw the window at any plane
+          const int best = best_plane_[i];
+          const float value = at_best_[i];
+          result.best_ncc.at<float>(r, c) = value;
+          if (value <= -1.0f || value < options.min_ncc || ref_var.at<float>(r, c) < min_variance) continue;
+          double mass = std::exp(value * inverse_temperature_);
+          if (best > 0) mass += std::exp(before_best_[i] * inverse_temperature_);
+          if (best < planes - 1) mass += std::exp(after_best_[i] * inverse_temperature_);
+          result.confidence.at<float>(r, c) = static_cast<float>(mass / softmax_sum_[i]);
+          // Parabola through the winner and its neighbours, in plane-index units.
+          double offset = 0;
+          if (best > 0 && best < planes - 1) {
+            const double a = before_best_[i], b = value, n = after_best_[i];
+            const double curvature = a - 2 * b + n;
+            if (curvature < 0) offset = std::clamp(0.5 * (a - n) / curvature, -0.5, 0.5);
+          }
+          const double position = best + offset;
+          const int lo = std::clamp(static_cast<int>(std::floor(position)), 0, planes - 2);
+          const double f = position - lo;
+          result.depth.at<float>(r, c) =
+              static_cast<float>(options.inverse_depth ? 1.0 / ((1 - f) / depths[lo] + f / depths[lo + 1])
+                                                       : (1 - f) * depths[lo] + f * depths[lo + 1]);
+        }
+      }
+    });
+    return result;
+  }
+
+  static size_t BytesPerPixel() { return 6 * sizeof(float) + sizeof(int) + sizeof(double); }
+
+ private:
+  static constexpr float kNone = -1.0f;
+  cv::Size size_;
+  double inverse_temperature_;
+  std::vector<float> best_choice_, max_ncc_, before_best_, at_best_, after_best_, previous_;
+  std::vector<int> best_plane_;
+  std::vector<double> softmax_sum_;  // sum of exp(NCC / temperature): at most planes * e^(1 / 0.01), in range
+};
 
 // The NCC volume's semi-global aggregate (AggregateSemiGlobally of the costs (1 - NCC) / 2; where no source saw a
 // window the worst cost, 1), as 1 - 2 cost, so that it reads as NCC: higher is better.
@@ -165,8 +200,18 @@ std::vector<cv::Mat> AggregateNccSemiGlobally(const std::vector<cv::Mat>& ncc_of
 
 }  // namespace
 
-size_t PlaneSweepVolumeBytes(const cv::Size& size, const PlaneSweepOptions& options) {
-  return static_cast<size_t>(options.num_planes) * size.area() * sizeof(float);
+// Planes swept at once between two folds: enough tasks for every thread, and few maps held on many cores.
+int PlanesPerBatch() { return std::clamp(4 * cv::getNumThreads(), 4, 16); }
+
+size_t PlaneSweepPassBytes(const cv::Size& size, const PlaneSweepOptions& options, size_t num_windows) {
+  const size_t map = static_cast<size_t>(size.area()) * sizeof(float);
+  if (!(options.semi_global || options.hold_cost_volumes)) {
+    return num_windows * (PlanesPerBatch() * map + size.area() * WinnerFold::BytesPerPixel());
+  }
+  // Every window's volume; the semi-global aggregation of one of them adds its costs, a pixel-major copy and
+  // sum, and the aggregate.
+  const size_t volume = static_cast<size_t>(options.num_planes) * map;
+  return num_windows * volume + (options.semi_global ? 4 * volume : 0) + size.area() * WinnerFold::BytesPerPixel();
 }
 
 PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
@@ -203,13 +248,18 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
   }
   const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
 
-  // ncc_of_plane[k][d]: mean NCC of window k over the sources that see the whole window at plane d (-1 where
-  // none does). The warps are shared by the windows; only the box sums differ.
+  // Each plane's mean NCC of window k over the sources that see the whole window at it (-1 where none does). The
+  // warps are shared by the windows; only the box sums differ. Planes are swept in batches, each plane one task
+  // on OpenCV's threads (the OpenCV calls inside then run serially), and each batch is folded into the winners in
+  // plane order; only with hold_cost_volumes or the semi-global aggregation are all planes' maps kept.
   const int planes = static_cast<int>(depths.size());
-  std::vector<std::vector<cv::Mat>> ncc_of_plane(num_windows, std::vector<cv::Mat>(planes));
+  const bool hold_volumes = options.semi_global || options.hold_cost_volumes;
+  const int batch = hold_volumes ? planes : PlanesPerBatch();
+  std::vector<std::vector<cv::Mat>> ncc_of_plane(num_windows, std::vector<cv::Mat>(hold_volumes ? planes : batch));
+  std::vector<WinnerFold> folds;
+  for (size_t k = 0; k < num_windows; ++k) folds.emplace_back(size, options.confidence_temperature);
   const Eigen::Matrix3d K_ref_inv = reference.K.inverse();
-  // Planes are independent: each is one task on OpenCV's threads (the OpenCV calls inside then run serially).
-  const auto sweep_plane = [&](int d) {
+  const auto sweep_plane = [&](int d, int slot) {
     std::vector<cv::Mat> sum(num_windows), count(num_windows);
     for (size_t k = 0; k < num_windows; ++k) {
       sum[k] = cv::Mat::zeros(size, CV_32F);
@@ -254,20 +304,37 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       cv::Mat any = count[k] > 0;
       cv::Mat divided = sum[k] / cv::max(count[k], 1.0f);
       divided.copyTo(mean, any);
-      ncc_of_plane[k][d] = mean;
+      ncc_of_plane[k][slot] = mean;
     }
   };
-  cv::parallel_for_(cv::Range(0, planes), [&](const cv::Range& range) {
-    for (int d = range.start; d < range.end; ++d) sweep_plane(d);
-  });
+  const auto fold = [&](size_t k, int first, int count, const std::vector<cv::Mat>* choice) {
+    cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+      for (int i = 0; i < count; ++i) {
+        const int slot = hold_volumes ? first + i : i;
+        folds[k].Add(first + i, ncc_of_plane[k][slot], choice != nullptr ? &(*choice)[slot] : nullptr, rows.start,
+                     rows.end);
+      }
+    });
+  };
+  for (int first = 0; first < planes; first += batch) {
+    const int count = std::min(batch, planes - first);
+    cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) sweep_plane(first + i, hold_volumes ? first + i : i);
+    });
+    if (!hold_volumes) {
+      for (size_t k = 0; k < num_windows; ++k) fold(k, first, count, nullptr);
+    }
+  }
 
   std::vector<PlaneSweepResult> results;
   for (size_t k = 0; k < num_windows; ++k) {
-    std::vector<cv::Mat> choice;
-    if (options.semi_global) choice = AggregateNccSemiGlobally(ncc_of_plane[k], ref, options.semi_global_options);
-    results.push_back(
-        TakeWinners(ncc_of_plane[k], options.semi_global ? &choice : nullptr, ref_var[k], depths, options));
+    if (hold_volumes) {
+      std::vector<cv::Mat> choice;
+      if (options.semi_global) choice = AggregateNccSemiGlobally(ncc_of_plane[k], ref, options.semi_global_options);
+      fold(k, 0, planes, options.semi_global ? &choice : nullptr);
+    }
     std::vector<cv::Mat>().swap(ncc_of_plane[k]);  // free each volume once its winners are taken
+    results.push_back(folds[k].Finish(ref_var[k], depths, options));
   }
   return results;
 }

@@ -46,6 +46,10 @@ struct PlaneSweepOptions {
   // The winners' NCC, the parabola and the confidence are then those of the aggregated curve, as 1 - 2 cost.
   bool semi_global = false;
   SemiGlobalOptions semi_global_options;
+  // Keep every plane's NCC maps and take the winners after the sweep, as the semi-global aggregation must.
+  // Without it the planes are folded into the winners as they are swept, which gives the same maps in a fraction
+  // of the memory; benchmark_network holds the volumes as its baseline.
+  bool hold_cost_volumes = false;
 
   // window_radius, or where it is -1 the radius whose window side is window_share of the longest side of
   // `image_size` (at least 2: 5x5).
@@ -82,12 +86,12 @@ PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::ve
 
 // The same sweep with several windows at once (options' window ignored): each plane's warps are made once and
 // shared, so k windows cost less than k sweeps, and each result is exactly PlaneSweepStereo's with that window.
-// It holds k cost volumes of PlaneSweepVolumeBytes each at once.
 std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& reference,
                                                       const std::vector<PlaneSweepView>& sources, double depth_min,
                                                       double depth_max, const PlaneSweepOptions& options,
                                                       const std::vector<int>& window_radii);
-// Bytes of one window's cost volume (num_planes maps of `size`).
-size_t PlaneSweepVolumeBytes(const cv::Size& size, const PlaneSweepOptions& options);
+// Bytes a sweep of `num_windows` windows at `size` holds besides its images: a few planes' maps and the winners
+// per window, or with the semi-global aggregation (or hold_cost_volumes) every window's cost volume.
+size_t PlaneSweepPassBytes(const cv::Size& size, const PlaneSweepOptions& options, size_t num_windows);
 
 }  // namespace mvs

@@ -157,6 +157,43 @@ TEST(PlaneSweepStereo, SemiGlobalAggregationFillsAWeaklyTexturedPatch) {
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
+// The planes are folded into the winners batch by batch as they are swept; holding every plane's maps and taking
+// the winners after gives the same maps, for any batch size (the thread count sets it) and a plane count that is
+// no multiple of it. The pass holds a small share of the volumes' bytes.
+TEST(PlaneSweepStereo, FoldingThePlanesAsTheyAreSweptGivesTheMapsOfTheWholeVolume) {
+  const int width = 96, height = 72;
+  const std::vector<PlaneSweepView> views =
+      PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
+  PlaneSweepOptions held;
+  held.num_planes = 31;
+  held.hold_cost_volumes = true;
+  const std::vector<int> radii = {2, 5};
+  const std::vector<PlaneSweepResult> whole =
+      PlaneSweepStereoWindows(views[0], {views[1], views[2]}, 3.0, 6.0, held, radii);
+  PlaneSweepOptions streamed = held;
+  streamed.hold_cost_volumes = false;
+  const int threads_before = cv::getNumThreads();
+  for (const int threads : {1, 3}) {
+    cv::setNumThreads(threads);
+    const std::vector<PlaneSweepResult> folded =
+        PlaneSweepStereoWindows(views[0], {views[1], views[2]}, 3.0, 6.0, streamed, radii);
+    for (size_t k = 0; k < radii.size(); ++k) {
+      EXPECT_GT(cv::countNonZero(folded[k].depth), width * height / 2);
+      EXPECT_EQ(cv::norm(folded[k].depth, whole[k].depth, cv::NORM_INF), 0.0) << threads << " threads";
+      EXPECT_EQ(cv::norm(folded[k].confidence, whole[k].confidence, cv::NORM_INF), 0.0) << threads << " threads";
+      EXPECT_EQ(cv::norm(folded[k].best_ncc, whole[k].best_ncc, cv::NORM_INF), 0.0) << threads << " threads";
+    }
+  }
+  cv::setNumThreads(threads_before);
+  const cv::Size large(1920, 1080);
+  PlaneSweepOptions network_planes;
+  network_planes.num_planes = 96;
+  const size_t volume = 96 * static_cast<size_t>(large.area()) * sizeof(float);
+  EXPECT_LT(PlaneSweepPassBytes(large, network_planes, 3), 3 * volume / 4);
+  network_planes.hold_cost_volumes = true;
+  EXPECT_GE(PlaneSweepPassBytes(large, network_planes, 3), 3 * volume);
+}
+
 TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
   const PlaneSweepOptions scaled;
   EXPECT_EQ(scaled.WindowRadiusFor(cv::Size(640, 480)), 9);  // 19x19
