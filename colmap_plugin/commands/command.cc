@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -9,6 +10,12 @@ namespace mvs {
 std::map<std::string, CommandInfo>& CommandRegistry() {
   static std::map<std::string, CommandInfo> registry;
   return registry;
+}
+
+boost::program_options::typed_value<double>* DoubleValue(double* target) {
+  std::ostringstream text;
+  text << *target;
+  return boost::program_options::value<double>(target)->default_value(*target, text.str());
 }
 
 bool ParseCommandOptions(const std::string& command, const std::string& summary,

@@ -37,4 +37,7 @@ struct CommandRegistrar {
 bool ParseCommandOptions(const std::string& command, const std::string& summary,
                          boost::program_options::options_description& options, int argc, char** argv);
 
+// A double option defaulting to *target whose default prints as "0.05" in --help, not "0.050000000000000003".
+boost::program_options::typed_value<double>* DoubleValue(double* target);
+
 }  // namespace mvs

@@ -1,5 +1,6 @@
 #include "colmap_plugin/commands/fusion_options.h"
 
+#include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/formats/option_values.h"
 
 #include <iomanip>
@@ -9,17 +10,6 @@
 namespace mvs {
 
 namespace po = boost::program_options;
-
-namespace {
-
-// A double option whose default prints as "0.05", not "0.050000000000000003".
-po::typed_value<double>* DoubleValue(double* target) {
-  std::ostringstream text;
-  text << *target;
-  return po::value<double>(target)->default_value(*target, text.str());
-}
-
-}  // namespace
 
 void FilterCommandOptions::Add(po::options_description* options) {
   GeometricFilterOptions& f = filter;

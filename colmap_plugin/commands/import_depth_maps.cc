@@ -34,7 +34,7 @@ int RunImportDepthMaps(int argc, char** argv) {
       ("NormalMap.window_step", po::value<int>(&normals.window_step)->default_value(normals.window_step),
        "every window_step-th row and column of the window enters the fit")
       ("NormalMap.max_relative_depth_difference",
-       po::value<double>(&normals.max_relative_depth_difference)->default_value(normals.max_relative_depth_difference),
+       DoubleValue(&normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");
   if (!ParseCommandOptions("import_depth_maps", kSummary, options, argc, argv)) return 0;
   normals.Check();

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/refinement_options.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/photometric_filter.h"
@@ -65,16 +66,13 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<int>(&s.plane_sweep.semi_global_options.num_paths)->default_value(s.plane_sweep.semi_global_options.num_paths),
        "paths of the semi-global aggregation: 4 (rows and columns) or 8 (also the diagonals)")
       ("PlaneSweep.semi_global_small_penalty",
-       po::value<double>(&s.plane_sweep.semi_global_options.small_penalty)
-           ->default_value(s.plane_sweep.semi_global_options.small_penalty),
+       DoubleValue(&s.plane_sweep.semi_global_options.small_penalty),
        "its penalty, in units of (1 - NCC) / 2, where a neighbour's plane is one plane off")
       ("PlaneSweep.semi_global_large_penalty",
-       po::value<double>(&s.plane_sweep.semi_global_options.large_penalty)
-           ->default_value(s.plane_sweep.semi_global_options.large_penalty),
+       DoubleValue(&s.plane_sweep.semi_global_options.large_penalty),
        "its penalty where a neighbour's plane is further off and the image is flat between them")
       ("PlaneSweep.semi_global_edge_gray_levels",
-       po::value<double>(&s.plane_sweep.semi_global_options.edge_gray_levels)
-           ->default_value(s.plane_sweep.semi_global_options.edge_gray_levels),
+       DoubleValue(&s.plane_sweep.semi_global_options.edge_gray_levels),
        "the large penalty is divided by 1 + the grey-level step between the neighbours over this (8-bit units)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
        "network weights (empty = the shipped ones: share/colmap_pointmvsnet/weights/ beside an installed binary, "
