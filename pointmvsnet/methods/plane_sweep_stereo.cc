@@ -246,7 +246,6 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
     source_gray.push_back(GrayFloatImage(source.image));
     source_ones.push_back(cv::Mat::ones(source_gray.back().size(), CV_32F));
   }
-  const cv::Mat ones_of_size = cv::Mat::ones(size, CV_32F);
 
   // Each plane's mean NCC of window k over the sources that see the whole window at it (-1 where none does). The
   // warps are shared by the windows; only the box sums differ. Planes are swept in batches, each plane one task
@@ -294,16 +293,27 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       for (size_t k = 0; k < num_windows; ++k) {
         const cv::Mat window_seen = WindowMean(seen, window_radii[k]);
         const cv::Mat ncc = WindowNcc(ref, ref_mean[k], ref_var[k], warped, window_radii[k]);
-        const cv::Mat full = window_seen > 0.999f;  // every pixel of the window inside the source image
-        cv::add(sum[k], ncc, sum[k], full);
-        cv::add(count[k], ones_of_size, count[k], full);
+        // Only where every pixel of the window is inside the source image. One loop: OpenCV's masked add is
+        // 20x its plain one, and was a quarter of the sweep.
+        for (int r = 0; r < size.height; ++r) {
+          const float* seen_row = window_seen.ptr<float>(r);
+          const float* ncc_row = ncc.ptr<float>(r);
+          float* sum_row = sum[k].ptr<float>(r);
+          float* count_row = count[k].ptr<float>(r);
+          for (int c = 0; c < size.width; ++c) {
+            if (seen_row[c] > 0.999f) sum_row[c] += ncc_row[c], count_row[c] += 1.0f;
+          }
+        }
       }
     }
     for (size_t k = 0; k < num_windows; ++k) {
-      cv::Mat mean = cv::Mat(size, CV_32F, cv::Scalar(-1.0f));
-      cv::Mat any = count[k] > 0;
-      cv::Mat divided = sum[k] / cv::max(count[k], 1.0f);
-      divided.copyTo(mean, any);
+      cv::Mat mean(size, CV_32F);
+      for (int r = 0; r < size.height; ++r) {
+        const float* sum_row = sum[k].ptr<float>(r);
+        const float* count_row = count[k].ptr<float>(r);
+        float* mean_row = mean.ptr<float>(r);
+        for (int c = 0; c < size.width; ++c) mean_row[c] = count_row[c] > 0 ? sum_row[c] / count_row[c] : -1.0f;
+      }
       ncc_of_plane[k][slot] = mean;
     }
   };
