@@ -61,7 +61,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
        "network's")
       ("PlaneSweep.semi_global", po::value<bool>(&s.plane_sweep.semi_global)->default_value(s.plane_sweep.semi_global),
-       "aggregate the plane sweep's costs semi-globally (along 8 image paths) before taking each pixel's best plane")
+       "aggregate the plane sweep's costs semi-globally (along semi_global_num_paths image paths) before taking each "
+       "pixel's best plane: better depth maps, no better fused clouds on the real validation (docs/quality.md)")
       ("PlaneSweep.semi_global_num_paths",
        po::value<int>(&s.plane_sweep.semi_global_options.num_paths)->default_value(s.plane_sweep.semi_global_options.num_paths),
        "paths of the semi-global aggregation: 4 (rows and columns) or 8 (also the diagonals)")

@@ -42,8 +42,8 @@ struct PlaneSweepOptions {
   double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
   double min_ncc = -1.0;        // best mean NCC below this gets no depth
   double confidence_temperature = 0.1;  // of the softmax over NCC that gives the confidence
-  // Semi-global aggregation of the costs (1 - NCC) / 2 before the winners are taken (semi_global_aggregation.h).
-  // The winners' NCC, the parabola and the confidence are then those of the aggregated curve, as 1 - 2 cost.
+  // Semi-global aggregation of the costs (1 - NCC) / 2 before the winners are taken (semi_global_aggregation.h):
+  // each pixel's plane is the aggregate's best; its parabola, confidence and best_ncc come from the NCC curve.
   bool semi_global = false;
   SemiGlobalOptions semi_global_options;
   // Keep every plane's NCC maps and take the winners after the sweep, as the semi-global aggregation must.
