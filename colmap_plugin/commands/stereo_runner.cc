@@ -111,14 +111,14 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
     std::vector<std::pair<std::string, MatFile>> maps;
     maps.emplace_back(normal_path, ReadMatFile(normal_path, 3));
     maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
-    // The filter's further candidates, where this view has them: a damaged one would stop the filter.
-    std::vector<std::string> types = {kUnrefinedType};
-    for (size_t k = 0; fs::exists(workspace.DepthMapPath(name, SweepCandidateType(k))); ++k) {
-      types.push_back(SweepCandidateType(k));
-    }
-    for (const std::string& type : types) {
-      const std::string path = workspace.DepthMapPath(name, type);
-      if (fs::exists(path)) maps.emplace_back(path, ReadMatFile(path, 1));
+    // The filter's further candidates, where this view has them: a damaged one would stop the filter. The sweep
+    // candidates are numbered without gaps, so the first missing one ends them.
+    const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedType);
+    if (fs::exists(unrefined_path)) maps.emplace_back(unrefined_path, ReadMatFile(unrefined_path, 1));
+    for (size_t k = 0;; ++k) {
+      const std::string path = workspace.DepthMapPath(name, SweepCandidateType(k));
+      if (!fs::exists(path)) break;
+      maps.emplace_back(path, ReadMatFile(path, 1));
     }
     for (const auto& [path, map] : maps) {
       if (map.width() != depth.width() || map.height() != depth.height()) {

@@ -63,17 +63,21 @@ TEST_F(StereoCommand, ResumeRecomputesMapsThatDoNotReadBackAndSaysSo) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&confidence_bytes[confidence_bytes.size() - sizeof(float)], &nan, sizeof(float));
   WriteFileBytes(nan_path, confidence_bytes);
-  // A candidate of the geometric filter (the plane sweep's depth), truncated.
+  // Candidates of the geometric filter (the plane sweep's depth, and the wide window's of another view), truncated.
   const std::string sweep = workspace.DepthMapPath(workspace.view(3).name, "sweep");
   const std::string sweep_bytes = ReadFileBytes(sweep);
   WriteFileBytes(sweep, sweep_bytes.substr(0, sweep_bytes.size() - 7));
+  const std::string wide_sweep = workspace.DepthMapPath(workspace.view(4).name, "sweep_2");
+  const std::string wide_bytes = ReadFileBytes(wide_sweep);
+  ASSERT_FALSE(wide_bytes.empty()) << wide_sweep;
+  WriteFileBytes(wide_sweep, wide_bytes.substr(0, wide_bytes.size() - 7));
 
   std::string log;
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
-  for (const std::string& path : {truncated, lying, nan_path, sweep}) {
+  for (const std::string& path : {truncated, lying, nan_path, sweep, wide_sweep}) {
     EXPECT_NE(log.find("Recomputing: " + path), std::string::npos) << path << "\n" << log;
   }
-  EXPECT_NE(log.find("4 views done, 1 skipped"), std::string::npos) << log;
+  EXPECT_NE(log.find("5 views done, 0 skipped"), std::string::npos) << log;
   // The repaired workspace equals the undamaged run, geometric maps included.
   EXPECT_EQ(MapBytes(workspace_path), MapBytes(reference_path));
 }
