@@ -1,13 +1,12 @@
 #include "colmap_plugin/commands/stereo_options.h"
 
-#include <sstream>
-
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/refinement_options.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/photometric_filter.h"
 
 #include <iostream>
+#include <sstream>
 
 namespace mvs {
 

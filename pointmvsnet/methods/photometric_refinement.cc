@@ -192,9 +192,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
       for (int s = 0; s < num_sources; ++s) {
         cv::Mat warped, seen;
         WarpSource(rays[s], hypothesis, &warped, &seen);
-        const cv::Mat ncc = WindowNcc(ref, ref_mean, ref_var, warped, radius);
-        source_ncc[s] = cv::Mat(size, CV_32F, cv::Scalar(-2.0f));
-        ncc.copyTo(source_ncc[s], WindowMean(seen, radius) > 0.999f);
+        source_ncc[s] = WindowNccWhereSeen(ref, ref_mean, ref_var, warped, seen, radius, -2.0f);
       }
       cv::Mat& mean = score[k + n];
       mean.create(size, CV_32F);

@@ -46,6 +46,19 @@ cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const
   return covariance / denominator;
 }
 
+cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                           const cv::Mat& warped, const cv::Mat& seen, int radius, float outside) {
+  cv::Mat ncc = WindowNcc(reference, reference_mean, reference_variance, warped, radius);
+  const cv::Mat window_seen = WindowMean(seen, radius);
+  for (int r = 0; r < ncc.rows; ++r) {
+    const float* seen_row = window_seen.ptr<float>(r);
+    float* ncc_row = ncc.ptr<float>(r);
+    for (int c = 0; c < ncc.cols; ++c)
+      if (!(seen_row[c] > 0.999f)) ncc_row[c] = outside;
+  }
+  return ncc;
+}
+
 void PlaneSweepOptions::Check() const {
   if (num_planes < 2) throw std::invalid_argument("PlaneSweepOptions: num_planes must be >= 2");
   if (window_radius < 1 && window_radius != -1) {
@@ -291,17 +304,15 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
           if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
       }
       for (size_t k = 0; k < num_windows; ++k) {
-        const cv::Mat window_seen = WindowMean(seen, window_radii[k]);
-        const cv::Mat ncc = WindowNcc(ref, ref_mean[k], ref_var[k], warped, window_radii[k]);
-        // Only where every pixel of the window is inside the source image. One loop: OpenCV's masked add is
-        // 20x its plain one, and was a quarter of the sweep.
+        // Only where every pixel of the window is inside the source image (elsewhere NaN).
+        const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen, window_radii[k],
+                                               std::numeric_limits<float>::quiet_NaN());
         for (int r = 0; r < size.height; ++r) {
-          const float* seen_row = window_seen.ptr<float>(r);
           const float* ncc_row = ncc.ptr<float>(r);
           float* sum_row = sum[k].ptr<float>(r);
           float* count_row = count[k].ptr<float>(r);
           for (int c = 0; c < size.width; ++c) {
-            if (seen_row[c] > 0.999f) sum_row[c] += ncc_row[c], count_row[c] += 1.0f;
+            if (!std::isnan(ncc_row[c])) sum_row[c] += ncc_row[c], count_row[c] += 1.0f;
           }
         }
       }

@@ -76,6 +76,11 @@ cv::Mat WindowVariance(const cv::Mat& image, const cv::Mat& mean, int radius);
 // reference's pixels); the reference's window mean and variance are passed in since every warp reuses them.
 cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
                   const cv::Mat& warped, int radius);
+// WindowNcc where the window lies wholly inside the source (`seen`, CV_32F: 1 where the warp came from inside
+// its image, 0 elsewhere, at every pixel of the window), `outside` elsewhere. One loop for the mask: OpenCV's
+// masked operations are 20x its plain ones.
+cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                           const cv::Mat& warped, const cv::Mat& seen, int radius, float outside);
 
 // Depth planes the sweep tests, nearest first.
 std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options);
