@@ -15,6 +15,7 @@
 #include <malloc.h>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -271,6 +272,53 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
                 radii.size(), shared_seconds, held_seconds, shared_seconds / held_seconds, folded_megabytes,
                 held_megabytes, folded_megabytes / held_megabytes, same_depth ? "yes" : "NO");
   text << line;
+
+  // The test of which windows a source sees, for one plane's warp of one source and the candidates' windows: the
+  // runs of its seen rows (the sweep's) against the box sums of its mask (the baseline, the refinement's).
+  {
+    const cv::Mat ref = GrayFloatImage(reference.image);
+    cv::Mat warped, mask;
+    const cv::Matx33d shift(1.01, 0.01, 0.03 * size.width, -0.01, 1.0, 0.02 * size.height, 1e-5, 0, 1);
+    cv::warpPerspective(GrayFloatImage(sources.front().image), warped, shift, size,
+                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
+    cv::warpPerspective(cv::Mat::ones(size, CV_8U), mask, shift, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                        cv::BORDER_CONSTANT, 0);
+    cv::Mat mask_float;
+    mask.convertTo(mask_float, CV_32F);
+    std::vector<cv::Mat> means, variances;
+    for (const int radius : radii) {
+      means.push_back(WindowMean(ref, radius));
+      variances.push_back(WindowVariance(ref, means.back(), radius));
+    }
+    std::vector<cv::Mat> by_runs(radii.size()), by_box(radii.size());
+    const int calls = 10 * options.repeats;
+    const double runs_seconds = MedianSecondsOnThreads(
+        [&] {
+          for (int call = 0; call < calls; ++call) {
+            const SeenRuns runs = SeenRuns::FromMask(mask);
+            for (size_t k = 0; k < radii.size(); ++k)
+              by_runs[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, runs, radii[k], -2.0f);
+          }
+        },
+        1, options.repeats) / calls;
+    const double box_seconds = MedianSecondsOnThreads(
+        [&] {
+          for (int call = 0; call < calls; ++call) {
+            for (size_t k = 0; k < radii.size(); ++k)
+              by_box[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, mask_float, radii[k], -2.0f);
+          }
+        },
+        1, options.repeats) / calls;
+    bool same = true;
+    for (size_t k = 0; k < radii.size(); ++k) same = same && cv::norm(by_runs[k], by_box[k], cv::NORM_INF) == 0;
+    text << "\nOne plane's NCC maps of one source for the " << radii.size() << " windows (" << windows
+         << "), one thread: the windows the source sees by the runs of its seen rows (the sweep's) against box sums "
+            "of its mask (the baseline, the refinement's):\n\n"
+         << "| stage | runs ms | box sums ms | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
+    std::snprintf(line, sizeof(line), "| NCC where seen | %.2f | %.2f | %.2f | %s |\n", 1e3 * runs_seconds,
+                  1e3 * box_seconds, runs_seconds / box_seconds, same ? "yes" : "NO");
+    text << line;
+  }
 
   // --PlaneSweep.semi_global 1 against the default winner-take-all (the baseline), one window, all threads.
   PlaneSweepOptions semi_global = sweep_options;

@@ -59,6 +59,37 @@ cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_me
   return ncc;
 }
 
+SeenRuns SeenRuns::FromMask(const cv::Mat& seen) {
+  if (seen.type() != CV_8U && seen.type() != CV_32F) throw std::invalid_argument("SeenRuns: mask must be CV_8U or CV_32F");
+  SeenRuns runs;
+  runs.width = seen.cols;
+  runs.first.assign(seen.rows, seen.cols);
+  runs.last.assign(seen.rows, -1);
+  for (int r = 0; r < seen.rows; ++r) {
+    const auto is_seen = [&](int c) {
+      return seen.type() == CV_8U ? seen.ptr<uint8_t>(r)[c] != 0 : seen.ptr<float>(r)[c] != 0;
+    };
+    int first = 0, last = seen.cols - 1;
+    while (first < seen.cols && !is_seen(first)) ++first;
+    if (first == seen.cols) continue;
+    while (!is_seen(last)) --last;
+    runs.first[r] = first;
+    runs.last[r] = last;
+  }
+  return runs;
+}
+
+cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                           const cv::Mat& warped, const SeenRuns& seen, int radius, float outside) {
+  cv::Mat ncc = WindowNcc(reference, reference_mean, reference_variance, warped, radius);
+  for (int r = 0; r < ncc.rows; ++r) {
+    float* ncc_row = ncc.ptr<float>(r);
+    for (int c = 0; c < ncc.cols; ++c)
+      if (!seen.WindowInside(r, c, radius)) ncc_row[c] = outside;
+  }
+  return ncc;
+}
+
 void PlaneSweepOptions::Check() const {
   if (num_planes < 2) throw std::invalid_argument("PlaneSweepOptions: num_planes must be >= 2");
   if (window_radius < 1 && window_radius != -1) {
@@ -257,7 +288,7 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
   std::vector<cv::Mat> source_gray, source_ones;
   for (const PlaneSweepView& source : sources) {
     source_gray.push_back(GrayFloatImage(source.image));
-    source_ones.push_back(cv::Mat::ones(source_gray.back().size(), CV_32F));
+    source_ones.push_back(cv::Mat::ones(source_gray.back().size(), CV_8U));
   }
 
   // Each plane's mean NCC of window k over the sources that see the whole window at it (-1 where none does). The
@@ -299,13 +330,14 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       const bool all_in_front = third.dot(Eigen::Vector3d(0, 0, 1)) > 0 && third.dot(Eigen::Vector3d(w, 0, 1)) > 0 &&
                                 third.dot(Eigen::Vector3d(0, h, 1)) > 0 && third.dot(Eigen::Vector3d(w, h, 1)) > 0;
       for (int r = 0; r < size.height && !all_in_front; ++r) {
-        float* row = seen.ptr<float>(r);
+        uint8_t* row = seen.ptr<uint8_t>(r);
         for (int c = 0; c < size.width; ++c)
           if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
       }
+      const SeenRuns seen_runs = SeenRuns::FromMask(seen);
       for (size_t k = 0; k < num_windows; ++k) {
         // Only where every pixel of the window is inside the source image (elsewhere NaN).
-        const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen, window_radii[k],
+        const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen_runs, window_radii[k],
                                                std::numeric_limits<float>::quiet_NaN());
         for (int r = 0; r < size.height; ++r) {
           const float* ncc_row = ncc.ptr<float>(r);

@@ -47,6 +47,72 @@ std::vector<PlaneSweepView> PlaneViews(const cv::Mat& texture, int width, int he
   return views;
 }
 
+// Masks of a source seen through homographies: a shift, a rotation with perspective, and a plane that is partly
+// behind the source camera (its third row negative on part of the image, masked as the sweep does).
+std::vector<cv::Mat> SeenMasks(cv::Size size) {
+  std::vector<cv::Mat> masks;
+  const std::vector<cv::Matx33d> homographies = {
+      {1, 0, 7.5, 0, 1, -3.2, 0, 0, 1},
+      {0.97, 0.12, -4, -0.1, 1.02, 6, 8e-4, -5e-4, 1},
+      {1.1, 0.05, 2, 0.02, 0.9, 1, 0.0203, 0.0101, -0.9037},  // (no pixel on w = 0 exactly: OpenCV maps it to (0, 0))
+  };
+  for (const cv::Matx33d& H : homographies) {
+    cv::Mat mask;
+    cv::warpPerspective(cv::Mat::ones(size, CV_8U), mask, H, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                        cv::BORDER_CONSTANT, 0);
+    for (int r = 0; r < size.height; ++r)
+      for (int c = 0; c < size.width; ++c)
+        if (H(2, 0) * c + H(2, 1) * r + H(2, 2) <= 0) mask.at<uint8_t>(r, c) = 0;
+    masks.push_back(mask);
+  }
+  return masks;
+}
+
+TEST(SeenRuns, AWindowIsInsideExactlyWhenEveryPixelOfItIsSeen) {
+  const cv::Size size(80, 60);
+  int inside = 0, outside = 0;
+  for (const cv::Mat& mask : SeenMasks(size)) {
+    const SeenRuns runs = SeenRuns::FromMask(mask);
+    for (const int radius : {1, 3, 20}) {  // 20: 41x41, more pixels than the box mean's 0.999 tells apart
+      for (int r = 0; r < size.height; ++r) {
+        for (int c = 0; c < size.width; ++c) {
+          bool all = true;
+          for (int y = std::max(r - radius, 0); y <= std::min(r + radius, size.height - 1); ++y)
+            for (int x = std::max(c - radius, 0); x <= std::min(c + radius, size.width - 1); ++x)
+              all = all && mask.at<uint8_t>(y, x) != 0;
+          ASSERT_EQ(runs.WindowInside(r, c, radius), all) << "radius " << radius << " at " << r << ", " << c;
+          (all ? inside : outside) += 1;
+        }
+      }
+    }
+  }
+  EXPECT_GT(inside, 5000);  // both answers are tested
+  EXPECT_GT(outside, 5000);
+  const SeenRuns none = SeenRuns::FromMask(cv::Mat::zeros(size, CV_32F));
+  EXPECT_FALSE(none.WindowInside(30, 40, 1));
+  EXPECT_THROW(SeenRuns::FromMask(cv::Mat::zeros(size, CV_64F)), std::invalid_argument);
+}
+
+TEST(SeenRuns, GiveTheMapsOfTheMasksBoxSumsForTheSweepsWindows) {
+  const cv::Size size(160, 120);
+  cv::Mat reference(size, CV_32F), warped(size, CV_32F);
+  cv::randu(reference, 0, 255);
+  cv::randu(warped, 0, 255);
+  for (const cv::Mat& mask : SeenMasks(size)) {
+    cv::Mat mask_float;
+    mask.convertTo(mask_float, CV_32F);
+    const SeenRuns runs = SeenRuns::FromMask(mask);
+    for (const int radius : {3, 9, 15}) {  // 31x31 = 961 pixels: the box mean's 0.999 still means every pixel
+      const cv::Mat mean = WindowMean(reference, radius);
+      const cv::Mat variance = WindowVariance(reference, mean, radius);
+      const cv::Mat by_runs = WindowNccWhereSeen(reference, mean, variance, warped, runs, radius, -2.0f);
+      const cv::Mat by_box = WindowNccWhereSeen(reference, mean, variance, warped, mask_float, radius, -2.0f);
+      EXPECT_EQ(cv::norm(by_runs, by_box, cv::NORM_INF), 0) << "radius " << radius;
+      EXPECT_GT(cv::countNonZero(by_runs == -2.0f), 0) << "radius " << radius;
+    }
+  }
+}
+
 TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
   const int width = 96, height = 72;
   const double depth = 4.37;  // between planes of the sweep
