@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <random>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -188,6 +189,47 @@ TEST(PatchMatchConfig, AnEmptyFileOrAFolderOfThatNameIsAnError) {
   fs::create_directories(workspace.PatchMatchConfigPath());
   error = ErrorOf([&] { workspace.ReadPatchMatchEntries(); });
   EXPECT_NE(error.find("patch-match.cfg: is a folder, not a file"), std::string::npos) << error;
+}
+
+// Damaged files (random bytes inserted, lines cut, joined or repeated, the file truncated): every one is read or
+// rejected with an error that names the file, and whatever is read names only images of the model.
+TEST(PatchMatchConfig, DamagedFilesAreReadOrRejectedNamingTheFile) {
+  TempDir dir;
+  MakeWorkspace(dir.path());
+  const Workspace workspace(dir.path());
+  const std::string valid = "view1.png\n__auto__, 5\nview2.png\n__all__\nview3.png\nview2.png, view1.png\n";
+  const std::string alphabet = std::string("_,# \t\r\n0123456789-+.eauoltview.png\xEF\xBB\xBF\x7F") + '\0';
+  std::mt19937 random(11);
+  int read = 0, rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = valid;
+    const int edits = 1 + static_cast<int>(random() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = random() % (text.size() + 1);
+      switch (random() % 5) {
+        case 0: text.insert(at, 1, alphabet[random() % alphabet.size()]); break;
+        case 1: text.erase(at, random() % 6); break;
+        case 2: text.insert(at, std::to_string(random()) + std::to_string(random())); break;  // huge counts
+        case 3: if (!text.empty()) text.insert(at, text.substr(random() % text.size(), random() % 20)); break;
+        case 4: text.resize(at); break;
+      }
+    }
+    WriteFileBytes(workspace.PatchMatchConfigPath(), text);
+    try {
+      for (const PatchMatchEntry& entry : workspace.ReadPatchMatchEntries()) {
+        EXPECT_TRUE(workspace.HasView(entry.reference)) << QuotedName(text);
+        for (const std::string& source : entry.source_names) EXPECT_TRUE(workspace.HasView(source)) << QuotedName(text);
+        if (entry.kind == PatchMatchEntry::Kind::kAuto) EXPECT_GE(entry.auto_count, 1) << QuotedName(text);
+      }
+      ++read;
+    } catch (const std::runtime_error& error) {
+      ASSERT_NE(std::string(error.what()).find("patch-match.cfg"), std::string::npos)
+          << error.what() << " for " << QuotedName(text);
+      ++rejected;
+    }
+  }
+  EXPECT_GT(read, 50);  // both outcomes were exercised (81 and 2919 with this seed)
+  EXPECT_GT(rejected, 100);
 }
 
 TEST(Workspace, APathThatIsAFileIsNamedAsSuch) {
