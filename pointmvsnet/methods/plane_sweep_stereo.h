@@ -13,8 +13,8 @@
 
 #include "pointmvsnet/methods/semi_global_aggregation.h"
 
-#include <string>
 #include <algorithm>
+#include <string>
 #include <vector>
 
 namespace mvs {
@@ -88,19 +88,19 @@ cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_me
 // region of the reference, so a row meets it in one run, and a window lies wholly inside it exactly when its four
 // corners do: four look-ups a window instead of a box sum of the mask.
 struct SeenRuns {
-  std::vector<int> first, last;
+  std::vector<int> first, last;  // per row
+  int width = 0;                 // the mask's
 
   // From a mask (CV_8U or CV_32F, nonzero = seen) whose seen pixels are such a convex region.
   static SeenRuns FromMask(const cv::Mat& seen);
   // Whether every pixel of the (2 radius + 1)^2 window at (row, col), clipped to the image as the box sums'
   // reflected borders are, is seen.
   bool WindowInside(int row, int col, int radius) const {
-    const int width_last = static_cast<int>(width) - 1, height_last = static_cast<int>(first.size()) - 1;
+    const int width_last = width - 1, height_last = static_cast<int>(first.size()) - 1;
     const int left = std::max(col - radius, 0), right = std::min(col + radius, width_last);
     const int top = std::max(row - radius, 0), bottom = std::min(row + radius, height_last);
     return first[top] <= left && right <= last[top] && first[bottom] <= left && right <= last[bottom];
   }
-  size_t width = 0;
 };
 // WindowNcc where the window lies wholly inside the source by `seen`'s runs, `outside` elsewhere: the same maps as
 // the mask's form (the mask's box mean > 0.999 is "every pixel seen" for windows of up to 999 pixels, 31x31).
