@@ -273,18 +273,16 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
                 held_megabytes, folded_megabytes / held_megabytes, same_depth ? "yes" : "NO");
   text << line;
 
-  // The test of which windows a source sees, for one plane's warp of one source and the candidates' windows: the
-  // runs of its seen rows (the sweep's) against the box sums of its mask (the baseline, the refinement's).
+  // The test of which windows a source sees, for one plane's warp of one source and the candidates' windows: runs
+  // of its seen rows solved from the homography (the sweep's) against warping a mask and box sums of it (the
+  // baseline: the sweep before session 18, the refinement's form).
   {
     const cv::Mat ref = GrayFloatImage(reference.image);
-    cv::Mat warped, mask;
+    const cv::Mat source = GrayFloatImage(sources.front().image);
+    cv::Mat warped;
     const cv::Matx33d shift(1.01, 0.01, 0.03 * size.width, -0.01, 1.0, 0.02 * size.height, 1e-5, 0, 1);
-    cv::warpPerspective(GrayFloatImage(sources.front().image), warped, shift, size,
-                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
-    cv::warpPerspective(cv::Mat::ones(size, CV_8U), mask, shift, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                        cv::BORDER_CONSTANT, 0);
-    cv::Mat mask_float;
-    mask.convertTo(mask_float, CV_32F);
+    cv::warpPerspective(source, warped, shift, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
+    const cv::Mat ones = cv::Mat::ones(source.size(), CV_32F);
     std::vector<cv::Mat> means, variances;
     for (const int radius : radii) {
       means.push_back(WindowMean(ref, radius));
@@ -295,7 +293,7 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
     const double runs_seconds = MedianSecondsOnThreads(
         [&] {
           for (int call = 0; call < calls; ++call) {
-            const SeenRuns runs = SeenRuns::FromMask(mask);
+            const SeenRuns runs = SeenRuns::FromHomography(shift, source.size(), size);
             for (size_t k = 0; k < radii.size(); ++k)
               by_runs[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, runs, radii[k], -2.0f);
           }
@@ -304,17 +302,20 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
     const double box_seconds = MedianSecondsOnThreads(
         [&] {
           for (int call = 0; call < calls; ++call) {
+            cv::Mat mask;
+            cv::warpPerspective(ones, mask, shift, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                                cv::BORDER_CONSTANT, 0);
             for (size_t k = 0; k < radii.size(); ++k)
-              by_box[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, mask_float, radii[k], -2.0f);
+              by_box[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, mask, radii[k], -2.0f);
           }
         },
         1, options.repeats) / calls;
     bool same = true;
     for (size_t k = 0; k < radii.size(); ++k) same = same && cv::norm(by_runs[k], by_box[k], cv::NORM_INF) == 0;
     text << "\nOne plane's NCC maps of one source for the " << radii.size() << " windows (" << windows
-         << "), one thread: the windows the source sees by the runs of its seen rows (the sweep's) against box sums "
-            "of its mask (the baseline, the refinement's):\n\n"
-         << "| stage | runs ms | box sums ms | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
+         << "), one thread: the windows the source sees by runs of its rows solved from the homography (the sweep's) "
+            "against a warped mask and its box sums (the baseline, the sweep before session 18):\n\n"
+         << "| stage | runs ms | warped mask ms | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
     std::snprintf(line, sizeof(line), "| NCC where seen | %.2f | %.2f | %.2f | %s |\n", 1e3 * runs_seconds,
                   1e3 * box_seconds, runs_seconds / box_seconds, same ? "yes" : "NO");
     text << line;

@@ -79,6 +79,63 @@ SeenRuns SeenRuns::FromMask(const cv::Mat& seen) {
   return runs;
 }
 
+SeenRuns SeenRuns::FromHomography(const cv::Matx33d& H, cv::Size source_size, cv::Size reference_size) {
+  SeenRuns runs;
+  runs.width = reference_size.width;
+  runs.first.assign(reference_size.height, reference_size.width);
+  runs.last.assign(reference_size.height, -1);
+  const int max_column = reference_size.width - 1;
+  for (int r = 0; r < reference_size.height; ++r) {
+    // The pixel test, as warpPerspective computes it: the reciprocal of w, then round to nearest.
+    const auto seen = [&](int c) {
+      const double w = H(2, 0) * c + H(2, 1) * r + H(2, 2);
+      if (!(w > 0)) return false;
+      const double inverse = 1.0 / w;
+      const double x = (H(0, 0) * c + H(0, 1) * r + H(0, 2)) * inverse;
+      const double y = (H(1, 0) * c + H(1, 1) * r + H(1, 2)) * inverse;
+      if (!(std::abs(x) < 1e9 && std::abs(y) < 1e9)) return false;
+      const long column = std::lrint(x), row = std::lrint(y);
+      return column >= 0 && column < source_size.width && row >= 0 && row < source_size.height;
+    };
+    // On the row, w, w x and w y are linear in c: each bound is a half-line (w > 0 multiplies through).
+    double low = 0, high = max_column;
+    const auto bound = [&](double slope, double offset) {  // slope * c + offset >= 0
+      if (slope > 0) low = std::max(low, -offset / slope);
+      else if (slope < 0) high = std::min(high, -offset / slope);
+      else if (offset < 0) high = -1;
+    };
+    const double w_slope = H(2, 0), w_offset = H(2, 1) * r + H(2, 2);
+    bound(w_slope, w_offset);
+    for (int axis = 0; axis < 2; ++axis) {
+      const double slope = H(axis, 0), offset = H(axis, 1) * r + H(axis, 2);
+      const double size = axis == 0 ? source_size.width : source_size.height;
+      bound(slope + 0.5 * w_slope, offset + 0.5 * w_offset);                        // x >= -0.5
+      bound((size - 0.5) * w_slope - slope, (size - 0.5) * w_offset - offset);  // x <= size - 0.5
+    }
+    if (!(low <= high + 2)) continue;
+    // The real interval's ends, then pixel by pixel to the exact test (a pixel or two at most).
+    int first = std::clamp(static_cast<int>(std::ceil(low)), 0, max_column);
+    int last = std::clamp(static_cast<int>(std::floor(high)), 0, max_column);
+    if (first > last) std::swap(first, last);
+    while (first <= last && !seen(first)) ++first;
+    if (first > last) {
+      // The run may be shorter than the rounding's slack: look around the interval.
+      const int from = std::clamp(static_cast<int>(std::floor(low)) - 2, 0, max_column);
+      const int to = std::clamp(static_cast<int>(std::ceil(high)) + 2, 0, max_column);
+      first = from;
+      while (first <= to && !seen(first)) ++first;
+      if (first > to) continue;
+      last = first;
+    }
+    while (first > 0 && seen(first - 1)) --first;
+    while (last < max_column && seen(last + 1)) ++last;
+    while (last > first && !seen(last)) --last;
+    runs.first[r] = first;
+    runs.last[r] = last;
+  }
+  return runs;
+}
+
 cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
                            const cv::Mat& warped, const SeenRuns& seen, int radius, float outside) {
   cv::Mat ncc = WindowNcc(reference, reference_mean, reference_variance, warped, radius);
@@ -285,11 +342,8 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
     ref_var[k] = WindowVariance(ref, ref_mean[k], window_radii[k]);
   }
 
-  std::vector<cv::Mat> source_gray, source_ones;
-  for (const PlaneSweepView& source : sources) {
-    source_gray.push_back(GrayFloatImage(source.image));
-    source_ones.push_back(cv::Mat::ones(source_gray.back().size(), CV_8U));
-  }
+  std::vector<cv::Mat> source_gray;
+  for (const PlaneSweepView& source : sources) source_gray.push_back(GrayFloatImage(source.image));
 
   // Each plane's mean NCC of window k over the sources that see the whole window at it (-1 where none does). The
   // warps are shared by the windows; only the box sums differ. Planes are swept in batches, each plane one task
@@ -318,23 +372,11 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       cv::Mat M(3, 3, CV_64F);
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
-      cv::Mat warped, seen;
+      cv::Mat warped;
       cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                           cv::BORDER_CONSTANT, 0);
-      cv::warpPerspective(source_ones[s], seen, M, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                          cv::BORDER_CONSTANT, 0);
-      // Points behind the source camera map through the homography too: mask them out. The homography's third
-      // row is linear in (c, r), so when it is positive at the image's four corners it is positive everywhere.
-      const Eigen::Vector3d third = H.row(2).transpose();
-      const double w = size.width - 1, h = size.height - 1;
-      const bool all_in_front = third.dot(Eigen::Vector3d(0, 0, 1)) > 0 && third.dot(Eigen::Vector3d(w, 0, 1)) > 0 &&
-                                third.dot(Eigen::Vector3d(0, h, 1)) > 0 && third.dot(Eigen::Vector3d(w, h, 1)) > 0;
-      for (int r = 0; r < size.height && !all_in_front; ++r) {
-        uint8_t* row = seen.ptr<uint8_t>(r);
-        for (int c = 0; c < size.width; ++c)
-          if (third.dot(Eigen::Vector3d(c, r, 1)) <= 0) row[c] = 0;
-      }
-      const SeenRuns seen_runs = SeenRuns::FromMask(seen);
+      // Points behind the source camera map through the homography too: they are not seen.
+      const SeenRuns seen_runs = SeenRuns::FromHomography(cv::Matx33d(M), source_gray[s].size(), size);
       for (size_t k = 0; k < num_windows; ++k) {
         // Only where every pixel of the window is inside the source image (elsewhere NaN).
         const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen_runs, window_radii[k],

@@ -93,6 +93,11 @@ struct SeenRuns {
 
   // From a mask (CV_8U or CV_32F, nonzero = seen) whose seen pixels are such a convex region.
   static SeenRuns FromMask(const cv::Mat& seen);
+  // Without warping a mask: `H` maps reference pixel (c, r, 1) to the source's homogeneous pixel; a pixel is seen
+  // where its third coordinate is positive (in front of the source) and it lands, rounded to the nearest pixel as
+  // cv::warpPerspective's INTER_NEAREST does, inside the source's image. Each row's run solved from the
+  // inequalities, its ends checked pixel by pixel.
+  static SeenRuns FromHomography(const cv::Matx33d& H, cv::Size source_size, cv::Size reference_size);
   // Whether every pixel of the (2 radius + 1)^2 window at (row, col), clipped to the image as the box sums'
   // reflected borders are, is seen.
   bool WindowInside(int row, int col, int radius) const {

@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <random>
+
 namespace mvs {
 namespace {
 
@@ -91,6 +93,44 @@ TEST(SeenRuns, AWindowIsInsideExactlyWhenEveryPixelOfItIsSeen) {
   const SeenRuns none = SeenRuns::FromMask(cv::Mat::zeros(size, CV_32F));
   EXPECT_FALSE(none.WindowInside(30, 40, 1));
   EXPECT_THROW(SeenRuns::FromMask(cv::Mat::zeros(size, CV_64F)), std::invalid_argument);
+}
+
+// Without a mask: the runs solved from the homography are those of the mask warpPerspective warps (and the sweep
+// masked behind the source), for shifts, turns, strong perspective, sources of another size, a plane partly behind
+// the source and sources seen only in a sliver or not at all.
+TEST(SeenRuns, FromTheHomographyAreThoseOfTheWarpedMask) {
+  const cv::Size reference(160, 120);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int partial = 0, empty_rows = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const cv::Size source = trial % 3 == 0 ? cv::Size(200, 90) : reference;
+    cv::Matx33d H(1 + 0.2 * unit(random), 0.2 * unit(random), 120 * unit(random), 0.2 * unit(random),
+                  1 + 0.2 * unit(random), 90 * unit(random), 0.004 * unit(random), 0.004 * unit(random),
+                  trial % 10 == 0 ? 0.2 * unit(random) : 1 + 0.3 * unit(random));
+    cv::Mat mask;
+    cv::warpPerspective(cv::Mat::ones(source, CV_8U), mask, H, reference, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                        cv::BORDER_CONSTANT, 0);
+    for (int r = 0; r < reference.height; ++r)
+      for (int c = 0; c < reference.width; ++c)
+        if (H(2, 0) * c + H(2, 1) * r + H(2, 2) <= 0) mask.at<uint8_t>(r, c) = 0;
+    const SeenRuns expected = SeenRuns::FromMask(mask);
+    const SeenRuns solved = SeenRuns::FromHomography(H, source, reference);
+    ASSERT_EQ(solved.width, expected.width);
+    for (int r = 0; r < reference.height; ++r) {
+      const bool none = expected.first[r] > expected.last[r];
+      if (none) {
+        ++empty_rows;
+        EXPECT_GT(solved.first[r], solved.last[r]) << "trial " << trial << " row " << r;
+        continue;
+      }
+      ASSERT_EQ(solved.first[r], expected.first[r]) << "trial " << trial << " row " << r;
+      ASSERT_EQ(solved.last[r], expected.last[r]) << "trial " << trial << " row " << r;
+      partial += expected.first[r] > 0 || expected.last[r] < reference.width - 1;
+    }
+  }
+  EXPECT_GT(partial, 10000);  // rows cut by the source's edges
+  EXPECT_GT(empty_rows, 1000);
 }
 
 TEST(SeenRuns, GiveTheMapsOfTheMasksBoxSumsForTheSweepsWindows) {
