@@ -369,14 +369,14 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
       const Eigen::Matrix3d H =
           source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) * K_ref_inv;  // ref pixel -> source pixel
-      cv::Mat M(3, 3, CV_64F);
+      cv::Matx33d M;
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
+        for (int c = 0; c < 3; ++c) M(r, c) = H(r, c);
       cv::Mat warped;
       cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                           cv::BORDER_CONSTANT, 0);
       // Points behind the source camera map through the homography too: they are not seen.
-      const SeenRuns seen_runs = SeenRuns::FromHomography(cv::Matx33d(M), source_gray[s].size(), size);
+      const SeenRuns seen_runs = SeenRuns::FromHomography(M, source_gray[s].size(), size);
       for (size_t k = 0; k < num_windows; ++k) {
         // Only where every pixel of the window is inside the source image (elsewhere NaN).
         const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen_runs, window_radii[k],

@@ -49,6 +49,18 @@ std::vector<PlaneSweepView> PlaneViews(const cv::Mat& texture, int width, int he
   return views;
 }
 
+// What the sweep warped before session 18: a mask of ones through H onto the reference, nearest pixel, zero where
+// the point is behind the source (the third row of H not positive).
+cv::Mat WarpedSeenMask(const cv::Matx33d& H, cv::Size source, cv::Size reference) {
+  cv::Mat mask;
+  cv::warpPerspective(cv::Mat::ones(source, CV_8U), mask, H, reference, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                      cv::BORDER_CONSTANT, 0);
+  for (int r = 0; r < reference.height; ++r)
+    for (int c = 0; c < reference.width; ++c)
+      if (H(2, 0) * c + H(2, 1) * r + H(2, 2) <= 0) mask.at<uint8_t>(r, c) = 0;
+  return mask;
+}
+
 // Masks of a source seen through homographies: a shift, a rotation with perspective, and a plane that is partly
 // behind the source camera (its third row negative on part of the image, masked as the sweep does).
 std::vector<cv::Mat> SeenMasks(cv::Size size) {
@@ -58,15 +70,7 @@ std::vector<cv::Mat> SeenMasks(cv::Size size) {
       {0.97, 0.12, -4, -0.1, 1.02, 6, 8e-4, -5e-4, 1},
       {1.1, 0.05, 2, 0.02, 0.9, 1, 0.0203, 0.0101, -0.9037},  // (no pixel on w = 0 exactly: OpenCV maps it to (0, 0))
   };
-  for (const cv::Matx33d& H : homographies) {
-    cv::Mat mask;
-    cv::warpPerspective(cv::Mat::ones(size, CV_8U), mask, H, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                        cv::BORDER_CONSTANT, 0);
-    for (int r = 0; r < size.height; ++r)
-      for (int c = 0; c < size.width; ++c)
-        if (H(2, 0) * c + H(2, 1) * r + H(2, 2) <= 0) mask.at<uint8_t>(r, c) = 0;
-    masks.push_back(mask);
-  }
+  for (const cv::Matx33d& H : homographies) masks.push_back(WarpedSeenMask(H, size, size));
   return masks;
 }
 
@@ -108,13 +112,7 @@ TEST(SeenRuns, FromTheHomographyAreThoseOfTheWarpedMask) {
     cv::Matx33d H(1 + 0.2 * unit(random), 0.2 * unit(random), 120 * unit(random), 0.2 * unit(random),
                   1 + 0.2 * unit(random), 90 * unit(random), 0.004 * unit(random), 0.004 * unit(random),
                   trial % 10 == 0 ? 0.2 * unit(random) : 1 + 0.3 * unit(random));
-    cv::Mat mask;
-    cv::warpPerspective(cv::Mat::ones(source, CV_8U), mask, H, reference, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                        cv::BORDER_CONSTANT, 0);
-    for (int r = 0; r < reference.height; ++r)
-      for (int c = 0; c < reference.width; ++c)
-        if (H(2, 0) * c + H(2, 1) * r + H(2, 2) <= 0) mask.at<uint8_t>(r, c) = 0;
-    const SeenRuns expected = SeenRuns::FromMask(mask);
+    const SeenRuns expected = SeenRuns::FromMask(WarpedSeenMask(H, source, reference));
     const SeenRuns solved = SeenRuns::FromHomography(H, source, reference);
     ASSERT_EQ(solved.width, expected.width);
     for (int r = 0; r < reference.height; ++r) {
