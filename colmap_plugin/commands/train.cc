@@ -109,6 +109,11 @@ int RunTrain(int argc, char** argv) {
       ("Train.augment", po::value<bool>(&o.augment)->default_value(o.augment),
        "per-view photometric augmentation of every training view (exposure, white balance, tone, vignetting, "
        "blur, noise, JPEG: photometric_augmentation.h)")
+      ("Train.statistics_only", po::value<bool>(&o.statistics_only)->default_value(o.statistics_only),
+       "1: each step is a forward pass in training mode without gradients, so only the batch-norm running "
+       "statistics move and no parameter changes; from --Train.init_weights they become the mean over the run's "
+       "steps (--Train.batch_norm_momentum is not used). With --Train.real_fraction 1 it adapts the statistics "
+       "inference uses to real photographs (docs/training.md)")
       ("Train.real_validation_path",
        po::value<std::string>(&o.real_validation_path)->default_value(o.real_validation_path, "\"\""),
        "real multi-view validation after every epoch: a folder of two-view samples whose shared frames make scenes "

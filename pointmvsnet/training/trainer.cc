@@ -63,6 +63,19 @@ struct Trainer::Impl {
     optimizer = std::make_unique<torch::optim::RMSprop>(groups, torch::optim::RMSpropOptions(options.learning_rate));
   }
 
+  // f(options, num_batches_tracked) for every batch-norm layer.
+  template <typename F>
+  void ForEachBatchNorm(F f) {
+    for (const auto& module : model->modules(/*include_self=*/false)) {
+      if (auto* bn = module->as<torch::nn::BatchNorm1dImpl>()) f(bn->options, bn->num_batches_tracked);
+      if (auto* bn = module->as<torch::nn::BatchNorm2dImpl>()) f(bn->options, bn->num_batches_tracked);
+      if (auto* bn = module->as<torch::nn::BatchNorm3dImpl>()) f(bn->options, bn->num_batches_tracked);
+    }
+  }
+  void SetBatchNormMomentum(double momentum) {
+    ForEachBatchNorm([momentum](torch::nn::BatchNormOptions& o, torch::Tensor&) { o.momentum(momentum); });
+  }
+
   double LearningRate() const {
     return options.learning_rate * std::pow(options.learning_rate_decay, epoch / options.decay_every_epochs);
   }
@@ -125,11 +138,7 @@ Trainer::Trainer(const TrainerOptions& options) : impl_(std::make_unique<Impl>()
   if (options.device != "cpu" && torch::cuda::is_available()) impl_->device = torch::Device(torch::kCUDA);
   impl_->model = PointMVSNet(options.network);
   impl_->model->Initialize(options.seed);  // on the CPU, so that a seed gives the same weights everywhere
-  for (const auto& module : impl_->model->modules(/*include_self=*/false)) {
-    if (auto* bn = module->as<torch::nn::BatchNorm1dImpl>()) bn->options.momentum(options.batch_norm_momentum);
-    if (auto* bn = module->as<torch::nn::BatchNorm2dImpl>()) bn->options.momentum(options.batch_norm_momentum);
-    if (auto* bn = module->as<torch::nn::BatchNorm3dImpl>()) bn->options.momentum(options.batch_norm_momentum);
-  }
+  impl_->SetBatchNormMomentum(options.batch_norm_momentum);
   impl_->model->to(impl_->device);
   impl_->BuildOptimizer();
 }
@@ -228,6 +237,21 @@ TrainingLosses Trainer::Step(const std::vector<TrainingSample>& batch) {
   impl_->optimizer->step();
   ++impl_->step;
   return ToLosses(terms);
+}
+
+TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batch) {
+  torch::NoGradGuard no_grad;
+  impl_->model->train();  // batch norm normalises by the batch and updates its running statistics
+  // A layer runs once per view (the feature nets) or per iteration, so a step updates it several times. Without a
+  // momentum LibTorch keeps the cumulative mean over its num_batches_tracked updates: counted from step 0, the
+  // statistics are the mean over every update of the run, and a resumed checkpoint carries the count.
+  if (impl_->step == 0) impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions&, torch::Tensor& count) { count.zero_(); });
+  impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions& o, torch::Tensor&) { o.momentum(c10::nullopt); });
+  // train=false: every PointFlow iteration runs, whatever the coarse-only phase, since inference runs them all.
+  const TrainingLosses losses = ToLosses(impl_->Losses(batch, /*train=*/false));
+  impl_->SetBatchNormMomentum(impl_->options.batch_norm_momentum);
+  ++impl_->step;
+  return losses;
 }
 
 TrainingLosses Trainer::Evaluate(const std::vector<TrainingSample>& batch) const {

@@ -69,6 +69,11 @@ class Trainer {
 
   // One optimisation step on a batch (samples of one image size); returns the losses before the step.
   TrainingLosses Step(const std::vector<TrainingSample>& batch);
+  // A forward pass of the whole schedule in training mode, without gradients: only the batch-norm running
+  // statistics move, and no parameter or optimiser state changes. From a trainer at step 0 (a weights file
+  // loaded) they become the mean over every step's batches, a resumed checkpoint included; batch_norm_momentum is
+  // not used. It adapts the statistics that inference uses to other images (docs/training.md). Returns the losses.
+  TrainingLosses UpdateStatistics(const std::vector<TrainingSample>& batch);
   // Losses with inference-mode normalisation and no update.
   TrainingLosses Evaluate(const std::vector<TrainingSample>& batch) const;
 

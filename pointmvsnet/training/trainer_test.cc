@@ -1,6 +1,7 @@
 // Smoke test of the training path: the loss falls on one rendered sample; checkpoints resume exactly.
 #include "pointmvsnet/training/trainer.h"
 #include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/weights_file.h"
 
 #include <gtest/gtest.h>
 
@@ -12,14 +13,14 @@
 namespace mvs {
 namespace {
 
-TrainingSample PlaneSample() {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, 4.0, {{0.1, 0.0}, {-0.1, 0.02}});
+TrainingSample PlaneSample(double depth = 4.0) {
+  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, depth, {{0.1, 0.0}, {-0.1, 0.02}});
   TrainingSample sample;
   sample.reference = scene.reference;
   sample.sources = scene.sources;
   sample.depth_min = 2.5;
   sample.depth_max = 6.0;
-  sample.depth = cv::Mat(64, 128, CV_32F, cv::Scalar(4.0f));
+  sample.depth = cv::Mat(64, 128, CV_32F, cv::Scalar(static_cast<float>(depth)));
   sample.depth(cv::Rect(0, 0, 8, 64)).setTo(0.0f);  // a strip without ground truth
   return sample;
 }
@@ -62,6 +63,60 @@ TEST(Trainer, BatchNormMomentumSetsWhatTheRunningStatisticsKeep) {
   TrainerOptions bad = SmallTrainer();
   bad.batch_norm_momentum = 0;
   EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
+// Statistics steps change the running statistics and nothing else: every parameter is bit for bit the same, and
+// every PointFlow iteration runs although the coarse-only phase is on. The statistics become the mean of the steps'
+// own, whatever the momentum option: after one step inference repeats that step's loss, after two the running
+// means are the average of each step's alone.
+TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_stats_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  TrainingSample darker = PlaneSample(5.0);  // other images and depth: other statistics
+  for (InputView* view : {&darker.reference, &darker.sources[0], &darker.sources[1]})
+    view->image.convertTo(view->image, -1, 0.5, 10.0);
+  const std::vector<TrainingSample> first{PlaneSample()}, second{darker};
+  TrainerOptions options = SmallTrainer();
+  options.coarse_only_epochs = 2;
+  auto tensors = [&](const Trainer& trainer) {
+    trainer.SaveWeights(dir + "/w.weights");
+    return ReadWeightsFile(dir + "/w.weights").tensors;
+  };
+  Trainer trainer(options);
+  const auto initial = tensors(trainer);
+  const double before = trainer.Evaluate(first).total;
+  const TrainingLosses step = trainer.UpdateStatistics(first);
+  EXPECT_EQ(step.stages.size(), 3u);  // coarse + both flow iterations, not the coarse-only phase's one stage
+  EXPECT_EQ(trainer.step(), 1);
+  const auto after_first = tensors(trainer);
+  const double after = trainer.Evaluate(first).total;
+  EXPECT_GT(std::abs(after - before), 0.02 * before) << "before " << before << " after " << after;
+  EXPECT_LT(std::abs(after - step.total), 0.15 * step.total);  // the statistics are the step's own
+
+  trainer.UpdateStatistics(second);
+  const auto after_both = tensors(trainer);
+  Trainer second_alone(options);
+  second_alone.UpdateStatistics(second);
+  const auto only_second = tensors(second_alone);
+  ASSERT_EQ(initial.size(), after_both.size());
+  int means = 0, differing = 0;  // the two steps' own statistics differ (not in the first layers: images are normalised)
+  for (size_t i = 0; i < initial.size(); ++i) {
+    const std::string& name = initial[i].first;
+    ASSERT_EQ(name, after_both[i].first);
+    if (name.find("running_") == std::string::npos && name.find("num_batches") == std::string::npos) {
+      EXPECT_TRUE(torch::equal(initial[i].second, after_both[i].second)) << name << " changed";
+      continue;
+    }
+    if (name.find("running_mean") == std::string::npos) continue;
+    ++means;
+    EXPECT_FALSE(torch::equal(initial[i].second, after_first[i].second)) << name << " did not move";
+    const torch::Tensor mean = 0.5 * (after_first[i].second + only_second[i].second);
+    EXPECT_TRUE(torch::allclose(after_both[i].second, mean, 1e-4, 1e-6)) << name << " is not the mean of the two steps'";
+    differing += !torch::allclose(after_first[i].second, only_second[i].second, 1e-3, 1e-5);
+  }
+  EXPECT_GT(means, 5);
+  EXPECT_GT(differing, means / 2);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {

@@ -220,6 +220,8 @@ std::string DataDescription(const TrainingRunOptions& options, const TrainingDat
     out << "real_data=" << options.real_data_path << " (real photographs with ground truth, research use only: see "
         << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
         << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
+  if (options.statistics_only)
+    out << "statistics_only=1 (these steps moved only the batch-norm running statistics; no parameter changed)\n";
   out << "augment=" << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG"
                                         : "none") << "\n";
   return out.str();
@@ -501,7 +503,8 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
     std::fflush(stdout);
   };
 
-  std::printf("Training to step %lld (%d epochs x %d steps, batch %d, %dx%d, %d views, D=%d, lr %g), step %lld now\n",
+  std::printf("%s to step %lld (%d epochs x %d steps, batch %d, %dx%d, %d views, D=%d, lr %g), step %lld now\n",
+              o.statistics_only ? "Batch-norm statistics only (no parameter changes)" : "Training",
               static_cast<long long>(last_step), o.epochs, o.steps_per_epoch, o.batch_size, o.image_width,
               o.image_height, o.num_views, o.num_depth_planes, trainer.learning_rate(),
               static_cast<long long>(trainer.step()));
@@ -521,7 +524,7 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
     batch.clear();
     for (int b = 0; b < o.batch_size; ++b) batch.push_back(training_samples.Sample(trainer.step(), b));
     const auto step_start = std::chrono::steady_clock::now();
-    const TrainingLosses losses = trainer.Step(batch);
+    const TrainingLosses losses = o.statistics_only ? trainer.UpdateStatistics(batch) : trainer.Step(batch);
     const auto step_end = std::chrono::steady_clock::now();
     running.Add(losses, std::chrono::duration<double>(step_end - step_start).count(),
                 std::chrono::duration<double>(step_start - data_start).count());

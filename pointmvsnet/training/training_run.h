@@ -62,6 +62,10 @@ struct TrainingRunOptions {
   int real_max_image_size = 320;  // longest side of the real samples
   int real_max_sources = 4;
   bool augment = true;  // per-view photometric augmentation of every training sample
+  // Each step only moves the batch-norm running statistics (Trainer::UpdateStatistics: from init_weights, the mean
+  // over the run's steps): no gradient, no parameter changed. With real_fraction 1 it adapts the statistics
+  // inference uses to real photographs.
+  bool statistics_only = false;
   // Real multi-view validation (TUM scenes of 3+ frames; never trained on), scored after every epoch.
   std::string real_validation_path;
   int real_validation_views = 16;
