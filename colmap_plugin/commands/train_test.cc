@@ -7,6 +7,7 @@
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 #include "pointmvsnet/training/training_log.h"
+#include "pointmvsnet/weights_file_format.h"
 
 #include <gtest/gtest.h>
 
@@ -156,6 +157,36 @@ TEST(TrainCommand, TrainsOnRealScenesResumesThemAndValidatesOnRealViews) {
                std::invalid_argument);
   std::filesystem::remove_all(real + "/pair_001");
   EXPECT_THROW(RunTrain(dir / "bad2", 1, {"--Train.real_validation_path", real}), std::runtime_error);
+}
+
+// A statistics-only run from a weights file writes weights whose parameters are those of the file, byte for byte,
+// with every batch-norm running mean moved, and says so in its description.
+TEST(TrainCommand, StatisticsOnlyRunChangesNoParameter) {
+  TempDir dir;
+  const std::string start = dir / "start", adapted = dir / "adapted";
+  ASSERT_EQ(RunTrain(start, 3), 0);
+  ASSERT_EQ(RunTrain(adapted, 2, {"--Train.statistics_only", "1", "--Train.init_weights", start + "/point_mvsnet.weights"}), 0);
+  const std::string a = ReadText(start + "/point_mvsnet.weights"), b = ReadText(adapted + "/point_mvsnet.weights");
+  const WeightsFileRecords ra = ParseWeightsFile(a, "start"), rb = ParseWeightsFile(b, "adapted");
+  ASSERT_EQ(ra.tensors.size(), rb.tensors.size());
+  int parameters = 0, means = 0, moved = 0;
+  for (size_t i = 0; i < ra.tensors.size(); ++i) {
+    const WeightsTensorRecord &x = ra.tensors[i], &y = rb.tensors[i];
+    ASSERT_EQ(x.name, y.name);
+    ASSERT_EQ(x.data_bytes, y.data_bytes);
+    const bool same = a.compare(x.data_offset, x.data_bytes, b, y.data_offset, y.data_bytes) == 0;
+    if (x.name.find("running_") == std::string::npos && x.name.find("num_batches") == std::string::npos) {
+      ++parameters;
+      EXPECT_TRUE(same) << x.name << " changed";
+    } else if (x.name.find("running_mean") != std::string::npos) {
+      ++means;
+      moved += !same;
+    }
+  }
+  EXPECT_GT(parameters, 50);
+  EXPECT_GT(means, 5);
+  EXPECT_EQ(moved, means);
+  EXPECT_NE(ReadText(adapted + "/point_mvsnet.weights.txt").find("statistics_only=1"), std::string::npos);
 }
 
 }  // namespace
