@@ -2,7 +2,7 @@
 # Session 19's batch-norm statistics pass that made weights/point_mvsnet.weights from
 # weights/synthetic_only/point_mvsnet.weights (docs/training.md, "Batch-norm statistics of real photographs"):
 # 275 forward passes over the real training pairs at 640 px with inference's schedule; no parameter changes.
-# 0.48 h on the 2-core machine, 21 GB of memory at its peak. The run's folder is runs/real_statistics.
+# 0.48 h on the 2-core machine; the same pass with 120 steps held 21 GB resident. The run's folder is runs/real_statistics.
 cd "$(dirname "$0")/../.."
 exec build/colmap_plugin/commands/colmap_pointmvsnet train --output_path runs/real_statistics \
   --Train.init_weights weights/synthetic_only/point_mvsnet.weights --Train.statistics_only 1 \
