@@ -59,26 +59,6 @@ cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_me
   return ncc;
 }
 
-SeenRuns SeenRuns::FromMask(const cv::Mat& seen) {
-  if (seen.type() != CV_8U && seen.type() != CV_32F) throw std::invalid_argument("SeenRuns: mask must be CV_8U or CV_32F");
-  SeenRuns runs;
-  runs.width = seen.cols;
-  runs.first.assign(seen.rows, seen.cols);
-  runs.last.assign(seen.rows, -1);
-  for (int r = 0; r < seen.rows; ++r) {
-    const auto is_seen = [&](int c) {
-      return seen.type() == CV_8U ? seen.ptr<uint8_t>(r)[c] != 0 : seen.ptr<float>(r)[c] != 0;
-    };
-    int first = 0, last = seen.cols - 1;
-    while (first < seen.cols && !is_seen(first)) ++first;
-    if (first == seen.cols) continue;
-    while (!is_seen(last)) --last;
-    runs.first[r] = first;
-    runs.last[r] = last;
-  }
-  return runs;
-}
-
 SeenRuns SeenRuns::FromHomography(const cv::Matx33d& H, cv::Size source_size, cv::Size reference_size) {
   SeenRuns runs;
   runs.width = reference_size.width;

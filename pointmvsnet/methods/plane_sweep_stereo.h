@@ -91,8 +91,6 @@ struct SeenRuns {
   std::vector<int> first, last;  // per row
   int width = 0;                 // the mask's
 
-  // From a mask (CV_8U or CV_32F, nonzero = seen) whose seen pixels are such a convex region.
-  static SeenRuns FromMask(const cv::Mat& seen);
   // Without warping a mask: `H` maps reference pixel (c, r, 1) to the source's homogeneous pixel; a pixel is seen
   // where its third coordinate is positive (in front of the source) and it lands, rounded to the nearest pixel as
   // cv::warpPerspective's INTER_NEAREST does, inside the source's image. Each row's run solved from the

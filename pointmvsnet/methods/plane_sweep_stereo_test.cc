@@ -9,9 +9,32 @@
 #include <opencv2/imgproc.hpp>
 
 #include <random>
+#include <stdexcept>
 
 namespace mvs {
 namespace {
+
+// The runs of a mask (CV_8U or CV_32F, nonzero = seen) whose seen pixels are a convex region: the reference the
+// runs solved from the homography are checked against.
+SeenRuns SeenRunsOfMask(const cv::Mat& seen) {
+  if (seen.type() != CV_8U && seen.type() != CV_32F) throw std::invalid_argument("SeenRuns: mask must be CV_8U or CV_32F");
+  SeenRuns runs;
+  runs.width = seen.cols;
+  runs.first.assign(seen.rows, seen.cols);
+  runs.last.assign(seen.rows, -1);
+  for (int r = 0; r < seen.rows; ++r) {
+    const auto is_seen = [&](int c) {
+      return seen.type() == CV_8U ? seen.ptr<uint8_t>(r)[c] != 0 : seen.ptr<float>(r)[c] != 0;
+    };
+    int first = 0, last = seen.cols - 1;
+    while (first < seen.cols && !is_seen(first)) ++first;
+    if (first == seen.cols) continue;
+    while (!is_seen(last)) --last;
+    runs.first[r] = first;
+    runs.last[r] = last;
+  }
+  return runs;
+}
 
 cv::Mat Texture(int width, int height) {
   cv::Mat photo = cv::imread("/usr/share/doc/opencv-doc/examples/data/baboon.jpg");
@@ -78,7 +101,7 @@ TEST(SeenRuns, AWindowIsInsideExactlyWhenEveryPixelOfItIsSeen) {
   const cv::Size size(80, 60);
   int inside = 0, outside = 0;
   for (const cv::Mat& mask : SeenMasks(size)) {
-    const SeenRuns runs = SeenRuns::FromMask(mask);
+    const SeenRuns runs = SeenRunsOfMask(mask);
     for (const int radius : {1, 3, 20}) {  // 20: 41x41, more pixels than the box mean's 0.999 tells apart
       for (int r = 0; r < size.height; ++r) {
         for (int c = 0; c < size.width; ++c) {
@@ -94,9 +117,9 @@ TEST(SeenRuns, AWindowIsInsideExactlyWhenEveryPixelOfItIsSeen) {
   }
   EXPECT_GT(inside, 5000);  // both answers are tested
   EXPECT_GT(outside, 5000);
-  const SeenRuns none = SeenRuns::FromMask(cv::Mat::zeros(size, CV_32F));
+  const SeenRuns none = SeenRunsOfMask(cv::Mat::zeros(size, CV_32F));
   EXPECT_FALSE(none.WindowInside(30, 40, 1));
-  EXPECT_THROW(SeenRuns::FromMask(cv::Mat::zeros(size, CV_64F)), std::invalid_argument);
+  EXPECT_THROW(SeenRunsOfMask(cv::Mat::zeros(size, CV_64F)), std::invalid_argument);
 }
 
 // Without a mask: the runs solved from the homography are those of the mask warpPerspective warps (and the sweep
@@ -112,7 +135,7 @@ TEST(SeenRuns, FromTheHomographyAreThoseOfTheWarpedMask) {
     cv::Matx33d H(1 + 0.2 * unit(random), 0.2 * unit(random), 120 * unit(random), 0.2 * unit(random),
                   1 + 0.2 * unit(random), 90 * unit(random), 0.004 * unit(random), 0.004 * unit(random),
                   trial % 10 == 0 ? 0.2 * unit(random) : 1 + 0.3 * unit(random));
-    const SeenRuns expected = SeenRuns::FromMask(WarpedSeenMask(H, source, reference));
+    const SeenRuns expected = SeenRunsOfMask(WarpedSeenMask(H, source, reference));
     const SeenRuns solved = SeenRuns::FromHomography(H, source, reference);
     ASSERT_EQ(solved.width, expected.width);
     for (int r = 0; r < reference.height; ++r) {
@@ -139,7 +162,7 @@ TEST(SeenRuns, GiveTheMapsOfTheMasksBoxSumsForTheSweepsWindows) {
   for (const cv::Mat& mask : SeenMasks(size)) {
     cv::Mat mask_float;
     mask.convertTo(mask_float, CV_32F);
-    const SeenRuns runs = SeenRuns::FromMask(mask);
+    const SeenRuns runs = SeenRunsOfMask(mask);
     for (const int radius : {3, 9, 15}) {  // 31x31 = 961 pixels: the box mean's 0.999 still means every pixel
       const cv::Mat mean = WindowMean(reference, radius);
       const cv::Mat variance = WindowVariance(reference, mean, radius);
