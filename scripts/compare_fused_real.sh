@@ -16,7 +16,11 @@
 #        STEREO_OPTIONS: extra patch_match_stereo options for both methods (e.g. filter settings);
 #        VARIANT="name|options": a third row set, the network with these extra options (one change measured
 #        against the defaults in the same run, e.g. VARIANT="network, upsampled|--PointMVSNet.upsample_maps 1";
-#        VARIANT2: a fourth row set, the same way; METHODS_ONLY=network: leave out the plane sweep);
+#        VARIANT2 ... VARIANT6: further row sets, the same way (a variant's --PointMVSNet.weights_path replaces
+#        WEIGHTS); METHODS_ONLY=network: leave out the plane sweep);
+#        WITHOUT_NETWORK=1: a row set of the defaults' own maps with the network's map removed (the first sweep's
+#        map in its place, the other sweeps as candidates), re-filtered by geometric_filter: what the sweeps and the
+#        per-pixel choice reach without the network, in the same run;
 #        REGISTER_POSES=1 (default): the frames' poses are first registered to each other through the ground-truth
 #        depth (export_real_scene --RealScene.register_poses; TUM's poses are off by a few pixels, which would be
 #        measured instead of the stereo); 0: the poses as given.
@@ -49,7 +53,7 @@ PIXEL_THRESHOLDS="0.01,0.02,0.05"
 METHODS=("network")
 VARIANT_NAMES=()
 VARIANT_OPTION_LINES=()
-for variant in "${VARIANT:-}" "${VARIANT2:-}"; do
+for variant in "${VARIANT:-}" "${VARIANT2:-}" "${VARIANT3:-}" "${VARIANT4:-}" "${VARIANT5:-}" "${VARIANT6:-}"; do
   [[ -n $variant ]] || continue
   name=${variant%%|*}
   [[ $variant == *"|"* && -n $name ]] || { echo "ERROR: VARIANT and VARIANT2 must be 'name|options'" >&2; exit 1; }
@@ -57,6 +61,8 @@ for variant in "${VARIANT:-}" "${VARIANT2:-}"; do
   VARIANT_OPTION_LINES+=("${variant#*|}")
   METHODS+=("$name")
 done
+WITHOUT_NETWORK_NAME="sweeps and choice, network's map removed"
+[[ ${WITHOUT_NETWORK:-0} == 1 ]] && METHODS+=("$WITHOUT_NETWORK_NAME")
 [[ ${METHODS_ONLY:-} == network ]] || METHODS+=("plane sweep NCC")
 
 ply_vertices() {  # file -> its vertex count (0 when the file is missing)
@@ -127,30 +133,37 @@ run_method() {  # dense index name views method stereo options...
   copy_workspace "$dense" "$ws"
   local start end
   start=$(date +%s.%N)
-  local extra=()
+  local extra=() weights=(--PointMVSNet.weights_path "$WEIGHTS")
   read -r -a extra <<< "${STEREO_OPTIONS:-}"
-  if ! $BIN patch_match_stereo --workspace_path "$ws" --PointMVSNet.weights_path "$WEIGHTS" "$@" "${extra[@]}" \
+  [[ " $* " == *" --PointMVSNet.weights_path "* ]] && weights=()  # the variant's own weights
+  if ! $BIN patch_match_stereo --workspace_path "$ws" "${weights[@]}" "$@" "${extra[@]}" \
     > "$ws/stereo.log" 2>&1; then
     tail -5 "$ws/stereo.log"
     record_failure "$method" "$index" "$name" "$views" "failed: stereo"
     return
   fi
   end=$(date +%s.%N)
+  local seconds
+  seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
   if [[ $method == "plane sweep NCC" ]]; then
     score_pixels "$ws" photometric "$method" "photometric" "$index"
   else
     score_network_pixels "$ws" "$method" "$index" "$@" "${extra[@]}"
   fi
+  fuse_and_score "$ws" "$index" "$name" "$views" "$method" "$seconds"
+}
+
+fuse_and_score() {  # workspace index name views method seconds: fused, scored, one row of RESULTS
+  local ws=$1 index=$2 name=$3 views=$4 method=$5 seconds=$6
   score_pixels "$ws" geometric "$method" "geometric (fused)" "$index"
   if ! fuse "$ws" geometric; then
     tail -5 "$ws/stereo_fusion.log"
     record_failure "$method" "$index" "$name" "$views" "failed: fusion"
     return
   fi
-  local points gt_points seconds row threshold
+  local points gt_points row threshold
   points=$(ply_vertices "$ws/fused.ply")
   gt_points=$(ply_vertices "$GT_CLOUD")
-  seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
   row=$(printf '%s\t%s\t%s\t%s\tok\t%s\t%s\t%s' "$method" "$index" "$name" "$views" "$points" "$gt_points" "$seconds")
   for threshold in "${THRESHOLD_LIST[@]}"; do
     if [[ $points -eq 0 ]]; then  # nothing fused: no precision, nothing recalled
@@ -168,6 +181,25 @@ run_method() {  # dense index name views method stereo options...
   done
   echo "$row" >> "$RESULTS"
   echo "   $method: $points points, $seconds s for $views views"
+}
+
+run_without_network() {  # index name views: the defaults' maps of this scene without the network's, re-filtered
+  local index=$1 name=$2 views=$3 source="$OUT/scene_$1/network" ws="$OUT/scene_$1/without_network" map base
+  [[ -f $source/stereo.log ]] || { record_failure "$WITHOUT_NETWORK_NAME" "$index" "$name" "$views" "failed: no defaults run"; return; }
+  copy_workspace "$DENSE" "$ws"
+  for map in "$source"/stereo/depth_maps/*.sweep.bin; do
+    base=$(basename "$map" .sweep.bin)
+    cp "$map" "$ws/stereo/depth_maps/$base.photometric.bin"
+    cp "$source"/stereo/depth_maps/"$base".sweep_[0-9]*.bin "$ws/stereo/depth_maps/" 2> /dev/null || true
+  done
+  cp "$source"/stereo/confidence_maps/*.bin "$ws/stereo/confidence_maps/"
+  if ! $BIN geometric_filter --workspace_path "$ws" > "$ws/filter.log" 2>&1; then
+    tail -3 "$ws/filter.log"
+    record_failure "$WITHOUT_NETWORK_NAME" "$index" "$name" "$views" "failed: geometric_filter"
+    return
+  fi
+  score_pixels "$ws" photometric "$WITHOUT_NETWORK_NAME" "photometric" "$index"
+  fuse_and_score "$ws" "$index" "$name" "$views" "$WITHOUT_NETWORK_NAME" 0
 }
 
 for index in $SCENES; do
@@ -201,6 +233,7 @@ for index in $SCENES; do
   DENSE="$S/dense"
   echo "== Scene $index: stereo"
   run_method "$S/dense" "$index" "$NAME" "$VIEWS" "network"
+  [[ ${WITHOUT_NETWORK:-0} == 1 ]] && run_without_network "$index" "$NAME" "$VIEWS"
   for v in "${!VARIANT_NAMES[@]}"; do
     read -r -a variant_options <<< "${VARIANT_OPTION_LINES[$v]}"
     run_method "$S/dense" "$index" "$NAME" "$VIEWS" "${VARIANT_NAMES[$v]}" "${variant_options[@]}"

@@ -1,7 +1,8 @@
 # Which source views and which depth range dense stereo uses for each reference view.
 add_library(mvs_view_selection
   view_score.cc
-  depth_range.cc)
+  depth_range.cc
+  stereo_view_plan.cc)
 target_include_directories(mvs_view_selection PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_view_selection PUBLIC mvs_colmap_formats Eigen3::Eigen)
 

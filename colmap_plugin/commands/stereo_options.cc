@@ -107,7 +107,16 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "PointFlow's matrix products in bfloat16 (8 significant bits, summed in float32): 1, 0, or -1 = where the "
        "CPU has AVX512_BF16 (its products are then several times faster)")
       ("PointMVSNet.foveated", po::value<bool>(&s.foveated)->default_value(s.foveated),
-       "refine only where the coarse confidence is low or the depth changes sharply");
+       "refine only where the coarse confidence is low or the depth changes sharply")
+      ("PointMVSNet.adapt_statistics", po::value<bool>(&s.adapt_statistics)->default_value(s.adapt_statistics),
+       "before the first view, adapt the network's batch-norm statistics to this workspace's own images (forward "
+       "passes over its views, no labels, parameters unchanged), saved as stereo/point_mvsnet.adapted.weights and "
+       "reused by later runs and shards while the weights, views and schedule are the same")
+      ("PointMVSNet.adapt_max_views", po::value<int>(&s.adapt_max_views)->default_value(s.adapt_max_views),
+       "views the adaptation passes, spread evenly over the workspace (all when it has fewer)")
+      ("PointMVSNet.adapt_crop_share", DoubleValue(&s.adapt_crop_share),
+       "each adaptation pass sees a crop of its view of this share of the sides, at inference's scale (its cost "
+       "grows with the pixels); 1 = the whole view");
   AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
   options->add_options()
       ("PhotometricRefinement.keep_unrefined",

@@ -13,6 +13,8 @@
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/methods/depth_method.h"
+#include "pointmvsnet/training/statistics_adaptation.h"
+#include "view_selection/stereo_view_plan.h"
 #include "view_selection/view_score.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -80,21 +82,6 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
     throw std::runtime_error(why.str());
   }
   return sharded;
-}
-
-InputView LoadInputView(const View& view) {
-  InputView input;
-  input.image = cv::imread(view.image_path, cv::IMREAD_COLOR);
-  if (input.image.empty()) throw std::runtime_error(view.image_path + ": cannot read the image");
-  if (input.image.cols != view.width || input.image.rows != view.height) {
-    throw std::runtime_error(view.image_path + ": image is " + std::to_string(input.image.cols) + "x" +
-                             std::to_string(input.image.rows) + " but its camera is " + std::to_string(view.width) +
-                             "x" + std::to_string(view.height));
-  }
-  input.K = view.K;
-  input.R = view.R;
-  input.t = view.t;
-  return input;
 }
 
 // Why the view's photometric maps cannot be trusted ("" when all three read back: header, size, finite
@@ -189,6 +176,23 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   method.sweep = options.plane_sweep;
   method.sweep.num_planes = options.num_depth_planes;
   return method;
+}
+
+StatisticsAdaptationOptions AdaptationOptions(const StereoOptions& options, const std::string& base_weights_path) {
+  StatisticsAdaptationOptions adaptation;
+  adaptation.base_weights_path = base_weights_path;
+  adaptation.num_depth_planes = options.num_depth_planes;
+  adaptation.num_iterations = options.num_iterations;
+  if (!options.flow_step_fractions.empty()) adaptation.flow_step_fractions = options.FlowStepFractions();
+  adaptation.max_image_size = options.max_image_size;
+  adaptation.coarse_max_image_size = options.coarse_max_image_size;
+  adaptation.max_views = options.adapt_max_views;
+  adaptation.crop_share = options.adapt_crop_share;
+  adaptation.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
+  adaptation.device = options.device;
+  adaptation.samples.plan = options.ViewPlanOptions();
+  adaptation.samples.plan.allow_missing_files = true;  // views without images are left out, not fatal
+  return adaptation;
 }
 
 // The plane sweep candidates of a view, one per entry of `candidates` (SweepCandidateType's order), in one pass
@@ -369,6 +373,7 @@ void StereoOptions::Check() const {
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
+  require(adapt_max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
   CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
@@ -392,6 +397,14 @@ void StereoOptions::Check() const {
   photometric.min_confidence = min_confidence;
   photometric.Check();
   geometric.Check();
+}
+
+StereoViewPlanOptions StereoOptions::ViewPlanOptions() const {
+  StereoViewPlanOptions plan;
+  plan.max_sources = num_source_views;
+  plan.depth_range = depth_range;
+  plan.allow_missing_files = allow_missing_files;
+  return plan;
 }
 
 int StereoOptions::CudaDeviceIndex() const {
@@ -425,49 +438,10 @@ int StereoReport::ExitCode() const {
 
 namespace {
 
-// What a view needs before the network runs: its sources (with images on disk) and its depth range, or
-// why it cannot be computed. No image is read, so a run plans every view of the workspace, not only its own.
-struct ViewPlan {
-  size_t view_index = 0;
-  std::vector<ScoredView> sources;  // those the network uses, best first
-  DepthRange range;
-  std::vector<std::string> missing_images;
-  std::string problem;          // "" = computable
-  bool allowed_missing = false;  // the problem is its missing image, and allow_missing_files says skip it
-};
+using ViewPlan = StereoViewPlan;
 
 ViewPlan PlanView(const Workspace& workspace, const PatchMatchEntry& entry, const StereoOptions& options) {
-  ViewPlan plan;
-  plan.view_index = workspace.ViewIndex(entry.reference);
-  const View& view = workspace.view(plan.view_index);
-  try {
-    if (!fs::is_regular_file(view.image_path)) {
-      plan.missing_images.push_back(view.image_path);
-      plan.allowed_missing = options.allow_missing_files;
-      throw std::runtime_error(view.image_path + ": its image is missing");
-    }
-    for (const ScoredView& source : SelectSourceViews(workspace, entry).sources) {
-      if (static_cast<int>(plan.sources.size()) >= options.num_source_views) break;
-      const std::string& path = workspace.view(source.view_index).image_path;
-      if (!fs::is_regular_file(path)) {
-        plan.missing_images.push_back(path);
-        if (options.allow_missing_files) continue;  // the next best source takes its place
-      }
-      plan.sources.push_back(source);
-    }
-    if (!options.allow_missing_files && !plan.missing_images.empty()) {
-      throw std::runtime_error(plan.missing_images.front() + ": the image of a source view is missing");
-    }
-    if (plan.sources.empty()) {
-      throw std::runtime_error(plan.missing_images.empty()
-                                   ? "no source views (it shares no sparse points with any other view)"
-                                   : "no source views with images on disk");
-    }
-    plan.range = ComputeDepthRange(view, workspace.model(), options.depth_range);
-  } catch (const std::exception& error) {
-    plan.problem = error.what();
-  }
-  return plan;
+  return PlanStereoView(workspace, entry, options.ViewPlanOptions());
 }
 
 std::string ViewLockPath(const Workspace& workspace, const std::string& name) {
@@ -644,7 +618,13 @@ StereoReport RunStereo(const StereoOptions& options) {
   // The sweep candidates' options (SweepCandidateType's order), for a method the sweep is not.
   std::vector<PlaneSweepOptions> sweep_candidate_options;
   if (needs_method) {
-    method = CreateDepthMethod(options.method, MethodOptions(options));
+    DepthMethodOptions method_options = MethodOptions(options);
+    if (options.adapt_statistics && options.method == "point_mvsnet") {
+      method_options.weights_path =
+          AdaptStatisticsToWorkspace(options.workspace_path, AdaptationOptions(options, method_options.weights_path))
+              .weights_path;
+    }
+    method = CreateDepthMethod(options.method, method_options);
     std::cout << method->Description() << std::endl;
     if (options.sweep_candidate && options.method != "plane_sweep") {
       PlaneSweepOptions sweep = MethodOptions(options).sweep;
@@ -714,9 +694,9 @@ StereoReport RunStereo(const StereoOptions& options) {
       if (plan.range.num_points > 0) std::cout << " from " << plan.range.num_points << " sparse points";
       std::cout << std::endl;
 
-      const InputView reference = LoadInputView(view);
+      const InputView reference = ReadWorkspaceView(view);
       std::vector<InputView> sources;
-      for (const auto& source : sources_used) sources.push_back(LoadInputView(workspace.view(source.view_index)));
+      for (const auto& source : sources_used) sources.push_back(ReadWorkspaceView(workspace.view(source.view_index)));
       DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
       const std::vector<DepthEstimate> sweeps =
           SweepCandidates(reference, sources, plan.range, view, options, sweep_candidate_options);

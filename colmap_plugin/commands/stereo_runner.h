@@ -10,6 +10,7 @@
 #include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "view_selection/depth_range.h"
+#include "view_selection/stereo_view_plan.h"
 
 #include <string>
 #include <vector>
@@ -43,6 +44,11 @@ struct StereoOptions {
   std::string gpu_index = "-1"; // COLMAP's: the CUDA device (first of a comma list); -1 = the first device
   int num_threads = -1;         // -1 = all cores
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
+  // The network's batch-norm statistics adapted to this workspace's images before the first view
+  // (pointmvsnet/training/statistics_adaptation.h), over at most adapt_max_views views.
+  bool adapt_statistics = false;
+  int adapt_max_views = 40;
+  double adapt_crop_share = 1.0;  // StatisticsAdaptationOptions::crop_share
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
   // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
   // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /
@@ -96,6 +102,8 @@ struct StereoOptions {
   // flow_step_fractions as numbers (empty: the schedule's); throws naming the option on a bad item.
   std::vector<double> FlowStepFractions() const;
   int CudaDeviceIndex() const;  // from gpu_index
+  // How each view's sources and depth range are planned (num_source_views, depth_range, allow_missing_files).
+  StereoViewPlanOptions ViewPlanOptions() const;
 };
 
 // The depth map type of the network view's k-th plane-sweep candidate: "sweep" (k = 0, the --PlaneSweep.* window),

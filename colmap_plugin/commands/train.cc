@@ -106,6 +106,22 @@ int RunTrain(int argc, char** argv) {
        "longest side real samples are scaled down to")
       ("Train.real_max_sources", po::value<int>(&o.real_max_sources)->default_value(o.real_max_sources),
        "sources of a real sample (the frames of its scene that see most of the reference)")
+      ("Train.workspace_data_path",
+       po::value<std::string>(&o.workspace_data_path)->default_value(o.workspace_data_path, "\"\""),
+       "self-training on real photographs without ground truth: comma-separated COLMAP dense workspaces that "
+       "patch_match_stereo has run on; their geometric depth maps (the depths the sources confirmed) are the labels, "
+       "and the loss counts only those pixels")
+      ("Train.workspace_fraction",
+       po::value<double>(&o.workspace_fraction)->default_value(o.workspace_fraction, Text(o.workspace_fraction)),
+       "share of the steps that train on a workspace sample (with --Train.workspace_data_path)")
+      ("Train.workspace_max_image_size",
+       po::value<int>(&o.workspace_max_image_size)->default_value(o.workspace_max_image_size),
+       "longest side workspace samples are scaled down to")
+      ("Train.workspace_max_sources", po::value<int>(&o.workspace_max_sources)->default_value(o.workspace_max_sources),
+       "sources of a workspace sample, as patch_match_stereo picks them")
+      ("Train.freeze_batch_norm", po::value<bool>(&o.freeze_batch_norm)->default_value(o.freeze_batch_norm),
+       "gradient steps run batch norm in inference mode: normalised by the running statistics, which stay as they "
+       "are (at batch 1 a training-mode step normalises by one image)")
       ("Train.augment", po::value<bool>(&o.augment)->default_value(o.augment),
        "per-view photometric augmentation of every training view (exposure, white balance, tone, vignetting, "
        "blur, noise, JPEG: photometric_augmentation.h)")

@@ -24,6 +24,10 @@ void TrainerOptions::Check() const {
     throw std::invalid_argument("TrainerOptions: batch_norm_momentum must be in (0, 1]");
   if (device != "auto" && device != "cpu" && device != "cuda")
     throw std::invalid_argument("TrainerOptions: device must be auto, cpu or cuda, got '" + device + "'");
+  if (statistics_chunk_points != 0 && statistics_chunk_points < 1000)
+    throw std::invalid_argument("TrainerOptions: statistics_chunk_points must be 0 (one tile) or >= 1000");
+  if (statistics_coarse_max_image_size != 0 && statistics_coarse_max_image_size < 64)
+    throw std::invalid_argument("TrainerOptions: statistics_coarse_max_image_size must be 0 (none) or >= 64");
 }
 
 struct Trainer::Impl {
@@ -84,28 +88,43 @@ struct Trainer::Impl {
       static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(LearningRate());
   }
 
-  // Forward and the loss of every stage.
-  std::vector<torch::Tensor> Losses(const std::vector<TrainingSample>& batch, bool train) {
+  // Forward and the loss of every stage. `statistics_pass`: inference's tiles and coarse decimation
+  // (options.statistics_*), and unlabelled samples are taken (no losses then).
+  std::vector<torch::Tensor> Losses(const std::vector<TrainingSample>& batch, bool train, bool statistics_pass = false,
+                                    int coarse_downscale = 0) {
     if (batch.empty()) throw std::invalid_argument("Trainer: empty batch");
+    const bool labelled = !batch.front().depth.empty();
     std::vector<std::vector<PreparedView>> samples;
     std::vector<double> depth_min, depth_max;
     std::vector<torch::Tensor> truths;
     for (const TrainingSample& sample : batch) {
-      if (sample.depth.empty()) throw std::invalid_argument("Trainer: a sample has no ground-truth depth");
+      if (sample.depth.empty() && !statistics_pass)
+        throw std::invalid_argument("Trainer: a sample has no ground-truth depth");
+      if (sample.depth.empty() == labelled)
+        throw std::invalid_argument("Trainer: a batch mixes labelled and unlabelled samples");
       std::vector<PreparedView> views{PrepareView(sample.reference, options.max_image_size, device)};
       for (const InputView& source : sample.sources)
         views.push_back(PrepareView(source, options.max_image_size, device));
-      truths.push_back(PrepareMap(sample.depth, views[0], /*nearest=*/true));
+      if (labelled) truths.push_back(PrepareMap(sample.depth, views[0], /*nearest=*/true));
       samples.push_back(std::move(views));
       depth_min.push_back(sample.depth_min);
       depth_max.push_back(sample.depth_max);
     }
     const ModelInput input = BatchInput(samples, depth_min, depth_max);
-    const torch::Tensor truth = torch::cat(truths, 0);
     RunSettings settings;
     settings.num_flow_iterations = epoch < options.coarse_only_epochs && train ? 0 : -1;
     settings.chunk_points = int64_t{1} << 40;  // one tile: the whole map takes part in the gradient
+    if (statistics_pass && options.statistics_chunk_points > 0) settings.chunk_points = options.statistics_chunk_points;
+    if (statistics_pass && coarse_downscale > 0) {
+      settings.coarse_downscale = coarse_downscale;
+    } else if (statistics_pass) {
+      const cv::Mat& image = batch.front().reference.image;
+      settings.coarse_downscale = CoarseDownscale(NetworkImageSize(image.cols, image.rows, options.max_image_size),
+                                                  options.statistics_coarse_max_image_size);
+    }
     const ModelOutput output = model->forward(input, settings);
+    if (!labelled) return {};
+    const torch::Tensor truth = torch::cat(truths, 0);
     std::vector<const StageOutput*> stages{&output.coarse};
     for (const StageOutput& flow : output.flows) stages.push_back(&flow);
     std::vector<torch::Tensor> losses;
@@ -152,10 +171,11 @@ void Trainer::LoadWeights(const std::string& path) {
   LoadModuleTensors(file, *impl_->model, path);
 }
 
-void Trainer::SaveWeights(const std::string& path) const {
+void Trainer::SaveWeights(const std::string& path, const std::map<std::string, std::string>& metadata) const {
   WeightsFile file;
   file.config = impl_->options.network;
   file.tensors = ModuleTensors(*impl_->model);
+  file.metadata = metadata;
   file.metadata["epoch"] = std::to_string(impl_->epoch);
   file.metadata["step"] = std::to_string(impl_->step);
   WriteWeightsFile(path, file);
@@ -230,6 +250,13 @@ static TrainingLosses ToLosses(const std::vector<torch::Tensor>& terms) {
 
 TrainingLosses Trainer::Step(const std::vector<TrainingSample>& batch) {
   impl_->model->train();
+  if (impl_->options.freeze_batch_norm) {
+    for (const auto& module : impl_->model->modules(/*include_self=*/false)) {
+      if (module->as<torch::nn::BatchNorm1dImpl>() || module->as<torch::nn::BatchNorm2dImpl>() ||
+          module->as<torch::nn::BatchNorm3dImpl>())
+        module->eval();
+    }
+  }
   const std::vector<torch::Tensor> terms = impl_->Losses(batch, /*train=*/true);
   const torch::Tensor total = torch::stack(terms).mean();
   impl_->optimizer->zero_grad();
@@ -239,7 +266,7 @@ TrainingLosses Trainer::Step(const std::vector<TrainingSample>& batch) {
   return ToLosses(terms);
 }
 
-TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batch) {
+TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batch, int coarse_downscale) {
   torch::NoGradGuard no_grad;
   impl_->model->train();  // batch norm normalises by the batch and updates its running statistics
   // A layer runs once per view (the feature nets) or per iteration, so a step updates it several times. Without a
@@ -248,7 +275,8 @@ TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batc
   if (impl_->step == 0) impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions&, torch::Tensor& count) { count.zero_(); });
   impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions& o, torch::Tensor&) { o.momentum(c10::nullopt); });
   // train=false: every PointFlow iteration runs, whatever the coarse-only phase, since inference runs them all.
-  const TrainingLosses losses = ToLosses(impl_->Losses(batch, /*train=*/false));
+  const TrainingLosses losses =
+      ToLosses(impl_->Losses(batch, /*train=*/false, /*statistics_pass=*/true, coarse_downscale));
   impl_->SetBatchNormMomentum(impl_->options.batch_norm_momentum);
   ++impl_->step;
   return losses;

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,7 +19,9 @@ struct TrainingSample {
   InputView reference;
   std::vector<InputView> sources;
   double depth_min = 0, depth_max = 0;
-  cv::Mat depth;  // CV_32F ground truth at the reference image size, <= 0 where unknown
+  // CV_32F ground truth at the reference image size, <= 0 where unknown; empty: an unlabelled sample, which only
+  // Trainer::UpdateStatistics takes (its losses are then not computed).
+  cv::Mat depth;
   // Ground truth of each source (same convention), where the generator has it: the evaluator uses it to tell
   // the pixels a source sees from those no stereo method can measure. Training does not read it.
   std::vector<cv::Mat> source_depths;
@@ -37,6 +40,14 @@ struct TrainerOptions {
   // With one sample a step, 0.1 makes them the last ten samples'; when the samples alternate between rendered
   // and real images that is a different mixture at every export, so fine-tuning runs use less.
   double batch_norm_momentum = 0.1;
+  // Step() runs every batch-norm layer in inference mode: normalised by the running statistics, which stay as they
+  // are (the affine parameters still learn). UpdateStatistics is not affected.
+  bool freeze_batch_norm = false;
+  // The statistics pass (UpdateStatistics) as inference runs it: PointFlow in tiles of this many points (0: the whole
+  // map as one tile, as the gradient steps need) and the coarse stage on images decimated by powers of 2 to at most
+  // this side (0: the full image; DepthEstimatorOptions::coarse_max_image_size). A tile is one batch-norm update.
+  int64_t statistics_chunk_points = 0;
+  int statistics_coarse_max_image_size = 0;
   uint64_t seed = 0;
   int num_threads = 0;  // 0: hardware concurrency
   // auto: LibTorch's CUDA device when it has one, else the CPU; cuda: an error without one. Checkpoints and
@@ -57,7 +68,8 @@ class Trainer {
   ~Trainer();
 
   void LoadWeights(const std::string& path);  // start from a weights file (architecture must match)
-  void SaveWeights(const std::string& path) const;
+  // `metadata` is written beside the step and epoch (the format's key=value lines).
+  void SaveWeights(const std::string& path, const std::map<std::string, std::string>& metadata = {}) const;
   void SaveCheckpoint(const std::string& path) const;  // weights + optimiser state + epoch and step
   void LoadCheckpoint(const std::string& path);
 
@@ -72,8 +84,11 @@ class Trainer {
   // A forward pass of the whole schedule in training mode, without gradients: only the batch-norm running
   // statistics move, and no parameter or optimiser state changes. From a trainer at step 0 (a weights file
   // loaded) they become the mean over every step's batches, a resumed checkpoint included; batch_norm_momentum is
-  // not used. It adapts the statistics that inference uses to other images (docs/training.md). Returns the losses.
-  TrainingLosses UpdateStatistics(const std::vector<TrainingSample>& batch);
+  // not used. It adapts the statistics that inference uses to other images (docs/training.md). Returns the losses
+  // (no stages when the samples are unlabelled: all of a batch must be labelled, or none).
+  // `coarse_downscale` > 0 sets the coarse stage's decimation (a crop of a large image keeps the full image's);
+  // 0 computes it from the reference's size and statistics_coarse_max_image_size.
+  TrainingLosses UpdateStatistics(const std::vector<TrainingSample>& batch, int coarse_downscale = 0);
   // Losses with inference-mode normalisation and no update.
   TrainingLosses Evaluate(const std::vector<TrainingSample>& batch) const;
 

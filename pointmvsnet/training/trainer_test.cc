@@ -119,6 +119,100 @@ TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
   std::filesystem::remove_all(dir);
 }
 
+// A statistics pass needs no label: an unlabelled sample moves every running statistic exactly as the same images with
+// ground truth do, and returns no losses. A batch that mixes both is refused, and gradient steps refuse unlabelled ones.
+TEST(Trainer, UnlabelledStatisticsPassMovesTheStatisticsAsALabelledOne) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_unlabelled_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  TrainingSample unlabelled = PlaneSample();
+  unlabelled.depth = cv::Mat();
+  auto statistics_after = [&](const TrainingSample& sample, TrainingLosses* losses) {
+    Trainer trainer(SmallTrainer());
+    *losses = trainer.UpdateStatistics({sample});
+    trainer.SaveWeights(dir + "/w.weights");
+    return ReadWeightsFile(dir + "/w.weights").tensors;
+  };
+  TrainingLosses labelled_losses, unlabelled_losses;
+  const auto labelled = statistics_after(PlaneSample(), &labelled_losses);
+  const auto without = statistics_after(unlabelled, &unlabelled_losses);
+  EXPECT_EQ(labelled_losses.stages.size(), 3u);
+  EXPECT_TRUE(unlabelled_losses.stages.empty());
+  ASSERT_EQ(labelled.size(), without.size());
+  for (size_t i = 0; i < labelled.size(); ++i)
+    EXPECT_TRUE(torch::equal(labelled[i].second, without[i].second)) << labelled[i].first;
+
+  Trainer trainer(SmallTrainer());
+  EXPECT_THROW(trainer.UpdateStatistics({PlaneSample(), unlabelled}), std::invalid_argument);
+  EXPECT_THROW(trainer.Step({unlabelled}), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+// With inference's tiles the statistics pass updates each layer once per tile: the running means stay close to the
+// one-tile pass's (the same pixels, in parts; halos counted twice), but are not the same numbers.
+TEST(Trainer, StatisticsPassInTilesStaysCloseToTheWholeMap) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_tiles_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  auto statistics_after = [&](int64_t chunk_points) {
+    TrainerOptions options = SmallTrainer();
+    options.statistics_chunk_points = chunk_points;
+    Trainer trainer(options);
+    trainer.UpdateStatistics({PlaneSample()});
+    trainer.SaveWeights(dir + "/w.weights");
+    return ReadWeightsFile(dir + "/w.weights").tensors;
+  };
+  const auto whole = statistics_after(0), tiled = statistics_after(4000);
+  int flow_means = 0, differing = 0;
+  for (size_t i = 0; i < whole.size(); ++i) {
+    const std::string& name = whole[i].first;
+    if (name.find("point_flow") == std::string::npos || name.find("running_mean") == std::string::npos) continue;
+    ++flow_means;
+    differing += !torch::equal(whole[i].second, tiled[i].second);
+    const double scale = whole[i].second.abs().mean().item<double>() + 1e-3;
+    EXPECT_LT((whole[i].second - tiled[i].second).abs().mean().item<double>(), 0.5 * scale) << name;
+  }
+  EXPECT_GT(flow_means, 3);
+  EXPECT_GT(differing, 0);  // the tiles did run
+  TrainerOptions bad = SmallTrainer();
+  bad.statistics_chunk_points = 10;
+  EXPECT_THROW(Trainer{bad}, std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+// With batch norm frozen a gradient step learns (parameters move, the loss falls) but leaves every running
+// statistic bit for bit as it was.
+TEST(Trainer, FrozenBatchNormStepsKeepTheRunningStatistics) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_frozen_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  TrainerOptions options = SmallTrainer();
+  options.freeze_batch_norm = true;
+  Trainer trainer(options);
+  auto tensors = [&] {
+    trainer.SaveWeights(dir + "/w.weights");
+    return ReadWeightsFile(dir + "/w.weights").tensors;
+  };
+  const auto before = tensors();
+  const std::vector<TrainingSample> batch{PlaneSample()};
+  const double first = trainer.Step(batch).total;
+  double last = first;
+  for (int i = 0; i < 5; ++i) last = trainer.Step(batch).total;
+  EXPECT_LT(last, first);
+  const auto after = tensors();
+  int statistics = 0, parameters_moved = 0;
+  for (size_t i = 0; i < before.size(); ++i) {
+    const std::string& name = before[i].first;
+    const bool statistic = name.find("running_") != std::string::npos || name.find("num_batches") != std::string::npos;
+    if (statistic) {
+      ++statistics;
+      EXPECT_TRUE(torch::equal(before[i].second, after[i].second)) << name << " moved";
+    } else {
+      parameters_moved += !torch::equal(before[i].second, after[i].second);
+    }
+  }
+  EXPECT_GT(statistics, 10);
+  EXPECT_GT(parameters_moved, 10);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {
   // Four sources, so that the worst one is left out of the variance where three are visible.
   const testing::PlaneScene scene =

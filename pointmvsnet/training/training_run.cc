@@ -7,7 +7,11 @@
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/photometric_augmentation.h"
 #include "pointmvsnet/training/real_scenes.h"
+#include "pointmvsnet/training/sample_scaling.h"
 #include "pointmvsnet/training/training_log.h"
+#include "pointmvsnet/training/workspace_samples.h"
+
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -52,6 +56,11 @@ void TrainingRunOptions::Check() const {
   if (real_max_image_size < 64 || real_validation_max_image_size < 64)
     fail("--Train.real_max_image_size and --Train.real_validation_max_image_size must be >= 64");
   if (real_max_sources < 1) fail("--Train.real_max_sources must be >= 1");
+  if (!(workspace_fraction >= 0 && workspace_fraction <= 1)) fail("--Train.workspace_fraction must be in [0, 1]");
+  if (!workspace_data_path.empty() && workspace_fraction > 0 && batch_size > 1)
+    fail("--Train.workspace_data_path: workspace samples need --Train.batch_size 1 (their view counts differ)");
+  if (workspace_max_image_size < 64) fail("--Train.workspace_max_image_size must be >= 64");
+  if (workspace_max_sources < 1) fail("--Train.workspace_max_sources must be >= 1");
   if (real_validation_views < 0) fail("--Train.real_validation_views must be >= 0");
   const size_t flows = FlowScales().size();
   if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
@@ -220,6 +229,11 @@ std::string DataDescription(const TrainingRunOptions& options, const TrainingDat
     out << "real_data=" << options.real_data_path << " (real photographs with ground truth, research use only: see "
         << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
         << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
+  if (!options.workspace_data_path.empty() && options.workspace_fraction > 0)
+    out << "workspace_data=" << options.workspace_data_path << " (self-training: the geometric depth maps of these "
+        << "dense workspaces as labels, no ground truth), " << 100 * options.workspace_fraction << " % of the steps, "
+        << options.workspace_max_image_size << " px, up to " << options.workspace_max_sources << " sources\n";
+  if (options.freeze_batch_norm) out << "freeze_batch_norm=1 (batch norm in inference mode, statistics unchanged)\n";
   if (options.statistics_only)
     out << "statistics_only=1 (these steps moved only the batch-norm running statistics; no parameter changed)\n";
   out << "augment=" << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG"
@@ -273,6 +287,7 @@ TrainerOptions TrainerOptionsOf(const TrainingRunOptions& o) {
   options.decay_every_epochs = o.decay_every_epochs;
   options.weight_decay = o.weight_decay;
   options.batch_norm_momentum = o.batch_norm_momentum;
+  options.freeze_batch_norm = o.freeze_batch_norm;
   options.coarse_only_epochs = o.coarse_only_epochs;
   options.seed = o.seed;
   options.num_threads = o.num_threads;
@@ -323,6 +338,23 @@ class TrainingSamples {
       std::printf("Real training data: %zu scenes, %zu frames, %zu reference views (%s)\n", real_scenes_.size(),
                   frames, real_views_.size(), o.real_data_path.c_str());
     }
+    if (!o.workspace_data_path.empty() && o.workspace_fraction > 0) {
+      WorkspaceSampleOptions options;
+      options.plan.max_sources = o.workspace_max_sources;
+      options.labels = WorkspaceLabels::kGeometric;
+      std::stringstream folders(o.workspace_data_path);
+      std::string folder;
+      size_t views = 0;
+      while (std::getline(folders, folder, ',')) {
+        if (folder.empty()) continue;
+        workspaces_.push_back(std::make_unique<WorkspaceSamples>(folder, options));
+        for (size_t i = 0; i < workspaces_.back()->size(); ++i) workspace_views_.emplace_back(workspaces_.size() - 1, i);
+        views += workspaces_.back()->size();
+      }
+      if (workspace_views_.empty()) throw std::runtime_error(o.workspace_data_path + ": no workspace listed");
+      std::printf("Self-training data: %zu workspaces, %zu views with geometric depth maps as labels (%s)\n",
+                  workspaces_.size(), views, o.workspace_data_path.c_str());
+    }
     augmentation_.Check();
   }
 
@@ -332,6 +364,16 @@ class TrainingSamples {
   TrainingSample Sample(int64_t step, int b) {
     const int64_t index = step * o_.batch_size + b;
     Random draw(MixSeed(o_.seed, 0x5EA1 + 104729 * static_cast<uint64_t>(index)));
+    if (!workspace_views_.empty()) {
+      Random workspace_draw(MixSeed(o_.seed, 0x3053 + 15485863 * static_cast<uint64_t>(index)));
+      if (workspace_draw.Bernoulli(o_.workspace_fraction)) {
+        const auto [w, i] = workspace_views_[workspace_draw.UniformInt(0, static_cast<int>(workspace_views_.size()) - 1)];
+        TrainingSample sample = workspaces_[w]->Load(i);
+        ScaleSampleToNetworkSize(&sample, o_.workspace_max_image_size);
+        Augment(&sample, index);
+        return sample;
+      }
+    }
     if (!real_views_.empty() && draw.Bernoulli(o_.real_fraction)) {
       const RealViewRef view = real_views_[draw.UniformInt(0, static_cast<int>(real_views_.size()) - 1)];
       RealSampleOptions options = real_options_;
@@ -354,6 +396,8 @@ class TrainingSamples {
   }
 
   const TrainingRunOptions& o_;
+  std::vector<std::unique_ptr<WorkspaceSamples>> workspaces_;
+  std::vector<std::pair<size_t, size_t>> workspace_views_;  // (workspace, sample)
   TrainingSampleGenerator synthetic_;
   std::vector<RealScene> real_scenes_;
   std::vector<RealViewRef> real_views_;

@@ -61,6 +61,16 @@ struct TrainingRunOptions {
   double real_fraction = 0.5;     // share of the steps that train on a real sample
   int real_max_image_size = 320;  // longest side of the real samples
   int real_max_sources = 4;
+  // Self-training on real photographs without ground truth: comma-separated COLMAP dense workspaces whose geometric
+  // depth maps (the depths patch_match_stereo's filter confirmed) are the labels (workspace_samples.h); the loss
+  // counts only the confirmed pixels. Drawn on workspace_fraction of the steps (before the real_fraction draw).
+  std::string workspace_data_path;
+  double workspace_fraction = 0.5;
+  int workspace_max_image_size = 640;  // longest side the workspace samples are scaled down to
+  int workspace_max_sources = 4;
+  // Gradient steps normalise by the running statistics (batch norm in inference mode) and leave them as they are:
+  // at batch 1 a training-mode step normalises by one image, and a run that mixes domains would mix statistics.
+  bool freeze_batch_norm = false;
   bool augment = true;  // per-view photometric augmentation of every training sample
   // Each step only moves the batch-norm running statistics (Trainer::UpdateStatistics: from init_weights, the mean
   // over the run's steps): no gradient, no parameter changed. With real_fraction 1 it adapts the statistics

@@ -5,6 +5,9 @@
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/training/training_log.h"
+#include "fusion_bridge/testing/plane_scene.h"
+
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -30,6 +33,15 @@ TrainingRunOptions SmallRun(const std::string& output) {
   options.validation_samples = 0;
   options.samples_per_scene = 8;
   return options;
+}
+
+std::string ErrorOfRun(const TrainingRunOptions& options) {
+  try {
+    RunTraining(options);
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  return "";
 }
 
 std::string ErrorOf(const TrainingRunOptions& options) {
@@ -141,6 +153,43 @@ TEST(TrainingRun, RunsToItsLastStepAndALaterRunResumes) {
   EXPECT_FALSE(third.resumed);
   EXPECT_EQ(third.step, 1);
   EXPECT_EQ(ReadTrainingLog(paths.log).size(), 1u);
+}
+
+// Self-training: the views of a dense workspace with its geometric maps as labels train on every step (the plane's
+// exact depths here), and the run's description says where its labels came from; a workspace without geometric maps
+// is refused before any step, naming it.
+TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
+  TempDir dir;
+  const std::string workspace = dir / "dense";
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 3;
+  testing::WritePlaneWorkspace(workspace, scene);
+  TrainingRunOptions options = SmallRun(dir / "run");
+  options.workspace_data_path = workspace;
+  options.workspace_fraction = 1.0;
+  options.workspace_max_image_size = 128;
+  options.augment = false;
+  const std::string refused = ErrorOfRun(options);
+  EXPECT_NE(refused.find(workspace), std::string::npos) << refused;
+  EXPECT_NE(refused.find("geometric depth maps"), std::string::npos) << refused;
+
+  for (const auto& entry : std::filesystem::directory_iterator(workspace + "/stereo/depth_maps")) {
+    const std::string path = entry.path().string();
+    const std::string suffix = ".photometric.bin";
+    if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0)
+      std::filesystem::copy_file(path, path.substr(0, path.size() - suffix.size()) + ".geometric.bin");
+  }
+  const TrainingRunResult result = RunTraining(options);
+  EXPECT_EQ(result.step, 2);
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(RunPaths(options).log);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const TrainingLogRow& row : rows) {
+    EXPECT_TRUE(std::isfinite(row.loss));
+    EXPECT_GT(row.loss, 0.0);
+    EXPECT_GT(row.within_2, 0.0);  // scored against the workspace's labels, not an empty map
+  }
+  const std::string info = ReadFileBytes(RunPaths(options).info);
+  EXPECT_NE(info.find("workspace_data=" + workspace), std::string::npos) << info;
 }
 
 }  // namespace

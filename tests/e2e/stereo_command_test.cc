@@ -311,6 +311,42 @@ TEST_F(StereoCommand, ShardsTogetherEqualOneRun) {
   EXPECT_EQ(ReadFileBytes(workspace_path + "/stereo/fusion.cfg"), ReadFileBytes(reference_path + "/stereo/fusion.cfg"));
 }
 
+// The statistics adaptation runs once for a workspace: a second shard and a resumed run reuse its file, so shards
+// give the maps of one process; the adapted network's maps differ from the base weights'.
+TEST_F(StereoCommand, AdaptedStatisticsAreSharedByShardsAndReused) {
+  const std::string plain_path = CopyWorkspace("not_adapted");
+  RunStereo(SmallStereo(plain_path, weights_));
+  const std::string reference_path = CopyWorkspace("adapted_one_run");
+  StereoOptions adapted = SmallStereo(reference_path, weights_);
+  adapted.adapt_statistics = true;
+  EXPECT_EQ(RunStereo(adapted).ExitCode(), 0);
+  const std::string adapted_weights = reference_path + "/stereo/point_mvsnet.adapted.weights";
+  ASSERT_TRUE(fs::exists(adapted_weights));
+  const std::map<std::string, std::string> one_run = MapBytes(reference_path);
+  const Workspace workspace(reference_path);
+  const std::string first_map = fs::relative(workspace.DepthMapPath(workspace.view(0).name, "photometric"),
+                                             reference_path).string();
+  EXPECT_NE(one_run.at(first_map), MapBytes(plain_path).at(first_map));
+
+  const std::string workspace_path = CopyWorkspace("adapted_shards");
+  for (int shard = 0; shard < 2; ++shard) {
+    StereoOptions options = SmallStereo(workspace_path, weights_);
+    options.adapt_statistics = true;
+    options.shard_index = shard;
+    options.shard_count = 2;
+    EXPECT_EQ(RunStereo(options).ExitCode(), 0);
+  }
+  EXPECT_EQ(ReadFileBytes(workspace_path + "/stereo/point_mvsnet.adapted.weights"), ReadFileBytes(adapted_weights));
+  EXPECT_EQ(MapBytes(workspace_path), one_run);
+
+  // A recomputed view uses the file as it is.
+  const auto written = fs::last_write_time(adapted_weights);
+  fs::remove(workspace.DepthMapPath(workspace.view(1).name, "photometric"));
+  EXPECT_EQ(RunStereo(adapted).ExitCode(), 0);
+  EXPECT_EQ(fs::last_write_time(adapted_weights), written);
+  EXPECT_EQ(MapBytes(reference_path), one_run);
+}
+
 TEST_F(StereoCommand, ViewRangesRunOneAfterTheOtherEqualOneRun) {
   const std::string reference_path = CopyWorkspace("one_run_ranges");
   RunStereo(SmallStereo(reference_path, weights_));
