@@ -119,6 +119,7 @@ ModelOutput PointMVSNetImpl::forward(const ModelInput& raw_input, const RunSetti
   input.depth_max = raw_input.depth_max / unit;
   const torch::Tensor unit_map = unit.to(torch::kFloat32).view({-1, 1, 1, 1});
   ModelOutput output = ForwardNormalized(input, settings);
+  if (settings.features_only) return output;
   for (StageOutput* stage : {&output.coarse}) {
     stage->depth = stage->depth * unit_map;
     stage->step = stage->step * unit_map;
@@ -157,6 +158,7 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
     if (iterations > 0) context.pyramids.push_back(flow_features_->forward(input.images[v]));
   }
   features_clock.Stop();
+  if (settings.features_only) return output;
 
   StageClock volume_clock("cost_volume", settings, &output.timings);
   const torch::Tensor planes =

@@ -48,6 +48,9 @@ struct RunSettings {
   // input), so on large images its cost volume keeps the field of view per cell that training gave it; the
   // flow iterations still sample the full-resolution feature pyramid.
   int coarse_downscale = 1;
+  // Only the two feature networks run (every view); the output has no stages. What a statistics pass of the feature
+  // networks alone needs, at a fraction of the whole network's cost.
+  bool features_only = false;
   Foveation foveation;
   // Called with (stage name, true) before and (stage name, false) after each stage; stages are
   // "features", "cost_volume", "volume_cnn", "flow_1", "flow_2", ...

@@ -116,7 +116,14 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "views the adaptation passes, spread evenly over the workspace (all when it has fewer)")
       ("PointMVSNet.adapt_crop_share", DoubleValue(&s.adapt_crop_share),
        "each adaptation pass sees a crop of its view of this share of the sides, at inference's scale (its cost "
-       "grows with the pixels); 1 = the whole view");
+       "grows with the pixels); 1 = the whole view")
+      ("PointMVSNet.adapt_chunk_points",
+       po::value<int64_t>(&s.adapt_chunk_points)->default_value(s.adapt_chunk_points),
+       "points per PointFlow tile in the adaptation passes, each tile one update of the statistics (0 = the whole "
+       "map as one tile: more memory)")
+      ("PointMVSNet.adapt_modules", po::value<std::string>(&adapt_modules)->default_value(""),
+       "the network's parts whose statistics adapt, comma-separated: coarse_feature, flow_feature (the 2-D feature "
+       "networks, which see the images), volume_unet, point_flow; empty = all");
   AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
   options->add_options()
       ("PhotometricRefinement.keep_unrefined",
@@ -169,6 +176,7 @@ void StereoCommandOptions::Finish(const std::string& command) {
       extra_sweep_window_shares == "none"
           ? std::vector<double>()
           : ParseNumberList(extra_sweep_window_shares, command, "--PatchMatchStereo.sweep_candidate_extra_window_shares");
+  stereo.adapt_modules = ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {
     if (colmap_min_num_consistent < 0) {

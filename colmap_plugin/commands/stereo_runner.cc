@@ -188,6 +188,8 @@ StatisticsAdaptationOptions AdaptationOptions(const StereoOptions& options, cons
   adaptation.coarse_max_image_size = options.coarse_max_image_size;
   adaptation.max_views = options.adapt_max_views;
   adaptation.crop_share = options.adapt_crop_share;
+  adaptation.chunk_points = options.adapt_chunk_points;
+  adaptation.modules = options.adapt_modules;
   adaptation.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
   adaptation.device = options.device;
   adaptation.samples.plan = options.ViewPlanOptions();
@@ -374,6 +376,12 @@ void StereoOptions::Check() const {
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(adapt_max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
+  require(adapt_chunk_points == 0 || adapt_chunk_points >= 1000, "--PointMVSNet.adapt_chunk_points must be 0 or >= 1000");
+  for (const std::string& module : adapt_modules) {
+    require(module == "coarse_feature" || module == "flow_feature" || module == "volume_unet" || module == "point_flow",
+            "--PointMVSNet.adapt_modules: unknown part '" + module +
+                "' (coarse_feature, flow_feature, volume_unet or point_flow)");
+  }
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
   CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");

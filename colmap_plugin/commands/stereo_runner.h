@@ -49,6 +49,8 @@ struct StereoOptions {
   bool adapt_statistics = false;
   int adapt_max_views = 40;
   double adapt_crop_share = 1.0;  // StatisticsAdaptationOptions::crop_share
+  int64_t adapt_chunk_points = kDefaultFlowChunkPoints;  // StatisticsAdaptationOptions::chunk_points (0: one tile)
+  std::vector<std::string> adapt_modules;                 // StatisticsAdaptationOptions::modules (empty: all)
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
   // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
   // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /

@@ -48,7 +48,8 @@ std::map<std::string, std::string> Record(const StatisticsAdaptationOptions& o, 
   schedule << "D=" << o.num_depth_planes << " iterations=" << o.num_iterations << " steps=";
   for (const double step : o.flow_step_fractions) schedule << step << ",";
   schedule << " max_image_size=" << o.max_image_size << " coarse_max_image_size=" << o.coarse_max_image_size
-           << " chunk_points=" << o.chunk_points << " crop_share=" << o.crop_share;
+           << " chunk_points=" << o.chunk_points << " crop_share=" << o.crop_share << " modules=";
+  for (const std::string& module : o.modules) schedule << module << ",";
   return {{"adapted_base_weights", Hex(StableHash(base_bytes))},
           {"adapted_views", std::to_string(views.size()) + " views, plans " + Hex(StableHash(names.str()))},
           {"adapted_schedule", schedule.str()}};
@@ -101,7 +102,7 @@ void StatisticsAdaptationOptions::Check() const {
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   require(max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
   require(crop_share >= 0.1 && crop_share <= 1, "--PointMVSNet.adapt_crop_share must be in [0.1, 1]");
-  require(chunk_points >= 1000, "statistics adaptation: chunk_points must be >= 1000");
+  require(chunk_points == 0 || chunk_points >= 1000, "statistics adaptation: chunk_points must be 0 (one tile) or >= 1000");
   require(num_threads >= 0, "statistics adaptation: num_threads must be >= 0");
   samples.Check();
 }
@@ -149,6 +150,7 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   trainer_options.max_image_size = -1;  // the views are scaled here, before the crop
   trainer_options.statistics_chunk_points = options.chunk_points;
   trainer_options.statistics_coarse_max_image_size = options.coarse_max_image_size;
+  trainer_options.statistics_modules = options.modules;
   trainer_options.num_threads = options.num_threads;
   trainer_options.device = options.device;
   Trainer trainer(trainer_options);

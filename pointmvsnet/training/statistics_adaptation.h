@@ -22,7 +22,7 @@ struct StatisticsAdaptationOptions {
   std::vector<double> flow_step_fractions;  // empty: the test schedule's
   int max_image_size = -1;
   int coarse_max_image_size = 640;
-  int64_t chunk_points = kDefaultFlowChunkPoints;
+  int64_t chunk_points = kDefaultFlowChunkPoints;  // PointFlow tile of a pass (0: the whole map, one update)
   // Views passed: this many spread evenly over the workspace (all when it has no more). Each pass costs about one
   // network run of a view in training mode; the statistics settle after a few dozen views.
   int max_views = 40;
@@ -30,6 +30,9 @@ struct StatisticsAdaptationOptions {
   // whole), placed in turn at the centre and towards the four corners: the statistics of the image at a fraction of
   // the cost, which grows with the reference's pixels. 1: the whole image.
   double crop_share = 1.0;
+  // Which layers adapt (TrainerOptions::statistics_modules): empty = all; {"coarse_feature", "flow_feature"} = the
+  // 2-D feature networks only, which see the images (the cost volume and PointFlow keep their trained statistics).
+  std::vector<std::string> modules;
   int num_threads = 0;            // 0: all cores
   std::string device = "auto";    // TrainerOptions::device
   WorkspaceSampleOptions samples;  // plan: as patch_match_stereo's; labels are not used

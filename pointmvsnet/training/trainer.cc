@@ -5,6 +5,7 @@
 #include "pointmvsnet/view_input.h"
 #include "pointmvsnet/weights_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -122,8 +123,14 @@ struct Trainer::Impl {
       settings.coarse_downscale = CoarseDownscale(NetworkImageSize(image.cols, image.rows, options.max_image_size),
                                                   options.statistics_coarse_max_image_size);
     }
+    // A pass that moves only the feature networks' statistics needs nothing after them.
+    settings.features_only = statistics_pass && !options.statistics_modules.empty() &&
+                             std::all_of(options.statistics_modules.begin(), options.statistics_modules.end(),
+                                         [](const std::string& name) {
+                                           return name == "coarse_feature" || name == "flow_feature";
+                                         });
     const ModelOutput output = model->forward(input, settings);
-    if (!labelled) return {};
+    if (!labelled || settings.features_only) return {};
     const torch::Tensor truth = torch::cat(truths, 0);
     std::vector<const StageOutput*> stages{&output.coarse};
     for (const StageOutput& flow : output.flows) stages.push_back(&flow);
@@ -274,9 +281,19 @@ TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batc
   // statistics are the mean over every update of the run, and a resumed checkpoint carries the count.
   if (impl_->step == 0) impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions&, torch::Tensor& count) { count.zero_(); });
   impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions& o, torch::Tensor&) { o.momentum(c10::nullopt); });
+  // Layers left out keep their statistics: copies put back after the pass.
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> kept;  // (buffer, copy)
+  if (!impl_->options.statistics_modules.empty()) {
+    for (const auto& item : impl_->model->named_buffers(/*recurse=*/true)) {
+      bool moves = false;
+      for (const std::string& prefix : impl_->options.statistics_modules) moves |= item.key().rfind(prefix, 0) == 0;
+      if (!moves) kept.emplace_back(item.value(), item.value().clone());
+    }
+  }
   // train=false: every PointFlow iteration runs, whatever the coarse-only phase, since inference runs them all.
   const TrainingLosses losses =
       ToLosses(impl_->Losses(batch, /*train=*/false, /*statistics_pass=*/true, coarse_downscale));
+  for (auto& [buffer, copy] : kept) buffer.copy_(copy);
   impl_->SetBatchNormMomentum(impl_->options.batch_norm_momentum);
   ++impl_->step;
   return losses;

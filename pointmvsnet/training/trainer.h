@@ -48,6 +48,10 @@ struct TrainerOptions {
   // this side (0: the full image; DepthEstimatorOptions::coarse_max_image_size). A tile is one batch-norm update.
   int64_t statistics_chunk_points = 0;
   int statistics_coarse_max_image_size = 0;
+  // The modules whose statistics UpdateStatistics moves, by name prefix ("coarse_feature", "flow_feature",
+  // "volume_unet", "point_flow"); empty: every batch-norm layer. The others keep theirs bit for bit. With the feature
+  // networks alone the pass runs only them (no losses then).
+  std::vector<std::string> statistics_modules;
   uint64_t seed = 0;
   int num_threads = 0;  // 0: hardware concurrency
   // auto: LibTorch's CUDA device when it has one, else the CPU; cuda: an error without one. Checkpoints and

@@ -147,6 +147,34 @@ TEST(Trainer, UnlabelledStatisticsPassMovesTheStatisticsAsALabelledOne) {
   std::filesystem::remove_all(dir);
 }
 
+// A pass limited to some modules moves their statistics only; every other buffer stays bit for bit.
+TEST(Trainer, StatisticsPassOfSomeModulesLeavesTheOthers) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_modules_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  TrainerOptions options = SmallTrainer();
+  options.statistics_modules = {"coarse_feature", "flow_feature"};
+  Trainer trainer(options);
+  trainer.SaveWeights(dir + "/before.weights");
+  trainer.UpdateStatistics({PlaneSample()});
+  trainer.SaveWeights(dir + "/after.weights");
+  const auto before = ReadWeightsFile(dir + "/before.weights").tensors, after = ReadWeightsFile(dir + "/after.weights").tensors;
+  int features_moved = 0, others = 0;
+  for (size_t i = 0; i < before.size(); ++i) {
+    const std::string& name = before[i].first;
+    if (name.find("running_mean") == std::string::npos) continue;
+    const bool feature = name.find("model/coarse_feature") == 0 || name.find("model/flow_feature") == 0;
+    if (feature) {
+      features_moved += !torch::equal(before[i].second, after[i].second);
+    } else {
+      ++others;
+      EXPECT_TRUE(torch::equal(before[i].second, after[i].second)) << name << " moved";
+    }
+  }
+  EXPECT_GT(features_moved, 5);
+  EXPECT_GT(others, 5);
+  std::filesystem::remove_all(dir);
+}
+
 // With inference's tiles the statistics pass updates each layer once per tile: the running means stay close to the
 // one-tile pass's (the same pixels, in parts; halos counted twice), but are not the same numbers.
 TEST(Trainer, StatisticsPassInTilesStaysCloseToTheWholeMap) {
