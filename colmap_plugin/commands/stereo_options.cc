@@ -19,6 +19,7 @@ StereoCommandOptions::StereoCommandOptions() {
     shares << (i ? "," : "") << stereo.extra_sweep_window_shares[i];
   }
   extra_sweep_window_shares = shares.str().empty() ? "none" : shares.str();
+  for (size_t i = 0; i < stereo.adapt_modules.size(); ++i) adapt_modules += (i ? "," : "") + stereo.adapt_modules[i];
 }
 
 void StereoCommandOptions::Add(po::options_description* options, bool with_workspace) {
@@ -121,9 +122,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<int64_t>(&s.adapt_chunk_points)->default_value(s.adapt_chunk_points),
        "points per PointFlow tile in the adaptation passes, each tile one update of the statistics (0 = the whole "
        "map as one tile: more memory)")
-      ("PointMVSNet.adapt_modules", po::value<std::string>(&adapt_modules)->default_value(""),
+      ("PointMVSNet.adapt_modules", po::value<std::string>(&adapt_modules)->default_value(adapt_modules),
        "the network's parts whose statistics adapt, comma-separated: coarse_feature, flow_feature (the 2-D feature "
-       "networks, which see the images), volume_unet, point_flow; empty = all");
+       "networks, which see the images: a pass of them alone is cheap), volume_unet, point_flow; all = every part "
+       "(a pass costs about 2.5 network runs of its view, and 5.5 GB at 640x480)");
   AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
   options->add_options()
       ("PhotometricRefinement.keep_unrefined",
@@ -176,7 +178,8 @@ void StereoCommandOptions::Finish(const std::string& command) {
       extra_sweep_window_shares == "none"
           ? std::vector<double>()
           : ParseNumberList(extra_sweep_window_shares, command, "--PatchMatchStereo.sweep_candidate_extra_window_shares");
-  stereo.adapt_modules = ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
+  stereo.adapt_modules =
+      adapt_modules == "all" ? std::vector<std::string>() : ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {
     if (colmap_min_num_consistent < 0) {

@@ -627,12 +627,13 @@ StereoReport RunStereo(const StereoOptions& options) {
   std::vector<PlaneSweepOptions> sweep_candidate_options;
   if (needs_method) {
     DepthMethodOptions method_options = MethodOptions(options);
+    method = CreateDepthMethod(options.method, method_options);  // the base weights checked, with its messages
     if (options.adapt_statistics && options.method == "point_mvsnet") {
       method_options.weights_path =
           AdaptStatisticsToWorkspace(options.workspace_path, AdaptationOptions(options, method_options.weights_path))
               .weights_path;
+      method = CreateDepthMethod(options.method, method_options);
     }
-    method = CreateDepthMethod(options.method, method_options);
     std::cout << method->Description() << std::endl;
     if (options.sweep_candidate && options.method != "plane_sweep") {
       PlaneSweepOptions sweep = MethodOptions(options).sweep;

@@ -45,12 +45,13 @@ struct StereoOptions {
   int num_threads = -1;         // -1 = all cores
   bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
   // The network's batch-norm statistics adapted to this workspace's images before the first view
-  // (pointmvsnet/training/statistics_adaptation.h), over at most adapt_max_views views.
-  bool adapt_statistics = false;
+  // (pointmvsnet/training/statistics_adaptation.h), over at most adapt_max_views views: by default those of the two
+  // feature networks, which see the images (a pass of them alone costs a fraction of a view's network run).
+  bool adapt_statistics = true;
   int adapt_max_views = 40;
   double adapt_crop_share = 1.0;  // StatisticsAdaptationOptions::crop_share
   int64_t adapt_chunk_points = kDefaultFlowChunkPoints;  // StatisticsAdaptationOptions::chunk_points (0: one tile)
-  std::vector<std::string> adapt_modules;                 // StatisticsAdaptationOptions::modules (empty: all)
+  std::vector<std::string> adapt_modules = {"coarse_feature", "flow_feature"};  // (empty: all)
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
   // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
   // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /

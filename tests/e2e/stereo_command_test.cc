@@ -315,7 +315,10 @@ TEST_F(StereoCommand, ShardsTogetherEqualOneRun) {
 // give the maps of one process; the adapted network's maps differ from the base weights'.
 TEST_F(StereoCommand, AdaptedStatisticsAreSharedByShardsAndReused) {
   const std::string plain_path = CopyWorkspace("not_adapted");
-  RunStereo(SmallStereo(plain_path, weights_));
+  StereoOptions plain = SmallStereo(plain_path, weights_);
+  plain.adapt_statistics = false;
+  RunStereo(plain);
+  EXPECT_FALSE(fs::exists(plain_path + "/stereo/point_mvsnet.adapted.weights"));
   const std::string reference_path = CopyWorkspace("adapted_one_run");
   StereoOptions adapted = SmallStereo(reference_path, weights_);
   adapted.adapt_statistics = true;
