@@ -72,10 +72,10 @@ endforeach()
 # (colmap_plugin/commands/shipped_files.h); `cpack -G DEB` in build/ makes the Debian package of the same tree.
 install(FILES weights/point_mvsnet.weights weights/point_mvsnet.weights.txt
         DESTINATION share/colmap_pointmvsnet/weights)
-# The same network with its synthetic batch-norm statistics: free of the research-only data (docs/training.md).
-install(FILES weights/synthetic_only/point_mvsnet.weights weights/synthetic_only/point_mvsnet.weights.txt
-              weights/synthetic_only/README.md
-        DESTINATION share/colmap_pointmvsnet/weights/synthetic_only)
+# The same network with batch-norm statistics of research-only photographs, as an option (docs/training.md).
+install(FILES weights/research_only/point_mvsnet.weights weights/research_only/point_mvsnet.weights.txt
+              weights/research_only/README.md
+        DESTINATION share/colmap_pointmvsnet/weights/research_only)
 install(PROGRAMS scripts/demo.sh scripts/sparse_from_known_poses.sh
         DESTINATION share/colmap_pointmvsnet/scripts)
 install(DIRECTORY scripts/slurm/ DESTINATION share/colmap_pointmvsnet/scripts/slurm USE_SOURCE_PERMISSIONS

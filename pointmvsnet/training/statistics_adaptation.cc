@@ -132,8 +132,8 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   result.num_views = views.size();
   if (result.why_computed.empty()) {
     result.reused = true;
-    std::printf("Adapted batch-norm statistics of %zu views are up to date: %s\n", views.size(),
-                result.weights_path.c_str());
+    std::printf("Batch-norm statistics of %s adapted to %zu views are up to date: %s\n",
+                options.base_weights_path.c_str(), views.size(), result.weights_path.c_str());
     std::fflush(stdout);
     return result;
   }
@@ -158,8 +158,8 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   if (base.config.normalization != Normalization::kBatchNorm) {
     throw std::runtime_error(options.base_weights_path + ": the network has no batch norm to adapt (group norm)");
   }
-  std::printf("Adapting batch-norm statistics to %zu of %zu views (%s; no labels, parameters unchanged)\n",
-              views.size(), samples.size(), result.why_computed.c_str());
+  std::printf("Adapting the batch-norm statistics of %s to %zu of %zu views (%s; no labels, parameters unchanged)\n",
+              options.base_weights_path.c_str(), views.size(), samples.size(), result.why_computed.c_str());
   std::fflush(stdout);
   for (size_t k = 0; k < views.size(); ++k) {
     const auto view_start = std::chrono::steady_clock::now();

@@ -12,8 +12,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log"
 [[ -x $PREFIX/bin/colmap_pointmvsnet ]] || fail "no bin/colmap_pointmvsnet in the prefix"
 [[ -f $PREFIX/share/colmap_pointmvsnet/weights/point_mvsnet.weights ]] || fail "no weights in the prefix"
-[[ -f $PREFIX/share/colmap_pointmvsnet/weights/synthetic_only/point_mvsnet.weights ]] ||
-  fail "no synthetic-only weights in the prefix"
+[[ -f $PREFIX/share/colmap_pointmvsnet/weights/research_only/point_mvsnet.weights ]] ||
+  fail "no research-only weights in the prefix"
 # The help of an installed binary names no path of the machine it was built on.
 "$PREFIX/bin/colmap_pointmvsnet" patch_match_stereo --help > "$WORK/help.txt"
 ! grep -q "$(dirname "$BUILD")" "$WORK/help.txt" || fail "--help names the build machine's source tree"
@@ -22,8 +22,9 @@ cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log"
 cd "$WORK"
 bash "$PREFIX/share/colmap_pointmvsnet/scripts/demo.sh" "$WORK/demo" > "$WORK/demo.log" 2>&1 ||
   { tail -30 "$WORK/demo.log"; fail "the installed demo failed"; }
-grep -q "Network: $PREFIX/share/colmap_pointmvsnet/weights/point_mvsnet.weights" "$WORK/demo.log" ||
-  { grep "Network:" "$WORK/demo.log"; fail "the installed binary did not use the prefix's weights"; }
+# The shipped weights, adapted to the demo's views (the statistics pass names its base).
+grep -q "statistics of $PREFIX/share/colmap_pointmvsnet/weights/point_mvsnet.weights " "$WORK/demo.log" ||
+  { grep -E "Network:|statistics of" "$WORK/demo.log"; fail "the installed binary did not use the prefix's weights"; }
 LAST=$(tail -1 "$WORK/demo.log")
 echo "$LAST"
 F=$(sed -n 's/^Seen-surface F-score: \([0-9.]*\) %.*/\1/p' <<< "$LAST")
@@ -37,7 +38,7 @@ DEB=$(ls "$WORK"/package/*.deb)
 dpkg-deb -c "$DEB" > "$WORK/package.txt"
 grep -q "./usr/bin/colmap_pointmvsnet" "$WORK/package.txt" || fail "the package has no /usr/bin/colmap_pointmvsnet"
 grep -q "./usr/share/colmap_pointmvsnet/weights/point_mvsnet.weights" "$WORK/package.txt" || fail "no weights in the package"
-grep -q "./usr/share/colmap_pointmvsnet/weights/synthetic_only/point_mvsnet.weights" "$WORK/package.txt" ||
-  fail "no synthetic-only weights in the package"
+grep -q "./usr/share/colmap_pointmvsnet/weights/research_only/point_mvsnet.weights" "$WORK/package.txt" ||
+  fail "no research-only weights in the package"
 echo "Package: $(basename "$DEB"), depends: $(dpkg-deb -f "$DEB" Depends)"
 echo "PASS"

@@ -4,8 +4,8 @@
 #    temple ring; their geometric maps (the depths most sources confirm) are the labels, the data's depth is never read;
 # 2. training from the synthetic-only weights, half the steps on those views (320 px), half on rendered scenes (the
 #    phase-5 options), batch norm frozen, lr 1e-4, with the real validation (TUM, never trained on) after every epoch.
-# Resumes runs/self_training/checkpoint.pmvs when it exists (weights/self_training/checkpoint.pmvs is the committed
-# copy: cp it there first to resume a run of an earlier machine). Labels are made once (runs/self_training_labels).
+# Resumes runs/self_training/checkpoint.pmvs when it exists, else the committed weights/self_training/checkpoint.pmvs
+# (copied there with its logs). Labels are made once (runs/self_training_labels, runs/temple).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}
@@ -19,10 +19,13 @@ if [[ ! -f runs/temple/dense/stereo/fusion.cfg ]]; then
 fi
 WORKSPACES="$(cat $LABELS/workspaces.txt),runs/temple/dense"
 mkdir -p runs/self_training
-[[ -f runs/self_training/checkpoint.pmvs || ! -f weights/self_training/checkpoint.pmvs ]] ||
-  cp weights/self_training/checkpoint.pmvs runs/self_training/checkpoint.pmvs
+# A fresh machine resumes the committed checkpoint, with its logs.
+if [[ ! -f runs/self_training/checkpoint.pmvs && -f weights/self_training/checkpoint.pmvs ]]; then
+  cp weights/self_training/checkpoint.pmvs weights/self_training/training_log.csv \
+     weights/self_training/real_validation.csv runs/self_training/
+fi
 exec $BIN train --output_path runs/self_training \
-  --Train.init_weights weights/synthetic_only/point_mvsnet.weights \
+  --Train.init_weights weights/point_mvsnet.weights \
   --Train.workspace_data_path "$WORKSPACES" --Train.workspace_fraction 0.5 --Train.workspace_max_image_size 320 \
   --Train.freeze_batch_norm 1 --Train.learning_rate 1e-4 --Train.coarse_only_epochs 0 \
   --Train.flow_scales 0.125,0.25,0.5 --Train.flow_step_fractions 1,0.75,0.15 \
