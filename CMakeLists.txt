@@ -1,5 +1,6 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.20)
-project(colmap_pointmvsnet LANGUAGES CXX)
+project(colmap_pointmvsnet VERSION 0.9.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,7 @@ find_package(GTest REQUIRED)
 find_package(Torch REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the weights in `colmap_pointmvsnet --version`
 # Ceres' SuiteSparse search runs FindBLAS, which takes ATLAS's libf77blas before the generic libblas when
 # libatlas-base-dev is installed; linked directly, it shadows the system BLAS (evaluation/CMakeLists.txt).
 # Generic: whatever libblas.so.3 points to (Debian's alternatives: OpenBLAS).
@@ -80,11 +82,31 @@ install(PROGRAMS scripts/demo.sh scripts/sparse_from_known_poses.sh
         DESTINATION share/colmap_pointmvsnet/scripts)
 install(DIRECTORY scripts/slurm/ DESTINATION share/colmap_pointmvsnet/scripts/slurm USE_SOURCE_PERMISSIONS
         OPTIONAL)
-install(FILES README.md DESTINATION share/doc/colmap-pointmvsnet)
+install(FILES README.md LICENSE DESTINATION share/doc/colmap-pointmvsnet)
+# Debian's copyright file (machine-readable format) carries the licence into the package.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE MVS_LICENSE_TEXT)
+string(REGEX REPLACE "\n\n" "\n.\n" MVS_LICENSE_TEXT "${MVS_LICENSE_TEXT}")
+string(REGEX REPLACE "\n" "\n " MVS_LICENSE_TEXT "${MVS_LICENSE_TEXT}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/copyright
+"Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: colmap_pointmvsnet
+
+Files: *
+Copyright: 2026, the colmap_pointmvsnet authors
+License: BSD-3-Clause
+Comment: The default weights (share/colmap_pointmvsnet/weights/point_mvsnet.weights) were trained on rendered
+ scenes only and are under this licence too. The optional weights in weights/research_only/ carry batch-norm
+ statistics of a research-only data set: see the README.md beside them.
+
+License: BSD-3-Clause
+ ${MVS_LICENSE_TEXT}
+")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION share/doc/colmap-pointmvsnet)
 install(DIRECTORY docs/ DESTINATION share/doc/colmap-pointmvsnet/docs)
 
 set(CPACK_PACKAGE_NAME colmap-pointmvsnet)
-set(CPACK_PACKAGE_VERSION 0.9.0)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_CONTACT "colmap_pointmvsnet maintainers")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "learned dense stereo (Point-MVSNet) for COLMAP workspaces, on any CPU")
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "colmap, libopenblas0-pthread")  # the shared libraries: shlibdeps

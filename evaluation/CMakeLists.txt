@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Scores against ground truth: depth maps (per view, pooled) and point clouds (vs clouds or sampled meshes).
 add_library(mvs_evaluation
   depth_metrics.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Point cloud against ground truth, as Tanks and Temples scores it: precision (share of reconstructed points
 // within `threshold` of the ground truth), recall (share of ground-truth points within `threshold` of the
 // reconstruction) and their harmonic mean, the F-score; plus the distance statistics both ways.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Which pixels of a reference ground-truth depth map some source view sees: in the source's image, in front of
 // it, and not occluded there (the source's own ground-truth depth agrees). Stereo can only measure those; the
 // rest (occluded in every source, or outside them) a network can at best guess from context.

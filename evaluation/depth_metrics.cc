@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/depth_metrics.h"
 
 #include "evaluation/statistics.h"

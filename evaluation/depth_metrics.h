@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Scores of depth maps against ground-truth depth maps: completeness, absolute / relative / depth-range-relative
 // errors (mean, median) and the fractions of pixels within relative thresholds.
 #pragma once

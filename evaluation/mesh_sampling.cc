@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/mesh_sampling.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Dense, uniform samples of a triangle mesh's surface (ground truth for point-cloud evaluation).
 #pragma once
 

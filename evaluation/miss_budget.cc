@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/miss_budget.h"
 
 #include "evaluation/depth_metrics.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Where a depth map misses: each valid ground-truth pixel goes to the first class that holds (no source sees
 // it, a depth edge, the coarse stage off beyond the refinement's reach, seen by some sources, seen by every
 // source), and each class counts its pixels and those not within the tolerance. The shares of misses add up to

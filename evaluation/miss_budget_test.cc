@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The miss budget's classes and counts on hand-made maps.
 #include "evaluation/miss_budget.h"
 

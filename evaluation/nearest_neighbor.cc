@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/nearest_neighbor.h"
 
 #include <nanoflann.hpp>

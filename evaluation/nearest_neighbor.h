@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Nearest-neighbour distances between point sets, through a nanoflann k-d tree.
 #pragma once
 

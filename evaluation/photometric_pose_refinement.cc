@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/photometric_pose_refinement.h"
 
 #include "evaluation/statistics.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Registers a source image to a reference image through the reference's ground-truth depth: the source pose
 // that makes the warped source look most like the reference (6 degrees of freedom, with a brightness gain and
 // bias), by robust non-linear least squares (Ceres) from coarse to fine. Real RGB-D ground truth registers its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Exact Euclidean distance from a point to a triangle (its closest point may lie inside, on an edge or a corner).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/point_triangle_distance.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Small order statistics shared by the scores (depth maps, clouds, registration residuals).
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # From depth maps to fused.ply: normals, photometric and geometric filters, COLMAP's stereo_fusion.
 add_library(mvs_fusion_bridge
   map_camera.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/colmap_fusion.h"
 
 #include "colmap_plugin/formats/ply.h"
@@ -6,9 +7,12 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace mvs {
 
@@ -114,13 +118,23 @@ StereoFusionResult RunColmapStereoFusion(const StereoFusionOptions& options) {
     throw std::runtime_error(fusion_cfg.string() + ": missing; COLMAP fuses only the images listed there "
                              "(write it with the geometric_filter or fusion command)");
   }
+  CheckColmapRuns(options.colmap_path);
   const fs::path output(options.output_path);
   if (output.has_parent_path()) fs::create_directories(output.parent_path());
-  // A stale fused.ply from an earlier run must not pass for this run's output.
-  fs::remove(output);
+  // COLMAP writes <path> and <path>.vis: both go to temporary names and replace the previous cloud only when
+  // the fusion succeeded, so a failed run leaves the last good cloud as it was.
+  const fs::path partial = output.string() + ".partial-" + std::to_string(::getpid()) + ".ply";
+  const auto remove_partial = [&] {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    fs::remove(partial.string() + ".vis", ignored);
+  };
+  remove_partial();
+  StereoFusionOptions to_partial = options;
+  to_partial.output_path = partial.string();
 
   StereoFusionResult result;
-  result.command = StereoFusionCommand(options);
+  result.command = StereoFusionCommand(to_partial);
   SubprocessOptions subprocess_options;
   if (options.echo_output) {
     subprocess_options.on_output = [](const std::string& chunk) { std::cout << chunk << std::flush; };
@@ -139,6 +153,10 @@ StereoFusionResult RunColmapStereoFusion(const StereoFusionOptions& options) {
     if (!hint.empty()) message << "\n  hint: " << hint;
     return std::runtime_error(message.str());
   };
+  struct PartialCleanup {
+    std::function<void()> run;
+    ~PartialCleanup() { run(); }
+  } cleanup{remove_partial};
   if (!run.Succeeded()) {
     std::string status = run.signal != 0 ? "killed by signal " + std::to_string(run.signal) + " (exit status " +
                                                std::to_string(run.exit_code) + ")"
@@ -146,15 +164,40 @@ StereoFusionResult RunColmapStereoFusion(const StereoFusionOptions& options) {
     throw failure(status, "COLMAP aborts on a missing or unreadable depth / normal map and on an image name in "
                           "fusion.cfg that the model lacks; the COLMAP lines above say which");
   }
-  if (!fs::exists(output)) throw failure("it exited with 0 but wrote no " + options.output_path, "");
-  result.num_points = ReadPlyVertexCount(options.output_path);
+  if (!fs::exists(partial)) throw failure("it exited with 0 but wrote no " + partial.string(), "");
+  result.num_points = ReadPlyVertexCount(partial.string());
   if (result.num_points < options.min_num_points) {
-    throw failure("it fused " + std::to_string(result.num_points) + " points into " + options.output_path,
+    throw failure("it fused " + std::to_string(result.num_points) + " points (" + options.output_path +
+                      " is left as it was)",
                   "too few views agree: lower --StereoFusion.min_num_pixels (now " +
                       std::to_string(options.min_num_pixels) + ") or raise max_depth_error / max_reproj_error; "
                       "fusion also needs sparse points with tracks in sparse/ and the images in images/");
   }
+  // The .vis first: a cloud beside a stale visibility file would mislead COLMAP's meshers.
+  const fs::path vis = output.string() + ".vis";
+  if (fs::exists(partial.string() + ".vis")) {
+    fs::rename(partial.string() + ".vis", vis);
+  } else {
+    std::error_code ignored;
+    fs::remove(vis, ignored);
+  }
+  fs::rename(partial, output);
   return result;
+}
+
+void CheckColmapRuns(const std::string& colmap_path) {
+  SubprocessResult run;
+  try {
+    run = RunSubprocess({colmap_path, "help"});
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error("--colmap_path " + colmap_path + ": cannot run it (" + error.what() +
+                             "); install COLMAP (apt install colmap) or name its executable");
+  }
+  if (!run.Succeeded() || run.output.find("COLMAP") == std::string::npos) {
+    throw std::runtime_error("--colmap_path " + colmap_path + ": `" + colmap_path +
+                             " help` did not answer as COLMAP does (exit status " + std::to_string(run.exit_code) +
+                             "); name COLMAP's executable");
+  }
 }
 
 std::vector<std::string> WriteWorkspaceFusionConfig(const Workspace& workspace, const std::string& input_type,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fusion of the depth / normal maps into a point cloud by COLMAP's own `colmap stereo_fusion`, run as a
 // subprocess: stereo/fusion.cfg, the options, the exit status and the output are checked, and COLMAP's own
 // error text is reported when it fails.
@@ -32,6 +33,10 @@ struct StereoFusionOptions {
 
   void Check() const;
 };
+
+// Throws, naming the path, unless `<colmap_path> help` runs and says it is COLMAP: checked before any long
+// work or any file is touched, so a wrong --colmap_path costs nothing.
+void CheckColmapRuns(const std::string& colmap_path);
 
 struct StereoFusionResult {
   size_t num_points = 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/colmap_fusion.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
@@ -10,6 +11,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace mvs {
 namespace {
@@ -139,6 +142,54 @@ TEST(ColmapFusion, MissingColmapIsAClearError) {
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/bin/colmap"), std::string::npos) << e.what();
+  }
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A failed fusion (COLMAP missing, not COLMAP, or COLMAP failing on the maps) leaves the previous cloud and its
+// .vis byte for byte, and no partial file; a successful one replaces both.
+TEST(ColmapFusion, FailedFusionKeepsThePreviousCloud) {
+  if (!ColmapOnPath()) GTEST_SKIP() << "colmap is not on PATH";
+  TempDir dir;
+  PrepareWorkspace(dir.path(), 80, 60);
+  StereoFusionOptions options = FusionOptions(dir.path());
+  RunColmapStereoFusion(options);
+  const std::string cloud = ReadBytes(options.output_path);
+  const std::string vis = ReadBytes(options.output_path + ".vis");
+  ASSERT_FALSE(cloud.empty());
+  ASSERT_FALSE(vis.empty());
+  for (const std::string colmap : {"/nonexistent/bin/colmap", "/bin/false", "/bin/true"}) {
+    options.colmap_path = colmap;
+    EXPECT_THROW(RunColmapStereoFusion(options), std::runtime_error) << colmap;
+    EXPECT_EQ(ReadBytes(options.output_path), cloud) << colmap;
+    EXPECT_EQ(ReadBytes(options.output_path + ".vis"), vis) << colmap;
+  }
+  options.colmap_path = "colmap";
+  fs::remove(dir.path() + "/stereo/normal_maps/view_2.png.geometric.bin");  // COLMAP itself fails
+  EXPECT_THROW(RunColmapStereoFusion(options), std::runtime_error);
+  EXPECT_EQ(ReadBytes(options.output_path), cloud);
+  EXPECT_EQ(ReadBytes(options.output_path + ".vis"), vis);
+  size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(options.output_path).parent_path())) {
+    ++files;
+    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(files, 2u);
+}
+
+TEST(ColmapFusion, CheckColmapRunsNamesTheExecutable) {
+  if (ColmapOnPath()) EXPECT_NO_THROW(CheckColmapRuns("colmap"));
+  for (const std::string colmap : {"/nonexistent/bin/colmap", "/bin/false", "/bin/true"}) {
+    try {
+      CheckColmapRuns(colmap);
+      ADD_FAILURE() << colmap << ": no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("--colmap_path " + colmap), std::string::npos) << e.what();
+    }
   }
 }
 

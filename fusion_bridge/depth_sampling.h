@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading a depth map between its pixels without mixing surfaces: bilinear where the four neighbours are valid
 // and within 5 % of each other, else the nearest pixel. The geometric filter samples source maps this way, and
 // the stereo writes maps at the image's size by sampling the network's half-size map this way.

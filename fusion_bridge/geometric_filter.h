@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Geometric consistency filter (COLMAP's PatchMatch geometric filtering / MVSNet's depth filter): each depth
 // is back-projected, projected into a source view, the source depth there is back-projected and projected
 // back into the reference ("forward-backward"). A source view agrees when the round trip lands within
@@ -71,6 +72,18 @@ MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vecto
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept = nullptr);
 
+// The further candidate maps beside a view's photometric map, as patch_match_stereo writes them and the filter
+// reads them (one list, so the two cannot drift apart): "unrefined" (the network's depth before the photometric
+// refinement, when kept), then the plane sweeps "sweep" (k = 0, the --PlaneSweep.* window), "sweep_1", "sweep_2", ...
+// (--PatchMatchStereo.sweep_candidate_extra_window_shares).
+inline constexpr char kUnrefinedCandidateType[] = "unrefined";
+std::string SweepCandidateType(size_t k);
+// Whether `type` names a candidate map (a misspelt one would silently select no map).
+bool IsCandidateType(const std::string& type);
+// "unrefined" and the first `num_sweeps` sweeps: the filter's default list with the stereo's default 3 sweeps.
+std::vector<std::string> CandidateTypes(size_t num_sweeps);
+inline constexpr size_t kDefaultNumSweepCandidates = 3;
+
 struct GeometricFilterOptions {
   ConsistencyOptions consistency;
   // Applied in memory to every input depth map that has stereo/confidence_maps/<name>.bin, before the check.
@@ -86,10 +99,8 @@ struct GeometricFilterOptions {
   std::string output_type = "geometric";   // maps written
   // Where stereo/depth_maps/<name>.<type>.bin exists for a type listed here, it is a further candidate of the
   // view (CameraDepthMap::alternatives) and the output normals are computed from the chosen depths. Empty = none.
-  // patch_match_stereo writes "unrefined" (the network's depth before the photometric refinement, when kept),
-  // "sweep" (the plane sweep's depth, --PatchMatchStereo.sweep_candidate) and "sweep_1", "sweep_2" (the sweeps with
-  // a fine and a wide window, --PatchMatchStereo.sweep_candidate_extra_window_shares).
-  std::vector<std::string> alternative_types = {"unrefined", "sweep", "sweep_1", "sweep_2"};
+  // Only candidate types (IsCandidateType) are accepted.
+  std::vector<std::string> alternative_types = CandidateTypes(kDefaultNumSweepCandidates);
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
   // depth maps, the first max_num_source_views of them (-1 = all).
   int max_num_source_views = -1;

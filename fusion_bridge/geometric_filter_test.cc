@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/geometric_filter.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
@@ -366,6 +367,17 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
 
   options.alternative_types = {"photometric"};
   EXPECT_THROW(GeometricFilter(workspace, options), std::runtime_error);
+  // A misspelt candidate type selects no map: refused, naming it.
+  for (const char* misspelt : {"swep_2", "sweep1", "sweep_", "sweep_01", "Unrefined"}) {
+    options.alternative_types = {"sweep", misspelt};
+    try {
+      GeometricFilter(workspace, options);
+      ADD_FAILURE() << misspelt << ": no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + misspelt + "' names no candidate map"), std::string::npos)
+          << e.what();
+    }
+  }
   options.alternative_types = {"unrefined", "unrefined"};
   EXPECT_THROW(GeometricFilter(workspace, options), std::runtime_error);
   WriteMatFile(workspace.DepthMapPath("view_3.png", "unrefined"), MatFile(40, 30, 1, 1.0f));
@@ -389,6 +401,17 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("view_0.png.photometric.bin"), std::string::npos) << e.what();
+  }
+}
+
+// The filter's default candidates are the names the stereo writes: the unrefined map and every default sweep.
+TEST(GeometricFilterCandidates, OneListOfNames) {
+  EXPECT_EQ(GeometricFilterOptions().alternative_types,
+            (std::vector<std::string>{"unrefined", "sweep", "sweep_1", "sweep_2"}));
+  for (size_t k = 0; k < 12; ++k) EXPECT_TRUE(IsCandidateType(SweepCandidateType(k))) << k;
+  EXPECT_TRUE(IsCandidateType(kUnrefinedCandidateType));
+  for (const char* other : {"photometric", "geometric", "sweep_x", "sweep_-1", "", "sweep_1 "}) {
+    EXPECT_FALSE(IsCandidateType(other)) << other;
   }
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The camera of a depth / normal map that may be smaller than its image. Fusion scales K: pixel (c, r) of a
 // w x h map is image coordinate (c * W / w, r * H / h), with no half-pixel shift, so K_map = diag(w/W, h/H, 1) K.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Normal maps from depth maps, in the camera frame and facing the camera (n . ray < 0), as fusion expects.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/normals.h"
 
 #include "fusion_bridge/map_camera.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Photometric filter: drops depth pixels whose network confidence is low (Point-MVSNet's post-processing).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/photometric_filter.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Runs a program as a child process (posix_spawnp, PATH lookup) and captures its stdout and stderr together.
 #pragma once
 

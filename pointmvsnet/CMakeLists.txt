@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mvs_pointmvsnet: the network in LibTorch. Torch stays PRIVATE: the public header depth_estimator.h and
 # training/trainer.h carry no torch types, so other libraries compile without its headers.
 add_library(mvs_pointmvsnet

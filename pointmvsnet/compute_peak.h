@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // This CPU's achievable floating-point rate, measured with a large float32 matrix product through the same
 // LibTorch build the network uses (the benchmark compares every stage with it).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/depth_estimator.h"
 
 #include "pointmvsnet/point_mvsnet.h"

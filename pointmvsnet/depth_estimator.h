@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The interface the rest of the project calls: views in, depth and confidence maps out. No LibTorch types
 // cross this header.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Options of the Point-MVSNet network (architecture and schedule), free of LibTorch so that the rest of
 // the project can set them. The architecture fields are stored in the weights file; the schedule fields
 // (planes, iterations, steps, m, k) may change between training and inference.

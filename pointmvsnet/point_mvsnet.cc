@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/point_mvsnet.h"
 
 #include <malloc.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The whole Point-MVSNet model: two feature networks, the coarse stage and the PointFlow iterations
 // (LibTorch side; the rest of the project uses depth_estimator.h).
 #pragma once

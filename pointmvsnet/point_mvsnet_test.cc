@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The whole model through DepthEstimator: output geometry, scale, tiling and batch invariance, weights
 // files, image sizes, foveated inference.
 #include "pointmvsnet/depth_estimator.h"

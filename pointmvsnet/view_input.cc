@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/view_input.h"
 
 #include "pointmvsnet/network/feature_net.h"

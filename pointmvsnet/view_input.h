@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // From InputView (OpenCV/Eigen) to network tensors: resizing to multiples of 8 under max_image_size with
 // exactly scaled intrinsics, per-image normalisation, padding to multiples of 64.
 #pragma once

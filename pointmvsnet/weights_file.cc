@@ -1,8 +1,10 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/weights_file.h"
 
 #include "colmap_plugin/formats/workspace.h"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -47,6 +49,7 @@ void WriteWeightsFile(const std::string& path, const WeightsFile& file) {
 }
 
 WeightsFile ReadWeightsFile(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a weights file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the weights file");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The weights file: versioned, self-describing, with the network configuration stored beside the tensors.
 // Its layout, and the parsing of everything but the tensor values, is weights_file_format.h (no LibTorch);
 // this file turns the parsed tensor table into tensors and back.

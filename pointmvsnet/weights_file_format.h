@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The torch-free half of the weights file (weights_file.h): its text layout and its tensor table, parsed from
 // and written to bytes, so that the format can be checked (and fuzzed: tests/fuzz) without LibTorch.
 //

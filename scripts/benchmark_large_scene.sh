@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Time and memory of the whole `patch_match_stereo` on a Tanks-and-Temples-sized scene, and the estimate for a
 # full one: a rendered object seen from a 120-degree arc (VIEWS views at WIDTHxHEIGHT, default 12 at 1920x1080,
 # so that neighbouring views share SIFT points as a real capture's do) goes through COLMAP SfM on

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Configures and builds the project into ./build (Release, Ninja, ccache when present).
 set -euo pipefail
 cd "$(dirname "$0")/.."

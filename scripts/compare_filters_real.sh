@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The filter table of docs/quality.md ("Filters on real images"): re-filters the maps of a compare_fused_real.sh run
 # (every candidate the run wrote) with each setting below (`geometric_filter`), fuses them with `colmap stereo_fusion`
 # and scores them against that run's seen surface at 2, 5 and 10 cm; prints per setting the F-scores pooled over

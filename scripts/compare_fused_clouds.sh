@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The per-iteration table after COLMAP fusion (issue 4): on the end-to-end scene (the demo's: 20 views of an
+# SPDX-License-Identifier: BSD-3-Clause
+# The per-iteration table after COLMAP fusion: on the end-to-end scene (the demo's: 20 views of an
 # object ring at 320x240 unless WIDTH / HEIGHT say otherwise, COLMAP CPU SfM), every stage of the network
 # (coarse, flow_1..3) and the plane-sweep NCC baseline go through the same filters (photometric + geometric)
 # and the unchanged `colmap stereo_fusion`;

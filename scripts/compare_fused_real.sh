@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The fused-cloud comparison of compare_fused_clouds.sh on real photographs with sensor ground truth: each real
 # multi-view scene of the TUM RGB-D pairs (export_real_scene: two-view pairs that share a frame, merged; 3-6 views)
 # goes through COLMAP SfM with the known poses (scripts/sparse_from_known_poses.sh), then the network (defaults) and

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The stage table of docs/quality.md ("Every stage, one run"): on the real validation (the 13 TUM multi-view scenes,
 # poses registered; never trained on, no label used by any stage), in one run of scripts/compare_fused_real.sh:
 # the defaults; the same maps with the network's removed (the sweeps and the per-pixel choice alone, re-filtered);

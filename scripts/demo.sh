@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The main job on a scene rendered here: render -> COLMAP CPU SfM -> image_undistorter -> our stereo ->
 # COLMAP's stereo_fusion -> the F-score of fused.ply on the surface the cameras see, beside its references:
 # the classical plane sweep on the same views, and 100 % = the ground-truth depth maps through the same fusion.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs what the project needs from Debian 12's apt, and nothing else. Idempotent: exits at once when
 # everything is already there. Run as root (or with sudo).
 set -euo pipefail
@@ -9,6 +10,7 @@ packages=(
   libtorch-dev libopenblas0-pthread       # LibTorch 1.13 CPU; OpenBLAS instead of the ATLAS fallback (3x)
   libjemalloc2                            # allocator for long training runs (docs/training.md: 3x faster steps)
   libopencv-dev libeigen3-dev libceres-dev libboost-program-options-dev libgtest-dev libnanoflann-dev
+  libssl-dev                              # SHA-256 of the weights (colmap_pointmvsnet --version)
   sqlite3                                 # reads COLMAP's database ids in the SfM script
   python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
   xvfb                                    # headless display for COLMAP's Qt parts

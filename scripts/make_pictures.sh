@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The documents' pictures, from the demo's output (scripts/demo.sh; run first when DEMO_DIR is missing):
 #   docs/images/demo_fused.png  the fused clouds: network | plane sweep | ground-truth depth (same fusion)
 #   docs/images/demo_depth.png  one view: image | ground truth | network | plane sweep (one colour scale)

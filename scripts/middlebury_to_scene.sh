@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Converts a Middlebury multi-view stereo folder (images + <name>_par.txt: "img k11..k33 r11..r33 t1 t2 t3",
 # projection K [R t]) into the scene layout of scripts/sparse_from_known_poses.sh: images/ and a COLMAP text
 # model sparse/ with one PINHOLE camera and the known poses (no 3D points yet).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Labels for self-training on real photographs without ground truth: each real scene of DATA (two-view samples that
 # share a frame, merged; MIN_FRAMES-6 views) goes through COLMAP SfM with its known poses (scripts/sparse_from_known_poses.sh)
 # and the product's default patch_match_stereo. The geometric maps it writes (the depths most sources confirm) are

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Sparse points the way users get them, for a rendered scene with known cameras:
 #   COLMAP SIFT features (CPU) on SCENE_DIR/images with the known PINHOLE intrinsics, exhaustive matching,
 #   point_triangulator with the exact poses of SCENE_DIR/sparse (poses and intrinsics held fixed), then

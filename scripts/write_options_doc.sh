@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Regenerates docs/options.md from the commands' own --help (so the document cannot drift from the code).
 set -euo pipefail
 cd "$(dirname "$0")/.."

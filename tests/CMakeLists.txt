@@ -1,5 +1,9 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Whole-pipeline tests through the real COLMAP binary (unit tests sit beside the code they test).
 add_subdirectory(e2e)
 add_subdirectory(fuzz)    # libFuzzer targets of the binary readers (clang, build/fuzz), label "fuzz"
 add_subdirectory(slurm)   # sharded stereo on a real one-node Slurm cluster on localhost (scripts/slurm/), label "slurm"
 add_subdirectory(install) # cmake --install into a temporary prefix, the demo from there, cpack -G DEB
+# LICENSE is BSD-3-Clause and every source file says so (SPDX line).
+add_test(NAME licence_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/licence_headers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(licence_headers PROPERTIES LABELS unit TIMEOUT 60)

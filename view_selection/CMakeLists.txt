@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Which source views and which depth range dense stereo uses for each reference view.
 add_library(mvs_view_selection
   view_score.cc

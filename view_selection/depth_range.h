@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-view depth bounds for plane sweeping, from the depths of the sparse points a view observes, as
 // COLMAP computes them: the 1st and 99th percentile of the positive depths, widened x0.75 / x1.25.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "view_selection/depth_range.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"

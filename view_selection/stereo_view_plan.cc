@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "view_selection/stereo_view_plan.h"
 
 #include <filesystem>

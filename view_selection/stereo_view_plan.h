@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What dense stereo needs of one patch-match.cfg entry before any image is read: its sources (with images on
 // disk) and its depth range, or why it cannot be computed. patch_match_stereo plans every view with it, and the
 // statistics adaptation (pointmvsnet/training/workspace_samples.h) samples the same views, sources and ranges.

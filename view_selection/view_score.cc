@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "view_selection/view_score.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Source-view selection for a reference view: MVSNet's pair score over shared sparse points, and the
 // patch-match.cfg entry of each reference ("__auto__, N", "__all__" or an explicit list).
 #pragma once

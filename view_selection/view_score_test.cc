@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "view_selection/view_score.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet benchmark_network: time, peak memory, multiply-accumulates and achieved GFLOP/s of each
 // stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane scene,
 // against this CPU's peak measured with a large matrix product in the same run. Sizes above the coarse
@@ -275,7 +276,7 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
 
   // The test of which windows a source sees, for one plane's warp of one source and the candidates' windows: runs
   // of its seen rows solved from the homography (the sweep's) against warping a mask and box sums of it (the
-  // baseline: the sweep before session 18, the refinement's form).
+  // baseline: the sweep before 0.7.2, the refinement's form).
   {
     const cv::Mat ref = GrayFloatImage(reference.image);
     const cv::Mat source = GrayFloatImage(sources.front().image);
@@ -314,7 +315,7 @@ std::string ClassicalStageTimes(const testing::PlaneScene& scene, const Benchmar
     for (size_t k = 0; k < radii.size(); ++k) same = same && cv::norm(by_runs[k], by_box[k], cv::NORM_INF) == 0;
     text << "\nOne plane's NCC maps of one source for the " << radii.size() << " windows (" << windows
          << "), one thread: the windows the source sees by runs of its rows solved from the homography (the sweep's) "
-            "against a warped mask and its box sums (the baseline, the sweep before session 18):\n\n"
+            "against a warped mask and its box sums (the baseline, the sweep before 0.7.2):\n\n"
          << "| stage | runs ms | warped mask ms | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
     std::snprintf(line, sizeof(line), "| NCC where seen | %.2f | %.2f | %.2f | %s |\n", 1e3 * runs_seconds,
                   1e3 * box_seconds, runs_seconds / box_seconds, same ? "yes" : "NO");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/compute_peak.h"
 
 #include <gtest/gtest.h>

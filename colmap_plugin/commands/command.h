@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The executable's commands: each command file registers itself with MVS_REGISTER_COMMAND, so adding a
 // command touches only its own file.
 #pragma once

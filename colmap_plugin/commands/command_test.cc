@@ -1,10 +1,15 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The parsing and checks the commands share.
 #include "colmap_plugin/commands/command.h"
 
+#include "colmap_plugin/formats/testing/temp_dir.h"
+
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace mvs {
 namespace {
@@ -62,6 +67,70 @@ TEST(CommandChecks, DropWorstSourcesIsACountOrAsTrained) {
   for (const int ok : {-1, 0, 1, 3}) EXPECT_EQ(ErrorOf(CheckDropWorstSources, ok), "") << ok;
   const std::string error = ErrorOf(CheckDropWorstSources, -2);
   EXPECT_NE(error.find("some_command: --Section.option must be >= 0 (or -1: as the weights were trained), got -2"),
+            std::string::npos)
+      << error;
+}
+
+// Parses `words` (after the command name) into the options a stereo-like command declares; "" or the error.
+struct Parsed {
+  std::string error;
+  std::string image_names;
+  int num_threads = -1;
+};
+Parsed Parse(std::vector<std::string> words) {
+  namespace po = boost::program_options;
+  Parsed parsed;
+  po::options_description options("Options");
+  options.add_options()("workspace_path", po::value<std::string>())(
+      "image_names", po::value<std::string>(&parsed.image_names)->default_value(""))(
+      "PointMVSNet.num_threads", po::value<int>(&parsed.num_threads)->default_value(-1))(
+      "PointMVSNet.num_depth_planes", po::value<int>()->default_value(96));
+  words.insert(words.begin(), "some_command");
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  try {
+    ParseCommandOptions("some_command", "", options, static_cast<int>(argv.size()), argv.data());
+  } catch (const std::exception& error) {
+    parsed.error = error.what();
+  }
+  return parsed;
+}
+
+TEST(CommandOptions, StrayArgumentsAreRefused) {
+  EXPECT_EQ(Parse({"--workspace_path", "ws", "--image_names", "a.png,b.png"}).error, "");
+  // A list written with a space: the second name would be dropped.
+  const std::string spaced = Parse({"--workspace_path", "ws", "--image_names", "a.png", "b.png"}).error;
+  EXPECT_NE(spaced.find("unexpected argument 'b.png'"), std::string::npos) << spaced;
+  EXPECT_NE(Parse({"--workspace_path", "ws", "stray"}).error.find("unexpected argument 'stray'"), std::string::npos);
+}
+
+TEST(CommandOptions, PrefixesAreTyposWithTheNearestNameSuggested) {
+  EXPECT_EQ(Parse({"--PointMVSNet.num_threads", "3"}).num_threads, 3);
+  const std::string prefix = Parse({"--PointMVSNet.num_thread", "3"}).error;
+  EXPECT_NE(prefix.find("unknown option --PointMVSNet.num_thread (did you mean --PointMVSNet.num_threads?)"),
+            std::string::npos)
+      << prefix;
+  const std::string typo = Parse({"--PointMVSNet.num_depth_plaens", "3"}).error;
+  EXPECT_NE(typo.find("did you mean --PointMVSNet.num_depth_planes?"), std::string::npos) << typo;
+  const std::string far = Parse({"--colour", "3"}).error;
+  EXPECT_NE(far.find("unknown option --colour"), std::string::npos) << far;
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+}
+
+TEST(CommandOptions, ProjectFilesAreFilesAndTheirKeysAreChecked) {
+  TempDir dir;
+  EXPECT_NE(Parse({"--project_path", dir.path()}).error.find("names a folder, not a project (.ini) file"),
+            std::string::npos);
+  const std::string good = dir / "good.ini";
+  std::ofstream(good) << "image_names=x.png\n[PointMVSNet]\nnum_threads=2\n";
+  const Parsed parsed = Parse({"--project_path", good});
+  EXPECT_EQ(parsed.error, "");
+  EXPECT_EQ(parsed.image_names, "x.png");
+  EXPECT_EQ(parsed.num_threads, 2);
+  const std::string bad = dir / "bad.ini";
+  std::ofstream(bad) << "[PointMVSNet]\nnum_thread=2\n";
+  const std::string error = Parse({"--project_path", bad}).error;
+  EXPECT_NE(error.find(bad + ": unknown option PointMVSNet.num_thread (did you mean --PointMVSNet.num_threads?)"),
             std::string::npos)
       << error;
 }

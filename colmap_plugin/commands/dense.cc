@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet dense: one shot from a dense workspace to fused.ply (our stereo, then COLMAP's fusion),
 // and batch: the same over a folder of scene workspaces (Tanks and Temples layout), continuing past a
 // failing scene and ending with a table of scenes, points and time.
@@ -37,6 +38,7 @@ SceneResult RunDenseScene(StereoOptions stereo, StereoFusionOptions fusion, cons
   result.name = fs::path(workspace_path).filename().string();
   const auto start = std::chrono::steady_clock::now();
   try {
+    CheckColmapRuns(fusion.colmap_path);  // before the stereo's long work, not after it
     stereo.workspace_path = workspace_path;
     const StereoReport report = RunStereo(stereo);
     PrintStereoReport(report);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet evaluate_cloud: a fused point cloud against a ground-truth mesh or cloud (Tanks and Temples
 // precision / recall / F-score at a threshold, and the distances both ways).
 #include "colmap_plugin/commands/command.h"

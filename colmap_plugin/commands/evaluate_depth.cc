@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet evaluate_depth: a workspace's depth maps against ground-truth depth maps, as a table.
 #include "colmap_plugin/commands/command.h"
 #include "evaluation/depth_metrics.h"

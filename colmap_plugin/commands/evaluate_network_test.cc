@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The evaluate_network command: with the shipped weights it writes the per-iteration table (coarse, every flow
 // iteration, the plane-sweep baseline, the filtered rows) for held-out synthetic views, the trained network is
 // far better than chance on them, loose depth ranges are drawn when asked and named in the table's note, and

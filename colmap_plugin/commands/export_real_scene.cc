@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet export_real_scene: one real multi-view scene (two-view samples that share frames, merged by
 // real_scenes.h) written as a scene folder in render_scene's layout (pointmvsnet/synthetic/scene_folder.h), so that
 // scripts/sparse_from_known_poses.sh, import_depth_maps and the fused-cloud comparison run on real photographs:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The export_real_scene command: two real-layout pairs that share a frame become one scene folder of three distinct
 // images with their known poses, metric ground-truth depth that import_depth_maps takes, and a positive extent.
 #include "colmap_plugin/commands/command.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet fusion: normals (if missing), the filters, then `colmap stereo_fusion` with defaults for
 // few-view learned depth.
 #include "colmap_plugin/commands/command.h"
@@ -37,6 +38,7 @@ int RunFusion(int argc, char** argv) {
   fusion.echo_output = true;  // COLMAP's own progress ("Fusing image [i/N] ...")
   fusion.Check();
 
+  CheckColmapRuns(fusion.colmap_path);  // before the filter rewrites any map
   const Workspace workspace(workspace_path);  // fusion reads the images for colours: check they exist
   std::cout << "\n==============================================================================\n"
             << (geometric ? "Geometric filter" : "Normal maps") << "\n"

@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The geometric_filter, fusion, evaluate_depth and evaluate_cloud commands, run in-process on an analytic
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/stereo_runner.h"
 #include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
@@ -84,6 +86,12 @@ TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesA
   EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types",
                            "unrefined,"}),
                std::exception);
+  // A misspelt type would select no map and keep fewer depths with no word: refused.
+  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types",
+                           "sweep,sweep1,swep_2"}),
+               std::exception);
+  // The filter reads by default every candidate the stereo writes by default.
+  EXPECT_EQ(1 + StereoOptions().extra_sweep_window_shares.size(), kDefaultNumSweepCandidates);
 }
 
 TEST_F(FusionCommandsTest, FusionThenEvaluation) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Command-line options shared by the geometric_filter and fusion commands (--GeometricFilter.*,
 // --PhotometricFilter.*, --StereoFusion.*), with the libraries' defaults shown in --help.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet geometric_filter: photometric -> geometric depth and normal maps, plus stereo/fusion.cfg.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/fusion_options.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet import_depth_maps: takes depth maps from elsewhere (ground truth of a rendered scene,
 // another MVS tool) into a workspace as COLMAP photometric maps with normals, so that the filters and
 // `colmap stereo_fusion` run on them unchanged.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet <command> [--Section.option value ...]: dense stereo for COLMAP workspaces.
 #include "colmap_plugin/commands/command.h"
 
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
     PrintUsage();
     return argc < 2 ? 1 : 0;
   }
-  const std::string command = argv[1];
+  // `--version` as COLMAP users expect it: the `version` command with its defaults.
+  const std::string command = std::string(argv[1]) == "--version" ? "version" : argv[1];
   const auto it = mvs::CommandRegistry().find(command);
   if (it == mvs::CommandRegistry().end()) {
     std::cerr << "ERROR: unknown command '" << command << "'\n";

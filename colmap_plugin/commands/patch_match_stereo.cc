@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet patch_match_stereo: the drop-in for `colmap patch_match_stereo` (which needs CUDA).
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/stereo_options.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/picture.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -5,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -101,6 +103,39 @@ cv::Mat JoinPanels(const std::vector<std::pair<std::string, cv::Mat>>& panels) {
   cv::Mat joined;
   cv::hconcat(columns, joined);
   return joined;
+}
+
+cv::Mat DrawColourBar(double depth_min, double depth_max, int width, const std::string& unit) {
+  if (!(depth_max > depth_min)) throw std::invalid_argument("DrawColourBar: depth_max must exceed depth_min");
+  constexpr int kMargin = 40, kBar = 14, kLabels = 22;
+  width = std::max(width, 3 * kMargin);
+  const int bar_width = width - 2 * kMargin;
+  cv::Mat levels(1, bar_width, CV_8U);
+  for (int c = 0; c < bar_width; ++c) levels.at<uint8_t>(0, c) = static_cast<uint8_t>(std::lround(255.0 * c / (bar_width - 1)));
+  cv::Mat colour;
+  cv::applyColorMap(levels, colour, cv::COLORMAP_TURBO);
+  cv::resize(colour, colour, cv::Size(bar_width, kBar), 0, 0, cv::INTER_NEAREST);
+  cv::Mat bar(kBar + kLabels + 4, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  colour.copyTo(bar(cv::Rect(kMargin, 2, bar_width, kBar)));
+  for (const double t : {0.0, 0.5, 1.0}) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.3g%s%s", depth_min + t * (depth_max - depth_min), unit.empty() ? "" : " ",
+                  unit.c_str());
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    const int x = kMargin + static_cast<int>(std::lround(t * (bar_width - 1))) - size.width / 2;
+    cv::putText(bar, text, cv::Point(std::clamp(x, 0, width - size.width), kBar + 2 + kLabels - 6),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  return bar;
+}
+
+cv::Mat StackCentred(const cv::Mat& top, const cv::Mat& bottom) {
+  const int width = std::max(top.cols, bottom.cols);
+  cv::Mat stacked(top.rows + bottom.rows, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  top.copyTo(stacked(cv::Rect((width - top.cols) / 2, 0, top.cols, top.rows)));
+  bottom.copyTo(stacked(cv::Rect((width - bottom.cols) / 2, top.rows, bottom.cols, bottom.rows)));
+  return stacked;
 }
 
 void WritePicture(const std::string& path, const cv::Mat& picture) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Pictures for users who look before they read, and for the documents: a point cloud drawn through a
 // workspace camera (z-buffered splats), a depth map in a colour map, and panels side by side with captions.
 #pragma once
@@ -30,6 +31,13 @@ cv::Mat DrawDepthMap(const MatFile& depth, double depth_min, double depth_max, c
 
 // The 2nd and 98th percentiles of the valid depths (for one colour scale over several maps).
 std::pair<double, double> DepthDisplayRange(const MatFile& depth);
+
+// The depth panels' key: the turbo scale from depth_min (left) to depth_max, `width` pixels wide, with the two
+// ends and the middle written under it (three significant digits, followed by `unit`), on white.
+cv::Mat DrawColourBar(double depth_min, double depth_max, int width, const std::string& unit = "");
+
+// `bottom` centred under `top` on white (the figure and its colour bar).
+cv::Mat StackCentred(const cv::Mat& top, const cv::Mat& bottom);
 
 // Panels left to right, each under its caption, scaled to the first panel's height.
 cv::Mat JoinPanels(const std::vector<std::pair<std::string, cv::Mat>>& panels);

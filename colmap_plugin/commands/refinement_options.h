@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Command-line form of PhotometricRefinementOptions (--<section>.rounds, ...), shared by patch_match_stereo,
 // dense, batch and evaluate_network so that the same search runs under the same names.
 #pragma once

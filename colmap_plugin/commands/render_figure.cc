@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet render_figure: panels side by side in one PNG, each a photograph, a point cloud drawn
 // through a workspace camera, or a depth map in one colour scale shared by all depth panels (the documents'
 // pictures come from scripts/make_pictures.sh, which calls this).
@@ -6,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -25,6 +27,8 @@ int RunRenderFigure(int argc, char** argv) {
   std::string panels_text, workspace_path, image_name, output_path;
   CloudDrawOptions draw;
   double depth_min = -1, depth_max = -1;
+  bool colour_bar = true;
+  std::string depth_unit;
   po::options_description options("Options");
   options.add_options()
       ("panels", po::value<std::string>(&panels_text)->required(),
@@ -39,7 +43,11 @@ int RunRenderFigure(int argc, char** argv) {
       ("splat_radius", po::value<int>(&draw.splat_radius)->default_value(draw.splat_radius), "pixels per point")
       ("depth_min", po::value<double>(&depth_min)->default_value(depth_min),
        "colour scale of the depth panels (-1: the 2nd and 98th percentiles of the first depth panel)")
-      ("depth_max", po::value<double>(&depth_max)->default_value(depth_max), "");
+      ("depth_max", po::value<double>(&depth_max)->default_value(depth_max), "")
+      ("colour_bar", po::value<bool>(&colour_bar)->default_value(colour_bar),
+       "a colour bar of the depth scale under the panels (when a depth panel is drawn)")
+      ("depth_unit", po::value<std::string>(&depth_unit)->default_value(depth_unit),
+       "unit written after the colour bar's values (the workspace's: e.g. m)");
   if (!ParseCommandOptions("render_figure", kSummary, options, argc, argv)) return 0;
 
   std::vector<std::pair<std::string, std::string>> specs;
@@ -78,7 +86,11 @@ int RunRenderFigure(int argc, char** argv) {
     }
     panels.emplace_back(caption, panel);
   }
-  const cv::Mat figure = JoinPanels(panels);
+  cv::Mat figure = JoinPanels(panels);
+  const bool any_depth = std::any_of(specs.begin(), specs.end(), [](const auto& spec) { return EndsWith(spec.second, ".bin"); });
+  if (colour_bar && any_depth) {
+    figure = StackCentred(figure, DrawColourBar(depth_min, depth_max, std::min(figure.cols, 480), depth_unit));
+  }
   WritePicture(output_path, figure);
   std::cout << "Wrote " << output_path << " (" << figure.cols << "x" << figure.rows << ", " << panels.size()
             << " panels)" << std::endl;

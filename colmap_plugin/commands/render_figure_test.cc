@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // render_figure and the picture functions behind it, on the analytic plane workspace.
 #include "colmap_plugin/commands/picture.h"
 #include "colmap_plugin/commands/testing/run_command.h"
@@ -25,6 +26,23 @@ TEST(Picture, DepthMapColoursNearAndFarApartAndInvalidWhite) {
   EXPECT_GE(low, 1.0);
   EXPECT_LE(high, 2.0);
   EXPECT_LT(low, high);
+}
+
+TEST(Picture, ColourBarRunsNearToFarWithLabelledEnds) {
+  const cv::Mat bar = DrawColourBar(0.5, 4.0, 300, "m");
+  ASSERT_EQ(bar.cols, 300);
+  // The strip's left end is the colour of depth_min in a depth map, its right end that of depth_max.
+  MatFile ends(2, 1, 1);
+  ends.at(0, 0) = 0.5f;
+  ends.at(0, 1) = 4.0f;
+  const cv::Mat map = DrawDepthMap(ends, 0.5, 4.0);
+  EXPECT_EQ(bar.at<cv::Vec3b>(5, 40), map.at<cv::Vec3b>(0, 0));
+  EXPECT_EQ(bar.at<cv::Vec3b>(5, 259), map.at<cv::Vec3b>(0, 1));
+  // Labels: dark text pixels under the strip.
+  cv::Mat dark;
+  cv::inRange(bar(cv::Rect(0, 18, bar.cols, bar.rows - 18)), cv::Scalar(0, 0, 0), cv::Scalar(90, 90, 90), dark);
+  EXPECT_GT(cv::countNonZero(dark), 30);
+  EXPECT_THROW(DrawColourBar(2.0, 2.0, 300), std::invalid_argument);
 }
 
 TEST(Picture, RenderFigureDrawsCloudDepthAndImagePanels) {
@@ -57,7 +75,9 @@ TEST(Picture, RenderFigureDrawsCloudDepthAndImagePanels) {
   const cv::Mat figure = cv::imread(output, cv::IMREAD_COLOR);
   ASSERT_FALSE(figure.empty());
   EXPECT_GT(figure.cols, 3 * figure.rows / 2);  // three panels side by side
-  EXPECT_EQ(figure.rows, view.height + 26);  // the first panel's height, under its caption
+  // The first panel's height under its caption, then the colour bar of the depth panel.
+  const cv::Mat bar = DrawColourBar(1.0, 2.0, 480);
+  EXPECT_EQ(figure.rows, view.height + 26 + bar.rows);
   // The cloud panel (the first, the camera's size) holds drawn (grey) points, not only background.
   const cv::Mat cloud_panel = figure(cv::Rect(0, 26, view.width, view.height));
   cv::Mat grey;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet render_point_cloud: a picture (PNG) of a point cloud seen through one of the
 // workspace's cameras, with a z-buffer and small splats, to look at fused.ply without a viewer.
 #include "colmap_plugin/commands/command.h"

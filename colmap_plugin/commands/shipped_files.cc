@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/shipped_files.h"
 
 #include <filesystem>

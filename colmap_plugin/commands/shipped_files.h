@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Where the product's own files are at run time, so that no default depends on the machine it was built on:
 // beside an installed binary (<prefix>/bin/colmap_pointmvsnet -> <prefix>/share/colmap_pointmvsnet/), else
 // in the source tree the binary was built from.

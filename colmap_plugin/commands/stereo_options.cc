@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/stereo_options.h"
 
 #include "colmap_plugin/commands/command.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Command-line form of StereoOptions (--PatchMatchStereo.* as COLMAP names them, --PointMVSNet.*, the view
 // selection and the filters), shared by the patch_match_stereo, dense and batch commands.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/stereo_runner.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
@@ -41,7 +42,6 @@ namespace {
 namespace fs = std::filesystem;
 
 // The network's depth before the photometric refinement: stereo/depth_maps/<name>.unrefined.bin.
-constexpr char kUnrefinedType[] = "unrefined";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -72,6 +72,12 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
   for (size_t i = 0; i < ranged.size(); ++i) {
     if (static_cast<int>(i % options.shard_count) == options.shard_index) sharded.push_back(ranged[i]);
   }
+  if (sharded.empty() && !ranged.empty()) {
+    // More array tasks than views: an empty shard is a normal task (a Slurm fusion job waits on afterok).
+    std::cout << "Shard " << options.shard_index << "/" << options.shard_count << " has no views (" << ranged.size()
+              << " selected in all): nothing to do" << std::endl;
+    return sharded;
+  }
   if (sharded.empty()) {
     std::ostringstream why;
     why << workspace.PatchMatchConfigPath() << ": the options select no views (" << entries.size()
@@ -100,7 +106,7 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
     maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
     // The filter's further candidates, where this view has them: a damaged one would stop the filter. The sweep
     // candidates are numbered without gaps, so the first missing one ends them.
-    const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedType);
+    const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedCandidateType);
     if (fs::exists(unrefined_path)) maps.emplace_back(unrefined_path, ReadMatFile(unrefined_path, 1));
     for (size_t k = 0;; ++k) {
       const std::string path = workspace.DepthMapPath(name, SweepCandidateType(k));
@@ -266,7 +272,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     }
   }
   WrittenMaps written;
-  const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedType);
+  const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedCandidateType);
   std::optional<MatFile> unrefined;
   if (refine && options.refinement.Enabled()) {
     if (options.keep_unrefined) unrefined = depth;
@@ -328,8 +334,6 @@ std::string JoinNames(const std::vector<ScoredView>& views) {
 }
 
 }  // namespace
-
-std::string SweepCandidateType(size_t k) { return k == 0 ? "sweep" : "sweep_" + std::to_string(k); }
 
 void ParseShard(const std::string& text, int* index, int* count) {
   const size_t slash = text.find('/');

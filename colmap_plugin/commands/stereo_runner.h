@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The dense stereo job behind `patch_match_stereo`, `dense` and `batch`: for every reference view of a
 // workspace, Point-MVSNet depth, confidence and normal maps under COLMAP's names, then the geometric
 // filter. Views whose maps exist and read back are skipped, so a killed run resumes; shards split one
@@ -63,7 +64,7 @@ struct StereoOptions {
   // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin),
   // a further candidate of the geometric filter. Off by default: beside the plane sweep's candidate (1 / depth
   // planes, 19x19 windows) it cost the real validation 0.6 points of fused F at 2 cm (docs/quality.md); without
-  // the sweep's candidate (sweep_candidate false) it added 2.6 points (session 12).
+  // the sweep's candidate (sweep_candidate false) it added 2.6 points (0.5.1).
   bool keep_unrefined = false;
   // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
@@ -108,10 +109,6 @@ struct StereoOptions {
   // How each view's sources and depth range are planned (num_source_views, depth_range, allow_missing_files).
   StereoViewPlanOptions ViewPlanOptions() const;
 };
-
-// The depth map type of the network view's k-th plane-sweep candidate: "sweep" (k = 0, the --PlaneSweep.* window),
-// then "sweep_1", "sweep_2", ... (StereoOptions::extra_sweep_window_shares).
-std::string SweepCandidateType(size_t k);
 
 // "i/n" -> (i, n); throws on malformed text.
 void ParseShard(const std::string& text, int* index, int* count);

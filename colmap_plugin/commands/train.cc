@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet train: trains Point-MVSNet on synthetic scenes rendered in memory and real photographs with
 // ground truth, with progress, a CSV log, atomic checkpoints that a later run resumes, a synthetic and a real
 // validation pass per epoch and the training curve as a PNG. The run itself is

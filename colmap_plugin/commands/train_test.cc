@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The train command: a run stopped part-way and resumed from its checkpoint ends exactly where an
 // uninterrupted run ends (step count, optimiser state, data order), and log rows written after the last
 // checkpoint (a kill between the two) are dropped on resume rather than duplicated.

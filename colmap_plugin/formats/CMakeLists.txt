@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_library(mvs_colmap_formats
   sparse_model.cc
   mat_file.cc

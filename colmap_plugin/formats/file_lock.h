@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Advisory locks on files, for runs that share one workspace folder (shards of a cluster job, a resubmitted
 // task while the old one still runs). Open-file-description fcntl locks: NFS carries them to the server, and
 // the kernel releases them when the holder ends, however it ends, so a killed run leaves no stale lock.

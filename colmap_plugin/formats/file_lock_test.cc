@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/file_lock.h"
 
 #include "colmap_plugin/formats/testing/lock_holder.h"

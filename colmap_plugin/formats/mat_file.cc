@@ -1,9 +1,11 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/mat_file.h"
 
 #include "colmap_plugin/formats/workspace.h"
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -39,6 +41,7 @@ MatFile::MatFile(int width, int height, int channels, float fill)
 }
 
 MatFile ReadMatFile(const std::string& path, int expected_channels) {
+  if (std::filesystem::is_directory(path)) Fail(path, "is a folder, not a matrix file");
   std::ifstream file(path, std::ios::binary);
   if (!file) Fail(path, "cannot open matrix file");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());

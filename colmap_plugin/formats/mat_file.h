@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // COLMAP's matrix files (depth, normal and confidence maps): ASCII "W&H&C&" then W*H*C float32,
 // little-endian, planar per channel (index = c*W*H + row*W + col). Nothing may follow the last '&'.
 #pragma once

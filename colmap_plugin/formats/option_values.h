@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Values of the command-line (and .ini) options that several commands, and the runs in the libraries they drive
 // (pointmvsnet/training/training_run.h, network_evaluation.h), share: number lists and common checks. Each
 // error names the command and the option as the command line spells them.

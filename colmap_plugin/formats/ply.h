@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PLY files: COLMAP's fused.ply (binary little-endian x y z nx ny nz float, red green blue uchar) and triangle
 // meshes (ground truth, Poisson output).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/sparse_model.h"
 
 #include "colmap_plugin/formats/workspace.h"
@@ -48,6 +49,7 @@ const ModelInfo& Info(CameraModel model) {
 }
 
 std::string ReadBinaryFile(const std::string& path) {
+  if (std::filesystem::is_directory(path)) Fail(path, "is a folder, not a file");
   std::ifstream file(path, std::ios::binary);
   if (!file) Fail(path, "cannot open file");
   return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // COLMAP sparse models (cameras, images, points3D) in the binary and the text format.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/sparse_model.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/workspace.h"
 
 #include "colmap_plugin/formats/option_values.h"
@@ -70,6 +71,8 @@ Eigen::Matrix<double, 3, 4> View::P() const {
 }
 
 std::string ReadFileContents(const std::string& path) {
+  // A folder opens as a stream on Linux and fails only on the first read, with a message naming no file.
+  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read");
   std::ostringstream bytes;

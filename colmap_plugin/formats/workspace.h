@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A COLMAP dense workspace (what `colmap image_undistorter --output_type COLMAP` writes):
 //   images/<name>, sparse/{cameras,images,points3D}.{bin,txt}, stereo/{patch-match,fusion}.cfg,
 //   stereo/{depth_maps,normal_maps,confidence_maps}/<name>.<type>.bin

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/testing/plane_scene.h"
 
 #include "colmap_plugin/formats/workspace.h"

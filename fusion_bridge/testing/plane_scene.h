@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Test-only: an analytic dense workspace, a textured plane seen by a few PINHOLE cameras, with exact depth
 // maps, sparse points with tracks and images, so filters and COLMAP's fusion can be checked against the truth.
 #pragma once

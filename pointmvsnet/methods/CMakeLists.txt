@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Stereo methods behind one interface (depth_method.h): the network and the classical plane sweep, each
 # registering itself. Linked whole (WHOLE_ARCHIVE) wherever it is used, so that the registrations, which nothing
 # names, are not dropped by the linker.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Dense stereo methods behind one interface: the depth (and confidences) of a reference view from source views
 // within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` and `evaluate_network` choose one
 // by name; each method registers itself in its own file (point_mvsnet_method.cc, plane_sweep_method.cc), so a

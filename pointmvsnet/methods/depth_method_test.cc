@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The method registry: both methods are there by name, an unknown name lists them, and the plane sweep runs
 // through the interface with the network's image scaling.
 #include "pointmvsnet/methods/depth_method.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Photometric refinement of a depth map: a local NCC search around each pixel's depth, as PatchMatch-style
 // methods refine an initial guess. The network is robust where the image is ambiguous but its depth is coarse
 // on real photographs (docs/quality.md); NCC over the source views is precise where the image is textured.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The NCC search brings a depth map that is off by up to 25 % back onto a textured plane, leaves alone what
 // it cannot see a peak for (beyond its range, no texture, no depth), and works on a half-size estimate.
 #include "pointmvsnet/methods/photometric_refinement.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The classical method: plane-sweep NCC stereo (plane_sweep_stereo.h) on the views the network would get,
 // scaled as the network scales them, returned as a DepthEstimate; registered as "plane_sweep" (depth_method.h).
 // `patch_match_stereo --PatchMatchStereo.method plane_sweep` runs it (a CPU method without weights, and the

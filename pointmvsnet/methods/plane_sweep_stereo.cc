@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The classical baseline every network figure is measured against: fronto-parallel plane-sweep stereo with
 // zero-mean normalised cross-correlation (NCC) over square windows, averaged over the source views that see
 // the window, winner-take-all over as many depth planes as the network sweeps in the same depth range (even in

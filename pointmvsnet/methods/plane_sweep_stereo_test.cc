@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Plane sweep finds the depth of a textured fronto-parallel plane, off the planes' grid too, and gives no depth
 // where nothing is textured.
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
@@ -72,7 +73,7 @@ std::vector<PlaneSweepView> PlaneViews(const cv::Mat& texture, int width, int he
   return views;
 }
 
-// What the sweep warped before session 18: a mask of ones through H onto the reference, nearest pixel, zero where
+// What the sweep warped before 0.7.2: a mask of ones through H onto the reference, nearest pixel, zero where
 // the point is behind the source (the third row of H not positive).
 cv::Mat WarpedSeenMask(const cv::Matx33d& H, cv::Size source, cv::Size reference) {
   cv::Mat mask;

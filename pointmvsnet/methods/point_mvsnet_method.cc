@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The network: Point-MVSNet through LibTorch (pointmvsnet/depth_estimator.h) as a stereo method.
 #include "pointmvsnet/methods/depth_method.h"
 

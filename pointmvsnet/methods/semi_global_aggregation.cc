@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/methods/semi_global_aggregation.h"
 
 #include <opencv2/core/utility.hpp>

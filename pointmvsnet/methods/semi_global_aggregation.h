@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Semi-global aggregation of a plane-sweep cost volume (Hirschmueller, "Stereo processing by semiglobal matching
 // and mutual information", PAMI 2008): each pixel's cost of each plane is summed with the best costs of the
 // pixels before it along 8 (or 4) straight image paths, plus a small penalty where the neighbour's plane differs

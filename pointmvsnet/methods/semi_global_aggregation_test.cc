@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Semi-global aggregation carries the plane of the few pixels whose cost is clear into the ambiguous pixels
 // around them, and keeps a depth edge where the guide image has one.
 #include "pointmvsnet/methods/semi_global_aggregation.h"

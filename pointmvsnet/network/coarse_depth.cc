@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/network/coarse_depth.h"
 
 #include "pointmvsnet/network/fused_variance.h"

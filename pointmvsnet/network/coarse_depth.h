@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The coarse MVSNet stage (spec section 2): depth planes, the warped variance cost volume over any number
 // of views, the 3D U-Net, soft-argmin depth and its confidence.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The CPU kernels of inference (fused_variance.cc, point_flow.cc) are built once per instruction set and
 // the best for the running CPU is chosen at load time (GCC's function multi-versioning): their channel loops
 // then vectorise with AVX-512 or AVX2 where the CPU has it, while the binary still runs on any x86-64.

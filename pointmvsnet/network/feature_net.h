@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The image feature network (spec section 1): a CBR pyramid at 1/2, 1/4 and 1/8 with 16, 32, 64 channels.
 #pragma once
 

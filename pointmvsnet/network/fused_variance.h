@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Feature fetching and the variance over views in one pass per point, for inference on the CPU.
 //
 // The tensor form (ProjectPoints, VisibilityMask, SampleMap and VarianceAccumulator, view_geometry.h) makes

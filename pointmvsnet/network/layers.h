@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Building blocks shared by the network modules: convolution + normalisation + ReLU in 1, 2 and 3
 // dimensions, the authors' initialisation, and a multiply-accumulate counter for the benchmark.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Geometry and building blocks of the network: plane-sweep variance, projection, restricted kNN, EdgeConv.
 #include "pointmvsnet/network/coarse_depth.h"
 #include "pointmvsnet/network/point_flow.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/network/point_flow.h"
 
 #include "pointmvsnet/network/cpu_clones.h"

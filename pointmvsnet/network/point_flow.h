@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PointFlow (spec section 3): depth hypotheses along the reference rays, dynamic feature fetching from
 // the pyramid of every view, the restricted kNN graph, three EdgeConvs, the flow head, and one refinement
 // iteration processed tile by tile so that memory stays bounded as the image grows.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Pinhole geometry on tensors: rays of reference pixels, projection into other views, bilinear sampling
 // of feature maps at image coordinates, and the visibility-aware variance over views.
 //

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mvs_synthetic: scenes with exact ground truth for tests, demos and training (OpenCV + Eigen, no LibTorch).
 add_library(mvs_synthetic
   random.cc

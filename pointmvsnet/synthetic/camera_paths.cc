@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/camera_paths.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Camera placements for synthetic scenes: DTU-like rings and hemispheres around a target, and smooth free
 // paths through waypoints. A pose is a centre and a point it looks at (world +z up).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A small seedable random source whose sequence is the same on every platform and standard library
 // (std:: distributions are implementation-defined), so one seed gives identical scenes everywhere.
 #pragma once

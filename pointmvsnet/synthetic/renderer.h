@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Renders a view of a synthetic scene: a supersampled colour image and exact depth / normals.
 //
 // Conventions (COLMAP's): depth-map pixel (c, r) is the surface hit by the ray through K^-1 [c, r, 1]

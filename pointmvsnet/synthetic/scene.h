@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A synthetic multi-view scene with ground truth: its options, mesh, materials, light and cameras.
 // Cameras follow COLMAP: X_cam = R X_world + t, x right, y down, z forward (depth), PINHOLE intrinsics.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes a rendered synthetic scene as a folder:
 //   images/<name>                    colour images (PNG)
 //   sparse/{cameras,images,points3D}.txt   the exact cameras as a COLMAP model (PINHOLE, no 3D points)

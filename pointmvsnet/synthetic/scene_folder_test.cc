@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/scene_folder.h"
 
 #include "colmap_plugin/formats/mat_file.h"

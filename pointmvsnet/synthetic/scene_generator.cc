@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/scene_generator.h"
 
 #include "pointmvsnet/synthetic/camera_paths.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Builds synthetic scenes (geometry, photo textures, light, cameras) from SceneOptions, deterministically:
 // the same options and the same installed photos give the same scene, byte for byte.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // End to end: render a small scene, run scripts/sparse_from_known_poses.sh (the real COLMAP binary) and check
 // the triangulated points against the ground truth, which validates both pixel conventions (depth at
 // integer coordinates, colour pixels centred at c + 0.5).

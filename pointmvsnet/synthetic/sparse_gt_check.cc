@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/sparse_gt_check.h"
 
 #include "colmap_plugin/formats/mat_file.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Compares a sparse COLMAP model made from a rendered scene (e.g. by scripts/sparse_from_known_poses.sh) with
 // the scene's ground-truth depth maps: validates the pixel conventions end to end.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/texture_library.h"
 
 #include "pointmvsnet/synthetic/random.h"

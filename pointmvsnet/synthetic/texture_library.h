@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Photographs used as textures, found in Debian packages (python3-skimage data, opencv-doc examples,
 // plasma-workspace-wallpapers, mate-backgrounds), deduplicated and split by a hash of their name into
 // train / validation / test sets so training can hold textures out.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/synthetic/triangle_mesh.h"
 
 #include "colmap_plugin/formats/ply.h"

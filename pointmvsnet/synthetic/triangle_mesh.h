@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Triangle meshes of synthetic scenes: per-vertex normals and texture coordinates, a material per face,
 // primitive builders (boxes, spheres, cylinders, subdivided quads, height fields) and binary PLY output.
 #pragma once

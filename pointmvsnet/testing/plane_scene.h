@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Test fixture: a textured fronto-parallel plane seen by a reference camera at the origin and sources
 // shifted sideways, rendered exactly with the plane homography (OpenCV warpPerspective of a real photo).
 #pragma once

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mvs_training: training samples rendered from synthetic scenes, the training log and its curve. No LibTorch:
 # the trainer itself (trainer.cc) is part of mvs_pointmvsnet.
 add_library(mvs_training training_data.cc training_log.cc depth_accuracy.cc real_scenes.cc photometric_augmentation.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/depth_accuracy.h"
 
 #include <cmath>

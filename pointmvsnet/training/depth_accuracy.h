@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Scores network depth maps (row-major float vectors at any resolution) against cv::Mat ground truth with the
 // evaluation library's metrics, so training, validation and the evaluate_network table use one definition.
 #pragma once

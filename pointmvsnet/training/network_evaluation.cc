@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/network_evaluation.h"
 
 #include "colmap_plugin/formats/mat_file.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The evaluation behind evaluate_network, called as a library: its options' checks and schedule, the rows of
 // one iteration, the tables' text as the sum of the sets', the real pairs' thresholds, and the resampling that
 // brings every map to the final grid. (The tables' numbers and the dump: colmap_plugin/commands/

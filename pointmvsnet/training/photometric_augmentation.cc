@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/photometric_augmentation.h"
 
 #include <opencv2/imgcodecs.hpp>

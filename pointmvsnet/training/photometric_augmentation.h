@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Makes training images look like photographs of one scene taken one after the other: each view of a sample gets
 // its own exposure, white balance, tone curve, vignetting, defocus or motion blur, sensor noise and JPEG
 // compression. The renderer gives a scene one exposure, noise and blur; real cameras change these per frame, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-view photometric augmentation: deterministic per seed, different per view, geometry untouched, each effect
 // doing what it says.
 #include "pointmvsnet/training/photometric_augmentation.h"

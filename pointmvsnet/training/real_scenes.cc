@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/real_scenes.h"
 
 #include "colmap_plugin/formats/sparse_model.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Real photographs with ground-truth depth, in the layout of ../shared/data/{real-training-pairs,tum-rgbd-pairs}:
 // one folder per two-view sample (images/*.jpg, gt_depth/*.png with an optional gt_depth/scale.txt, sparse/ as a
 // COLMAP text model). Samples that contain an identical frame (same image bytes) come from one sequence and share

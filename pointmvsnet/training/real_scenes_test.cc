@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Real scenes from two-view sample folders: shared frames merge samples into one multi-view scene, sources are
 // chosen by what they see, intrinsics follow the scaling, and bad folders are named in the error.
 #include "pointmvsnet/training/real_scenes.h"

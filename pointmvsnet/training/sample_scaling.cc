@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/sample_scaling.h"
 
 #include <opencv2/imgproc.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A training sample at the size inference gives its images: what the samples of real workspaces need before a crop or
 // a batch of another size. Uses the network's size rule (depth_estimator.h), so it lives beside the runs, not in the
 // torch-free sample readers.

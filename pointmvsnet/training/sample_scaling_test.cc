@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Samples scaled as inference scales images: sizes by the network's rule, intrinsics with them, labels nearest; a
 // sample already at its size is left bit for bit as it is.
 #include "pointmvsnet/training/sample_scaling.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/statistics_adaptation.h"
 
 #include "colmap_plugin/formats/file_lock.h"
@@ -24,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string ReadBytes(const std::string& path) {
+  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a weights file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the weights file");
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Adapts the network's batch-norm statistics to the photographs of one COLMAP dense workspace, without labels: every
 // layer's running mean and variance become the mean over forward passes of the workspace's own views in training
 // mode (Trainer::UpdateStatistics; AdaBN, Li et al. 2016). The views, sources and depth ranges are those

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The statistics adaptation of a workspace: parameters bit for bit the base's, statistics moved, the file reused while
 // its record matches and recomputed, with the reason, when the base weights, the views or the file itself change.
 #include "pointmvsnet/training/statistics_adaptation.h"

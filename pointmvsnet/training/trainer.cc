@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/trainer.h"
 
 #include "pointmvsnet/network/layers.h"

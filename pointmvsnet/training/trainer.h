@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Training of Point-MVSNet (spec section 4): L1 per stage divided by its step, RMSprop, learning-rate
 // decay, a coarse-only phase, checkpoints that resume (weights + optimiser state). No LibTorch types here.
 #pragma once

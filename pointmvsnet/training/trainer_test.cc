@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Smoke test of the training path: the loss falls on one rendered sample; checkpoints resume exactly.
 #include "pointmvsnet/training/trainer.h"
 #include "pointmvsnet/testing/plane_scene.h"

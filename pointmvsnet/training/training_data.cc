@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/training_data.h"
 
 #include "pointmvsnet/synthetic/random.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Training samples rendered in memory from synthetic scenes (mvs_synthetic): a reference view, source views
 // picked by MVSNet's view score computed from the scene's geometry, exact ground-truth depth and a depth range
 // from the ground truth's percentiles widened as COLMAP widens its sparse ranges.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Training samples: determinism, split separation (seeds and photos), source choice by the geometric score.
 #include "pointmvsnet/training/training_data.h"
 

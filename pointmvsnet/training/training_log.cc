@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/training_log.h"
 
 #include "colmap_plugin/formats/workspace.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The training log: one CSV row per progress report and per validation pass, appended as training goes
 // (so a killed run keeps its history), and the training curve drawn from it as a PNG.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The training log round-trips through its CSV, rejects foreign files, and plots to a PNG.
 #include "pointmvsnet/training/training_log.h"
 

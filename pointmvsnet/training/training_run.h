@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The run behind `colmap_pointmvsnet train`: Point-MVSNet trained on synthetic scenes rendered in memory and,
 // optionally, real photographs with ground truth (spec section 4: L1 per stage divided by its depth step, RMSprop,
 // step decay, coarse-only epochs first, then end to end; the Trainer, trainer.h), with progress lines, a CSV log,

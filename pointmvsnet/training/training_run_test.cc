@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The training run behind the train command, called as a library: its options' checks and network, the files
 // of a run, the log trimmed to a checkpoint, and a run that ends and one that resumes it, as its result tells.
 // (Resumed runs against uninterrupted ones, real data: colmap_plugin/commands/train_test.cc.)

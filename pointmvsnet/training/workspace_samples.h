@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The views of a COLMAP dense workspace as samples of the trainer, with the sources and depth range that
 // patch_match_stereo plans for them (view_selection/stereo_view_plan.h): the label-free real images that adapt the
 // network to a user's own photographs. Without labels they feed the batch-norm statistics pass

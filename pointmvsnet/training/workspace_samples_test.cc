@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A dense workspace as trainer samples: the views, sources and depth ranges patch_match_stereo plans, with no label
 // or with the geometric maps as labels (at the image's size), and clear errors where there is nothing to sample.
 #include "pointmvsnet/training/workspace_samples.h"

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # A folder of scenes (Tanks and Temples layout: ROOT/<scene>/ is one COLMAP dense workspace with sparse/,
 # images/, stereo/) as a Slurm array, one scene per task: task i runs
 #   colmap_pointmvsnet dense --workspace_path ROOT/<i-th scene>      (stereo, then colmap stereo_fusion)

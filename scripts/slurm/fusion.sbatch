@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # COLMAP's stereo_fusion on a workspace whose maps the array of patch_match_stereo_array.sbatch wrote:
 #   colmap stereo_fusion --workspace_path WORKSPACE --input_type geometric --output_path WORKSPACE/fused.ply
 # First checks that every view of stereo/patch-match.cfg has its maps and is listed in stereo/fusion.cfg (a

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # One dense workspace over the tasks of a Slurm array: task i of N runs
 #   colmap_pointmvsnet patch_match_stereo --workspace_path WORKSPACE --shard i/N
 # into the same folder (on a file system every node sees). Each view is written by one task; the last task to

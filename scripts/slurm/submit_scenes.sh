@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Queues a folder of scenes (Tanks and Temples layout: ROOT/<scene>/ is one dense workspace) on a Slurm
 # cluster: an array with one `colmap_pointmvsnet dense` task per scene (batch_scenes_array.sbatch), then a
 # summary job (--dependency=afterany: it runs whatever failed) that writes the table of fused points into the

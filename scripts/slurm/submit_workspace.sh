@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Queues one dense workspace on a Slurm cluster: an array of N patch_match_stereo tasks
 # (patch_match_stereo_array.sbatch, task i runs --shard i/N), then COLMAP's stereo_fusion
 # (fusion.sbatch) with --dependency=afterok on the whole array. Prints both job ids.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_library(mvs_e2e_support STATIC e2e_support.cc)
 target_include_directories(mvs_e2e_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_e2e_support PUBLIC mvs_synthetic mvs_fusion_bridge mvs_evaluation mvs_colmap_formats)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tests/e2e/e2e_support.h"
 
 #include "fusion_bridge/map_camera.h"

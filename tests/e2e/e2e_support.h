@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared steps of the end-to-end tests: a rendered scene taken through COLMAP's own SfM into a dense
 // workspace, ground-truth depth written as stereo maps, and the ground-truth clouds to score against.
 #pragma once

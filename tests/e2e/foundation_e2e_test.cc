@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The foundation end to end, with ground truth: a rendered 20-view scene, sparse points from COLMAP's own
 // SfM (CPU SIFT, exhaustive matching, point_triangulator on the known poses, image_undistorter), the
 // ground-truth depth written through our matrix writer, our normals and geometric filter, COLMAP's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The product end to end, as a user runs it: the rendered scene's COLMAP workspace (the fixture's SfM),
 // `colmap_pointmvsnet patch_match_stereo` with the shipped weights, then COLMAP's own unchanged
 // `colmap stereo_fusion`, scored against the ground truth.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The suite fixture of the end-to-end tests: one rendered 20-view scene taken through COLMAP's own SfM
 // (scripts/sparse_from_known_poses.sh) once per test binary, and the steps the tests share.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // patch_match_stereo against what a hostile but realistic user does to a workspace: maps that do not read
 // back, folders that cannot be written, devices that do not exist, configurations that select nothing,
 // COLMAP's own option list, leftovers of killed runs. Each case exits with the documented status (1: nothing
@@ -303,6 +304,41 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
   EXPECT_NE(log.find("'\\xEF\\xBB\\xBF" + workspace.view(1).name + "'"), std::string::npos) << log;
   EXPECT_EQ(log.find(workspace.view(0).name + "' is not"), std::string::npos) << log;
+}
+
+// More shards than views (a Slurm array larger than the workspace): the empty shards exit 0 and say so.
+TEST_F(StereoCommand, AShardWithoutViewsIsANormalTask) {
+  const std::string workspace_path = CopyWorkspace("empty_shard");
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 7/8", &log), 0) << log;
+  EXPECT_NE(log.find("Shard 7/8 has no views (5 selected in all): nothing to do"), std::string::npos) << log;
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+}
+
+// Words the parser would drop, prefixes it would complete, a folder given as the weights: each exits 1 before
+// any map is written, with a message naming the word, the nearest option or the folder.
+TEST_F(StereoCommand, IgnoredArgumentsPrefixesAndFoldersAreRefused) {
+  const std::string workspace_path = CopyWorkspace("arguments");
+  const Workspace workspace(workspace_path);
+  const std::string first = workspace.view(0).name, second = workspace.view(1).name;
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --image_names " + first + " " + second, &log), 1);
+  EXPECT_NE(log.find("unexpected argument '" + second + "'"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " stray", &log), 1);
+  EXPECT_NE(log.find("unexpected argument 'stray'"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PointMVSNet.num_thread 2", &log), 1);
+  EXPECT_NE(log.find("unknown option --PointMVSNet.num_thread (did you mean --PointMVSNet.num_threads?)"),
+            std::string::npos)
+      << log;
+  log.clear();
+  const std::string folder = *root_ / "weights_folder";
+  fs::create_directories(folder);
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, folder), &log), 1);
+  EXPECT_NE(log.find(folder + ": is a folder, not a weights file"), std::string::npos) << log;
+  EXPECT_EQ(log.find("basic_filebuf"), std::string::npos) << log;
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
 }
 
 }  // namespace

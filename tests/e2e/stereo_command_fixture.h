@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fixture of the patch_match_stereo tests: a small synthetic workspace made once per suite, random
 // (seeded) weights of a small network, and copies of the workspace per test.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The fuzz targets of the binary readers (docs/testing.md), as CTest tests labelled "fuzz": fuzz_build configures
 # and builds the clang project tests/fuzz/targets into build/fuzz (a fixture, so that the targets build once),
 # then each fuzz_<target> runs its target over tests/fuzz/corpus/<target> for MVS_FUZZ_SECONDS and fails on any

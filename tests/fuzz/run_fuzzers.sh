@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds the libFuzzer targets of the binary readers (tests/fuzz/targets, with clang) and runs each over its
 # committed corpus (tests/fuzz/corpus/<target>) for a fixed time; fails on any crash, sanitizer report, leak,
 # huge allocation or hang. The CTest tests labelled "fuzz" call it (tests/fuzz/CMakeLists.txt); docs/testing.md.

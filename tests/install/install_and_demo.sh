@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the build into a temporary prefix, runs the demo from there (the binary must find its shipped
 # weights in the prefix, not in the source tree), and packs the Debian package of the same tree.
 # Usage: tests/install/install_and_demo.sh BUILD_DIR
@@ -17,6 +18,12 @@ cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log"
 # The help of an installed binary names no path of the machine it was built on.
 "$PREFIX/bin/colmap_pointmvsnet" patch_match_stereo --help > "$WORK/help.txt"
 ! grep -q "$(dirname "$BUILD")" "$WORK/help.txt" || fail "--help names the build machine's source tree"
+
+# --version names the installed weights with the hash sha256sum gives, and the COLMAP it runs.
+"$PREFIX/bin/colmap_pointmvsnet" --version > "$WORK/version.txt"
+WEIGHTS=$PREFIX/share/colmap_pointmvsnet/weights/point_mvsnet.weights
+grep -qx "weights: $WEIGHTS sha256 $(sha256sum "$WEIGHTS" | cut -d' ' -f1)" "$WORK/version.txt" &&
+  grep -q "^COLMAP: COLMAP 3" "$WORK/version.txt" || { cat "$WORK/version.txt"; fail "--version"; }
 
 # The demo from the prefix, in a folder outside the source tree.
 cd "$WORK"
@@ -40,5 +47,9 @@ grep -q "./usr/bin/colmap_pointmvsnet" "$WORK/package.txt" || fail "the package 
 grep -q "./usr/share/colmap_pointmvsnet/weights/point_mvsnet.weights" "$WORK/package.txt" || fail "no weights in the package"
 grep -q "./usr/share/colmap_pointmvsnet/weights/research_only/point_mvsnet.weights" "$WORK/package.txt" ||
   fail "no research-only weights in the package"
+dpkg-deb --fsys-tarfile "$DEB" | tar -xO ./usr/share/doc/colmap-pointmvsnet/copyright > "$WORK/copyright" ||
+  fail "the package has no /usr/share/doc/colmap-pointmvsnet/copyright"
+grep -q "^License: BSD-3-Clause" "$WORK/copyright" && grep -q "Redistribution and use in source and binary" "$WORK/copyright" ||
+  fail "the package's copyright file does not carry the BSD-3-Clause licence"
 echo "Package: $(basename "$DEB"), depends: $(dpkg-deb -f "$DEB" Depends)"
 echo "PASS"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The sharded stereo on a real Slurm cluster: a CTest fixture starts munged, slurmctld and slurmd on localhost
 # (start_local_slurm.sh, its folder in the build tree), slurm_array_test runs the scripts/slurm templates on
 # it against a one-process run, and the cleanup stops the cluster whatever the test did. Label "slurm"

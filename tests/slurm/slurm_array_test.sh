@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The sharded stereo on a real Slurm cluster against a one-process run (CTest: label slurm).
 #
 # A rendered 12-view scene through COLMAP's SfM (scripts/sparse_from_known_poses.sh) gives a dense workspace,
@@ -164,6 +165,20 @@ main() {
   say "   fusion job: ${points_resumed:-no fused.ply} points"
   [[ $points_resumed == "$points_one" ]] || fail "resumed workspace: ${points_resumed:-no} fused points, one process $points_one"
   cmp -s "$WORK/one/fused.ply" "$WORK/resumed/fused.ply" 2> /dev/null || fail "resumed/fused.ply differs from one/fused.ply"
+
+  say "== submit_workspace.sh --wait: an array larger than the workspace ($((${#VIEWS[@]} + 2)) tasks, ${#VIEWS[@]} views)"
+  cp -a "$WORK/sharded" "$WORK/oversized"
+  rm -f "$WORK/oversized/fused.ply" "$WORK/oversized/stereo/fusion.cfg" "$WORK/oversized/stereo/"*_maps/*.geometric.bin
+  STEREO_SBATCH_OPTIONS="--cpus-per-task=1 --mem=1G" FUSION_SBATCH_OPTIONS="--cpus-per-task=1 --mem=1G" \
+    LOG_DIR="$WORK/logs/oversized" bash "$SOURCE_ROOT/scripts/slurm/submit_workspace.sh" --wait "$WORK/oversized" \
+    "$((${#VIEWS[@]} + 2))" > "$WORK/logs/submit_oversized.log" 2>&1 ||
+    fail "submit_workspace.sh --wait with more tasks than views failed: $(tail -5 "$WORK/logs/submit_oversized.log")"
+  local empty_tasks
+  empty_tasks=$(grep -l "has no views" "$WORK"/logs/oversized/pmvsnet-stereo-*.out 2> /dev/null | wc -l)
+  say "   $empty_tasks tasks said they had no views"
+  [[ $empty_tasks == 2 ]] || fail "$empty_tasks array tasks said they had no views, expected 2"
+  cmp -s "$WORK/one/fused.ply" "$WORK/oversized/fused.ply" 2> /dev/null ||
+    fail "oversized/fused.ply is missing or differs from one/fused.ply"
 
   say "== submit_scenes.sh --wait: a folder of two scenes, one dense task each"
   mkdir -p "$WORK/scenes/not_a_scene"

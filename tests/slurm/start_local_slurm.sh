@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Starts a private one-node Slurm cluster on localhost: munged, slurmctld and slurmd, all started directly
 # (no systemd), with their own slurm.conf, munge key, state, spool and logs in CLUSTER_DIR. Waits until the
 # node is idle, then writes CLUSTER_DIR/env.sh (`export SLURM_CONF=...`) for the clients (sbatch, squeue, ...).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Stops the private Slurm cluster of tests/slurm/start_local_slurm.sh and removes its folder.
 #
 # Usage: tests/slurm/stop_local_slurm.sh [--keep-dir] [CLUSTER_DIR]   (CLUSTER_DIR: as for start_local_slurm.sh)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The fine-tuning run of session 8 (resumes from weights/real_finetune/checkpoint.pmvs when it exists).
+# SPDX-License-Identifier: BSD-3-Clause
+# The fine-tuning run on real photographs (resumes from weights/real_finetune/checkpoint.pmvs when it exists).
 cd "$(dirname "$0")/../.."
 exec nice -n 5 build/colmap_plugin/commands/colmap_pointmvsnet train --output_path weights/real_finetune \
   --Train.init_weights weights/point_mvsnet.weights --Train.flow_scales 0.125,0.25,0.5 \

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Self-training on real photographs without ground truth (docs/training.md, "Self-training on confirmed depths"):
 # 1. labels: the product's default patch_match_stereo on the real training scenes of 3+ frames and on the Middlebury
 #    temple ring; their geometric maps (the depths most sources confirm) are the labels, the data's depth is never read;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Test helper: runs a registered command in-process, `args` starting with the command's name, as main() does.
 #pragma once
 

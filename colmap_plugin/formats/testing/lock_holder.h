@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Test helper: another process that holds a file lock, as a concurrent run (or one killed while it holds the
 // lock) would. The constructor returns once the child holds the lock; Kill() ends it as SIGKILL would.
 #pragma once

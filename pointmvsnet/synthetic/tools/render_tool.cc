@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Developer tool (not installed): renders a scene folder without the full colmap_pointmvsnet executable.
 // Usage: synthetic_render_tool OUTPUT_DIR [kind] [seed] [num_views] [width] [height] [trajectory]
 #include "pointmvsnet/synthetic/scene_folder.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Developer tool (not installed): compares the sparse points of a COLMAP workspace made from a rendered
 // scene (e.g. by scripts/sparse_from_known_poses.sh) with the ground-truth depth maps.
 // Usage: synthetic_sparse_gt_check WORKSPACE GT_DEPTH_DIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Test helper: writes views of a rendered TrainingSample as one two-view sample folder in the layout of the real
 // sets in ../shared/data (images/, gt_depth/ as 16-bit PNG with an optional scale.txt, sparse/ as COLMAP text), so
 // that tests of real_scenes.h, train and evaluate_network read exact ground truth through the real readers.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The libFuzzer targets of the binary readers, a project of its own so that clang builds it with sanitizers
 # beside the main (gcc) build; tests/fuzz/run_fuzzers.sh configures it into build/fuzz. See docs/testing.md.
 cmake_minimum_required(VERSION 3.20)

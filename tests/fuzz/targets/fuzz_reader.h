@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The contract every fuzzed reader keeps: any input either parses or throws std::runtime_error whose message
 // names the file (here `kFuzzSource`). Anything else (another exception type, a message without the file name)
 // aborts, which libFuzzer reports as a crash; memory errors, undefined behaviour, leaks, huge allocations and

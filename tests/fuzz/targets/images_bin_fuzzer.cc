@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // COLMAP sparse model images.bin: ParseImagesBinary.
 #include "colmap_plugin/formats/sparse_model.h"
 #include "tests/fuzz/targets/fuzz_reader.h"

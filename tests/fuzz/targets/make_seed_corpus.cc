@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes the seed corpora of the fuzz targets (tests/fuzz/corpus/<target>/) with the project's own writers:
 // small valid files, and a few invalid ones next to what the readers must reject. Run by
 // `bash tests/fuzz/run_fuzzers.sh --make-seeds`; the files it writes are committed (crash inputs found later are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // COLMAP matrix files (depth, normal, confidence maps): ParseMatFile.
 #include "colmap_plugin/formats/mat_file.h"
 #include "tests/fuzz/targets/fuzz_reader.h"

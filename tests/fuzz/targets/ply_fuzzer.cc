@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PLY files (fused.ply, meshes) in the three encodings: ParsePly.
 #include "colmap_plugin/formats/ply.h"
 #include "tests/fuzz/targets/fuzz_reader.h"

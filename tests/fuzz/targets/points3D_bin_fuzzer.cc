@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // COLMAP sparse model points3D.bin: ParsePoints3DBinary.
 #include "colmap_plugin/formats/sparse_model.h"
 #include "tests/fuzz/targets/fuzz_reader.h"

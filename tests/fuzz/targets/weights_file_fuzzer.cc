@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The weights file without LibTorch: ParseWeightsFile (header, configuration, metadata, tensor table). What
 // ReadWeightsFile does with its result (allocate each tensor, copy its bytes) is safe exactly when every record's
 // data lie within the file and match its shape, which is checked here.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The batch-norm statistics pass that made weights/research_only/point_mvsnet.weights from
 # weights/point_mvsnet.weights (docs/training.md, "Batch-norm statistics of real photographs"):
 # 275 forward passes over the real training pairs at 640 px with inference's schedule; no parameter changes.
