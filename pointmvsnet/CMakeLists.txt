@@ -14,6 +14,7 @@ add_library(mvs_pointmvsnet
   view_input.cc
   depth_estimator.cc
   training/trainer.cc
+  training/photometric_loss.cc
   compute_peak.cc)
 target_include_directories(mvs_pointmvsnet PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_pointmvsnet
@@ -22,7 +23,7 @@ target_link_libraries(mvs_pointmvsnet
 
 # The tests use the LibTorch side directly (modules, geometry), so they link torch themselves.
 mvs_add_test(pointmvsnet_test
- SOURCES network/network_test.cc network/fused_variance_test.cc point_mvsnet_test.cc training/trainer_test.cc
+ SOURCES network/network_test.cc network/fused_variance_test.cc point_mvsnet_test.cc training/trainer_test.cc training/photometric_loss_test.cc
  LIBS mvs_pointmvsnet ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
  LABELS unit)
 add_subdirectory(methods)

@@ -28,7 +28,9 @@ int RunFusion(int argc, char** argv) {
        "COLMAP dense workspace with stereo/depth_maps/<name>.photometric.bin")
       ("output_path", po::value<std::string>(&fusion.output_path), "fused point cloud (default <workspace>/fused.ply)")
       ("GeometricFilter.enable", po::value<bool>(&geometric)->default_value(geometric),
-       "1: filter into *.geometric.bin and fuse those; 0: fuse the photometric maps as they are");
+       "1: filter into *.geometric.bin and fuse those; 0: fuse the photometric maps as they are")
+      ("allow_partial", po::value<bool>(&filter.allow_partial)->default_value(filter.allow_partial),
+       "fuse even when some views of patch-match.cfg have no depth maps (else exit 2, nothing written)");
   filter.Add(&options);
   AddStereoFusionOptions(&options, &fusion);
   if (!ParseCommandOptions("fusion", kSummary, options, argc, argv)) return 0;
@@ -40,6 +42,7 @@ int RunFusion(int argc, char** argv) {
 
   CheckColmapRuns(fusion.colmap_path);  // before the filter rewrites any map
   const Workspace workspace(workspace_path);  // fusion reads the images for colours: check they exist
+  if (!CheckEveryViewHasMaps(workspace, filter.filter.input_type, filter.allow_partial)) return 2;
   std::cout << "\n==============================================================================\n"
             << (geometric ? "Geometric filter" : "Normal maps") << "\n"
             << "==============================================================================\n";

@@ -57,6 +57,28 @@ TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
                std::runtime_error);
 }
 
+// Maps for some views only (a stereo run over --image_names): filter and fusion say how many of patch-match.cfg's
+// views have maps and exit 2 without writing, unless a partial result is asked for.
+TEST_F(FusionCommandsTest, APartialWorkspaceIsRefusedUnlessAskedFor) {
+  fs::remove(dir_ / "stereo/depth_maps/view_2.png.photometric.bin");
+  fs::remove(dir_ / "stereo/fusion.cfg");
+  for (const std::string command : {"geometric_filter", "fusion"}) {
+    ::testing::internal::CaptureStdout();
+    EXPECT_EQ(RunCommand({command, "--workspace_path", dir_.path()}), 2) << command;
+    const std::string log = ::testing::internal::GetCapturedStdout();
+    EXPECT_NE(log.find("3 of 4 views of " + dir_ / "stereo/patch-match.cfg" +
+                       " have photometric depth maps; without: view_2.png"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(fs::exists(dir_ / "stereo/fusion.cfg")) << command;
+    EXPECT_FALSE(fs::exists(dir_ / "stereo/depth_maps/view_0.png.geometric.bin")) << command;
+  }
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--allow_partial", "1",
+                        "--GeometricFilter.min_num_consistent", "1"}),
+            0);
+  EXPECT_EQ(ReadFusionConfig(dir_ / "stereo/fusion.cfg").size(), 3u);
+}
+
 // Unrefined maps (patch_match_stereo --PhotometricRefinement.keep_unrefined 1) are read as candidates by default where
 // they exist; "none" turns that off.
 TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesAgree) {

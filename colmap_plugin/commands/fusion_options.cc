@@ -4,6 +4,7 @@
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/formats/option_values.h"
 
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -75,6 +76,33 @@ void FilterCommandOptions::Finish(const std::string& command) {
   }
   filter.photometric.min_confidence = ParseConfidenceThresholds(min_confidence);
   filter.Check();
+}
+
+bool CheckEveryViewHasMaps(const Workspace& workspace, const std::string& type, bool allow_partial) {
+  const std::vector<PatchMatchEntry> entries = workspace.ReadPatchMatchEntries();
+  std::vector<std::string> without;
+  for (const PatchMatchEntry& entry : entries) {
+    if (!std::filesystem::exists(workspace.DepthMapPath(entry.reference, type))) without.push_back(entry.reference);
+  }
+  std::cout << entries.size() - without.size() << " of " << entries.size() << " views of "
+            << workspace.PatchMatchConfigPath() << " have " << type << " depth maps";
+  if (without.empty()) {
+    std::cout << std::endl;
+    return true;
+  }
+  std::cout << "; without: ";
+  for (size_t i = 0; i < without.size() && i < 5; ++i) std::cout << (i ? ", " : "") << without[i];
+  if (without.size() > 5) std::cout << " and " << without.size() - 5 << " more";
+  std::cout << std::endl;
+  if (allow_partial) {
+    std::cout << "Going on with the views that have them (--allow_partial 1)" << std::endl;
+    return true;
+  }
+  std::cerr << "ERROR: " << without.size() << " views have no " << type
+            << " depth maps, so the result would cover part of the workspace: run patch_match_stereo on them, or "
+               "pass --allow_partial 1 for a partial result"
+            << std::endl;
+  return false;
 }
 
 void AddStereoFusionOptions(po::options_description* options, StereoFusionOptions* o) {

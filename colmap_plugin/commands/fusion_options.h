@@ -16,11 +16,17 @@ struct FilterCommandOptions {
   GeometricFilterOptions filter;
   std::string min_confidence = "0.2,0.1";  // text form of filter.photometric.min_confidence (coarse, flow)
   std::string alternative_types;  // text form of filter.alternative_types ("none": empty), set by Add()
+  bool allow_partial = false;     // --allow_partial (geometric_filter, fusion): go on when some views lack maps
 
   void Add(boost::program_options::options_description* options);
   // Parses the text options into `filter` and checks everything; errors name `command`.
   void Finish(const std::string& command);
 };
+
+// Says how many views of patch-match.cfg have `type` depth maps, naming the first views without. False when some
+// lack them and partial results were not asked for (the commands then exit 2, having written nothing): a cloud of
+// 3 views out of 20 must not pass for the workspace's.
+bool CheckEveryViewHasMaps(const Workspace& workspace, const std::string& type, bool allow_partial);
 
 void AddStereoFusionOptions(boost::program_options::options_description* options, StereoFusionOptions* fusion);
 

@@ -18,7 +18,9 @@ int RunGeometricFilter(int argc, char** argv) {
   FilterCommandOptions filter;
   po::options_description options("Options");
   options.add_options()("workspace_path", po::value<std::string>(&workspace_path)->required(),
-                        "COLMAP dense workspace (image_undistorter output)");
+                        "COLMAP dense workspace (image_undistorter output)")(
+      "allow_partial", po::value<bool>(&filter.allow_partial)->default_value(filter.allow_partial),
+      "filter even when some views of patch-match.cfg have no depth maps (else exit 2, nothing written)");
   filter.Add(&options);
   if (!ParseCommandOptions("geometric_filter", kSummary, options, argc, argv)) return 0;
   filter.Finish("geometric_filter");
@@ -27,6 +29,7 @@ int RunGeometricFilter(int argc, char** argv) {
                "Geometric filter\n"
                "==============================================================================\n";
   const Workspace workspace(workspace_path, /*check_images=*/false);
+  if (!CheckEveryViewHasMaps(workspace, filter.filter.input_type, filter.allow_partial)) return 2;
   const GeometricFilterResult result = GeometricFilter(workspace, filter.filter);
   const std::vector<std::string> fused = WriteWorkspaceFusionConfig(workspace, filter.filter.output_type);
   std::cout << "Wrote " << workspace.FusionConfigPath() << " (" << fused.size() << " images)" << std::endl;

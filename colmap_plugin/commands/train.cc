@@ -120,6 +120,11 @@ int RunTrain(int argc, char** argv) {
        "longest side workspace samples are scaled down to")
       ("Train.workspace_max_sources", po::value<int>(&o.workspace_max_sources)->default_value(o.workspace_max_sources),
        "sources of a workspace sample, as patch_match_stereo picks them")
+      ("Train.workspace_labels", po::value<std::string>(&o.workspace_labels)->default_value(o.workspace_labels),
+       "geometric: the workspaces' geometric maps are the labels; none: no labels, the photometric "
+       "self-supervision (SSIM + L1 of the best source warped through the predicted depth, edge-aware smoothness)")
+      ("Train.photometric_smoothness", DoubleValue(&o.photometric_smoothness),
+       "weight of the photometric loss's edge-aware smoothness term (--Train.workspace_labels none)")
       ("Train.freeze_batch_norm", po::value<bool>(&o.freeze_batch_norm)->default_value(o.freeze_batch_norm),
        "gradient steps run batch norm in inference mode: normalised by the running statistics, which stay as they "
        "are (at batch 1 a training-mode step normalises by one image)")

@@ -3,6 +3,7 @@
 
 #include "pointmvsnet/network/layers.h"
 #include "pointmvsnet/point_mvsnet.h"
+#include "pointmvsnet/training/photometric_loss.h"
 #include "pointmvsnet/view_input.h"
 #include "pointmvsnet/weights_file.h"
 
@@ -30,6 +31,9 @@ void TrainerOptions::Check() const {
     throw std::invalid_argument("TrainerOptions: statistics_chunk_points must be 0 (one tile) or >= 1000");
   if (statistics_coarse_max_image_size != 0 && statistics_coarse_max_image_size < 64)
     throw std::invalid_argument("TrainerOptions: statistics_coarse_max_image_size must be 0 (none) or >= 64");
+  if (unlabelled_loss != "none" && unlabelled_loss != "photometric")
+    throw std::invalid_argument("TrainerOptions: unlabelled_loss must be none or photometric, got '" + unlabelled_loss + "'");
+  PhotometricLossOptions{photometric_ssim_weight, photometric_smoothness_weight}.Check();
 }
 
 struct Trainer::Impl {
@@ -100,8 +104,10 @@ struct Trainer::Impl {
     std::vector<double> depth_min, depth_max;
     std::vector<torch::Tensor> truths;
     for (const TrainingSample& sample : batch) {
-      if (sample.depth.empty() && !statistics_pass)
-        throw std::invalid_argument("Trainer: a sample has no ground-truth depth");
+      if (sample.depth.empty() && !statistics_pass && options.unlabelled_loss == "none")
+        throw std::invalid_argument("Trainer: a sample has no ground-truth depth (unlabelled_loss none)");
+      if (sample.depth.empty() && !statistics_pass && sample.sources.empty())
+        throw std::invalid_argument("Trainer: an unlabelled sample needs a source view for the photometric loss");
       if (sample.depth.empty() == labelled)
         throw std::invalid_argument("Trainer: a batch mixes labelled and unlabelled samples");
       std::vector<PreparedView> views{PrepareView(sample.reference, options.max_image_size, device)};
@@ -131,7 +137,13 @@ struct Trainer::Impl {
                                            return name == "coarse_feature" || name == "flow_feature";
                                          });
     const ModelOutput output = model->forward(input, settings);
-    if (!labelled || settings.features_only) return {};
+    if (settings.features_only || (!labelled && statistics_pass)) return {};
+    if (!labelled) {  // self-supervised: the photometric loss of every stage's depth
+      const PhotometricLossOptions photometric{options.photometric_ssim_weight, options.photometric_smoothness_weight};
+      std::vector<torch::Tensor> losses{PhotometricLoss(output.coarse.depth, output.coarse.scale, input, photometric).total};
+      for (const StageOutput& flow : output.flows) losses.push_back(PhotometricLoss(flow.depth, flow.scale, input, photometric).total);
+      return losses;
+    }
     const torch::Tensor truth = torch::cat(truths, 0);
     std::vector<const StageOutput*> stages{&output.coarse};
     for (const StageOutput& flow : output.flows) stages.push_back(&flow);

@@ -53,6 +53,12 @@ struct TrainerOptions {
   // "volume_unet", "point_flow"); empty: every batch-norm layer. The others keep theirs bit for bit. With the feature
   // networks alone the pass runs only them (no losses then).
   std::vector<std::string> statistics_modules;
+  // The loss of an unlabelled sample (empty depth) in Step and Evaluate: "none" refuses such samples;
+  // "photometric" is the self-supervised loss of photometric_loss.h at every stage (the sources warped into the
+  // reference through the stage's depth; SSIM + L1 of the best source, and an edge-aware smoothness term).
+  std::string unlabelled_loss = "none";
+  double photometric_ssim_weight = 0.85;
+  double photometric_smoothness_weight = 1e-3;
   uint64_t seed = 0;
   int num_threads = 0;  // 0: hardware concurrency
   // auto: LibTorch's CUDA device when it has one, else the CPU; cuda: an error without one. Checkpoints and

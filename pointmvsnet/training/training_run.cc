@@ -62,6 +62,9 @@ void TrainingRunOptions::Check() const {
     fail("--Train.workspace_data_path: workspace samples need --Train.batch_size 1 (their view counts differ)");
   if (workspace_max_image_size < 64) fail("--Train.workspace_max_image_size must be >= 64");
   if (workspace_max_sources < 1) fail("--Train.workspace_max_sources must be >= 1");
+  if (workspace_labels != "geometric" && workspace_labels != "none")
+    fail("--Train.workspace_labels must be geometric or none, got '" + workspace_labels + "'");
+  if (!(photometric_smoothness >= 0)) fail("--Train.photometric_smoothness must be >= 0");
   if (real_validation_views < 0) fail("--Train.real_validation_views must be >= 0");
   const size_t flows = FlowScales().size();
   if (flows < 1 || flows > 3) fail("--Train.flow_scales needs 1 to 3 PointFlow iterations");
@@ -231,8 +234,12 @@ std::string DataDescription(const TrainingRunOptions& options, const TrainingDat
         << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
         << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
   if (!options.workspace_data_path.empty() && options.workspace_fraction > 0)
-    out << "workspace_data=" << options.workspace_data_path << " (self-training: the geometric depth maps of these "
-        << "dense workspaces as labels, no ground truth), " << 100 * options.workspace_fraction << " % of the steps, "
+    out << "workspace_data=" << options.workspace_data_path
+        << (options.workspace_labels == "none"
+                ? " (photometric self-supervision: no labels, the sources warped into the reference, smoothness " +
+                      std::to_string(options.photometric_smoothness) + ")"
+                : " (self-training: the geometric depth maps of these dense workspaces as labels, no ground truth)")
+        << ", " << 100 * options.workspace_fraction << " % of the steps, "
         << options.workspace_max_image_size << " px, up to " << options.workspace_max_sources << " sources\n";
   if (options.freeze_batch_norm) out << "freeze_batch_norm=1 (batch norm in inference mode, statistics unchanged)\n";
   if (options.statistics_only)
@@ -289,6 +296,8 @@ TrainerOptions TrainerOptionsOf(const TrainingRunOptions& o) {
   options.weight_decay = o.weight_decay;
   options.batch_norm_momentum = o.batch_norm_momentum;
   options.freeze_batch_norm = o.freeze_batch_norm;
+  if (!o.workspace_data_path.empty() && o.workspace_labels == "none") options.unlabelled_loss = "photometric";
+  options.photometric_smoothness_weight = o.photometric_smoothness;
   options.coarse_only_epochs = o.coarse_only_epochs;
   options.seed = o.seed;
   options.num_threads = o.num_threads;
@@ -342,7 +351,7 @@ class TrainingSamples {
     if (!o.workspace_data_path.empty() && o.workspace_fraction > 0) {
       WorkspaceSampleOptions options;
       options.plan.max_sources = o.workspace_max_sources;
-      options.labels = WorkspaceLabels::kGeometric;
+      options.labels = o.workspace_labels == "none" ? WorkspaceLabels::kNone : WorkspaceLabels::kGeometric;
       std::stringstream folders(o.workspace_data_path);
       std::string folder;
       size_t views = 0;
@@ -353,8 +362,10 @@ class TrainingSamples {
         views += workspaces_.back()->size();
       }
       if (workspace_views_.empty()) throw std::runtime_error(o.workspace_data_path + ": no workspace listed");
-      std::printf("Self-training data: %zu workspaces, %zu views with geometric depth maps as labels (%s)\n",
-                  workspaces_.size(), views, o.workspace_data_path.c_str());
+      std::printf("Self-training data: %zu workspaces, %zu views %s (%s)\n", workspaces_.size(), views,
+                  o.workspace_labels == "none" ? "without labels (photometric self-supervision)"
+                                               : "with geometric depth maps as labels",
+                  o.workspace_data_path.c_str());
     }
     augmentation_.Check();
   }
@@ -371,7 +382,7 @@ class TrainingSamples {
         const auto [w, i] = workspace_views_[workspace_draw.UniformInt(0, static_cast<int>(workspace_views_.size()) - 1)];
         TrainingSample sample = workspaces_[w]->Load(i);
         ScaleSampleToNetworkSize(&sample, o_.workspace_max_image_size);
-        Augment(&sample, index);
+        if (!sample.depth.empty()) Augment(&sample, index);  // the photometric loss compares the views' brightness
         return sample;
       }
     }
@@ -585,11 +596,15 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
       row.seconds_per_step = (running.seconds + running.data_seconds) / running.count;
       running.Fill(&row);
       // Accuracy of the current weights on this step's first sample (a noisy but honest figure).
-      trainer.SaveWeights(paths.weights + ".progress");
-      FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network, epoch < o.coarse_only_epochs,
-                                   o.num_threads, on_cuda, {batch.front()}),
-                   &row);
-      std::filesystem::remove(paths.weights + ".progress");
+      if (!batch.front().depth.empty()) {  // an unlabelled sample has no accuracy to show (NaN in the log)
+        trainer.SaveWeights(paths.weights + ".progress");
+        FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network,
+                                     epoch < o.coarse_only_epochs, o.num_threads, on_cuda, {batch.front()}),
+                     &row);
+        std::filesystem::remove(paths.weights + ".progress");
+      } else {
+        row.range_error = row.within_0_5 = row.within_1 = row.within_2 = std::nan("");
+      }
       row.hours = hours_now();
       AppendTrainingLog(paths.log, row);
       std::printf("Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (%s), "

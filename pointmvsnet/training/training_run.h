@@ -69,6 +69,11 @@ struct TrainingRunOptions {
   double workspace_fraction = 0.5;
   int workspace_max_image_size = 640;  // longest side the workspace samples are scaled down to
   int workspace_max_sources = 4;
+  // "geometric": the geometric maps are the labels (self-training); "none": no label at all, the loss is the
+  // photometric self-supervision of the sources warped into the reference (photometric_loss.h), and these samples
+  // are not augmented (each view's own changes would break the brightness the loss compares).
+  std::string workspace_labels = "geometric";
+  double photometric_smoothness = 1e-3;  // weight of the edge-aware smoothness term of the photometric loss
   // Gradient steps normalise by the running statistics (batch norm in inference mode) and leave them as they are:
   // at batch 1 a training-mode step normalises by one image, and a run that mixes domains would mix statistics.
   bool freeze_batch_norm = false;

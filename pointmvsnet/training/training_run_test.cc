@@ -193,5 +193,35 @@ TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
   EXPECT_NE(info.find("workspace_data=" + workspace), std::string::npos) << info;
 }
 
+// Photometric self-supervision: a workspace without any depth map trains on every step with
+// --Train.workspace_labels none (the loss of the sources warped through the predicted depth), its rows carry no
+// accuracy (no label to score), and the description says so; a wrong label kind is refused.
+TEST(TrainingRun, TrainsPhotometricallyOnAWorkspaceWithoutLabels) {
+  TempDir dir;
+  const std::string workspace = dir / "dense";
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 3;
+  testing::WritePlaneWorkspace(workspace, scene);
+  std::filesystem::remove_all(workspace + "/stereo/depth_maps");  // nothing a label could come from
+  TrainingRunOptions options = SmallRun(dir / "run");
+  options.workspace_data_path = workspace;
+  options.workspace_fraction = 1.0;
+  options.workspace_max_image_size = 128;
+  options.workspace_labels = "photometric";
+  EXPECT_NE(ErrorOfRun(options).find("--Train.workspace_labels must be geometric or none"), std::string::npos);
+  options.workspace_labels = "none";
+  const TrainingRunResult result = RunTraining(options);
+  EXPECT_EQ(result.step, 2);
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(RunPaths(options).log);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const TrainingLogRow& row : rows) {
+    EXPECT_TRUE(std::isfinite(row.loss));
+    EXPECT_GT(row.loss, 0.0);
+    EXPECT_TRUE(std::isnan(row.within_2));
+  }
+  const std::string info = ReadFileBytes(RunPaths(options).info);
+  EXPECT_NE(info.find("photometric self-supervision: no labels"), std::string::npos) << info;
+}
+
 }  // namespace
 }  // namespace mvs
