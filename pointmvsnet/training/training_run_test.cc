@@ -159,9 +159,8 @@ TEST(TrainingRun, RunsToItsLastStepAndALaterRunResumes) {
 // Self-training: the views of a dense workspace with its geometric maps as labels train on every step (the plane's
 // exact depths here), and the run's description says where its labels came from; a workspace without geometric maps
 // is refused before any step, naming it.
-TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
-  TempDir dir;
-  const std::string workspace = dir / "dense";
+// A small run in `dir` training on every step on a 3-view plane workspace at `workspace`.
+TrainingRunOptions WorkspaceRun(const TempDir& dir, const std::string& workspace) {
   testing::PlaneSceneOptions scene;
   scene.num_views = 3;
   testing::WritePlaneWorkspace(workspace, scene);
@@ -169,6 +168,13 @@ TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
   options.workspace_data_path = workspace;
   options.workspace_fraction = 1.0;
   options.workspace_max_image_size = 128;
+  return options;
+}
+
+TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
+  TempDir dir;
+  const std::string workspace = dir / "dense";
+  TrainingRunOptions options = WorkspaceRun(dir, workspace);
   options.augment = false;
   const std::string refused = ErrorOfRun(options);
   EXPECT_NE(refused.find(workspace), std::string::npos) << refused;
@@ -199,14 +205,8 @@ TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
 TEST(TrainingRun, TrainsPhotometricallyOnAWorkspaceWithoutLabels) {
   TempDir dir;
   const std::string workspace = dir / "dense";
-  testing::PlaneSceneOptions scene;
-  scene.num_views = 3;
-  testing::WritePlaneWorkspace(workspace, scene);
+  TrainingRunOptions options = WorkspaceRun(dir, workspace);
   std::filesystem::remove_all(workspace + "/stereo/depth_maps");  // nothing a label could come from
-  TrainingRunOptions options = SmallRun(dir / "run");
-  options.workspace_data_path = workspace;
-  options.workspace_fraction = 1.0;
-  options.workspace_max_image_size = 128;
   options.workspace_labels = "photometric";
   EXPECT_NE(ErrorOfRun(options).find("--Train.workspace_labels must be geometric or none"), std::string::npos);
   options.workspace_labels = "none";
