@@ -20,6 +20,7 @@
 #include <mutex>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -357,6 +358,66 @@ MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::
   return KeepConsistent(chosen, counts, min_num_consistent, num_kept);
 }
 
+std::string GeometricFilterRecord(const GeometricFilterOptions& o) {
+  std::ostringstream text;
+  text.precision(17);
+  const ConsistencyOptions& c = o.consistency;
+  text << "input_type=" << o.input_type << "\noutput_type=" << o.output_type
+       << "\nmax_reprojection_error=" << c.max_reprojection_error
+       << "\nmax_relative_depth_error=" << c.max_relative_depth_error
+       << "\ncandidates_max_relative_depth_error=" << c.candidates_max_relative_depth_error
+       << "\nmin_num_consistent=" << c.min_num_consistent << "\nmany_sources=" << c.many_sources
+       << "\nmany_sources_min_num_consistent=" << c.many_sources_min_num_consistent
+       << "\nbreak_ties_by_disagreement=" << c.break_ties_by_disagreement
+       << "\nmax_num_source_views=" << o.max_num_source_views << "\nalternative_types=";
+  for (size_t i = 0; i < o.alternative_types.size(); ++i) text << (i ? "," : "") << o.alternative_types[i];
+  text << "\nphotometric_filter=" << o.use_photometric_filter;
+  if (o.use_photometric_filter) {
+    text << " min_confidence";
+    for (const double value : o.photometric.min_confidence) text << " " << value;
+  }
+  text << "\nnormals=" << o.normals.window_radius << "," << o.normals.window_step << ","
+       << o.normals.max_relative_depth_difference << "\n";
+  return text.str();
+}
+
+std::string FilterRecordPath(const Workspace& workspace, const std::string& output_type) {
+  return (fs::path(workspace.StereoPath()) / (output_type + ".filter.txt")).string();
+}
+
+std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilterOptions& options,
+                                 const std::vector<std::string>& names) {
+  const std::string path = FilterRecordPath(workspace, options.output_type);
+  if (!fs::is_regular_file(path)) return path + ": missing (the maps' options are unknown)";
+  std::map<std::string, std::string> recorded, wanted;
+  const auto parse = [](const std::string& text, std::map<std::string, std::string>* values) {
+    std::istringstream lines(text);
+    std::string line;
+    while (std::getline(lines, line)) {
+      const size_t equals = line.find('=');
+      if (equals != std::string::npos) (*values)[line.substr(0, equals)] = line.substr(equals + 1);
+    }
+  };
+  parse(ReadFileContents(path), &recorded);
+  parse(GeometricFilterRecord(options), &wanted);
+  std::string differences;
+  for (const auto& [key, value] : wanted) {
+    const auto found = recorded.find(key);
+    const std::string had = found == recorded.end() ? "(none)" : found->second;
+    if (had != value) differences += (differences.empty() ? "" : ", ") + key + " " + had + " -> " + value;
+  }
+  if (!differences.empty()) return "the maps were filtered with other options: " + differences;
+  std::set<std::string> filtered;  // one "view=<name>" line per view (names may hold any character but newlines)
+  std::istringstream lines(ReadFileContents(path));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("view=", 0) == 0) filtered.insert(line.substr(5));
+  }
+  for (const std::string& name : names) {
+    if (!filtered.count(name)) return name + " was not filtered with the others";
+  }
+  return "";
+}
+
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options) {
   options.Check();
   const auto start = std::chrono::steady_clock::now();
@@ -541,6 +602,10 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
             [&](const GeometricFilterViewResult& a, const GeometricFilterViewResult& b) {
               return workspace.ViewIndex(a.name) < workspace.ViewIndex(b.name);
             });
+  // Last, so that a record always describes maps that were all written.
+  std::string record = GeometricFilterRecord(options);
+  for (const GeometricFilterViewResult& view : result.views) record += "view=" + view.name + "\n";
+  WriteFileAtomically(FilterRecordPath(workspace, options.output_type), record);
   return result;
 }
 

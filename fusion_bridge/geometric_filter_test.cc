@@ -404,6 +404,33 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
   }
 }
 
+// The filter records its options beside its maps; a later check with other options, or for a view it did not
+// filter, names what differs, so that maps made with other options are not taken as up to date.
+TEST(GeometricFilter, RecordsTheOptionsThatMadeItsMaps) {
+  TempDir dir;
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 3;
+  testing::WritePlaneWorkspace(dir.path(), scene);
+  const Workspace workspace(dir.path());
+  GeometricFilterOptions options;
+  options.verbose = false;
+  options.consistency.min_num_consistent = 2;
+  const std::vector<std::string> names = {"view_0.png", "view_1.png", "view_2.png"};
+  EXPECT_NE(FilterRecordMismatch(workspace, options, names).find("missing"), std::string::npos);
+  GeometricFilter(workspace, options);
+  EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "");
+  GeometricFilterOptions defaults;
+  const std::string other = FilterRecordMismatch(workspace, defaults, names);
+  EXPECT_NE(other.find("min_num_consistent 2 -> 1"), std::string::npos) << other;
+  EXPECT_EQ(other.find("many_sources="), std::string::npos) << other;  // only what differs
+  defaults.consistency.min_num_consistent = 2;
+  defaults.alternative_types = {"sweep"};
+  EXPECT_NE(FilterRecordMismatch(workspace, defaults, names).find("alternative_types"), std::string::npos);
+  options.image_names = {"view_1.png"};
+  GeometricFilter(workspace, options);
+  EXPECT_NE(FilterRecordMismatch(workspace, options, names).find("view_0.png was not filtered"), std::string::npos);
+}
+
 // The filter's default candidates are the names the stereo writes: the unrefined map and every default sweep.
 TEST(GeometricFilterCandidates, OneListOfNames) {
   EXPECT_EQ(GeometricFilterOptions().alternative_types,

@@ -23,7 +23,8 @@ if [[ ! -f runs/temple/dense/stereo/fusion.cfg ]]; then
   bash scripts/sparse_from_known_poses.sh runs/temple/scene runs/temple/dense > runs/temple/sfm.log 2>&1
   QT_QPA_PLATFORM=offscreen $BIN patch_match_stereo --workspace_path runs/temple/dense > runs/temple/stereo.log 2>&1
 fi
-WORKSPACES="$(cat $LABELS/workspaces.txt),runs/temple/dense"
+# WORKSPACES (comma-separated) replaces the list, e.g. runs/temple/dense alone.
+WORKSPACES=${WORKSPACES:-"$(cat $LABELS/workspaces.txt),runs/temple/dense"}
 mkdir -p "$OUTPUT"
 if [[ ! -f $OUTPUT/checkpoint.pmvs && -f $COMMITTED/checkpoint.pmvs ]]; then
   cp "$COMMITTED/checkpoint.pmvs" "$COMMITTED/training_log.csv" "$COMMITTED/real_validation.csv" "$OUTPUT/"

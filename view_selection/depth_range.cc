@@ -79,6 +79,16 @@ DepthRange ComputeDepthRange(const View& view, const SparseModel& model, const D
   }
   if (options.depth_min > 0.0) range.min = options.depth_min;
   if (options.depth_max > 0.0) range.max = options.depth_max;
+  // Only when a bound was given: the model's points then need not lie in the range (a view may lack them).
+  if (options.depth_min > 0.0 || options.depth_max > 0.0) {
+    for (const double depth : SparsePointDepths(view, model)) {
+      if (!(depth > 0.0) || !std::isfinite(depth)) continue;
+      range.view_points_min = range.num_view_points == 0 ? depth : std::min(range.view_points_min, depth);
+      range.view_points_max = range.num_view_points == 0 ? depth : std::max(range.view_points_max, depth);
+      ++range.num_view_points;
+      range.num_points_inside += depth >= range.min && depth <= range.max;
+    }
+  }
   if (!(range.min > 0.0 && range.min < range.max)) {
     std::ostringstream message;
     message << "image " << view.name << ": depth range [" << range.min << ", " << range.max

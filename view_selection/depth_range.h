@@ -14,6 +14,10 @@ struct DepthRange {
   double min = 0.0;
   double max = 0.0;
   int num_points = 0;  // sparse points with positive depth that bounded it (0 when both bounds were given)
+  // The view's sparse points in front of it, and how many of them the range holds: a range given by hand that holds
+  // none of them is far from the scene (ComputeDepthRange; DepthRangeFromDepths leaves them 0).
+  int num_view_points = 0, num_points_inside = 0;
+  double view_points_min = 0, view_points_max = 0;  // their depths' extremes
 };
 
 struct DepthRangeOptions {

@@ -112,6 +112,17 @@ TEST(ComputeDepthRange, UsesTheViewsPoseAndOverrides) {
   ASSERT_EQ(given.size(), 2u);
   EXPECT_DOUBLE_EQ(given[1].min, 1.0);
   EXPECT_DOUBLE_EQ(given[1].max, 500.0);
+  EXPECT_EQ(given[0].num_view_points, 200);
+  EXPECT_EQ(given[0].num_points_inside, 200);
+  // A range far from the scene holds none of the view's points: the runner warns with their depths.
+  overrides.depth_min = 1000;
+  overrides.depth_max = 20000;
+  const DepthRange far = ComputeDepthRange(view, workspace.model(), overrides);
+  EXPECT_EQ(far.num_view_points, 200);
+  EXPECT_EQ(far.num_points_inside, 0);
+  EXPECT_DOUBLE_EQ(far.view_points_min, 1.0);
+  EXPECT_DOUBLE_EQ(far.view_points_max, 200.0);
+  EXPECT_EQ(range.num_view_points, 0);  // from the model alone: not counted
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 namespace mvs {
 
@@ -195,6 +196,13 @@ void StereoCommandOptions::Finish(const std::string& command) {
               << " has no effect here (a parameter of COLMAP's PatchMatch, which this network replaces)" << std::endl;
   }
   stereo.Check();
+  // More threads than cores only make them wait for each other (1000 threads took 48 s a view instead of 2 s).
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores > 0 && stereo.num_threads > cores) {
+    std::cout << "Note: --PointMVSNet.num_threads " << stereo.num_threads << " is more than the " << cores
+              << " cores here, which only slows the run: using " << cores << std::endl;
+    stereo.num_threads = cores;
+  }
 }
 
 }  // namespace mvs

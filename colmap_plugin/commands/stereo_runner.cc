@@ -460,6 +460,27 @@ std::string ViewLockPath(const Workspace& workspace, const std::string& name) {
   return (fs::path(workspace.StereoPath()) / "locks" / (name + ".lock")).string();
 }
 
+// Why the last run that tried a view failed: written when a view fails and removed when its maps are written, so
+// that the run completing the workspace (another shard, a later range) counts it as failed, not as pending.
+std::string FailureRecordPath(const Workspace& workspace, const std::string& name) {
+  return (fs::path(workspace.StereoPath()) / "failed" / (name + ".txt")).string();
+}
+
+void RecordFailure(const Workspace& workspace, const std::string& name, const std::string& reason) {
+  const fs::path path = FailureRecordPath(workspace, name);
+  fs::create_directories(path.parent_path());
+  WriteFileAtomically(path.string(), reason + "\n");
+}
+
+// The recorded reason, or "" when the view has no failure record.
+std::string RecordedFailure(const Workspace& workspace, const std::string& name) {
+  const std::string path = FailureRecordPath(workspace, name);
+  if (!fs::is_regular_file(path)) return "";
+  std::string reason = ReadFileContents(path);
+  while (!reason.empty() && (reason.back() == '\n' || reason.back() == '\r')) reason.pop_back();
+  return reason.empty() ? "failed in an earlier run" : reason;
+}
+
 std::string JoinFirst(const std::vector<std::string>& names, size_t limit) {
   std::ostringstream out;
   for (size_t i = 0; i < names.size() && i < limit; ++i) out << (i ? ", " : "") << names[i];
@@ -509,7 +530,12 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
       names_with_maps.insert(entry.reference);
     } else if (!plan.problem.empty()) {
       if (!plan.allowed_missing) without_maps.push_back(entry.reference + ": " + plan.problem);
-    } else if (!selected.count(entry.reference) || busy.count(entry.reference)) {
+    } else if (busy.count(entry.reference)) {
+      pending.push_back(entry.reference);
+    } else if (const std::string failure = RecordedFailure(workspace, entry.reference); !failure.empty()) {
+      // Failed in this run or in another: no run will make it by waiting, so it does not hold the workspace up.
+      without_maps.push_back(entry.reference + ": failed: " + failure);
+    } else if (!selected.count(entry.reference)) {
       pending.push_back(entry.reference);
     }
   }
@@ -533,15 +559,18 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
     return;
   }
   const bool computed = report->Count(StereoViewReport::Status::kDone) > 0;
-  if (!computed && GeometricMapsUpToDate(workspace, names, &report->num_geometric_depths)) {
+  GeometricFilterOptions geometric = options.geometric;
+  geometric.image_names = names;
+  geometric.input_type = "photometric";
+  geometric.output_type = "geometric";
+  geometric.use_photometric_filter = false;  // the photometric maps were filtered when written
+  // Up to date: made from these photometric maps (file times) by a filter with these options (its record).
+  const std::string other_options = computed ? "" : FilterRecordMismatch(workspace, geometric, names);
+  if (!computed && other_options.empty() && GeometricMapsUpToDate(workspace, names, &report->num_geometric_depths)) {
     std::cout << "\nGeometric maps of all " << names.size() << " views are up to date" << std::endl;
   } else {
+    if (!other_options.empty()) std::cout << "\nRe-filtering: " << other_options << std::endl;
     std::cout << "\nGeometric consistency filter (" << names.size() << " views)" << std::endl;
-    GeometricFilterOptions geometric = options.geometric;
-    geometric.image_names = names;
-    geometric.input_type = "photometric";
-    geometric.output_type = "geometric";
-    geometric.use_photometric_filter = false;  // the photometric maps were filtered when written
     try {
       report->num_geometric_depths = 0;
       for (const auto& view : GeometricFilter(workspace, geometric).views) report->num_geometric_depths += view.num_kept;
@@ -706,6 +735,12 @@ StereoReport RunStereo(const StereoOptions& options) {
                 << plan.range.max << "]";
       if (plan.range.num_points > 0) std::cout << " from " << plan.range.num_points << " sparse points";
       std::cout << std::endl;
+      if (plan.range.num_view_points > 0 && plan.range.num_points_inside == 0) {
+        std::cout << "  WARNING: the range holds none of the view's " << plan.range.num_view_points
+                  << " sparse points (their depths " << plan.range.view_points_min << " to "
+                  << plan.range.view_points_max
+                  << "): check --PatchMatchStereo.depth_min / depth_max against the scene" << std::endl;
+      }
 
       const InputView reference = ReadWorkspaceView(view);
       std::vector<InputView> sources;
@@ -737,10 +772,13 @@ StereoReport RunStereo(const StereoOptions& options) {
                 << std::setprecision(1) << 100.0 * written.num_valid / (written.width * written.height)
                 << "% valid" << std::defaultfloat << std::endl;
       view_report.status = StereoViewReport::Status::kDone;
+      std::error_code ignored;
+      fs::remove(FailureRecordPath(workspace, view.name), ignored);
     } catch (const std::exception& error) {
       view_report.status = StereoViewReport::Status::kFailed;
       view_report.message = error.what();
       std::cout << "  FAILED: " << error.what() << std::endl;
+      RecordFailure(workspace, view.name, error.what());
     }
     view_report.seconds = SecondsSince(view_start);
     std::cout << "  Elapsed time: " << std::fixed << std::setprecision(3) << SecondsSince(start) / 60.0

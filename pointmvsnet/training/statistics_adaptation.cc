@@ -165,7 +165,17 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   std::fflush(stdout);
   for (size_t k = 0; k < views.size(); ++k) {
     const auto view_start = std::chrono::steady_clock::now();
-    TrainingSample sample = samples.Load(views[k]);
+    TrainingSample sample;
+    try {
+      sample = samples.Load(views[k]);
+    } catch (const std::runtime_error& error) {
+      // An unreadable image fails the views that need it, later, each with its reason; the statistics come from
+      // the others (a deterministic choice, so shards still agree on the file).
+      std::printf("  Adaptation view %zu / %zu (%s): left out: %s\n", k + 1, views.size(), samples.name(views[k]).c_str(),
+                  error.what());
+      std::fflush(stdout);
+      continue;
+    }
     ScaleSampleToNetworkSize(&sample, options.max_image_size);
     const int coarse_downscale = CoarseDownscale(sample.reference.image.size(), options.coarse_max_image_size);
     CropReference(&sample, options.crop_share, k);

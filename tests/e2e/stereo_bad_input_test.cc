@@ -20,6 +20,7 @@
 #include <regex>
 #include <set>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <utility>
 #include <vector>
@@ -306,6 +307,53 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
   EXPECT_EQ(log.find(workspace.view(0).name + "' is not"), std::string::npos) << log;
 }
 
+// Geometric maps made with other filter options are not "up to date": the run re-filters and says why, either way
+// round (the filter command's options, then patch_match_stereo's; patch_match_stereo's own other options).
+TEST_F(StereoCommand, MapsFilteredWithOtherOptionsAreRefiltered) {
+  const std::string workspace_path = CopyWorkspace("refilter");
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  log.clear();
+  ASSERT_EQ(RunShell(kBinary + " geometric_filter --workspace_path " + workspace_path +
+                         " --GeometricFilter.min_num_consistent 3", &log), 0) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  EXPECT_NE(log.find("Re-filtering: the maps were filtered with other options: min_num_consistent 3 -> 1"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("are up to date"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  EXPECT_NE(log.find("Geometric maps of all 5 views are up to date"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.filter_min_num_consistent 3", &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("min_num_consistent 1 -> 3"), std::string::npos) << log;
+}
+
+// A zero-byte image fails the views that need it. Whichever shard runs last still completes the workspace: the
+// failures are recorded, so it filters the others, writes fusion.cfg, names the failed views and exits 2.
+TEST_F(StereoCommand, FailedViewsDoNotHoldShardsUp) {
+  for (const std::string order : {"01", "10"}) {
+    const std::string workspace_path = CopyWorkspace("zero_byte_" + order);
+    const Workspace workspace(workspace_path);
+    WriteFileBytes(workspace.view(2).image_path, "");
+    std::string first_log, last_log;
+    EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard " + order[0] + "/2", &first_log), 2)
+        << first_log;
+    EXPECT_FALSE(fs::exists(workspace.FusionConfigPath())) << first_log;
+    EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard " + order[1] + "/2", &last_log), 2)
+        << last_log;
+    ASSERT_TRUE(fs::exists(workspace.FusionConfigPath())) << order << "\n" << last_log;
+    EXPECT_EQ(last_log.find("or one is computing them"), std::string::npos) << last_log;
+    EXPECT_NE(last_log.find("no maps: " + workspace.view(2).name + ": failed: "), std::string::npos) << last_log;
+    const std::vector<std::string> fused = ReadFusionConfig(workspace.FusionConfigPath());
+    EXPECT_FALSE(fused.empty());
+    EXPECT_EQ(std::count(fused.begin(), fused.end(), workspace.view(2).name), 0);
+  }
+}
+
 // More shards than views (a Slurm array larger than the workspace): the empty shards exit 0 and say so.
 TEST_F(StereoCommand, AShardWithoutViewsIsANormalTask) {
   const std::string workspace_path = CopyWorkspace("empty_shard");
@@ -313,6 +361,24 @@ TEST_F(StereoCommand, AShardWithoutViewsIsANormalTask) {
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 7/8", &log), 0) << log;
   EXPECT_NE(log.find("Shard 7/8 has no views (5 selected in all): nothing to do"), std::string::npos) << log;
   EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+}
+
+// Options far from the machine or the scene are said: more threads than cores (used as the cores instead:
+// oversubscription only slowed runs), a depth range that holds none of the view's sparse points.
+TEST_F(StereoCommand, OptionsFarFromTheMachineOrTheSceneAreSaid) {
+  const std::string workspace_path = CopyWorkspace("far_options");
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PointMVSNet.num_threads 1000 --image_names " +
+                         Workspace(workspace_path).view(0).name +
+                         " --PatchMatchStereo.depth_min 1000 --PatchMatchStereo.depth_max 20000",
+                     &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("--PointMVSNet.num_threads 1000 is more than the " +
+                     std::to_string(std::thread::hardware_concurrency()) + " cores here"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("WARNING: the range holds none of the view's"), std::string::npos) << log;
 }
 
 // Words the parser would drop, prefixes it would complete, a folder given as the weights: each exits 1 before
