@@ -726,9 +726,10 @@ StereoReport RunStereo(const StereoOptions& options) {
       finish(StereoViewReport::Status::kSkipped, "maps exist");
       continue;
     }
-    if (!options.overwrite && problem.find(": missing") == std::string::npos) {
-      std::cout << "  Recomputing: " << problem << std::endl;
-    }
+    // A view never computed has no depth map: nothing to say. Any other problem (a damaged map, a missing normal
+    // or confidence map beside its depth map) is named, since the run replaces what is there.
+    const bool never_computed = problem == workspace.DepthMapPath(view.name, "photometric") + ": missing";
+    if (!options.overwrite && !never_computed) std::cout << "  Recomputing: " << problem << std::endl;
     try {
       std::vector<ScoredView> sources_used = plan.sources;
       std::cout << "  Sources: " << JoinNames(sources_used) << "\n  Depth range: [" << plan.range.min << ", "

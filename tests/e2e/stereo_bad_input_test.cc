@@ -332,6 +332,20 @@ TEST_F(StereoCommand, MapsFilteredWithOtherOptionsAreRefiltered) {
   EXPECT_NE(log.find("min_num_consistent 1 -> 3"), std::string::npos) << log;
 }
 
+// A view whose confidence map was deleted is recomputed, and the log names the file and why.
+TEST_F(StereoCommand, AMissingConfidenceMapIsNamedWhenItsViewIsRecomputed) {
+  const std::string workspace_path = CopyWorkspace("no_confidence");
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  const Workspace workspace(workspace_path);
+  const std::string confidence = workspace.ConfidenceMapPath(workspace.view(1).name);
+  fs::remove(confidence);
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  EXPECT_NE(log.find("Recomputing: " + confidence + ": missing"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(confidence));
+}
+
 // A zero-byte image fails the views that need it. Whichever shard runs last still completes the workspace: the
 // failures are recorded, so it filters the others, writes fusion.cfg, names the failed views and exits 2.
 TEST_F(StereoCommand, FailedViewsDoNotHoldShardsUp) {
