@@ -389,17 +389,25 @@ std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilt
                                  const std::vector<std::string>& names) {
   const std::string path = FilterRecordPath(workspace, options.output_type);
   if (!fs::is_regular_file(path)) return path + ": missing (the maps' options are unknown)";
+  // Options as key=value lines; one "view=<name>" line per view (names may hold any character but newlines).
   std::map<std::string, std::string> recorded, wanted;
-  const auto parse = [](const std::string& text, std::map<std::string, std::string>* values) {
+  std::set<std::string> filtered;
+  const auto parse = [](const std::string& text, std::map<std::string, std::string>* values,
+                        std::set<std::string>* views) {
     std::istringstream lines(text);
-    std::string line;
-    while (std::getline(lines, line)) {
+    for (std::string line; std::getline(lines, line);) {
       const size_t equals = line.find('=');
-      if (equals != std::string::npos) (*values)[line.substr(0, equals)] = line.substr(equals + 1);
+      if (equals == std::string::npos) continue;
+      if (line.compare(0, equals, "view") == 0) {
+        views->insert(line.substr(equals + 1));
+      } else {
+        (*values)[line.substr(0, equals)] = line.substr(equals + 1);
+      }
     }
   };
-  parse(ReadFileContents(path), &recorded);
-  parse(GeometricFilterRecord(options), &wanted);
+  parse(ReadFileContents(path), &recorded, &filtered);
+  std::set<std::string> no_views;
+  parse(GeometricFilterRecord(options), &wanted, &no_views);
   std::string differences;
   for (const auto& [key, value] : wanted) {
     const auto found = recorded.find(key);
@@ -407,11 +415,6 @@ std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilt
     if (had != value) differences += (differences.empty() ? "" : ", ") + key + " " + had + " -> " + value;
   }
   if (!differences.empty()) return "the maps were filtered with other options: " + differences;
-  std::set<std::string> filtered;  // one "view=<name>" line per view (names may hold any character but newlines)
-  std::istringstream lines(ReadFileContents(path));
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("view=", 0) == 0) filtered.insert(line.substr(5));
-  }
   for (const std::string& name : names) {
     if (!filtered.count(name)) return name + " was not filtered with the others";
   }

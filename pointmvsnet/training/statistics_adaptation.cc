@@ -24,13 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadBytes(const std::string& path) {
-  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a weights file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the weights file");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 std::string Hex(uint64_t value) {
   char text[17];
   std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
@@ -61,7 +54,7 @@ std::map<std::string, std::string> Record(const StatisticsAdaptationOptions& o, 
 std::string Mismatch(const std::string& path, const std::map<std::string, std::string>& record) {
   if (!fs::exists(path)) return "none yet";
   try {
-    const WeightsFileRecords file = ParseWeightsFile(ReadBytes(path), path);
+    const WeightsFileRecords file = ParseWeightsFile(ReadFileContents(path), path);
     for (const auto& [key, value] : record) {
       const auto found = file.metadata.find(key);
       if (found == file.metadata.end()) return path + " has no " + key;
@@ -123,7 +116,7 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   sample_options.labels = WorkspaceLabels::kNone;
   const WorkspaceSamples samples(workspace_path, sample_options);
   const std::vector<size_t> views = samples.Spread(options.max_views);
-  const std::string base_bytes = ReadBytes(options.base_weights_path);
+  const std::string base_bytes = ReadFileContents(options.base_weights_path);
   const WeightsFileRecords base = ParseWeightsFile(base_bytes, options.base_weights_path);
   if (base.kind != "weights") throw std::runtime_error(options.base_weights_path + ": not a weights file (kind=" + base.kind + ")");
   const std::map<std::string, std::string> record = Record(options, base_bytes, samples, views);

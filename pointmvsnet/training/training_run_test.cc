@@ -171,6 +171,18 @@ TrainingRunOptions WorkspaceRun(const TempDir& dir, const std::string& workspace
   return options;
 }
 
+// Runs `options` (two steps) and returns its log rows, each with a finite, positive loss.
+std::vector<TrainingLogRow> RunTwoSteps(const TrainingRunOptions& options) {
+  EXPECT_EQ(RunTraining(options).step, 2);
+  const std::vector<TrainingLogRow> rows = ReadTrainingLog(RunPaths(options).log);
+  EXPECT_EQ(rows.size(), 2u);
+  for (const TrainingLogRow& row : rows) {
+    EXPECT_TRUE(std::isfinite(row.loss));
+    EXPECT_GT(row.loss, 0.0);
+  }
+  return rows;
+}
+
 TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
   TempDir dir;
   const std::string workspace = dir / "dense";
@@ -186,13 +198,7 @@ TEST(TrainingRun, SelfTrainsOnAWorkspacesGeometricMaps) {
     if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0)
       std::filesystem::copy_file(path, path.substr(0, path.size() - suffix.size()) + ".geometric.bin");
   }
-  const TrainingRunResult result = RunTraining(options);
-  EXPECT_EQ(result.step, 2);
-  const std::vector<TrainingLogRow> rows = ReadTrainingLog(RunPaths(options).log);
-  ASSERT_EQ(rows.size(), 2u);
-  for (const TrainingLogRow& row : rows) {
-    EXPECT_TRUE(std::isfinite(row.loss));
-    EXPECT_GT(row.loss, 0.0);
+  for (const TrainingLogRow& row : RunTwoSteps(options)) {
     EXPECT_GT(row.within_2, 0.0);  // scored against the workspace's labels, not an empty map
   }
   const std::string info = ReadFileBytes(RunPaths(options).info);
@@ -210,15 +216,7 @@ TEST(TrainingRun, TrainsPhotometricallyOnAWorkspaceWithoutLabels) {
   options.workspace_labels = "photometric";
   EXPECT_NE(ErrorOfRun(options).find("--Train.workspace_labels must be geometric or none"), std::string::npos);
   options.workspace_labels = "none";
-  const TrainingRunResult result = RunTraining(options);
-  EXPECT_EQ(result.step, 2);
-  const std::vector<TrainingLogRow> rows = ReadTrainingLog(RunPaths(options).log);
-  ASSERT_EQ(rows.size(), 2u);
-  for (const TrainingLogRow& row : rows) {
-    EXPECT_TRUE(std::isfinite(row.loss));
-    EXPECT_GT(row.loss, 0.0);
-    EXPECT_TRUE(std::isnan(row.within_2));
-  }
+  for (const TrainingLogRow& row : RunTwoSteps(options)) EXPECT_TRUE(std::isnan(row.within_2));
   const std::string info = ReadFileBytes(RunPaths(options).info);
   EXPECT_NE(info.find("photometric self-supervision: no labels"), std::string::npos) << info;
 }
