@@ -226,7 +226,7 @@ struct Agreement {
   double disagreement = 0.0;
 
   // More sources, or as many (some) with less disagreement when ties are broken so. (Weighting each source by
-  // how well it agrees instead changed the fused F-scores by under 0.05 points on the real validation.)
+  // how well it agrees instead made no measurable difference on the real validation.)
   bool BetterThan(const Agreement& other, const ConsistencyOptions& options) const {
     if (count != other.count) return count > other.count;
     return options.break_ties_by_disagreement && count > 0 && disagreement < other.disagreement;

@@ -26,8 +26,8 @@ struct ConsistencyOptions {
   double max_relative_depth_error = 0.01;   // |d_back - d| / d
   // Instead of max_relative_depth_error for a view with further candidate depths (CameraDepthMap::alternatives):
   // with the refined depth and three sweeps a pixel, and as many per source, a loose check lets chance agreements
-  // through. On the real validation (docs/quality.md, "Filters on real images") 0.4 % gave the best fused F;
-  // the plane sweep alone is best near 1 % (0.4 % cost it 4.5 points at 2 cm).
+  // through. The value is the real validation's best (docs/quality.md, "Filters on real images"); the plane sweep
+  // alone, without candidates, is best near max_relative_depth_error's.
   double candidates_max_relative_depth_error = 0.004;
   int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
   // A view checked against at least many_sources sources needs many_sources_min_num_consistent of them instead
@@ -88,7 +88,7 @@ struct GeometricFilterOptions {
   ConsistencyOptions consistency;
   // Applied in memory to every input depth map that has stereo/confidence_maps/<name>.bin, before the check.
   // Off by default: on the real validation the confidence threshold removed more good depths than bad ones
-  // (fused F-score at 2 cm 15.0 % without it, 12.0 % with 0.2 / 0.1; docs/quality.md, "Filters").
+  // (docs/quality.md, "Filters").
   bool use_photometric_filter = false;
   PhotometricFilterOptions photometric;
   NormalMapOptions normals;

@@ -11,9 +11,8 @@ namespace mvs {
 struct NormalMapOptions {
   // Each normal is the least-squares plane through the back-projected pixels of the (2 r + 1)^2 window around
   // it (r = window_radius): r = 1 follows the depth closely, larger windows average the depth's noise (fusion
-  // compares normals across views, max_normal_error 10 degrees by default). On the registered real validation
-  // (maps at 640x480) r = 3 / 5 / 8 / 10 gave the network fused F @ 2 cm 43.2 / 43.7 / 43.7 / 43.8 % and the
-  // plane sweep 42.2 / 43.0 / 44.0 / 44.5 %; r = 8 sampled every second pixel 44.2 and 45.0 % (docs/quality.md).
+  // compares normals across views, max_normal_error 10 degrees by default). r = 8 sampled every second pixel was
+  // the real validation's best for the network and the plane sweep alike (docs/quality.md).
   int window_radius = 8;
   // A window pixel whose depth differs from the centre's by more than this fraction lies across a depth edge
   // and is not used. A pixel whose usable window pixels do not span both image directions gets a zero normal,

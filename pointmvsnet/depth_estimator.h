@@ -58,7 +58,7 @@ struct DepthEstimatorOptions {
   bool fused_kernels = true;
   // PointFlow's matrix products in bfloat16 (8 significant bits, summed in float32) through oneDNN, at CPU
   // inference with the fused kernels: 1 on, 0 off, -1 where the CPU has native bfloat16 instructions
-  // (AVX512_BF16). On the real validation it changes no F-score by more than 0.2 points (docs/benchmark.md).
+  // (AVX512_BF16). The real validation's F-scores stay within noise of float32's (docs/benchmark.md).
   int bfloat16 = -1;
   bool UsesBFloat16() const;  // resolved for this CPU
   bool use_cuda = true;      // when LibTorch has a CUDA device

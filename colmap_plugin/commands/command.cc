@@ -61,10 +61,38 @@ std::string OptionName(const std::string& text) {
   return text.substr(start, equals == std::string::npos ? std::string::npos : equals - start);
 }
 
+// Stores the chosen preset's values after what the user gave: boost keeps the first explicit value of an option,
+// so a given option wins and a preset value replaces only a default.
+void StorePreset(const std::string& command, const OptionPresets& presets,
+                 const boost::program_options::options_description& options,
+                 boost::program_options::variables_map* vm) {
+  namespace po = boost::program_options;
+  if (!vm->count(presets.selector)) return;
+  const std::string name = (*vm)[presets.selector].as<std::string>();
+  const auto preset = presets.values.find(name);
+  if (preset == presets.values.end()) {
+    std::string known;
+    for (const auto& [preset_name, unused] : presets.values) known += (known.empty() ? "" : " | ") + preset_name;
+    throw std::invalid_argument(command + ": --" + presets.selector + " must be " + known + ", got '" + name + "'");
+  }
+  std::vector<std::string> words = {command};
+  for (const auto& [option, value] : preset->second) {
+    if (options.find_nothrow(option, /*approx=*/false) == nullptr) {
+      throw std::logic_error("preset " + name + " sets --" + option + ", which " + command + " does not have");
+    }
+    words.push_back("--" + option);
+    words.push_back(value);
+  }
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  po::store(po::command_line_parser(static_cast<int>(argv.size()), argv.data()).options(options).run(), *vm);
+}
+
 }  // namespace
 
 bool ParseCommandOptions(const std::string& command, const std::string& summary,
-                         boost::program_options::options_description& options, int argc, char** argv) {
+                         boost::program_options::options_description& options, int argc, char** argv,
+                         const OptionPresets* presets) {
   namespace po = boost::program_options;
   std::string project_path;
   po::options_description general("General");
@@ -113,6 +141,7 @@ bool ParseCommandOptions(const std::string& command, const std::string& summary,
                                   " (see colmap_pointmvsnet " + command + " --help)");
     }
   }
+  if (presets != nullptr) StorePreset(command, *presets, options, &vm);
   po::notify(vm);
   return true;
 }

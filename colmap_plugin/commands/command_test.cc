@@ -76,20 +76,25 @@ struct Parsed {
   std::string error;
   std::string image_names;
   int num_threads = -1;
+  int num_depth_planes = 96;
 };
-Parsed Parse(std::vector<std::string> words) {
+// Two presets: "default" sets nothing, "small" sets the planes and the threads.
+const OptionPresets kTestPresets = {
+    "preset", {{"default", {}}, {"small", {{"PointMVSNet.num_depth_planes", "32"}, {"PointMVSNet.num_threads", "1"}}}}};
+Parsed Parse(std::vector<std::string> words, const OptionPresets* presets = nullptr) {
   namespace po = boost::program_options;
   Parsed parsed;
   po::options_description options("Options");
   options.add_options()("workspace_path", po::value<std::string>())(
       "image_names", po::value<std::string>(&parsed.image_names)->default_value(""))(
       "PointMVSNet.num_threads", po::value<int>(&parsed.num_threads)->default_value(-1))(
-      "PointMVSNet.num_depth_planes", po::value<int>()->default_value(96));
+      "PointMVSNet.num_depth_planes", po::value<int>(&parsed.num_depth_planes)->default_value(96))(
+      "preset", po::value<std::string>()->default_value("default"));
   words.insert(words.begin(), "some_command");
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());
   try {
-    ParseCommandOptions("some_command", "", options, static_cast<int>(argv.size()), argv.data());
+    ParseCommandOptions("some_command", "", options, static_cast<int>(argv.size()), argv.data(), presets);
   } catch (const std::exception& error) {
     parsed.error = error.what();
   }
@@ -133,6 +138,37 @@ TEST(CommandOptions, ProjectFilesAreFilesAndTheirKeysAreChecked) {
   EXPECT_NE(error.find(bad + ": unknown option PointMVSNet.num_thread (did you mean --PointMVSNet.num_threads?)"),
             std::string::npos)
       << error;
+}
+
+TEST(CommandOptions, APresetFillsTheOptionsNotGivenAndGivenOnesWin) {
+  const Parsed defaults = Parse({}, &kTestPresets);
+  EXPECT_EQ(defaults.error, "");
+  EXPECT_EQ(defaults.num_depth_planes, 96);
+  EXPECT_EQ(defaults.num_threads, -1);
+  const Parsed small = Parse({"--preset", "small"}, &kTestPresets);
+  EXPECT_EQ(small.error, "");
+  EXPECT_EQ(small.num_depth_planes, 32);
+  EXPECT_EQ(small.num_threads, 1);
+  // A value given on the command line, before or after the preset, is kept; the preset's others still apply.
+  for (const auto& words : {std::vector<std::string>{"--preset", "small", "--PointMVSNet.num_threads", "2"},
+                            std::vector<std::string>{"--PointMVSNet.num_threads", "2", "--preset", "small"}}) {
+    const Parsed given = Parse(words, &kTestPresets);
+    EXPECT_EQ(given.error, "");
+    EXPECT_EQ(given.num_threads, 2);
+    EXPECT_EQ(given.num_depth_planes, 32);
+  }
+  // So is one of the project file, which may also choose the preset.
+  TempDir dir;
+  const std::string ini = dir / "project.ini";
+  std::ofstream(ini) << "preset=small\n[PointMVSNet]\nnum_depth_planes=64\n";
+  const Parsed from_file = Parse({"--project_path", ini}, &kTestPresets);
+  EXPECT_EQ(from_file.error, "");
+  EXPECT_EQ(from_file.num_depth_planes, 64);
+  EXPECT_EQ(from_file.num_threads, 1);
+  const std::string unknown = Parse({"--preset", "tiny"}, &kTestPresets).error;
+  EXPECT_NE(unknown.find("some_command: --preset must be default | small, got 'tiny'"), std::string::npos) << unknown;
+  // Without presets the selector is an ordinary option.
+  EXPECT_EQ(Parse({"--preset", "small"}).num_depth_planes, 96);
 }
 
 }  // namespace

@@ -84,7 +84,9 @@ int RunDense(int argc, char** argv) {
   options.add_options()("output_path", po::value<std::string>(&fusion.output_path)->default_value(""),
                         "fused point cloud (empty = <workspace>/fused.ply)");
   AddStereoFusionOptions(&options, &fusion);
-  if (!ParseCommandOptions("dense", kDenseSummary, options, argc, argv)) return 0;
+  if (!ParseCommandOptions("dense", kDenseSummary, options, argc, argv, &StereoCommandOptions::Presets())) {
+    return 0;
+  }
   stereo.Finish("dense");
   const SceneResult result = RunDenseScene(stereo.stereo, fusion, stereo.stereo.workspace_path);
   if (!result.error.empty() && result.num_points == 0) throw std::runtime_error(result.error);
@@ -101,7 +103,9 @@ int RunBatch(int argc, char** argv) {
   stereo.Add(&options, /*with_workspace=*/false);
   AddStereoFusionOptions(&options, &fusion);
   stereo.stereo.workspace_path = "(per scene)";
-  if (!ParseCommandOptions("batch", kBatchSummary, options, argc, argv)) return 0;
+  if (!ParseCommandOptions("batch", kBatchSummary, options, argc, argv, &StereoCommandOptions::Presets())) {
+    return 0;
+  }
   stereo.Finish("dense");
   if (!fs::is_directory(root)) throw std::runtime_error(root + ": batch root folder does not exist");
   std::vector<std::string> scenes;

@@ -3,8 +3,11 @@
 // another MVS tool) into a workspace as COLMAP photometric maps with normals, so that the filters and
 // `colmap stereo_fusion` run on them unchanged.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "fusion_bridge/geometric_filter.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 
@@ -67,8 +70,19 @@ int RunImportDepthMaps(int argc, char** argv) {
     std::cout << "Importing view " << i + 1 << " / " << maps.size() << " for " << view.name << std::endl;
     const MatFile& depth = maps[i].second;
     const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+    // The record goes first and comes back last: a stopped import leaves maps that patch_match_stereo recomputes.
+    const std::string record_path = MapRecordPath(workspace, view.name);
+    fs::remove(record_path);
+    // What an earlier patch_match_stereo left of this view would be read beside the imported depth: its
+    // confidence map and the geometric filter's further candidates.
+    fs::remove(workspace.ConfidenceMapPath(view.name));
+    fs::remove(workspace.DepthMapPath(view.name, kUnrefinedCandidateType));
+    for (size_t k = 0; fs::exists(workspace.DepthMapPath(view.name, SweepCandidateType(k))); ++k) {
+      fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
+    }
     WriteMatFile(workspace.NormalMapPath(view.name, "photometric"), ComputeNormalMap(depth, camera.K, normals));
     WriteMatFile(depth_path, depth);
+    WriteMapRecord(record_path, ImportedMapRecord(fs::absolute(input_path).string(), depth.width(), depth.height()));
     ++written;
   }
   std::cout << "Imported " << written << " depth maps from " << input_path << std::endl;

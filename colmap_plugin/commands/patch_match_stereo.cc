@@ -14,7 +14,9 @@ int RunPatchMatchStereo(int argc, char** argv) {
   boost::program_options::options_description options("Options");
   StereoCommandOptions stereo;
   stereo.Add(&options);
-  if (!ParseCommandOptions("patch_match_stereo", kSummary, options, argc, argv)) return 0;
+  if (!ParseCommandOptions("patch_match_stereo", kSummary, options, argc, argv, &StereoCommandOptions::Presets())) {
+    return 0;
+  }
   stereo.Finish("patch_match_stereo");
   const StereoReport report = RunStereo(stereo.stereo);
   PrintStereoReport(report);

@@ -33,6 +33,13 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
   options->add_options()
       ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
        "COLMAP (the only format)")
+      ("PatchMatchStereo.preset", po::value<std::string>(&preset)->default_value(preset),
+       "default | fast: a starting point for the options below, each of which still changes it when given. "
+       "default: the network, its photometric refinement, three plane sweeps as further candidates and the "
+       "geometric filter's per-pixel choice. fast: the same three sweeps (one pass) and the choice without the "
+       "network, over 48 planes (--PatchMatchStereo.method plane_sweep --PlaneSweep.extra_window_shares 0.014,0.048 "
+       "--PlaneSweep.num_planes 48). Their time "
+       "and quality: README.md, \"Presets\"")
       ("PatchMatchStereo.method", po::value<std::string>(&s.method)->default_value(s.method),
        "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources, depth range and number of "
        "planes; no weights)")
@@ -59,6 +66,14 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep.window_radius)->default_value(s.plane_sweep.window_radius),
        "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
        "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
+      ("PlaneSweep.num_planes", po::value<int>(&s.plane_sweep_num_planes)->default_value(s.plane_sweep_num_planes),
+       "planes of every plane sweep (the plane_sweep method's and the network's sweep candidates) over the depth "
+       "range (spaced as --PlaneSweep.inverse_depth says); -1: --PointMVSNet.num_depth_planes")
+      ("PlaneSweep.extra_window_shares",
+       po::value<std::string>(&plane_sweep_extra_window_shares)->default_value(plane_sweep_extra_window_shares),
+       "with --PatchMatchStereo.method plane_sweep, further sweeps in the same pass with windows of these shares of "
+       "the image's longest side (*.sweep_1.bin, *.sweep_2.bin, ...; 0.014,0.048: 9x9 and 31x31 at 640 px), "
+       "further candidates of the geometric filter; none: one sweep")
       ("PlaneSweep.inverse_depth", po::value<bool>(&s.plane_sweep.inverse_depth)->default_value(s.plane_sweep.inverse_depth),
        "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
        "network's")
@@ -159,6 +174,17 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
   filter.Add(options);
 }
 
+const OptionPresets& StereoCommandOptions::Presets() {
+  static const OptionPresets presets = {
+      "PatchMatchStereo.preset",
+      {{"default", {}},
+       {"fast",
+        {{"PatchMatchStereo.method", "plane_sweep"},
+         {"PlaneSweep.extra_window_shares", "0.014,0.048"},
+         {"PlaneSweep.num_planes", "48"}}}}};
+  return presets;
+}
+
 const std::vector<std::string>& StereoCommandOptions::ColmapOnlyOptionNames() {
   // COLMAP 3.8's PatchMatchOptions that tune its PatchMatch sampler, its photometric cost or its own cache.
   static const std::vector<std::string> names = {
@@ -182,6 +208,11 @@ void StereoCommandOptions::Finish(const std::string& command) {
           : ParseNumberList(extra_sweep_window_shares, command, "--PatchMatchStereo.sweep_candidate_extra_window_shares");
   stereo.adapt_modules =
       adapt_modules == "all" ? std::vector<std::string>() : ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
+  stereo.plane_sweep_extra_window_shares =
+      plane_sweep_extra_window_shares == "none"
+          ? std::vector<double>()
+          : ParseNumberList(plane_sweep_extra_window_shares, command, "--PlaneSweep.extra_window_shares");
+  if (preset != "default") std::cout << "Preset: " << preset << std::endl;
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {
     if (colmap_min_num_consistent < 0) {

@@ -3,6 +3,7 @@
 // selection and the filters), shared by the patch_match_stereo, dense and batch commands.
 #pragma once
 
+#include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/fusion_options.h"
 #include "colmap_plugin/commands/stereo_runner.h"
 
@@ -19,6 +20,8 @@ struct StereoCommandOptions {
   FilterCommandOptions filter;
   std::string image_names;  // comma-separated
   std::string extra_sweep_window_shares;  // comma-separated numbers
+  std::string plane_sweep_extra_window_shares = "none";  // comma-separated numbers
+  std::string preset = "default";  // a name of Presets()
   std::string adapt_modules;              // comma-separated module names
   std::string shard = "0/1";
   // COLMAP's filter_min_num_consistent, when given (-1: GeometricFilter.min_num_consistent decides).
@@ -32,6 +35,8 @@ struct StereoCommandOptions {
   void Add(boost::program_options::options_description* options, bool with_workspace = true);
   // Parses the text forms, copies the filter options in and checks everything; errors name `command`.
   void Finish(const std::string& command);
+  // --PatchMatchStereo.preset: named starting points (default, fast), for ParseCommandOptions.
+  static const OptionPresets& Presets();
   // The names of COLMAP 3.8's --PatchMatchStereo.* options accepted without effect.
   static const std::vector<std::string>& ColmapOnlyOptionNames();
 };

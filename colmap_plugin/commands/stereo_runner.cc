@@ -2,6 +2,8 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
+#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/commands/version.h"
 
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
@@ -92,18 +94,61 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
 
 // Why the view's photometric maps cannot be trusted ("" when all three read back: header, size, finite
 // values, and one size for all), so that a resumed run recomputes a truncated or corrupt map.
-std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& name) {
+// The SHA-256 of the network's base weights ("" for a method without weights, or when the file is missing: creating
+// the method then says what is wrong).
+std::string WeightsSha256(const StereoOptions& options) {
+  if (options.method != "point_mvsnet") return "";
+  const std::string path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
+  if (!fs::is_regular_file(path)) return "";
+  return FileSha256(path);
+}
+
+MapRecord ViewMapRecord(const Workspace& workspace, const StereoViewPlan& plan, const StereoOptions& options,
+                        const std::string& weights_sha256) {
+  const View& view = workspace.view(plan.view_index);
+  const cv::Size size = NetworkImageSize(view.width, view.height, options.max_image_size);
+  StereoViewSettings settings;
+  settings.width = size.width;
+  settings.height = size.height;
+  for (const ScoredView& source : plan.sources) settings.sources.push_back(source.name);
+  settings.depth_min = plan.range.min;
+  settings.depth_max = plan.range.max;
+  return StereoMapRecord(options, weights_sha256, settings);
+}
+
+// Whether the view's maps came from import_depth_maps (its record says so): they are kept, not recomputed.
+bool HasImportedMaps(const Workspace& workspace, const std::string& name) {
+  try {
+    const std::optional<MapRecord> record = ReadMapRecord(MapRecordPath(workspace, name));
+    return record && record->Get("made_by") == kImportRecordMaker;
+  } catch (const std::exception&) {
+    return false;  // a damaged record: the maps are recomputed, and ProblemWithViewMaps says why
+  }
+}
+
+// "" when the view's maps are whole and were made as `wanted` says (its record), else why not. Imported maps
+// (import_depth_maps) count as made when their depth and normal maps are whole: no confidence map comes with them.
+std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& name, const MapRecord& wanted) {
   const std::string depth_path = workspace.DepthMapPath(name, "photometric");
   const std::string normal_path = workspace.NormalMapPath(name, "photometric");
   const std::string confidence_path = workspace.ConfidenceMapPath(name);
+  const std::string record_path = MapRecordPath(workspace, name);
+  std::optional<MapRecord> record;
+  try {
+    record = ReadMapRecord(record_path);
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  const bool imported = record && record->Get("made_by") == kImportRecordMaker;
   for (const std::string& path : {depth_path, normal_path, confidence_path}) {
+    if (imported && path == confidence_path) continue;
     if (!fs::exists(path)) return path + ": missing";
   }
   try {
     const MatFile depth = ReadMatFile(depth_path, 1);
     std::vector<std::pair<std::string, MatFile>> maps;
     maps.emplace_back(normal_path, ReadMatFile(normal_path, 3));
-    maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
+    if (!imported) maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
     // The filter's further candidates, where this view has them: a damaged one would stop the filter. The sweep
     // candidates are numbered without gaps, so the first missing one ends them.
     const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedCandidateType);
@@ -121,6 +166,38 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
     }
   } catch (const std::exception& error) {
     return error.what();
+  }
+  if (imported) return "";
+  if (!record) return record_path + ": missing (what made the maps is unknown)";
+  const std::string differences = record->DifferencesTo(wanted);
+  if (!differences.empty()) return "its maps were made with other settings: " + differences;
+  return "";
+}
+
+// The settings that made the maps of `names` differ between two views (shards run with other options): "" when
+// they agree, else the two views and what differs. Per-view settings (sources, range, size) and imported maps
+// are not compared.
+std::string MixedMapSettings(const Workspace& workspace, const std::vector<std::string>& names) {
+  std::optional<std::pair<std::string, MapRecord>> first;
+  for (const std::string& name : names) {
+    std::optional<MapRecord> record;
+    try {
+      record = ReadMapRecord(MapRecordPath(workspace, name));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (!record || record->Get("made_by") != kStereoRecordMaker) continue;
+    for (const char* key : {"sources", "depth_range", "image_size"}) record->values.erase(key);
+    if (!first) {
+      first.emplace(name, *record);
+      continue;
+    }
+    const std::string differences = first->second.DifferencesTo(*record);
+    if (!differences.empty()) {
+      return "the maps of " + QuotedName(first->first) + " and " + QuotedName(name) +
+             " were made with different settings (" + differences +
+             "): recompute one set with the other's options (--overwrite 1 --image_names ...) before filtering";
+    }
   }
   return "";
 }
@@ -180,7 +257,7 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   method.network = EstimatorOptions(options);
   method.weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
   method.sweep = options.plane_sweep;
-  method.sweep.num_planes = options.num_depth_planes;
+  method.sweep.num_planes = options.SweepNumPlanes();
   return method;
 }
 
@@ -248,10 +325,12 @@ struct WrittenMaps {
 
 // Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
 // every file is renamed into place whole. `refine`: the method's maps get the photometric refinement.
-// `sweeps`: the plane sweep's estimates of the same view, written as the filter's further candidates.
+// `sweeps`: the plane sweep's estimates of the same view, written as the filter's further candidates
+// SweepCandidateType(first_sweep), SweepCandidateType(first_sweep + 1), ...
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
                           const StereoOptions& options, bool refine, const InputView& reference,
-                          const std::vector<InputView>& sources, const std::vector<DepthEstimate>& sweeps) {
+                          const std::vector<InputView>& sources, const std::vector<DepthEstimate>& sweeps,
+                          size_t first_sweep) {
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
   for (int r = 0; r < estimate.height; ++r) {
@@ -311,10 +390,12 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
       sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
     }
-    WriteMatFile(workspace.DepthMapPath(view.name, SweepCandidateType(k)), sweep_depth);
+    WriteMatFile(workspace.DepthMapPath(view.name, SweepCandidateType(first_sweep + k)), sweep_depth);
   }
-  // Stale ones of an earlier run with more sweeps would become the filter's candidates.
-  for (size_t k = sweeps.size(); fs::exists(workspace.DepthMapPath(view.name, SweepCandidateType(k))); ++k) {
+  // Stale ones of an earlier run with other sweeps would become the filter's candidates.
+  for (size_t k = 0; k < first_sweep; ++k) fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
+  for (size_t k = first_sweep + sweeps.size(); fs::exists(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
+       ++k) {
     fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
   }
   if (unrefined) {
@@ -375,6 +456,13 @@ void StereoOptions::Check() const {
     require(share > 0 && share < 0.5, "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
                                       "in (0, 0.5), got " + std::to_string(share));
   }
+  for (const double share : plane_sweep_extra_window_shares) {
+    require(share > 0 && share < 0.5, "--PlaneSweep.extra_window_shares: each share must be in (0, 0.5), got " +
+                                          std::to_string(share));
+  }
+  require(plane_sweep_extra_window_shares.empty() || method == "plane_sweep",
+          "--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep (the network's further sweeps "
+          "are --PatchMatchStereo.sweep_candidate_extra_window_shares)");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
@@ -387,6 +475,7 @@ void StereoOptions::Check() const {
                 "' (coarse_feature, flow_feature, volume_unet or point_flow)");
   }
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
+  require(plane_sweep_num_planes == -1 || plane_sweep_num_planes >= 2, "--PlaneSweep.num_planes must be -1 or >= 2");
   CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   if (!flow_step_fractions.empty()) {
@@ -553,6 +642,10 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
   std::vector<std::string> names;
   for (const size_t index : with_maps) names.push_back(workspace.view(index).name);
   if (names.empty()) return;  // nothing to filter or fuse
+  if (const std::string mixed = MixedMapSettings(workspace, names); !mixed.empty()) {
+    report->geometric_filter_error = mixed;
+    return;
+  }
   if (!options.geom_consistency) {
     report->fused_views = WriteWorkspaceFusionConfig(workspace, "photometric", names);
     report->fusion_input_type = "photometric";
@@ -614,9 +707,17 @@ StereoReport RunStereo(const StereoOptions& options) {
   const std::vector<PatchMatchEntry> entries = SelectEntries(all_entries, options, workspace);
   std::map<std::string, ViewPlan> plans;  // every view of patch-match.cfg
   for (const PatchMatchEntry& entry : all_entries) plans.emplace(entry.reference, PlanView(workspace, entry, options));
+  // What each view's maps must have been made with to count as done (stereo_map_record.h).
+  const std::string weights_sha256 = WeightsSha256(options);
+  std::map<std::string, MapRecord> wanted_records;
+  for (const PatchMatchEntry& entry : entries) {
+    wanted_records.emplace(entry.reference, ViewMapRecord(workspace, plans.at(entry.reference), options, weights_sha256));
+  }
   std::map<std::string, std::string> map_problems;  // this run's views: why their maps must be (re)computed
   for (const PatchMatchEntry& entry : entries) {
-    map_problems[entry.reference] = options.overwrite ? "--overwrite 1" : ProblemWithViewMaps(workspace, entry.reference);
+    map_problems[entry.reference] =
+        options.overwrite ? "--overwrite 1"
+                          : ProblemWithViewMaps(workspace, entry.reference, wanted_records.at(entry.reference));
   }
   const auto needs_work = [&](const std::string& name) { return !map_problems.at(name).empty(); };
   std::set<std::string> missing_images;
@@ -656,8 +757,10 @@ StereoReport RunStereo(const StereoOptions& options) {
   const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
-  // The sweep candidates' options (SweepCandidateType's order), for a method the sweep is not.
+  // The sweeps' options (SweepCandidateType's order). With method plane_sweep and further windows, the first is the
+  // method's own sweep: all are computed in one pass, the first becomes the view's map, the others its candidates.
   std::vector<PlaneSweepOptions> sweep_candidate_options;
+  const bool sweep_is_method = options.method == "plane_sweep";
   if (needs_method) {
     DepthMethodOptions method_options = MethodOptions(options);
     method = CreateDepthMethod(options.method, method_options);  // the base weights checked, with its messages
@@ -668,15 +771,17 @@ StereoReport RunStereo(const StereoOptions& options) {
       method = CreateDepthMethod(options.method, method_options);
     }
     std::cout << method->Description() << std::endl;
-    if (options.sweep_candidate && options.method != "plane_sweep") {
+    const std::vector<double>& extra_shares =
+        sweep_is_method ? options.plane_sweep_extra_window_shares : options.extra_sweep_window_shares;
+    if (sweep_is_method ? !extra_shares.empty() : options.sweep_candidate) {
       PlaneSweepOptions sweep = MethodOptions(options).sweep;
       sweep_candidate_options.push_back(sweep);
-      for (const double share : options.extra_sweep_window_shares) {
+      for (const double share : extra_shares) {
         sweep.window_radius = -1;
         sweep.window_share = share;
         sweep_candidate_options.push_back(sweep);
       }
-      for (size_t k = 0; k < sweep_candidate_options.size(); ++k) {
+      for (size_t k = sweep_is_method ? 1 : 0; k < sweep_candidate_options.size(); ++k) {
         std::cout << "Further candidate " << SweepCandidateType(k) << ": "
                   << PlaneSweepDescription(sweep_candidate_options[k]) << std::endl;
       }
@@ -698,7 +803,10 @@ StereoReport RunStereo(const StereoOptions& options) {
       report.views.push_back(view_report);
     };
     if (!needs_work(view.name)) {
-      std::cout << "  Skipped: its maps exist (--overwrite 1 recomputes them)" << std::endl;
+      std::cout << (HasImportedMaps(workspace, view.name) ? "  Skipped: its maps were imported (import_depth_maps; "
+                                                            "--overwrite 1 recomputes them)"
+                                                          : "  Skipped: its maps exist (--overwrite 1 recomputes them)")
+                << std::endl;
       finish(StereoViewReport::Status::kSkipped, "maps exist");
       continue;
     }
@@ -720,7 +828,8 @@ StereoReport RunStereo(const StereoOptions& options) {
       finish(StereoViewReport::Status::kBusy, "another process is computing it");
       continue;
     }
-    const std::string problem = options.overwrite ? map_problems.at(view.name) : ProblemWithViewMaps(workspace, view.name);
+    const std::string problem = options.overwrite ? map_problems.at(view.name)
+                                                  : ProblemWithViewMaps(workspace, view.name, wanted_records.at(view.name));
     if (problem.empty()) {
       std::cout << "  Skipped: its maps were written by another run meanwhile" << std::endl;
       finish(StereoViewReport::Status::kSkipped, "maps exist");
@@ -746,9 +855,17 @@ StereoReport RunStereo(const StereoOptions& options) {
       const InputView reference = ReadWorkspaceView(view);
       std::vector<InputView> sources;
       for (const auto& source : sources_used) sources.push_back(ReadWorkspaceView(workspace.view(source.view_index)));
-      DepthEstimate estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
-      const std::vector<DepthEstimate> sweeps =
+      std::vector<DepthEstimate> sweeps =
           SweepCandidates(reference, sources, plan.range, view, options, sweep_candidate_options);
+      DepthEstimate estimate;
+      size_t first_sweep = 0;
+      if (sweep_is_method && !sweeps.empty()) {
+        estimate = std::move(sweeps.front());
+        sweeps.erase(sweeps.begin());
+        first_sweep = 1;
+      } else {
+        estimate = method->Estimate(reference, sources, plan.range.min, plan.range.max);
+      }
       for (const DepthEstimate& sweep : sweeps) {
         estimate.stages.insert(estimate.stages.end(), sweep.stages.begin(), sweep.stages.end());
       }
@@ -760,9 +877,13 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
+      // Without its record until its maps are whole: maps a killed run leaves behind are recomputed.
+      const std::string record_path = MapRecordPath(workspace, view.name);
+      fs::remove(record_path);
       const WrittenMaps written =
           WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
-                        sweeps);
+                        sweeps, first_sweep);
+      WriteMapRecord(record_path, wanted_records.at(view.name));
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(15) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)

@@ -26,8 +26,16 @@ struct StereoOptions {
   // (the classical NCC baseline over the same sources and num_depth_planes planes, at the full processing
   // size; no weights needed).
   std::string method = "point_mvsnet";
-  // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is num_depth_planes.
+  // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is SweepNumPlanes().
   PlaneSweepOptions plane_sweep;
+  // Planes of every plane sweep (the method's and the network's candidates); -1: num_depth_planes, the network's.
+  int plane_sweep_num_planes = -1;
+  int SweepNumPlanes() const { return plane_sweep_num_planes > 0 ? plane_sweep_num_planes : num_depth_planes; }
+  // With method plane_sweep, further sweeps of each view with windows of these shares of the image's longest side,
+  // computed in the same pass and written as <name>.sweep_1.bin, sweep_2, ...: the geometric filter's further
+  // candidates, as the network's extra_sweep_window_shares (the fast preset: the defaults' sweeps and per-pixel
+  // choice without the network). Empty: one sweep.
+  std::vector<double> plane_sweep_extra_window_shares;
 
   // Network and inference (--PointMVSNet.*).
   int max_image_size = -1;      // longest side fed to the network, -1 = image size
@@ -54,30 +62,26 @@ struct StereoOptions {
   int64_t adapt_chunk_points = kDefaultFlowChunkPoints;  // StatisticsAdaptationOptions::chunk_points (0: one tile)
   std::vector<std::string> adapt_modules = {"coarse_feature", "flow_feature"};  // (empty: all)
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without
-  // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it).
-  // On the real validation (13 TUM multi-view scenes) fused F @ 2 / 5 / 10 cm 14.9 / 39.4 / 62.3 % -> 18.2 /
-  // 44.2 / 65.5 % (plane sweep 17.2 / 37.1 / 52.5 %), in one run (docs/quality.md).
+  // mixing surfaces: fusion_bridge/depth_sampling.h), not at the last iteration's resolution (half of it): the
+  // fused clouds of the real validation gain at every threshold (docs/quality.md gives the figures).
   bool upsample_maps = true;
   // The NCC search around the network's depth (pointmvsnet/methods/photometric_refinement.h), run on the maps
   // at the size they are written (after upsample_maps); the network's maps only, the plane sweep stays as it is.
   PhotometricRefinementOptions refinement;
   // With the refinement, the network's depth before it is written too (stereo/depth_maps/<name>.unrefined.bin),
-  // a further candidate of the geometric filter. Off by default: beside the plane sweep's candidate (1 / depth
-  // planes, 19x19 windows) it cost the real validation 0.6 points of fused F at 2 cm (docs/quality.md); without
-  // the sweep's candidate (sweep_candidate false) it added 2.6 points (0.5.1).
+  // a further candidate of the geometric filter. Off by default: beside the plane sweep's candidates it lowers
+  // the fused F of the real validation; without them (sweep_candidate false) it raises it (docs/quality.md).
   bool keep_unrefined = false;
   // The network's views also get the plane sweep's depth (stereo/depth_maps/<name>.sweep.bin, the sweep's
   // planes and window), a further candidate of the geometric filter's per-pixel choice: where the network's
-  // start is wrong the sweep is often right, and the sources' agreement tells which. (Refining this candidate
-  // photometrically too gained nothing on the real validation and cost 1.2 s a view: docs/quality.md.)
+  // start is wrong the sweep is often right, and the sources' agreement tells which. (This candidate is not
+  // refined photometrically: on the real validation that gained nothing for its time; docs/quality.md.)
   bool sweep_candidate = true;
   // With sweep_candidate, further sweeps of each network view with windows of these shares of the image's longest
   // side (PlaneSweepOptions::window_share; 9x9 and 31x31 at 640 px), written as <name>.sweep_1.bin, sweep_2, ...:
   // further candidates of the per-pixel choice. The fine window follows small shapes, the wide one matches weak
-  // texture; the sources' agreement picks the one that fits. On the real validation (docs/quality.md) the two,
-  // with the filter's 0.4 % depth error for views with candidates, lifted fused F @ 2 / 5 / 10 cm pooled from
-  // 55.1 / 75.9 / 85.5 to 56.4 / 77.2 / 86.5 % (the same maps re-filtered), for two more sweeps a view. A fourth
-  // window (13x13 or 45x45) lost 0.5-1.6 points at 2 cm.
+  // texture; the sources' agreement picks the one that fits. Two windows were chosen on the real validation: they
+  // raise its fused F at every threshold, and a third extra window lowered it (docs/quality.md).
   std::vector<double> extra_sweep_window_shares = {0.014, 0.048};
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)

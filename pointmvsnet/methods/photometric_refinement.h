@@ -23,7 +23,7 @@ namespace mvs {
 
 struct PhotometricRefinementOptions {
   // Search rounds (0: no refinement). The defaults below were chosen on the real validation with registered
-  // poses (13 TUM multi-view scenes: fused F @ 2 cm 29.9 -> 40.5 %, the plane sweep 42.1 %; docs/quality.md).
+  // poses (docs/quality.md gives the figures).
   int rounds = 2;
   double search_range = 0.4;      // first round: relative offsets in [-search_range, search_range]
   int steps_per_side = 24;        // first round: hypotheses on each side of the current depth
@@ -39,8 +39,8 @@ struct PhotometricRefinementOptions {
   // much; where it is wrong its NCC is low. Small moves, where the NCC curve is still rising, are free.
   double min_gain = 0.0;
   double gain_free_range = 0.05;
-  // 8-bit grey levels: flatter reference windows keep the input depth. 1 (the sweep's) gains 1.5 points of fused F
-  // on the registered real validation and loses 3.5 within 1 % on the synthetic test scenes (docs/quality.md).
+  // 8-bit grey levels: flatter reference windows keep the input depth. The sweep's 1 raises the real validation's
+  // fused F but loses per-pixel accuracy on the synthetic test scenes (docs/quality.md).
   double min_texture_sigma = 2.0;
   // NCC averaged over the best this many sources that see the window (0: all), so a source that does not see
   // the point (occlusion) does not pull the mean down.

@@ -27,17 +27,15 @@ struct PlaneSweepView {
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
 };
 
-// The default window's side as a share of the image's longest side: 19x19 at 640 px, 9x9 at 320. On the real
-// validation (13 TUM scenes, docs/quality.md, "The plane sweep's window") the sweep's fused F at 2 cm peaked at
-// 15x15-19x19 on the 640x480 images and at 9x9 on the same images at 320x240; 7x7 at 640 was 4 points lower.
+// The default window's side as a share of the image's longest side: 19x19 at 640 px, 9x9 at 320. The real
+// validation's fused F peaked near this share at both sizes (docs/quality.md, "The plane sweep's window").
 constexpr double kPlaneSweepWindowShare = 0.03;
 
 struct PlaneSweepOptions {
   int num_planes = 48;          // D planes between depth_min and depth_max
   // Planes evenly spaced in 1 / depth, i.e. in even steps of disparity (false: evenly in depth, as the network's).
   // Evenly in depth, a near surface moves several pixels from one plane to the next and its NCC peak falls
-  // between them: on the real validation (docs/quality.md, "The plane sweep's planes") the sweep's fused F at
-  // 2 cm rose from 48.2 to 53.0 % with 1 / depth.
+  // between them (docs/quality.md, "The plane sweep's planes", compares the two on the real validation).
   bool inverse_depth = true;
   int window_radius = -1;       // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
   double window_share = kPlaneSweepWindowShare;  // with window_radius -1: the window's side over the longest side

@@ -22,6 +22,17 @@ ModelInput PlaneInput(const testing::PlaneScene& scene) {
   return BatchInput({views}, {2.5}, {6.0});
 }
 
+// The plane seen by two sources, without a label.
+TrainingSample UnlabelledPlaneSample() {
+  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
+  TrainingSample sample;
+  sample.reference = scene.reference;
+  sample.sources = scene.sources;
+  sample.depth_min = 2.5;
+  sample.depth_max = 6.0;
+  return sample;
+}
+
 TEST(PhotometricLoss, LeastAtTheTrueDepthWithAGradientTowardsIt) {
   const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
   const ModelInput input = PlaneInput(scene);
@@ -49,12 +60,7 @@ TEST(PhotometricLoss, LeastAtTheTrueDepthWithAGradientTowardsIt) {
 }
 
 TEST(PhotometricLoss, TheTrainerLearnsFromUnlabelledSamplesOnlyWhenAsked) {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
-  TrainingSample sample;
-  sample.reference = scene.reference;
-  sample.sources = scene.sources;
-  sample.depth_min = 2.5;
-  sample.depth_max = 6.0;
+  TrainingSample sample = UnlabelledPlaneSample();
   TrainerOptions options;
   options.network.num_depth_planes = 16;
   options.coarse_only_epochs = 0;
@@ -70,6 +76,25 @@ TEST(PhotometricLoss, TheTrainerLearnsFromUnlabelledSamplesOnlyWhenAsked) {
   EXPECT_LT(last.total, first.total) << "first " << first.total << " last " << last.total;
   options.unlabelled_loss = "photometrc";
   EXPECT_THROW(Trainer{options}, std::invalid_argument);
+}
+
+TEST(PhotometricLoss, TheCheckScoresTheTruthLowerThanAnUntrainedNetwork) {
+  TrainingSample sample = UnlabelledPlaneSample();
+  TrainerOptions options;
+  options.network.num_depth_planes = 16;
+  options.seed = 11;
+  const Trainer trainer(options);
+  EXPECT_THROW(trainer.CheckPhotometricLoss(sample), std::invalid_argument) << "no ground truth";
+  sample.depth = cv::Mat(64, 128, CV_32F, cv::Scalar(kPlaneDepth));
+  const PhotometricCheck check = trainer.CheckPhotometricLoss(sample);
+  EXPECT_NEAR(check.truth_fraction, 1.0, 1e-6);
+  // Random weights put the plane anywhere in the range; the rendered plane matches its sources at its depth.
+  EXPECT_LT(check.at_truth, 0.8 * check.at_prediction) << check.at_truth << " " << check.at_prediction;
+  // Where the truth has no depth the network's stays: with none at all both are the same map.
+  sample.depth.setTo(0.0f);
+  const PhotometricCheck none = trainer.CheckPhotometricLoss(sample);
+  EXPECT_EQ(none.truth_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(none.at_truth, none.at_prediction);
 }
 
 }  // namespace

@@ -320,4 +320,33 @@ TrainingLosses Trainer::Evaluate(const std::vector<TrainingSample>& batch) const
   return losses;
 }
 
+PhotometricCheck Trainer::CheckPhotometricLoss(const TrainingSample& sample) const {
+  if (sample.depth.empty()) throw std::invalid_argument("Trainer::CheckPhotometricLoss: the sample has no ground truth");
+  if (sample.sources.empty()) throw std::invalid_argument("Trainer::CheckPhotometricLoss: the sample has no source");
+  torch::NoGradGuard no_grad;
+  impl_->model->eval();
+  const TrainerOptions& o = impl_->options;
+  std::vector<PreparedView> views{PrepareView(sample.reference, o.max_image_size, impl_->device)};
+  for (const InputView& source : sample.sources) views.push_back(PrepareView(source, o.max_image_size, impl_->device));
+  const torch::Tensor truth = PrepareMap(sample.depth, views[0], /*nearest=*/true);
+  const ModelInput input = BatchInput({views}, {sample.depth_min}, {sample.depth_max});
+  RunSettings settings;
+  settings.chunk_points = int64_t{1} << 40;  // as the gradient steps run it
+  const ModelOutput output = impl_->model->forward(input, settings);
+  impl_->model->train();
+  const StageOutput& last = output.flows.empty() ? output.coarse : output.flows.back();
+  const int64_t factor = static_cast<int64_t>(std::llround(1.0 / last.scale));
+  using torch::indexing::Slice;
+  const torch::Tensor gt = truth.index({Slice(), Slice(), Slice(0, torch::indexing::None, factor),
+                                        Slice(0, torch::indexing::None, factor)});
+  const torch::Tensor valid = gt > 0;
+  const PhotometricLossOptions photometric{o.photometric_ssim_weight, 0.0};
+  PhotometricCheck check;
+  check.at_prediction = PhotometricLoss(last.depth, last.scale, input, photometric).photometric.item<double>();
+  check.at_truth =
+      PhotometricLoss(torch::where(valid, gt, last.depth), last.scale, input, photometric).photometric.item<double>();
+  check.truth_fraction = valid.to(torch::kFloat).mean().item<double>();
+  return check;
+}
+
 }  // namespace mvs

@@ -68,6 +68,15 @@ struct TrainerOptions {
   void Check() const;  // throws std::invalid_argument
 };
 
+// The self-supervision's verdict on one labelled view: the photometric term of photometric_loss.h at the last
+// stage for the network's depth, and for the same map with the ground truth in its place wherever it has one.
+// A loss that can teach real photographs scores the truth lower.
+struct PhotometricCheck {
+  double at_prediction = 0;
+  double at_truth = 0;
+  double truth_fraction = 0;  // of the last stage's pixels with a ground-truth depth
+};
+
 struct TrainingLosses {
   double total = 0;             // mean over the stage terms
   std::vector<double> stages;   // coarse, flow_1, ... (each L1 / step)
@@ -102,6 +111,8 @@ class Trainer {
   TrainingLosses UpdateStatistics(const std::vector<TrainingSample>& batch, int coarse_downscale = 0);
   // Losses with inference-mode normalisation and no update.
   TrainingLosses Evaluate(const std::vector<TrainingSample>& batch) const;
+  // PhotometricCheck of a labelled sample, with inference-mode normalisation and no update.
+  PhotometricCheck CheckPhotometricLoss(const TrainingSample& sample) const;
 
   struct Impl;
 

@@ -284,6 +284,20 @@ void ValidateOnRealViews(const TrainingRunPaths& paths, const Trainer& trainer, 
               metrics.accurate_fraction_relative[0], metrics.accurate_fraction_relative[1],
               metrics.accurate_fraction_relative[2], metrics.accurate_fraction_relative[3],
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!o.workspace_data_path.empty() && o.workspace_labels == "none") {  // the photometric self-supervision
+    // Whether the self-supervision prefers the truth on these views (at training's size and schedule).
+    double prediction = 0, truth = 0;
+    int truth_lower = 0;
+    for (const TrainingSample& view : views) {
+      const PhotometricCheck check = trainer.CheckPhotometricLoss(view);
+      prediction += check.at_prediction / views.size();
+      truth += check.at_truth / views.size();
+      truth_lower += check.at_truth < check.at_prediction;
+    }
+    std::printf("Photometric loss on the real validation (the last stage): the network's depth %.4f, the ground "
+                "truth in its place %.4f; the truth scores lower on %d of %zu views\n",
+                prediction, truth, truth_lower, views.size());
+  }
   std::fflush(stdout);
 }
 

@@ -4,6 +4,7 @@
 // COLMAP's own option list, leftovers of killed runs. Each case exits with the documented status (1: nothing
 // written; 2: some views without maps; 0: all done) and says why.
 #include "colmap_plugin/commands/stereo_options.h"
+#include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "tests/e2e/stereo_command_fixture.h"
@@ -330,6 +331,92 @@ TEST_F(StereoCommand, MapsFilteredWithOtherOptionsAreRefiltered) {
             0)
       << log;
   EXPECT_NE(log.find("min_num_consistent 1 -> 3"), std::string::npos) << log;
+}
+
+// Each view's record says what made its maps: a run with other settings recomputes them and says which differ;
+// the same settings skip them; a view without a record (a killed run, an older version) is recomputed.
+TEST_F(StereoCommand, MapsMadeWithOtherSettingsAreRecomputedAndTheLogSaysWhy) {
+  const std::string workspace_path = CopyWorkspace("provenance");
+  const Workspace workspace(workspace_path);
+  const std::string name = workspace.view(0).name;
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  const std::string record = ReadFileBytes(MapRecordPath(workspace, name));
+  EXPECT_NE(record.find("method=point_mvsnet\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("weights_sha256="), std::string::npos) << record;
+  EXPECT_NE(record.find("image_size=128x96\n"), std::string::npos) << record;
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  EXPECT_EQ(log.find("Recomputing"), std::string::npos) << log;
+  EXPECT_NE(log.find("Skipped: its maps exist"), std::string::npos) << log;
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64", &log), 0)
+      << log;
+  EXPECT_NE(log.find("Recomputing: its maps were made with other settings: image_size 128x96 -> 64x48, "
+                     "max_image_size -1 -> 64"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(ReadMatFile(workspace.DepthMapPath(name, "photometric"), 1).width(), 64);
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64"
+                         " --PhotometricRefinement.rounds 1", &log), 0)
+      << log;
+  EXPECT_NE(log.find("refinement.rounds 2 -> 1"), std::string::npos) << log;
+  fs::remove(MapRecordPath(workspace, name));
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64"
+                         " --PhotometricRefinement.rounds 1", &log), 0)
+      << log;
+  EXPECT_NE(log.find("Recomputing: " + MapRecordPath(workspace, name) + ": missing (what made the maps is unknown)"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("Processing view 2 / 5 for " + workspace.view(1).name + "\n  Sources"), std::string::npos)
+      << "only the view without a record is recomputed\n" << log;
+}
+
+// Maps of import_depth_maps are kept by a later patch_match_stereo (they have no confidence map), and the stale
+// confidence and candidate maps of an earlier run are removed on import, or the filter would read them.
+TEST_F(StereoCommand, ImportedMapsAreKeptAndReplaceWhatWasThere) {
+  const std::string workspace_path = CopyWorkspace("imported");
+  const Workspace workspace(workspace_path);
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  const std::string name = workspace.view(0).name;
+  ASSERT_TRUE(fs::exists(workspace.DepthMapPath(name, "sweep")));
+  const std::string input = workspace_path + "/imported_depth";
+  fs::create_directories(input);
+  fs::copy_file(workspace_path + "/gt/depth_maps/" + name + ".bin", input + "/" + name + ".bin");
+  log.clear();
+  ASSERT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input,
+                     &log),
+            0)
+      << log;
+  EXPECT_FALSE(fs::exists(workspace.DepthMapPath(name, "sweep")));
+  EXPECT_FALSE(fs::exists(workspace.ConfidenceMapPath(name)));
+  const std::string imported = ReadFileBytes(workspace.DepthMapPath(name, "photometric"));
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --image_names " + name, &log), 0) << log;
+  EXPECT_NE(log.find("Skipped: its maps were imported"), std::string::npos) << log;
+  EXPECT_EQ(ReadFileBytes(workspace.DepthMapPath(name, "photometric")), imported);
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --image_names " + name + " --overwrite 1", &log), 0)
+      << log;
+  EXPECT_NE(ReadFileBytes(workspace.DepthMapPath(name, "photometric")), imported);
+}
+
+// Shards run with other options would leave maps of two sizes side by side: the completing run refuses to filter.
+TEST_F(StereoCommand, ShardsMadeWithDifferentSettingsAreNotFilteredTogether) {
+  const std::string workspace_path = CopyWorkspace("mixed_shards");
+  const Workspace workspace(workspace_path);
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 0/2 --PatchMatchStereo.max_image_size 64",
+                     &log),
+            0)
+      << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 1/2", &log), 2) << log;
+  EXPECT_NE(log.find("were made with different settings (max_image_size 64 -> -1)"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(workspace.FusionConfigPath())) << log;
 }
 
 // A view whose confidence map was deleted is recomputed, and the log names the file and why.

@@ -3,6 +3,7 @@
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
 #include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/lock_holder.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
@@ -242,6 +243,77 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
       EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, type))) << view.name << " " << type;
     }
   }
+}
+
+TEST_F(StereoCommand, FastPresetIsTheSweepsAndTheirChoiceWithoutTheNetwork) {
+  const std::string fast_path = CopyWorkspace("fast"), sweep_path = CopyWorkspace("one_sweep");
+  // Weights that do not exist: neither run may load the network.
+  const std::string common = " --PointMVSNet.num_depth_planes 16 --PointMVSNet.weights_path " + fast_path +
+                             "/no_such.weights --workspace_path ";
+  std::string log;
+  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset fast" + common + fast_path, &log), 0)
+      << log;
+  EXPECT_NE(log.find("Preset: fast"), std::string::npos) << log;
+  EXPECT_NE(log.find("Further candidate sweep_1: plane-sweep NCC"), std::string::npos) << log;
+  // At 128 px the fine window rounds to the main one's: two distinct windows, in one pass.
+  EXPECT_NE(log.find("plane_sweep x2"), std::string::npos) << "one pass for the windows\n" << log;
+  std::string sweep_log;
+  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.method plane_sweep --PlaneSweep.num_planes 48" +
+                         common + sweep_path,
+                     &sweep_log),
+            0)
+      << sweep_log;
+  const Workspace fast(fast_path), sweep(sweep_path);
+  EXPECT_NE(ReadFileBytes(MapRecordPath(fast, fast.view(0).name)).find("plane_sweep.num_planes=48\n"),
+            std::string::npos)
+      << "the preset's planes, not --PointMVSNet.num_depth_planes";
+  size_t kept = 0, from_extra = 0;
+  for (const View& view : fast.views()) {
+    const MatFile depth = ReadMatFile(fast.DepthMapPath(view.name, "photometric"), 1);
+    EXPECT_EQ(depth.data(), ReadMatFile(sweep.DepthMapPath(view.name, "photometric"), 1).data())
+        << view.name << ": the view's map is the one plane sweep's";
+    EXPECT_FALSE(fs::exists(sweep.DepthMapPath(view.name, "sweep_1"))) << "one sweep by itself has no candidates";
+    EXPECT_FALSE(fs::exists(fast.DepthMapPath(view.name, "sweep"))) << "the sweep is no candidate of itself";
+    const MatFile fine = ReadMatFile(fast.DepthMapPath(view.name, "sweep_1"), 1);
+    const MatFile wide = ReadMatFile(fast.DepthMapPath(view.name, "sweep_2"), 1);
+    EXPECT_NE(wide.data(), depth.data()) << view.name << ": another window, other depths";
+    const MatFile geometric = ReadMatFile(fast.DepthMapPath(view.name, "geometric"), 1);
+    for (size_t i = 0; i < geometric.data().size(); ++i) {
+      const float d = geometric.data()[i];
+      if (!(d > 0)) continue;
+      ++kept;
+      EXPECT_TRUE(d == depth.data()[i] || d == fine.data()[i] || d == wide.data()[i]) << view.name << " pixel " << i;
+      from_extra += d != depth.data()[i];
+    }
+  }
+  EXPECT_GT(kept, 0u);
+  EXPECT_GT(from_extra, 0u) << "somewhere the sources should agree best with a fine or a wide window";
+
+  // A given option beats the preset's: one sweep again, and the candidates of the earlier run (and a stale "sweep"
+  // of a network run) are removed, or the filter would read them.
+  for (const View& view : fast.views()) {
+    fs::copy_file(fast.DepthMapPath(view.name, "sweep_1"), fast.DepthMapPath(view.name, "sweep"));
+  }
+  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset fast --overwrite 1 "
+                               "--PlaneSweep.extra_window_shares none" + common + fast_path,
+                     &log),
+            0)
+      << log;
+  for (const View& view : fast.views()) {
+    for (const char* type : {"sweep", "sweep_1", "sweep_2"}) {
+      EXPECT_FALSE(fs::exists(fast.DepthMapPath(view.name, type))) << view.name << " " << type;
+    }
+    EXPECT_EQ(ReadFileBytes(fast.DepthMapPath(view.name, "geometric")),
+              ReadFileBytes(sweep.DepthMapPath(view.name, "geometric")))
+        << view.name;
+  }
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset quick" + common + fast_path, &log), 1);
+  EXPECT_NE(log.find("--PatchMatchStereo.preset must be default | fast, got 'quick'"), std::string::npos) << log;
+  EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --PlaneSweep.extra_window_shares 0.05" + common + fast_path, &log),
+            1);
+  EXPECT_NE(log.find("--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep"),
+            std::string::npos)
+      << log;
 }
 
 TEST_F(StereoCommand, KilledRunResumesToTheSameMaps) {
