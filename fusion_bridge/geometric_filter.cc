@@ -569,8 +569,12 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
                                    std::to_string(filtered.width()) + "x" + std::to_string(filtered.height()));
         }
         MaskNormalMap(filtered, &normals);
-        WriteMatFile(workspace.DepthMapPath(view.name, options.output_type), filtered);
+        // The depth map goes last, as the photometric ones do: a write that fails (a full disk) leaves the view
+        // without a geometric depth map, never with a new one beside an old or missing normal map.
+        const std::string output_depth_path = workspace.DepthMapPath(view.name, options.output_type);
+        fs::remove(output_depth_path);
         WriteMatFile(workspace.NormalMapPath(view.name, options.output_type), normals);
+        WriteMatFile(output_depth_path, filtered);
         if (options.verbose) {
           std::lock_guard<std::mutex> lock(mutex);
           const size_t finished = ++done;

@@ -6,8 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <random>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -406,6 +410,61 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
 
 // The filter records its options beside its maps; a later check with other options, or for a view it did not
 // filter, names what differs, so that maps made with other options are not taken as up to date.
+// A disk that fills while the filter writes must not leave a view with a new geometric depth map beside an old
+// normal map (the normals would be masked by other depths). A file-size limit in a child process fails every
+// write of a normal map (3 channels) while a depth map (1 channel) still fits.
+TEST(GeometricFilter, AFailedWriteLeavesNoDepthMapBesideOtherNormals) {
+  TempDir dir;
+  testing::PlaneSceneOptions scene;
+  scene.num_views = 4;
+  scene.map_width = 80;
+  scene.map_height = 60;
+  testing::WritePlaneWorkspace(dir.path(), scene);
+  const Workspace workspace(dir.path());
+  const std::string outlier_path = workspace.DepthMapPath("view_1.png", "photometric");
+  MatFile outliers = ReadMatFile(outlier_path);
+  for (int c = 0; c < 80; c += 2) outliers.at(30, c) *= 1.2f;
+  WriteMatFile(outlier_path, outliers);
+  GeometricFilterOptions options;
+  options.verbose = false;
+  options.num_threads = 1;
+  GeometricFilter(workspace, options);  // the maps a re-filter replaces
+  options.consistency.min_num_consistent = 3;
+  options.consistency.many_sources_min_num_consistent = 3;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG instead of killing the process
+    const rlim_t bytes = 80 * 60 * 4 * 2;  // a depth map fits, a normal map does not
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      GeometricFilter(workspace, options);
+    } catch (const std::exception&) {
+      _exit(3);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "the failed write is an error";
+  for (const View& view : workspace.views()) {
+    const std::string depth_path = workspace.DepthMapPath(view.name, "geometric");
+    if (!fs::exists(depth_path)) continue;
+    const MatFile depth = ReadMatFile(depth_path, 1);
+    const MatFile normals = ReadMatFile(workspace.NormalMapPath(view.name, "geometric"), 3);
+    size_t mismatched = 0;
+    for (int r = 0; r < depth.height(); ++r) {
+      for (int c = 0; c < depth.width(); ++c) {
+        const bool has_normal = normals.at(r, c, 0) != 0 || normals.at(r, c, 1) != 0 || normals.at(r, c, 2) != 0;
+        mismatched += (depth.at(r, c) > 0) != has_normal;
+      }
+    }
+    EXPECT_EQ(mismatched, 0u) << view.name << ": its depth and normal maps come from different runs";
+  }
+}
+
 TEST(GeometricFilter, RecordsTheOptionsThatMadeItsMaps) {
   TempDir dir;
   testing::PlaneSceneOptions scene;
