@@ -38,28 +38,29 @@ std::string HostName() {
 
 // Non-empty, non-comment lines with their 1-based line numbers. A UTF-8 byte-order mark (Windows editors
 // write one) is not part of the first name.
-std::vector<std::pair<int, std::string>> ReadConfigLines(const std::string& path) {
-  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a file");
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot open file");
-  if (file.peek() == 0xEF) {
-    char bom[3] = {};
-    file.read(bom, 3);
-    if (std::string(bom, 3) != "\xEF\xBB\xBF") {
-      file.clear();
-      file.seekg(0);
-    }
-  }
+// The non-blank, non-comment lines of a config text, trimmed, with their 1-based numbers; a UTF-8 byte-order mark
+// at the start is skipped.
+std::vector<std::pair<int, std::string>> ConfigLines(const std::string& text) {
+  std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
   std::vector<std::pair<int, std::string>> lines;
   std::string line;
   int number = 0;
-  while (std::getline(file, line)) {
+  while (std::getline(in, line)) {
     ++number;
     line = Trim(line);
     if (line.empty() || line[0] == '#') continue;
     lines.emplace_back(number, line);
   }
   return lines;
+}
+
+std::string ReadConfigText(const std::string& path) {
+  if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot open file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
 }
 
 }  // namespace
@@ -116,7 +117,11 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
 }
 
 std::vector<PatchMatchEntry> ReadPatchMatchConfig(const std::string& path) {
-  const auto lines = ReadConfigLines(path);
+  return ParsePatchMatchConfig(ReadConfigText(path), path);
+}
+
+std::vector<PatchMatchEntry> ParsePatchMatchConfig(const std::string& text, const std::string& path) {
+  const auto lines = ConfigLines(text);
   if (lines.size() % 2 != 0) {
     throw std::runtime_error(path + ": line " + std::to_string(lines.back().first) +
                              ": reference image '" + lines.back().second + "' has no source line after it");
@@ -184,7 +189,7 @@ void WritePatchMatchConfig(const std::string& path, const std::vector<PatchMatch
 
 std::vector<std::string> ReadFusionConfig(const std::string& path) {
   std::vector<std::string> names;
-  for (const auto& [number, line] : ReadConfigLines(path)) names.push_back(line);
+  for (const auto& [number, line] : ConfigLines(ReadConfigText(path))) names.push_back(line);
   return names;
 }
 

@@ -42,6 +42,8 @@ struct PatchMatchEntry {
 // Parses patch-match.cfg (pairs of lines; blank lines and '#' comments ignored). Errors name the file and
 // the line number.
 std::vector<PatchMatchEntry> ReadPatchMatchConfig(const std::string& path);
+// The same for the file's text; errors name `path`.
+std::vector<PatchMatchEntry> ParsePatchMatchConfig(const std::string& text, const std::string& path);
 void WritePatchMatchConfig(const std::string& path, const std::vector<PatchMatchEntry>& entries);
 // fusion.cfg: one image name a line.
 std::vector<std::string> ReadFusionConfig(const std::string& path);
