@@ -263,14 +263,19 @@ TEST(ConsistencyOptions, RejectsBadValues) {
 
 // The workspace version: reads photometric maps (at half the image size), applies the confidence filter,
 // computes missing normals, writes geometric depth and normal maps beside them.
-TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
-  TempDir dir;
+// Four views of the plane scene with 80x60 maps, written under `path`.
+Workspace FourViewPlaneWorkspace(const std::string& path) {
   testing::PlaneSceneOptions scene;
   scene.num_views = 4;
   scene.map_width = 80;
   scene.map_height = 60;
-  testing::WritePlaneWorkspace(dir.path(), scene);
-  const Workspace workspace(dir.path());
+  testing::WritePlaneWorkspace(path, scene);
+  return Workspace(path);
+}
+
+TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
+  TempDir dir;
+  const Workspace workspace = FourViewPlaneWorkspace(dir.path());
 
   // Outliers in view_1, and a low-confidence block in view_2.
   const std::string depth1 = workspace.DepthMapPath("view_1.png", "photometric");
@@ -415,12 +420,7 @@ TEST(GeometricFilter, WritesGeometricMapsIntoTheWorkspace) {
 // write of a normal map (3 channels) while a depth map (1 channel) still fits.
 TEST(GeometricFilter, AFailedWriteLeavesNoDepthMapBesideOtherNormals) {
   TempDir dir;
-  testing::PlaneSceneOptions scene;
-  scene.num_views = 4;
-  scene.map_width = 80;
-  scene.map_height = 60;
-  testing::WritePlaneWorkspace(dir.path(), scene);
-  const Workspace workspace(dir.path());
+  const Workspace workspace = FourViewPlaneWorkspace(dir.path());
   const std::string outlier_path = workspace.DepthMapPath("view_1.png", "photometric");
   MatFile outliers = ReadMatFile(outlier_path);
   for (int c = 0; c < 80; c += 2) outliers.at(30, c) *= 1.2f;

@@ -70,9 +70,9 @@ int RunImportDepthMaps(int argc, char** argv) {
     std::cout << "Importing view " << i + 1 << " / " << maps.size() << " for " << view.name << std::endl;
     const MatFile& depth = maps[i].second;
     const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
-    // The record goes first and comes back last: a stopped import leaves maps that patch_match_stereo recomputes.
-    const std::string record_path = MapRecordPath(workspace, view.name);
-    fs::remove(record_path);
+    // The old depth map goes first and the new one comes last, after the record: a stopped import leaves no depth
+    // map beside a record that does not describe it.
+    fs::remove(depth_path);
     // What an earlier patch_match_stereo left of this view would be read beside the imported depth: its
     // confidence map and the geometric filter's further candidates.
     fs::remove(workspace.ConfidenceMapPath(view.name));
@@ -81,8 +81,9 @@ int RunImportDepthMaps(int argc, char** argv) {
       fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
     }
     WriteMatFile(workspace.NormalMapPath(view.name, "photometric"), ComputeNormalMap(depth, camera.K, normals));
+    WriteMapRecord(MapRecordPath(workspace, view.name),
+                   ImportedMapRecord(fs::absolute(input_path).string(), depth.width(), depth.height()));
     WriteMatFile(depth_path, depth);
-    WriteMapRecord(record_path, ImportedMapRecord(fs::absolute(input_path).string(), depth.width(), depth.height()));
     ++written;
   }
   std::cout << "Imported " << written << " depth maps from " << input_path << std::endl;

@@ -1,17 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/stereo_map_record.h"
 
-#include <sstream>
+#include "colmap_plugin/formats/option_values.h"
+
 
 namespace mvs {
 namespace {
-
-std::string Text(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
 
 std::string Join(const std::vector<std::string>& items) {
   std::string joined;
@@ -21,7 +15,7 @@ std::string Join(const std::vector<std::string>& items) {
 
 std::string JoinNumbers(const std::vector<double>& items) {
   std::vector<std::string> text;
-  for (const double item : items) text.push_back(Text(item));
+  for (const double item : items) text.push_back(FormatDouble(item));
   return Join(text);
 }
 
@@ -30,15 +24,15 @@ void AddPlaneSweep(const PlaneSweepOptions& sweep, int num_planes, MapRecord* re
   record->Set(p + "num_planes", std::to_string(num_planes));
   record->Set(p + "inverse_depth", std::to_string(sweep.inverse_depth));
   record->Set(p + "window_radius", std::to_string(sweep.window_radius));
-  record->Set(p + "window_share", Text(sweep.window_share));
-  record->Set(p + "min_texture_sigma", Text(sweep.min_texture_sigma));
-  record->Set(p + "min_ncc", Text(sweep.min_ncc));
-  record->Set(p + "confidence_temperature", Text(sweep.confidence_temperature));
+  record->Set(p + "window_share", FormatDouble(sweep.window_share));
+  record->Set(p + "min_texture_sigma", FormatDouble(sweep.min_texture_sigma));
+  record->Set(p + "min_ncc", FormatDouble(sweep.min_ncc));
+  record->Set(p + "confidence_temperature", FormatDouble(sweep.confidence_temperature));
   record->Set(p + "semi_global", std::to_string(sweep.semi_global));
   if (sweep.semi_global) {
     const SemiGlobalOptions& s = sweep.semi_global_options;
-    record->Set(p + "semi_global_options", std::to_string(s.num_paths) + "," + Text(s.small_penalty) + "," +
-                                               Text(s.large_penalty) + "," + Text(s.edge_gray_levels));
+    record->Set(p + "semi_global_options", std::to_string(s.num_paths) + "," + FormatDouble(s.small_penalty) + "," +
+                                               FormatDouble(s.large_penalty) + "," + FormatDouble(s.edge_gray_levels));
   }
 }
 
@@ -46,15 +40,15 @@ void AddRefinement(const PhotometricRefinementOptions& r, MapRecord* record) {
   const std::string p = "refinement.";
   record->Set(p + "rounds", std::to_string(r.rounds));
   if (!r.Enabled()) return;
-  record->Set(p + "search", Text(r.search_range) + "," + std::to_string(r.steps_per_side) + "," +
+  record->Set(p + "search", FormatDouble(r.search_range) + "," + std::to_string(r.steps_per_side) + "," +
                                 std::to_string(r.refine_steps_per_side));
   record->Set(p + "window_radius", std::to_string(r.window_radius));
-  record->Set(p + "min_ncc", Text(r.min_ncc));
-  record->Set(p + "min_peak_margin", Text(r.min_peak_margin));
-  record->Set(p + "min_gain", Text(r.min_gain) + "," + Text(r.gain_free_range));
-  record->Set(p + "min_texture_sigma", Text(r.min_texture_sigma));
+  record->Set(p + "min_ncc", FormatDouble(r.min_ncc));
+  record->Set(p + "min_peak_margin", FormatDouble(r.min_peak_margin));
+  record->Set(p + "min_gain", FormatDouble(r.min_gain) + "," + FormatDouble(r.gain_free_range));
+  record->Set(p + "min_texture_sigma", FormatDouble(r.min_texture_sigma));
   record->Set(p + "num_best_sources", std::to_string(r.num_best_sources));
-  record->Set(p + "shape", std::to_string(r.shape_median_size) + "," + Text(r.first_shape_sigma));
+  record->Set(p + "shape", std::to_string(r.shape_median_size) + "," + FormatDouble(r.first_shape_sigma));
   record->Set(p + "drop_unconfirmed", std::to_string(r.drop_unconfirmed));
 }
 
@@ -67,11 +61,11 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   record.Set("image_size", std::to_string(view.width) + "x" + std::to_string(view.height));
   record.Set("max_image_size", std::to_string(o.max_image_size));
   record.Set("sources", Join(view.sources));
-  record.Set("depth_range", Text(view.depth_min) + "," + Text(view.depth_max));
+  record.Set("depth_range", FormatDouble(view.depth_min) + "," + FormatDouble(view.depth_max));
   record.Set("photometric_filter", o.filter ? "1 min_confidence " + JoinNumbers(o.min_confidence) : "0");
   const NormalMapOptions& normals = o.geometric.normals;
   record.Set("normals", std::to_string(normals.window_radius) + "," + std::to_string(normals.window_step) + "," +
-                            Text(normals.max_relative_depth_difference));
+                            FormatDouble(normals.max_relative_depth_difference));
   if (o.method == "plane_sweep") {
     AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
     record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.plane_sweep_extra_window_shares));
@@ -87,7 +81,7 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
                               std::to_string(o.bfloat16) + ", foveated " + std::to_string(o.foveated) +
                               ", upsample_maps " + std::to_string(o.upsample_maps));
   record.Set("adapt_statistics", o.adapt_statistics ? "1 views " + std::to_string(o.adapt_max_views) + ", crop " +
-                                                          Text(o.adapt_crop_share) + ", chunk " +
+                                                          FormatDouble(o.adapt_crop_share) + ", chunk " +
                                                           std::to_string(o.adapt_chunk_points) + ", modules " +
                                                           (o.adapt_modules.empty() ? "all" : Join(o.adapt_modules))
                                                     : "0");

@@ -2,11 +2,11 @@
 #include "colmap_plugin/commands/stereo_runner.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
-#include "colmap_plugin/commands/stereo_map_record.h"
-#include "colmap_plugin/commands/version.h"
 
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
+#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/commands/version.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
@@ -116,11 +116,14 @@ MapRecord ViewMapRecord(const Workspace& workspace, const StereoViewPlan& plan, 
   return StereoMapRecord(options, weights_sha256, settings);
 }
 
+bool IsImportRecord(const std::optional<MapRecord>& record) {
+  return record && record->Get("made_by") == kImportRecordMaker;
+}
+
 // Whether the view's maps came from import_depth_maps (its record says so): they are kept, not recomputed.
 bool HasImportedMaps(const Workspace& workspace, const std::string& name) {
   try {
-    const std::optional<MapRecord> record = ReadMapRecord(MapRecordPath(workspace, name));
-    return record && record->Get("made_by") == kImportRecordMaker;
+    return IsImportRecord(ReadMapRecord(MapRecordPath(workspace, name)));
   } catch (const std::exception&) {
     return false;  // a damaged record: the maps are recomputed, and ProblemWithViewMaps says why
   }
@@ -139,7 +142,7 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
   } catch (const std::exception& error) {
     return error.what();
   }
-  const bool imported = record && record->Get("made_by") == kImportRecordMaker;
+  const bool imported = IsImportRecord(record);
   for (const std::string& path : {depth_path, normal_path, confidence_path}) {
     if (imported && path == confidence_path) continue;
     if (!fs::exists(path)) return path + ": missing";
@@ -323,14 +326,18 @@ struct WrittenMaps {
   double refinement_seconds = 0, refined_fraction = 0;  // of the photometric refinement, when it ran
 };
 
-// Confidence and normals first, depth last: a view counts as done only once its depth map exists, and
-// every file is renamed into place whole. `refine`: the method's maps get the photometric refinement.
+// Confidence, normals, candidates and `record` first, depth last (the old depth map removed before them): a view
+// counts as done only once its depth map exists, and every file is renamed into place whole. `refine`: the method's
+// maps get the photometric refinement.
 // `sweeps`: the plane sweep's estimates of the same view, written as the filter's further candidates
 // SweepCandidateType(first_sweep), SweepCandidateType(first_sweep + 1), ...
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
                           const StereoOptions& options, bool refine, const InputView& reference,
                           const std::vector<InputView>& sources, const std::vector<DepthEstimate>& sweeps,
-                          size_t first_sweep) {
+                          size_t first_sweep, const MapRecord& record) {
+  // A run killed before the new depth map leaves none, so the next run recomputes the view: the record below must
+  // never sit beside an older depth map.
+  fs::remove(workspace.DepthMapPath(view.name, "photometric"));
   MatFile depth(estimate.width, estimate.height, 1);
   MatFile confidence(estimate.width, estimate.height, 2);
   for (int r = 0; r < estimate.height; ++r) {
@@ -404,6 +411,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     fs::remove(unrefined_path);  // a stale one from an earlier run would become the filter's candidate
   }
   WriteMatFile(workspace.NormalMapPath(view.name, "photometric"), normals);
+  WriteMapRecord(MapRecordPath(workspace, view.name), record);
   WriteMatFile(workspace.DepthMapPath(view.name, "photometric"), depth);
   return written;
 }
@@ -877,13 +885,9 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
-      // Without its record until its maps are whole: maps a killed run leaves behind are recomputed.
-      const std::string record_path = MapRecordPath(workspace, view.name);
-      fs::remove(record_path);
       const WrittenMaps written =
           WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
-                        sweeps, first_sweep);
-      WriteMapRecord(record_path, wanted_records.at(view.name));
+                        sweeps, first_sweep, wanted_records.at(view.name));
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(15) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)

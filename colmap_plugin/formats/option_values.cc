@@ -7,6 +7,13 @@
 
 namespace mvs {
 
+std::string FormatDouble(double value) {
+  std::ostringstream stream;
+  stream.precision(17);
+  stream << value;
+  return stream.str();
+}
+
 std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option) {
   std::vector<double> values;
   std::stringstream in(text);

@@ -12,6 +12,10 @@ namespace mvs {
 // "0.125,0.25,0.5" -> {0.125, 0.25, 0.5}; throws naming `command` and `option` on an item that is not a number.
 std::vector<double> ParseNumberList(const std::string& text, const std::string& command, const std::string& option);
 
+// The shortest text that reads back as exactly `value` (17 significant digits at most): files and records that
+// are compared or read again.
+std::string FormatDouble(double value);
+
 // "a, b,,c " -> {"a", "b", "", "c"}: every item between commas, white space around it trimmed (inner spaces are
 // part of a name); "" -> {}. The one splitter of comma lists: options reject empty items (ParseNameList),
 // patch-match.cfg's source lines skip them, as COLMAP's reader does.

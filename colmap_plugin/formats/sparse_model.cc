@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/formats/sparse_model.h"
 
+#include "colmap_plugin/formats/option_values.h"
+
 #include "colmap_plugin/formats/workspace.h"
 
 #include <cmath>
@@ -366,13 +368,6 @@ std::map<uint64_t, Point3D> ParsePoints3DText(const std::string& text, const std
 }
 
 namespace {
-
-std::string FormatDouble(double value) {
-  std::ostringstream stream;
-  stream.precision(17);
-  stream << value;
-  return stream.str();
-}
 
 void RequireFolder(const std::string& dir) {
   if (!fs::is_directory(dir)) {
