@@ -22,7 +22,7 @@ find_package(GTest REQUIRED)
 find_package(Torch REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the weights in `colmap_pointmvsnet --version`
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the weights and of the maps a filter read
 # Ceres' SuiteSparse search runs FindBLAS, which takes ATLAS's libf77blas before the generic libblas when
 # libatlas-base-dev is installed; linked directly, it shadows the system BLAS (evaluation/CMakeLists.txt).
 # Generic: whatever libblas.so.3 points to (Debian's alternatives: OpenBLAS).

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/geometric_filter.h"
 
+#include "colmap_plugin/formats/file_digest.h"
+
 #include "fusion_bridge/depth_sampling.h"
 #include "view_selection/view_score.h"
 
@@ -381,6 +383,18 @@ std::string GeometricFilterRecord(const GeometricFilterOptions& o) {
   return text.str();
 }
 
+std::string FilterInputDigest(const Workspace& workspace, const GeometricFilterOptions& options,
+                              const std::string& name) {
+  std::string digests;
+  const auto add = [&](const std::string& what, const std::string& path) {
+    digests += what + ":" + (fs::is_regular_file(path) ? FileSha256(path) : std::string("-")) + "\n";
+  };
+  add("depth", workspace.DepthMapPath(name, options.input_type));
+  add("normal", workspace.NormalMapPath(name, options.input_type));
+  for (const std::string& type : options.alternative_types) add(type, workspace.DepthMapPath(name, type));
+  return Sha256Hex(digests);
+}
+
 std::string FilterRecordPath(const Workspace& workspace, const std::string& output_type) {
   return (fs::path(workspace.StereoPath()) / (output_type + ".filter.txt")).string();
 }
@@ -390,23 +404,28 @@ std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilt
   const std::string path = FilterRecordPath(workspace, options.output_type);
   if (!fs::is_regular_file(path)) return path + ": missing (the maps' options are unknown)";
   // Options as key=value lines; one "view=<name>" line per view (names may hold any character but newlines).
+  // and one "input=<digest> <name>" per view: the SHA-256 of the maps it read (FilterInputDigest).
   std::map<std::string, std::string> recorded, wanted;
-  std::set<std::string> filtered;
+  std::map<std::string, std::string> filtered;  // view -> its inputs' digest ("" in records without one)
   const auto parse = [](const std::string& text, std::map<std::string, std::string>* values,
-                        std::set<std::string>* views) {
+                        std::map<std::string, std::string>* views) {
     std::istringstream lines(text);
     for (std::string line; std::getline(lines, line);) {
       const size_t equals = line.find('=');
       if (equals == std::string::npos) continue;
       if (line.compare(0, equals, "view") == 0) {
-        views->insert(line.substr(equals + 1));
+        views->emplace(line.substr(equals + 1), "");
+      } else if (line.compare(0, equals, "input") == 0) {
+        const std::string value = line.substr(equals + 1);
+        const size_t space = value.find(' ');
+        if (space != std::string::npos) (*views)[value.substr(space + 1)] = value.substr(0, space);
       } else {
         (*values)[line.substr(0, equals)] = line.substr(equals + 1);
       }
     }
   };
   parse(ReadFileContents(path), &recorded, &filtered);
-  std::set<std::string> no_views;
+  std::map<std::string, std::string> no_views;
   parse(GeometricFilterRecord(options), &wanted, &no_views);
   std::string differences;
   for (const auto& [key, value] : wanted) {
@@ -416,7 +435,10 @@ std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilt
   }
   if (!differences.empty()) return "the maps were filtered with other options: " + differences;
   for (const std::string& name : names) {
-    if (!filtered.count(name)) return name + " was not filtered with the others";
+    const auto found = filtered.find(name);
+    if (found == filtered.end()) return name + " was not filtered with the others";
+    if (found->second != FilterInputDigest(workspace, options, name))
+      return name + "'s input maps changed since they were filtered";
   }
   return "";
 }
@@ -611,7 +633,9 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
             });
   // Last, so that a record always describes maps that were all written.
   std::string record = GeometricFilterRecord(options);
-  for (const GeometricFilterViewResult& view : result.views) record += "view=" + view.name + "\n";
+  for (const GeometricFilterViewResult& view : result.views) {
+    record += "view=" + view.name + "\ninput=" + FilterInputDigest(workspace, options, view.name) + " " + view.name + "\n";
+  }
   WriteFileAtomically(FilterRecordPath(workspace, options.output_type), record);
   return result;
 }

@@ -131,8 +131,12 @@ struct GeometricFilterResult {
 std::string GeometricFilterRecord(const GeometricFilterOptions& options);
 // stereo/<output_type>.filter.txt: the record of the last filter that wrote <output_type> maps, and its views.
 std::string FilterRecordPath(const Workspace& workspace, const std::string& output_type);
-// "" when the maps of `names` were written by a filter with `options`' record, else what differs (the keys and
-// both values, or that there is no record / a view was not filtered).
+// SHA-256 over the maps the filter reads for `name`: its input depth and normal maps and its alternatives' depths.
+std::string FilterInputDigest(const Workspace& workspace, const GeometricFilterOptions& options,
+                              const std::string& name);
+// "" when the maps of `names` were written by a filter with `options`' record from the input maps there now (their
+// digests, not file times), else what differs (the keys and both values, that there is no record, that a view was
+// not filtered, or that its inputs changed).
 std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilterOptions& options,
                                  const std::vector<std::string>& names);
 

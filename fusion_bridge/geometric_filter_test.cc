@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -478,6 +481,29 @@ TEST(GeometricFilter, RecordsTheOptionsThatMadeItsMaps) {
   EXPECT_NE(FilterRecordMismatch(workspace, options, names).find("missing"), std::string::npos);
   GeometricFilter(workspace, options);
   EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "");
+  {
+    // An input map replaced by another with an older file time (a copy, a restore): its content decides.
+    const std::string depth_path = workspace.DepthMapPath("view_0.png", options.input_type);
+    const auto time = fs::last_write_time(depth_path);
+    MatFile depth = ReadMatFile(depth_path, 1);
+    for (float& d : depth.data()) d *= 1.01f;
+    const std::string original = ReadFileContents(depth_path);
+    WriteMatFile(depth_path, depth);
+    fs::last_write_time(depth_path, time - std::chrono::hours(24));
+    EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "view_0.png's input maps changed since they were filtered");
+    std::ofstream(depth_path, std::ios::binary) << original;  // the same bytes again: up to date
+    EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "");
+    // A record without the inputs' digests (an older version's) is not up to date.
+    const std::string record_path = FilterRecordPath(workspace, options.output_type);
+    const std::string record = ReadFileContents(record_path);
+    std::string without_inputs;
+    std::istringstream lines(record);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("input=", 0) != 0) without_inputs += line + "\n";
+    std::ofstream(record_path, std::ios::binary) << without_inputs;
+    EXPECT_NE(FilterRecordMismatch(workspace, options, names).find("input maps changed"), std::string::npos);
+    std::ofstream(record_path, std::ios::binary) << record;
+  }
   GeometricFilterOptions defaults;
   const std::string other = FilterRecordMismatch(workspace, defaults, names);
   EXPECT_NE(other.find("min_num_consistent 2 -> 1"), std::string::npos) << other;

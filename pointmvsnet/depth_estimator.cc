@@ -81,6 +81,19 @@ std::vector<float> CropToVector(const torch::Tensor& map, int width, int height)
 
 }  // namespace
 
+// One line for the user: LibTorch's message without its C++ backtrace, and allocation failures said as such.
+static std::string LibTorchErrorLine(const c10::Error& error) {
+  std::string message = error.what_without_backtrace();
+  message = message.substr(0, message.find('\n'));
+  const bool out_of_memory = message.find("allocate") != std::string::npos ||
+                             message.find("out of memory") != std::string::npos;
+  if (out_of_memory) {
+    return "out of memory in the network (" + message + "); lower --PatchMatchStereo.max_image_size or "
+           "--PointMVSNet.num_depth_planes";
+  }
+  return "the network failed: " + message;
+}
+
 DepthEstimator::DepthEstimator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DepthEstimator::~DepthEstimator() = default;
 
@@ -89,8 +102,7 @@ std::unique_ptr<DepthEstimator> DepthEstimator::Create(const DepthEstimatorOptio
   auto impl = MakeImpl(options);
   const WeightsFile file = ReadWeightsFile(weights_path);
   NetworkConfig config = options.network;
-  config.normalization = file.config.normalization;
-  config.coordinate_tiling = file.config.coordinate_tiling;
+  config.UseArchitectureOf(file.config);
   config.drop_worst_sources =
       options.drop_worst_sources >= 0 ? options.drop_worst_sources : file.config.drop_worst_sources;
   impl->options.network = config;
@@ -133,6 +145,15 @@ std::string DepthEstimator::DeviceName() const {
 
 DepthEstimate DepthEstimator::Estimate(const InputView& reference, const std::vector<InputView>& sources,
                                        double depth_min, double depth_max, const cv::Mat* roi_mask) const {
+  try {
+    return EstimateUnguarded(reference, sources, depth_min, depth_max, roi_mask);
+  } catch (const c10::Error& error) {
+    throw std::runtime_error(LibTorchErrorLine(error));
+  }
+}
+
+DepthEstimate DepthEstimator::EstimateUnguarded(const InputView& reference, const std::vector<InputView>& sources,
+                                                double depth_min, double depth_max, const cv::Mat* roi_mask) const {
   const auto start = std::chrono::steady_clock::now();
   if (sources.empty()) throw std::invalid_argument("DepthEstimator::Estimate: need at least one source view");
   if (!(depth_min > 0) || !(depth_max > depth_min))

@@ -114,6 +114,7 @@ class DepthEstimator {
 
   // Depth of `reference` between depth_min and depth_max seen from `sources` (any number >= 1).
   // `roi_mask` (8-bit, reference image size, non-zero = refine) limits the flow iterations to a region.
+  // LibTorch's errors come out as one-line std::runtime_error (no backtrace; an allocation failure says so).
   DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                          double depth_max, const cv::Mat* roi_mask = nullptr) const;
 
@@ -126,6 +127,8 @@ class DepthEstimator {
 
  private:
   explicit DepthEstimator(std::unique_ptr<Impl> impl);
+  DepthEstimate EstimateUnguarded(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                  double depth_max, const cv::Mat* roi_mask) const;
   std::unique_ptr<Impl> impl_;
 };
 

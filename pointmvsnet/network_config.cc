@@ -42,6 +42,7 @@ void NetworkConfig::Check() const {
   for (double step : flow_step_fractions)
     if (!(step > 0) || !std::isfinite(step)) fail("flow step fractions must be positive and finite");
   if (drop_worst_sources < 0) fail("drop_worst_sources must be >= 0");
+  if (correlation_groups < 1 || 64 % correlation_groups != 0) fail("correlation_groups must divide 64");
   // Upper bounds far above any useful value, so that the sizes below (and the network's) cannot overflow.
   if (hypotheses_half < 1 || hypotheses_half > 100) fail("hypotheses_half (m) must be in [1, 100]");
   if (knn_window < 3 || knn_window > 101 || knn_window % 2 == 0) fail("knn_window must be odd and in [3, 101]");
@@ -61,10 +62,25 @@ DepthSpacing DepthSpacingFromName(const std::string& name) {
   throw std::invalid_argument("depth spacing must be linear or inverse, got '" + name + "'");
 }
 
+std::string CoarseCostName(CoarseCost cost) {
+  return cost == CoarseCost::kVariance ? "variance" : "group_correlation";
+}
+
+CoarseCost CoarseCostFromName(const std::string& name) {
+  if (name == "variance") return CoarseCost::kVariance;
+  if (name == "group_correlation") return CoarseCost::kGroupCorrelation;
+  throw std::invalid_argument("the coarse cost must be variance or group_correlation, got '" + name + "'");
+}
+
 std::string NetworkConfig::ToText() const {
   std::ostringstream out;
   out << "normalization=" << (normalization == Normalization::kBatchNorm ? "batch_norm" : "group_norm") << "\n";
   out << "coordinate_tiling=" << coordinate_tiling << "\n";
+  // Written only when not the variance, so that the weights of the paper's cost read and write as before.
+  if (coarse_cost != CoarseCost::kVariance) {
+    out << "coarse_cost=" << CoarseCostName(coarse_cost) << "\n";
+    out << "correlation_groups=" << correlation_groups << "\n";
+  }
   out << "num_depth_planes=" << num_depth_planes << "\n";
   out << "depth_spacing=" << DepthSpacingName(depth_spacing) << "\n";
   out << "visibility_aware_variance=" << (visibility_aware_variance ? 1 : 0) << "\n";
@@ -92,6 +108,8 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
         else if (value == "group_norm") config.normalization = Normalization::kGroupNorm;
         else throw std::invalid_argument(value);
       } else if (key == "coordinate_tiling") config.coordinate_tiling = std::stoi(value);
+      else if (key == "coarse_cost") config.coarse_cost = CoarseCostFromName(value);
+      else if (key == "correlation_groups") config.correlation_groups = std::stoi(value);
       else if (key == "num_depth_planes") config.num_depth_planes = std::stoi(value);
       else if (key == "depth_spacing") config.depth_spacing = DepthSpacingFromName(value);
       else if (key == "visibility_aware_variance") config.visibility_aware_variance = std::stoi(value) != 0;
@@ -115,7 +133,19 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
 }
 
 bool NetworkConfig::SameArchitecture(const NetworkConfig& other) const {
-  return normalization == other.normalization && coordinate_tiling == other.coordinate_tiling;
+  return normalization == other.normalization && coordinate_tiling == other.coordinate_tiling &&
+         coarse_cost == other.coarse_cost && CoarseCostChannels() == other.CoarseCostChannels();
+}
+
+void NetworkConfig::UseArchitectureOf(const NetworkConfig& other) {
+  normalization = other.normalization;
+  coordinate_tiling = other.coordinate_tiling;
+  coarse_cost = other.coarse_cost;
+  correlation_groups = other.correlation_groups;
+}
+
+int NetworkConfig::CoarseCostChannels() const {
+  return coarse_cost == CoarseCost::kVariance ? 64 : correlation_groups;
 }
 
 NetworkConfig TrainingNetworkConfig() {

@@ -22,6 +22,12 @@ constexpr int64_t kDefaultFlowChunkPoints = int64_t{1} << 17;
 enum class Normalization { kBatchNorm, kGroupNorm };
 // How the coarse depth planes are spaced between depth_min and depth_max.
 enum class DepthSpacing { kLinear, kInverse };
+// What the coarse cost volume holds per plane: the variance of the raw features over the views (the paper's),
+// or the mean over the sources of each channel group's correlation with the reference, features L2-normalised
+// per group (as group-wise correlation MVS networks do): bounded, and blind to the features' scale.
+enum class CoarseCost { kVariance, kGroupCorrelation };
+std::string CoarseCostName(CoarseCost cost);           // "variance" | "group_correlation"
+CoarseCost CoarseCostFromName(const std::string& name);  // throws std::invalid_argument naming the value
 std::string DepthSpacingName(DepthSpacing spacing);  // "linear" | "inverse"
 DepthSpacing DepthSpacingFromName(const std::string& name);  // throws std::invalid_argument naming the value
 
@@ -29,6 +35,8 @@ struct NetworkConfig {
   // Architecture (must match the weights).
   Normalization normalization = Normalization::kBatchNorm;
   int coordinate_tiling = 8;  // the normalised xyz is repeated this often in the point features (24 ch)
+  CoarseCost coarse_cost = CoarseCost::kVariance;
+  int correlation_groups = 8;  // kGroupCorrelation: groups of the 64 coarse feature channels (divides 64)
 
   // Coarse stage.
   int num_depth_planes = 96;  // D, a multiple of 8
@@ -58,6 +66,10 @@ struct NetworkConfig {
   static NetworkConfig FromText(const std::string& text, const std::string& source_name);
   // True when the architecture fields (those that change weight names or shapes) agree.
   bool SameArchitecture(const NetworkConfig& other) const;
+  // Takes the architecture fields of `other` (the weights'), keeping this schedule.
+  void UseArchitectureOf(const NetworkConfig& other);
+  // Channels of the coarse cost volume: 64 for the variance, correlation_groups for the correlation.
+  int CoarseCostChannels() const;
 };
 
 // The training configuration of the authors (D = 48, two iterations at 1/8 and 1/4).

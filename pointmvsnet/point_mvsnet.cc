@@ -94,14 +94,14 @@ PointMVSNetImpl::PointMVSNetImpl(const NetworkConfig& config) : config_(config) 
   config_.Check();
   coarse_features_ = register_module("coarse_feature", FeatureNet(config.normalization));
   flow_features_ = register_module("flow_feature", FeatureNet(config.normalization));
-  volume_unet_ = register_module("volume_unet", VolumeUNet(64, config.normalization));
+  volume_unet_ = register_module("volume_unet", VolumeUNet(config.CoarseCostChannels(), config.normalization));
   point_flow_ = register_module("point_flow", PointFlow(16 + 32 + 64, config.coordinate_tiling, config.normalization));
 }
 
 void PointMVSNetImpl::SetSchedule(const NetworkConfig& config) {
   config.Check();
   if (!config.SameArchitecture(config_))
-    throw std::invalid_argument("PointMVSNet: the architecture (normalization, coordinate_tiling) cannot change");
+    throw std::invalid_argument("PointMVSNet: the architecture (normalization, coordinate_tiling, coarse cost) cannot change");
   config_ = config;
 }
 
@@ -165,8 +165,12 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   const torch::Tensor planes =
       DepthPlanes(input.depth_min, input.depth_max, config_.num_depth_planes, config_.depth_spacing);
   torch::Tensor volume =
-      WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale, config_.visibility_aware_variance,
-                           config_.drop_worst_sources, /*plane_chunk=*/8, settings.fused_kernels);
+      config_.coarse_cost == CoarseCost::kGroupCorrelation
+          ? WarpedCorrelationVolume(coarse_features, input.cameras, planes, coarse_scale, config_.correlation_groups,
+                                    config_.drop_worst_sources)
+          : WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale,
+                                 config_.visibility_aware_variance, config_.drop_worst_sources, /*plane_chunk=*/8,
+                                 settings.fused_kernels);
   coarse_features.clear();
   volume_clock.Stop();
 

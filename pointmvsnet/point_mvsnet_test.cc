@@ -318,6 +318,52 @@ TEST(WeightsFile, LoadingNamesEveryMismatch) {
   std::filesystem::remove(path);
 }
 
+TEST(WeightsFile, AGroupCorrelationNetworkStartsFromVarianceWeightsWhereTheyFit) {
+  NetworkConfig variance;
+  variance.num_depth_planes = 16;
+  NetworkConfig correlation = variance;
+  correlation.coarse_cost = CoarseCost::kGroupCorrelation;
+  correlation.correlation_groups = 8;
+  EXPECT_FALSE(correlation.SameArchitecture(variance));
+  const NetworkConfig back = NetworkConfig::FromText(correlation.ToText(), "test");
+  EXPECT_TRUE(back.SameArchitecture(correlation));
+  EXPECT_EQ(back.correlation_groups, 8);
+  EXPECT_EQ(variance.ToText().find("coarse_cost"), std::string::npos);  // old files' text unchanged
+  EXPECT_THROW(NetworkConfig::FromText("coarse_cost=ssd\n", "x.weights"), std::runtime_error);
+  EXPECT_THROW(NetworkConfig::FromText("coarse_cost=group_correlation\ncorrelation_groups=5\n", "x.weights"),
+               std::runtime_error);
+
+  torch::manual_seed(4);
+  PointMVSNet source(variance), target(correlation);
+  WeightsFile file;
+  file.config = variance;
+  file.tensors = ModuleTensors(*source);
+  EXPECT_THROW(LoadModuleTensors(file, *target, "variance.weights"), std::runtime_error);
+  std::vector<std::string> left_out;
+  LoadModuleTensors(file, *target, "variance.weights", &left_out);
+  // Only the two first layers of the volume U-Net see the cost's channels.
+  ASSERT_EQ(left_out.size(), 2u);
+  for (const std::string& line : left_out) EXPECT_NE(line.find("model/volume_unet.conv"), std::string::npos) << line;
+  for (const auto& [name, tensor] : ModuleTensors(*target)) {
+    const torch::Tensor* loaded = file.Find(name);
+    ASSERT_NE(loaded, nullptr) << name;
+    if (loaded->sizes() == tensor.sizes()) EXPECT_TRUE(loaded->equal(tensor)) << name;
+  }
+
+  // The correlation network runs end to end and its weights file says what it is.
+  const std::string path = TempPath("correlation.weights");
+  WeightsFile saved;
+  saved.config = correlation;
+  saved.tensors = ModuleTensors(*target);
+  WriteWeightsFile(path, saved);
+  const auto estimator = DepthEstimator::Create(SmallOptions(), path);
+  EXPECT_EQ(estimator->options().network.coarse_cost, CoarseCost::kGroupCorrelation);
+  const testing::PlaneScene scene = SmallScene();
+  const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  for (float d : estimate.depth) ASSERT_TRUE(std::isfinite(d));
+  std::filesystem::remove(path);
+}
+
 // Inputs found by fuzzing the weights file's parser (tests/fuzz/corpus/weights_file/crash-*): each was another
 // exception than std::runtime_error, undefined behaviour, or a tensor allocated before its data were checked.
 TEST(WeightsFile, MalformedNumbersAndHugeShapesAreErrorsNamingTheFile) {

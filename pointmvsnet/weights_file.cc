@@ -81,7 +81,8 @@ std::vector<std::pair<std::string, torch::Tensor>> ModuleTensors(const torch::nn
   return tensors;
 }
 
-void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const std::string& path) {
+void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const std::string& path,
+                       std::vector<std::string>* left_out) {
   std::map<std::string, torch::Tensor> targets;
   for (const auto& item : module.named_parameters(true)) targets["model/" + item.key()] = item.value();
   for (const auto& item : module.named_buffers(true)) targets["model/" + item.key()] = item.value();
@@ -103,6 +104,10 @@ void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const
   }
   for (const auto& [name, tensor] : targets)
     if (!seen.count(name)) problems.push_back("missing tensor '" + name + "'");
+  if (left_out != nullptr) {
+    *left_out = problems;
+    problems.clear();
+  }
   if (!problems.empty()) {
     std::string message = path + ": the weights do not fit the network (" + std::to_string(problems.size()) + " problems):";
     for (const std::string& problem : problems) message += "\n  " + problem;
@@ -111,8 +116,11 @@ void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const
   torch::NoGradGuard no_grad;
   for (const auto& [name, tensor] : file.tensors) {
     if (name.rfind("model/", 0) != 0) continue;
-    torch::Tensor& target = targets.at(name);
-    target.copy_(tensor.to(target.device()));
+    const auto target = targets.find(name);
+    if (target == targets.end() || target->second.sizes() != tensor.sizes() ||
+        target->second.scalar_type() != tensor.scalar_type())
+      continue;  // only with left_out, which lists it
+    target->second.copy_(tensor.to(target->second.device()));
   }
 }
 

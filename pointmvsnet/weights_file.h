@@ -37,6 +37,9 @@ WeightsFile ReadWeightsFile(const std::string& path);
 std::vector<std::pair<std::string, torch::Tensor>> ModuleTensors(const torch::nn::Module& module);
 // Copies "model/<name>" tensors into `module`; every parameter and buffer must be present with its shape
 // and nothing else may be there, else one error lists every missing, unexpected and mis-shaped tensor.
-void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const std::string& path);
+// With `left_out`, a network of another architecture takes only the tensors that fit it by name and shape
+// (fine-tuning a changed layer); the rest of the file and of the module are listed there instead.
+void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const std::string& path,
+                       std::vector<std::string>* left_out = nullptr);
 
 }  // namespace mvs

@@ -58,6 +58,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<bool>(&s.allow_missing_files)->default_value(s.allow_missing_files),
        "skip views whose image is missing and use the next best source in place of a missing one (0: a missing "
        "image a selected view needs stops the run before any work)")
+      ("PatchMatchStereo.check_memory", po::value<bool>(&s.check_memory)->default_value(s.check_memory),
+       "before any work, estimate the largest view's peak memory from the options and its size, and refuse the run "
+       "when it cannot fit in the machine's available memory (the message gives both)")
       ("PatchMatchStereo.gpu_index", po::value<std::string>(&s.gpu_index)->default_value(s.gpu_index),
        "CUDA device of the network (the first of a comma list; -1 = the first device); without CUDA the CPU")
       ("PatchMatchStereo.filter_min_num_consistent",

@@ -6,6 +6,7 @@
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/shipped_files.h"
 #include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/commands/stereo_memory.h"
 #include "colmap_plugin/commands/version.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
@@ -32,6 +33,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <new>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -587,10 +589,9 @@ std::string JoinFirst(const std::vector<std::string>& names, size_t limit) {
 
 // Whether every listed view has geometric maps that read back and are no older than any photometric depth
 // map (which the filter reads); `num_depths` gets their valid depths.
-bool GeometricMapsUpToDate(const Workspace& workspace, const std::vector<std::string>& names, size_t* num_depths) {
+// The geometric maps of `names` read back whole (the filter record says what made them); counts their depths.
+bool GeometricMapsReadBack(const Workspace& workspace, const std::vector<std::string>& names, size_t* num_depths) {
   *num_depths = 0;
-  std::error_code error;
-  fs::file_time_type newest_input = fs::file_time_type::min(), oldest_output = fs::file_time_type::max();
   for (const std::string& name : names) {
     const std::string depth_path = workspace.DepthMapPath(name, "geometric");
     const std::string normal_path = workspace.NormalMapPath(name, "geometric");
@@ -603,11 +604,8 @@ bool GeometricMapsUpToDate(const Workspace& workspace, const std::vector<std::st
     } catch (const std::exception&) {
       return false;
     }
-    newest_input = std::max(newest_input, fs::last_write_time(workspace.DepthMapPath(name, "photometric"), error));
-    oldest_output = std::min(oldest_output, fs::last_write_time(depth_path, error));
-    if (error) return false;
   }
-  return oldest_output >= newest_input;
+  return true;
 }
 
 // The end of every run: when no view is left to other runs, filter every view that has maps (whichever run
@@ -665,9 +663,9 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
   geometric.input_type = "photometric";
   geometric.output_type = "geometric";
   geometric.use_photometric_filter = false;  // the photometric maps were filtered when written
-  // Up to date: made from these photometric maps (file times) by a filter with these options (its record).
+  // Up to date: made from these photometric maps (their digests) by a filter with these options (its record).
   const std::string other_options = computed ? "" : FilterRecordMismatch(workspace, geometric, names);
-  if (!computed && other_options.empty() && GeometricMapsUpToDate(workspace, names, &report->num_geometric_depths)) {
+  if (!computed && other_options.empty() && GeometricMapsReadBack(workspace, names, &report->num_geometric_depths)) {
     std::cout << "\nGeometric maps of all " << names.size() << " views are up to date" << std::endl;
   } else {
     if (!other_options.empty()) std::cout << "\nRe-filtering: " << other_options << std::endl;
@@ -737,6 +735,23 @@ StereoReport RunStereo(const StereoOptions& options) {
     throw std::runtime_error(std::to_string(missing_images.size()) + " images the selected views need are missing: " +
                              JoinFirst({missing_images.begin(), missing_images.end()}, 5) +
                              " (--PatchMatchStereo.allow_missing_files 1 skips the views and sources without images)");
+  }
+  if (options.check_memory) {
+    // The view that needs most decides; the machine is read once, before any work.
+    const MachineMemory memory = ReadMachineMemory();
+    int64_t worst_bytes = -1;
+    std::string worst_problem;
+    for (const PatchMatchEntry& entry : entries) {
+      const ViewPlan& plan = plans.at(entry.reference);
+      if (!needs_work(entry.reference) || !plan.problem.empty()) continue;
+      const View& view = workspace.views()[plan.view_index];
+      const int num_views = 1 + static_cast<int>(plan.sources.size());
+      const int64_t bytes = EstimateViewPeakBytes(options, view.width, view.height, num_views);
+      if (bytes <= worst_bytes) continue;
+      worst_bytes = bytes;
+      worst_problem = ViewMemoryProblem(options, entry.reference, view.width, view.height, num_views, memory);
+    }
+    if (!worst_problem.empty()) throw std::runtime_error(worst_problem);
   }
   if (options.method == "point_mvsnet") {
     const int num_cuda = DepthEstimator::NumCudaDevices();
@@ -902,9 +917,12 @@ StereoReport RunStereo(const StereoOptions& options) {
       fs::remove(FailureRecordPath(workspace, view.name), ignored);
     } catch (const std::exception& error) {
       view_report.status = StereoViewReport::Status::kFailed;
-      view_report.message = error.what();
-      std::cout << "  FAILED: " << error.what() << std::endl;
-      RecordFailure(workspace, view.name, error.what());
+      view_report.message = dynamic_cast<const std::bad_alloc*>(&error) != nullptr
+                                ? std::string("out of memory (") + error.what() +
+                                      "); lower --PatchMatchStereo.max_image_size or --PointMVSNet.num_depth_planes"
+                                : error.what();
+      std::cout << "  FAILED: " << view_report.message << std::endl;
+      RecordFailure(workspace, view.name, view_report.message);
     }
     view_report.seconds = SecondsSince(view_start);
     std::cout << "  Elapsed time: " << std::fixed << std::setprecision(3) << SecondsSince(start) / 60.0

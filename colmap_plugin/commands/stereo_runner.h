@@ -105,6 +105,9 @@ struct StereoOptions {
   // COLMAP's allow_missing_files: a view whose image is missing is skipped, a missing source is replaced by
   // the next best; otherwise a missing image a selected view needs stops the run before any work.
   bool allow_missing_files = false;
+  // Before any work, the largest view's peak memory is estimated (stereo_memory.h) and the run refused when it
+  // cannot fit in the machine's available memory.
+  bool check_memory = true;
 
   void Check() const;  // throws std::invalid_argument naming the option
   // flow_step_fractions as numbers (empty: the schedule's); throws naming the option on a bad item.

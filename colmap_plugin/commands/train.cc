@@ -71,6 +71,10 @@ int RunTrain(int argc, char** argv) {
        "on mixed real and rendered samples)")
       ("Train.normalization", po::value<std::string>(&o.normalization)->default_value(o.normalization),
        "batch_norm | group_norm (architecture; must match a checkpoint)")
+      ("Train.coarse_cost", po::value<std::string>(&o.coarse_cost)->default_value(o.coarse_cost),
+       "variance | group_correlation: the coarse cost volume (architecture; must match a checkpoint)")
+      ("Train.correlation_groups", po::value<int>(&o.correlation_groups)->default_value(o.correlation_groups),
+       "channel groups of the group_correlation cost (divides 64)")
       ("Train.seed", po::value<uint64_t>(&o.seed)->default_value(o.seed), "initialisation and training-scene seed")
       ("Train.samples_per_scene", po::value<int>(&o.samples_per_scene)->default_value(o.samples_per_scene),
        "reference views drawn from one rendered scene")
@@ -91,6 +95,10 @@ int RunTrain(int argc, char** argv) {
        "continue from <output_path>/checkpoint.pmvs when it exists")
       ("Train.init_weights", po::value<std::string>(&o.init_weights)->default_value(o.init_weights, "\"\""),
        "weights to start a fresh run from (ignored when resuming)")
+      ("Train.init_weights_matching_only",
+       po::value<bool>(&o.init_weights_matching_only)->default_value(o.init_weights_matching_only),
+       "1: --Train.init_weights may be of another architecture; the tensors that fit by name and shape are taken, "
+       "the rest keep their initialisation and are listed")
       ("Train.max_steps", po::value<int>(&o.max_steps)->default_value(o.max_steps),
        "stop this run after this many steps (-1 = run to the last epoch)")
       ("Train.num_threads", po::value<int>(&o.num_threads)->default_value(o.num_threads), "LibTorch threads (0 = all cores)")

@@ -3,12 +3,11 @@
 // for fusion, and the default weights' SHA-256 (comparable with `sha256sum`).
 #pragma once
 
+#include "colmap_plugin/formats/file_digest.h"
+
 #include <string>
 
 namespace mvs {
-
-// SHA-256 of a file's bytes, lower-case hex; throws naming the file when it cannot be read.
-std::string FileSha256(const std::string& path);
 
 // The first line of `<colmap_path> help` ("COLMAP 3.8 -- ..."), or "not found (<colmap_path>)".
 std::string ColmapVersionLine(const std::string& colmap_path);

@@ -20,22 +20,6 @@ fs::path WriteFile(const std::string& name, const std::string& bytes) {
   return path;
 }
 
-TEST(Version, Sha256MatchesTheStandardDigests) {
-  const fs::path abc = WriteFile("abc", "abc");
-  EXPECT_EQ(FileSha256(abc.string()), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  // More than one read buffer (64 KiB), so the digest is fed in pieces.
-  const fs::path large = WriteFile("large", std::string(1000000, 'a'));
-  EXPECT_EQ(FileSha256(large.string()), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  fs::remove(abc);
-  fs::remove(large);
-  try {
-    FileSha256("/nonexistent/point_mvsnet.weights");
-    FAIL() << "no error";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("/nonexistent/point_mvsnet.weights"), std::string::npos);
-  }
-}
-
 TEST(Version, ReportNamesColmapTorchAndTheWeightsHash) {
   const fs::path weights = WriteFile("weights", "abc");
   const std::string report = VersionReport("colmap", weights.string());

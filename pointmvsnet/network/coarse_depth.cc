@@ -53,6 +53,67 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
   return chunks.size() == 1 ? chunks[0] : torch::cat(chunks, 2);
 }
 
+namespace {
+
+// (B, C, ...) -> the same with each of `groups` channel groups scaled to unit length.
+torch::Tensor NormalizeGroups(const torch::Tensor& features, int groups) {
+  std::vector<int64_t> grouped = features.sizes().vec();
+  grouped[1] = features.size(1) / groups;
+  grouped.insert(grouped.begin() + 1, groups);
+  return torch::nn::functional::normalize(features.reshape(grouped),
+                                          torch::nn::functional::NormalizeFuncOptions().dim(2).eps(1e-6))
+      .reshape(features.sizes());
+}
+
+}  // namespace
+
+torch::Tensor WarpedCorrelationVolume(const std::vector<torch::Tensor>& features,
+                                      const std::vector<CameraBatch>& cameras, const torch::Tensor& planes,
+                                      double feature_scale, int groups, int drop_worst_sources, int plane_chunk) {
+  const int64_t B = features[0].size(0), C = features[0].size(1), h = features[0].size(2), w = features[0].size(3);
+  const int64_t D = planes.size(1);
+  if (groups < 1 || C % groups != 0)
+    throw std::invalid_argument("WarpedCorrelationVolume: " + std::to_string(groups) + " groups do not divide " +
+                                std::to_string(C) + " channels");
+  const torch::Tensor reference = NormalizeGroups(features[0], groups);
+  std::vector<torch::Tensor> sources;
+  for (size_t v = 1; v < features.size(); ++v) sources.push_back(NormalizeGroups(features[v], groups));
+  const torch::Tensor rays = PixelRays(cameras[0].K, feature_scale, 0, h, 0, w);  // (B, 3, h*w)
+  std::vector<RelativePose> poses;
+  for (size_t v = 1; v < features.size(); ++v) poses.push_back(RelativeTransform(cameras[0], cameras[v]));
+  std::vector<torch::Tensor> chunks;
+  for (int64_t d0 = 0; d0 < D; d0 += plane_chunk) {
+    const int64_t nd = std::min<int64_t>(plane_chunk, D - d0);
+    const int64_t n = nd * h * w;
+    const torch::Tensor depths = planes.narrow(1, d0, nd).to(torch::kFloat32);                       // (B, nd)
+    const torch::Tensor points = (rays.unsqueeze(2) * depths.view({B, 1, nd, 1})).view({B, 3, -1});  // (B, 3, n)
+    const torch::Tensor ref = reference.unsqueeze(2).expand({B, C, nd, h, w}).reshape({B, groups, C / groups, n});
+    std::vector<torch::Tensor> correlations, masks;  // per source: (B, G, n), (B, 1, n)
+    for (size_t v = 0; v < sources.size(); ++v) {
+      torch::Tensor uv, z;
+      ProjectPoints(points, poses[v], cameras[v + 1].K, &uv, &z);
+      masks.push_back(VisibilityMask(uv, z, cameras[v + 1].extent));
+      const torch::Tensor sampled = SampleMap(sources[v], uv, feature_scale).view({B, groups, C / groups, n});
+      correlations.push_back((sampled * ref).sum(2));
+    }
+    torch::Tensor mask = torch::stack(masks);  // (S, B, 1, n)
+    if (drop_worst_sources > 0 && sources.size() > 2) {
+      torch::NoGradGuard no_grad;  // which source to leave out needs no gradient
+      const torch::Tensor score = torch::stack(correlations).sum(2, /*keepdim=*/true);  // (S, B, 1, n)
+      mask = mask.clone();
+      for (int k = 0; k < drop_worst_sources; ++k) {
+        const torch::Tensor worst = score.masked_fill(mask <= 0, 1e9).argmin(0, /*keepdim=*/true);
+        const torch::Tensor droppable = (mask.sum(0, true) > 2.5).to(mask.dtype());
+        mask = mask - torch::zeros_like(mask).scatter_(0, worst, 1.0) * mask * droppable;
+      }
+    }
+    torch::Tensor sum = correlations[0] * mask[0];
+    for (size_t v = 1; v < correlations.size(); ++v) sum = sum + correlations[v] * mask[v];
+    chunks.push_back((sum / mask.sum(0).clamp_min(1.0)).view({B, groups, nd, h, w}));
+  }
+  return chunks.size() == 1 ? chunks[0] : torch::cat(chunks, 2);
+}
+
 VolumeUNetImpl::VolumeUNetImpl(int in, Normalization n) {
   const int base = 8;
   c0_1_ = register_module("conv0_1", Conv3dBlock(in, base, 1, false, n));

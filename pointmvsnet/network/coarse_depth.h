@@ -24,6 +24,16 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
                                    const torch::Tensor& planes, double feature_scale, bool visibility_aware,
                                    int drop_worst_sources = 0, int plane_chunk = 8, bool fused_kernels = true);
 
+// Group-wise correlation over views of the same warped features: (B, G, D, h, w), per plane the mean over the
+// visible sources of <f_ref, f_src> within each of the G channel groups, every group L2-normalised first, so
+// each value is a cosine in [-1, 1]; 0 where no source sees the point. With drop_worst_sources = k, per sample
+// the k visible sources that correlate least (summed over the groups) are left out while two visible remain,
+// as in VarianceAccumulator.
+torch::Tensor WarpedCorrelationVolume(const std::vector<torch::Tensor>& features,
+                                      const std::vector<CameraBatch>& cameras, const torch::Tensor& planes,
+                                      double feature_scale, int groups, int drop_worst_sources = 0,
+                                      int plane_chunk = 8);
+
 class VolumeUNetImpl : public torch::nn::Module {
  public:
   VolumeUNetImpl(int in_channels, Normalization normalization);

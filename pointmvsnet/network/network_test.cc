@@ -72,6 +72,59 @@ TEST(PlaneSweep, VarianceOfRawIntensitiesIsLowestAtTheTrueDepth) {
   EXPECT_GT(within_one, 0.97);
 }
 
+// Zero-mean 3x3 grey patches as 9 feature channels: their correlation per group of 3 is an NCC of a row.
+std::vector<torch::Tensor> PatchFeatures(const std::vector<torch::Tensor>& images) {
+  std::vector<torch::Tensor> features;
+  for (const torch::Tensor& image : images) {
+    const torch::Tensor grey = image.mean(1, /*keepdim=*/true);
+    torch::Tensor patches = torch::nn::functional::unfold(
+        grey, torch::nn::functional::UnfoldFuncOptions({3, 3}).padding(1));  // (1, 9, h*w)
+    patches = patches - patches.mean(1, true);
+    features.push_back(patches.view({1, 9, image.size(2), image.size(3)}));
+  }
+  return features;
+}
+
+TEST(GroupCorrelation, IsHighestAtTheTrueDepthAndACosine) {
+  const PlaneSweepViews views = RenderPlaneSweepViews();
+  const torch::Tensor volume = WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3);
+  ASSERT_EQ(volume.sizes(), (std::vector<int64_t>{1, 3, 33, 128, 160}));
+  EXPECT_LE(volume.abs().max().item<double>(), 1.0 + 1e-5);
+  const torch::Tensor best = volume.mean(1).argmax(1).squeeze(0);
+  using torch::indexing::Slice;
+  const torch::Tensor inner = best.index({Slice(12, -12), Slice(12, -12)});
+  EXPECT_GT(((inner - 16).abs() <= 1).to(torch::kFloat32).mean().item<double>(), 0.95);
+  // The true plane matches well; a plane 8 steps off (~6 px) does not.
+  const torch::Tensor at_truth = volume.select(2, 16).mean(1).index({0, Slice(12, -12), Slice(12, -12)});
+  const torch::Tensor off = volume.select(2, 24).mean(1).index({0, Slice(12, -12), Slice(12, -12)});
+  EXPECT_GT(at_truth.median().item<double>(), 0.7);  // bilinear samples of 3-pixel rows
+  EXPECT_LT(off.median().item<double>(), 0.5);
+  // Scaling one source's features changes nothing: the cost is blind to the features' scale.
+  std::vector<torch::Tensor> scaled = PatchFeatures(views.images);
+  scaled[2] = scaled[2] * 7.0;
+  EXPECT_TRUE(torch::allclose(WarpedCorrelationVolume(scaled, views.cameras, views.planes, 1.0, 3), volume, 1e-4, 1e-5));
+  EXPECT_THROW(WarpedCorrelationVolume(scaled, views.cameras, views.planes, 1.0, 4), std::invalid_argument);
+}
+
+TEST(GroupCorrelation, LeavingOutTheLeastCorrelatedSourceToleratesAnOccludedSource) {
+  PlaneSweepViews views = RenderPlaneSweepViews();
+  torch::manual_seed(3);
+  const int64_t half = views.images[1].size(3) / 2;
+  views.images[1].narrow(3, 0, half).copy_(torch::rand({1, 3, views.images[1].size(2), half}));
+  auto exact_share = [&](int drop_worst_sources) {
+    const torch::Tensor best = WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3,
+                                                       drop_worst_sources)
+                                   .mean(1)
+                                   .argmax(1)
+                                   .squeeze(0);
+    using torch::indexing::Slice;
+    return (best.index({Slice(12, -12), Slice(12, half - 30)}) == 16).to(torch::kFloat32).mean().item<double>();
+  };
+  const double plain = exact_share(0), robust = exact_share(1);
+  EXPECT_GT(robust, plain + 0.05) << plain << " " << robust;
+  EXPECT_GT(robust, 0.8);
+}
+
 TEST(ViewGeometry, ProjectionAndUnprojectionAgreeWithEigen) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);

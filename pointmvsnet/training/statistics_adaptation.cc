@@ -138,8 +138,7 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   network.num_depth_planes = options.num_depth_planes;
   network.UseTestSchedule(options.num_iterations);
   if (!options.flow_step_fractions.empty()) network.flow_step_fractions = options.flow_step_fractions;
-  network.normalization = base.config.normalization;
-  network.coordinate_tiling = base.config.coordinate_tiling;
+  network.UseArchitectureOf(base.config);
   network.drop_worst_sources = base.config.drop_worst_sources;
   trainer_options.network = network;
   trainer_options.max_image_size = -1;  // the views are scaled here, before the crop

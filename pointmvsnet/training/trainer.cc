@@ -191,6 +191,13 @@ void Trainer::LoadWeights(const std::string& path) {
   LoadModuleTensors(file, *impl_->model, path);
 }
 
+std::vector<std::string> Trainer::LoadMatchingWeights(const std::string& path) {
+  const WeightsFile file = ReadWeightsFile(path);
+  std::vector<std::string> left_out;
+  LoadModuleTensors(file, *impl_->model, path, &left_out);
+  return left_out;
+}
+
 void Trainer::SaveWeights(const std::string& path, const std::map<std::string, std::string>& metadata) const {
   WeightsFile file;
   file.config = impl_->options.network;

@@ -88,6 +88,9 @@ class Trainer {
   ~Trainer();
 
   void LoadWeights(const std::string& path);  // start from a weights file (architecture must match)
+  // Of another architecture too: takes the tensors that fit by name and shape and returns what was left out
+  // (those layers keep their initialisation).
+  std::vector<std::string> LoadMatchingWeights(const std::string& path);
   // `metadata` is written beside the step and epoch (the format's key=value lines).
   void SaveWeights(const std::string& path, const std::map<std::string, std::string>& metadata = {}) const;
   void SaveCheckpoint(const std::string& path) const;  // weights + optimiser state + epoch and step

@@ -47,6 +47,9 @@ void TrainingRunOptions::Check() const {
   if (validation_samples < 0) fail("--Train.validation_samples must be >= 0");
   if (normalization != "batch_norm" && normalization != "group_norm")
     fail("--Train.normalization must be batch_norm or group_norm");
+  if (coarse_cost != "variance" && coarse_cost != "group_correlation")
+    fail("--Train.coarse_cost must be variance or group_correlation, got '" + coarse_cost + "'");
+  if (correlation_groups < 1 || 64 % correlation_groups != 0) fail("--Train.correlation_groups must divide 64");
   if (num_threads < 0) fail("--Train.num_threads must be >= 0");
   if (device != "auto" && device != "cpu" && device != "cuda")
     fail("--Train.device must be auto, cpu or cuda, got '" + device + "'");
@@ -88,6 +91,8 @@ NetworkConfig TrainingRunOptions::Network() const {
   network.flow_step_fractions = FlowStepFractions();
   network.Check();
   network.normalization = normalization == "group_norm" ? Normalization::kGroupNorm : Normalization::kBatchNorm;
+  network.coarse_cost = CoarseCostFromName(coarse_cost);
+  network.correlation_groups = correlation_groups;
   return network;
 }
 
@@ -498,7 +503,12 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
                 static_cast<long long>(trainer.step()), trainer.epoch(), hours_before);
   } else {
     if (std::filesystem::exists(paths.log)) std::filesystem::remove(paths.log);  // a fresh run, a fresh log
-    if (!o.init_weights.empty()) {
+    if (!o.init_weights.empty() && o.init_weights_matching_only) {
+      const std::vector<std::string> left_out = trainer.LoadMatchingWeights(o.init_weights);
+      std::printf("Starting from the weights %s where they fit; %zu left out (initialised):\n", o.init_weights.c_str(),
+                  left_out.size());
+      for (const std::string& line : left_out) std::printf("  %s\n", line.c_str());
+    } else if (!o.init_weights.empty()) {
       trainer.LoadWeights(o.init_weights);
       std::printf("Starting from the weights %s\n", o.init_weights.c_str());
     }
@@ -528,7 +538,8 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
          << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
          << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
          << "\ndrop_worst_sources=" << o.drop_worst_sources
-         << "\nnormalization=" << o.normalization << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
+         << "\nnormalization=" << o.normalization << "\ncoarse_cost=" << o.coarse_cost
+         << "\ncorrelation_groups=" << o.correlation_groups << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
          << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions << "\n"
          << DataDescription(o, training_samples.synthetic_options());
     WriteFileAtomically(paths.info, info.str());

@@ -43,6 +43,8 @@ struct TrainingRunOptions {
   double weight_decay = 1e-3;
   double batch_norm_momentum = TrainerOptions().batch_norm_momentum;
   std::string normalization = "batch_norm";  // batch_norm | group_norm
+  std::string coarse_cost = "variance";      // variance | group_correlation (NetworkConfig::coarse_cost)
+  int correlation_groups = 8;
   uint64_t seed = 1;
   int samples_per_scene = 6;
   std::string texture_dirs;  // comma-separated photo folders; empty: the Debian packages' folders
@@ -53,6 +55,8 @@ struct TrainingRunOptions {
   uint64_t validation_seed = 1;
   bool resume = true;        // continue from <output_path>/checkpoint.pmvs when it exists
   std::string init_weights;  // weights a fresh run starts from (ignored when resuming)
+  // The init weights may be of another architecture: the tensors that fit are taken, the rest initialised.
+  bool init_weights_matching_only = false;
   int max_steps = -1;        // steps of this run (-1: to the last epoch)
   int num_threads = 1;
   std::string device = "auto";  // TrainerOptions::device

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -480,6 +481,41 @@ TEST_F(StereoCommand, OptionsFarFromTheMachineOrTheSceneAreSaid) {
             std::string::npos)
       << log;
   EXPECT_NE(log.find("WARNING: the range holds none of the view's"), std::string::npos) << log;
+}
+
+// A million planes would run for minutes into the OOM killer. The estimate refuses it before any work,
+// with the estimate and the machine's memory; a view the machine can hold is not refused.
+TEST_F(StereoCommand, AViewThatCannotFitInMemoryIsRefusedBeforeAnyWork) {
+  const std::string workspace_path = CopyWorkspace("memory");
+  const std::string view = Workspace(workspace_path).view(0).name;
+  std::string log;
+  const auto start = std::chrono::steady_clock::now();
+  const auto with_planes = [&](int planes) {
+    return kBinary + " patch_match_stereo --workspace_path " + workspace_path + " --PointMVSNet.weights_path " +
+           weights_ + " --PointMVSNet.num_iterations 2 --PointMVSNet.num_source_views 2 --image_names " + view +
+           " --PointMVSNet.num_depth_planes " + std::to_string(planes);
+  };
+  EXPECT_EQ(RunShell(with_planes(1000000), &log), 1)
+      << log;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
+  EXPECT_NE(log.find(view + " ("), std::string::npos) << log;
+  EXPECT_NE(log.find("1000000 planes) needs about"), std::string::npos) << log;
+  EXPECT_NE(log.find("GB (estimated), more than this machine can give"), std::string::npos) << log;
+  EXPECT_NE(log.find("--PointMVSNet.num_depth_planes"), std::string::npos) << log;
+  EXPECT_EQ(log.find("Processing view"), std::string::npos) << log;
+  EXPECT_EQ(CountMapFiles(workspace_path), 0u);
+  // Under an address-space limit (ulimit -v) the limit is what counts, and the message says so.
+  EXPECT_EQ(RunShell("ulimit -v 1500000 && " + with_planes(16384), &log), 1)
+      << log;
+  EXPECT_NE(log.find("of address space left under its limit (ulimit -v)"), std::string::npos) << log;
+  // Past the check, an allocation that fails is one line naming the view, without LibTorch's backtrace.
+  EXPECT_EQ(RunShell("ulimit -v 1500000 && " + with_planes(16384) +
+                         " --PatchMatchStereo.check_memory 0 --PointMVSNet.adapt_statistics 0",
+                     &log),
+            2)
+      << log;
+  EXPECT_NE(log.find("failed: " + view + ": out of memory in the network"), std::string::npos) << log;
+  EXPECT_EQ(log.find("frame #"), std::string::npos) << log;
 }
 
 // Words the parser would drop, prefixes it would complete, a folder given as the weights: each exits 1 before
