@@ -71,4 +71,11 @@ void CheckDropWorstSources(int value, const std::string& command, const std::str
                                 " must be >= 0 (or -1: as the weights were trained), got " + std::to_string(value));
 }
 
+std::string JoinFirst(const std::vector<std::string>& names, size_t limit) {
+  std::string text;
+  for (size_t i = 0; i < names.size() && i < limit; ++i) text += (i ? ", " : "") + names[i];
+  if (names.size() > limit) text += ", ... (" + std::to_string(names.size() - limit) + " more)";
+  return text;
+}
+
 }  // namespace mvs

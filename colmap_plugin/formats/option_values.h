@@ -4,6 +4,7 @@
 // error names the command and the option as the command line spells them.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ std::vector<std::string> SplitCommaList(const std::string& text);
 
 // SplitCommaList's items; throws naming `command` and `option` on an empty item ("a,,b", "a,", " ").
 std::vector<std::string> ParseNameList(const std::string& text, const std::string& command, const std::string& option);
+
+// "a, b, c, ... (n more)": at most `limit` names, then how many more (messages about many views).
+std::string JoinFirst(const std::vector<std::string>& names, size_t limit);
 
 // Checks several commands share; each throws std::invalid_argument "<command>: <option> must be ...".
 // An image size limit: -1 (none) or >= 64 pixels (the network's smallest input).

@@ -15,6 +15,7 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # colmap_plugin/formats/file_digest.cc
 
 get_filename_component(MVS_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 include(${MVS_ROOT}/tests/fuzz/targets.cmake)
@@ -24,13 +25,13 @@ set(MVS_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-o
 add_compile_options(-O1 -g)
 
 # The readers, coverage-instrumented: the sources of mvs_colmap_formats (colmap_plugin/formats/*.cc, which need only
-# Eigen) and the torch-free half of the weights file.
+# Eigen and OpenSSL) and the torch-free half of the weights file.
 file(GLOB MVS_FORMATS_SOURCES CONFIGURE_DEPENDS ${MVS_ROOT}/colmap_plugin/formats/*.cc)
 list(FILTER MVS_FORMATS_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_library(mvs_fuzz_readers STATIC ${MVS_FORMATS_SOURCES} ${MVS_ROOT}/pointmvsnet/network_config.cc
                                     ${MVS_ROOT}/pointmvsnet/weights_file_format.cc)
 target_include_directories(mvs_fuzz_readers PUBLIC ${MVS_ROOT})
-target_link_libraries(mvs_fuzz_readers PUBLIC Eigen3::Eigen)
+target_link_libraries(mvs_fuzz_readers PUBLIC Eigen3::Eigen OpenSSL::Crypto)
 target_compile_options(mvs_fuzz_readers PUBLIC ${MVS_SANITIZERS} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(mvs_fuzz_readers PUBLIC ${MVS_SANITIZERS})
 
