@@ -364,6 +364,36 @@ TEST(WeightsFile, AGroupCorrelationNetworkStartsFromVarianceWeightsWhereTheyFit)
   std::filesystem::remove(path);
 }
 
+TEST(WeightsFile, FlippedBytesInTheTensorsAreAnErrorNamingTheFile) {
+  const std::string path = TempPath("flipped.weights");
+  DepthEstimator::CreateRandom(SmallOptions(), 12)->SaveWeights(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_NE(bytes.find(std::string(kTensorsSha256Key) + "="), std::string::npos);
+  EXPECT_NO_THROW(ReadWeightsFile(path));
+  std::string flipped = bytes;
+  for (size_t k = 0; k < 4; ++k) flipped[flipped.size() - 1000 - 97 * k] ^= 0x5a;  // inside the last tensors' data
+  { std::ofstream(path, std::ios::binary) << flipped; }
+  try {
+    ReadWeightsFile(path);
+    FAIL() << "flipped bytes must not load";
+  } catch (const std::runtime_error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("the file is damaged"), std::string::npos) << message;
+  }
+  // A file written before the digest existed has none and still loads.
+  const size_t key = bytes.find(std::string(kTensorsSha256Key) + "=");
+  std::string old_file = bytes;
+  old_file.erase(key, bytes.find('\n', key) + 1 - key);
+  { std::ofstream(path, std::ios::binary) << old_file; }
+  EXPECT_NO_THROW(ReadWeightsFile(path));
+  std::filesystem::remove(path);
+}
+
 // Inputs found by fuzzing the weights file's parser (tests/fuzz/corpus/weights_file/crash-*): each was another
 // exception than std::runtime_error, undefined behaviour, or a tensor allocated before its data were checked.
 TEST(WeightsFile, MalformedNumbersAndHugeShapesAreErrorsNamingTheFile) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/weights_file.h"
 
+#include "colmap_plugin/formats/file_digest.h"
+
 #include "colmap_plugin/formats/workspace.h"
 
 #include <cstring>
@@ -39,13 +41,15 @@ const torch::Tensor* WeightsFile::Find(const std::string& name) const {
 }
 
 void WriteWeightsFile(const std::string& path, const WeightsFile& file) {
-  std::string bytes = WeightsFileHeader(file.kind, file.config, file.metadata, file.tensors.size());
+  std::string tensors;
   for (const auto& [name, tensor] : file.tensors) {
     const torch::Tensor data = tensor.detach().to(torch::kCPU).contiguous();
-    bytes += WeightsTensorHeader(name, DtypeOf(data.scalar_type()), data.sizes().vec());
-    bytes.append(static_cast<const char*>(data.data_ptr()), data.nbytes());
+    tensors += WeightsTensorHeader(name, DtypeOf(data.scalar_type()), data.sizes().vec());
+    tensors.append(static_cast<const char*>(data.data_ptr()), data.nbytes());
   }
-  WriteFileAtomically(path, bytes);
+  std::map<std::string, std::string> metadata = file.metadata;
+  metadata[kTensorsSha256Key] = Sha256Hex(tensors);
+  WriteFileAtomically(path, WeightsFileHeader(file.kind, file.config, metadata, file.tensors.size()) + tensors);
 }
 
 WeightsFile ReadWeightsFile(const std::string& path) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/weights_file_format.h"
 
+#include "colmap_plugin/formats/file_digest.h"
+
 #include <algorithm>
 #include <charconv>
 #include <sstream>
@@ -82,6 +84,7 @@ WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string&
     file.metadata[line.substr(0, eq)] = line.substr(eq + 1);
   }
   if (count < 0) fail("missing tensors= line");
+  const size_t tensors_begin = in.pos();
   for (int64_t i = 0; i < count; ++i) {
     if (!in.Next(&line)) fail("truncated: expected " + std::to_string(count) + " tensors, found " + std::to_string(i));
     std::istringstream header(line);
@@ -117,6 +120,15 @@ WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string&
     }
     in.Skip(tensor.data_bytes);
     file.tensors.push_back(std::move(tensor));
+  }
+  // Files written since the digest was added hold the SHA-256 of everything after the tensors= line; older ones do
+  // not. Checked after the table, so that a truncated file is said to be truncated.
+  if (const auto recorded = file.metadata.find(kTensorsSha256Key); recorded != file.metadata.end()) {
+    const std::string actual = Sha256Hex(bytes.substr(tensors_begin));
+    if (actual != recorded->second) {
+      fail("the tensors' SHA-256 is " + actual + " but the header records " + recorded->second +
+           ": the file is damaged (download or copy it again)");
+    }
   }
   return file;
 }

@@ -5,6 +5,7 @@
 //   PMVSNET-WEIGHTS\n version=1\n kind=<weights|checkpoint>\n
 //   [config]\n <NetworkConfig::ToText()> [metadata]\n <key=value lines> tensors=<count>\n
 //   then per tensor: "<name> <float32|int64> <ndim> <d0> <d1> ...\n" followed by the raw little-endian data.
+//   The metadata's tensors_sha256 is the digest of the tensor part.
 #pragma once
 
 #include "pointmvsnet/network_config.h"
@@ -18,6 +19,9 @@
 namespace mvs {
 
 constexpr int kWeightsFileVersion = 1;
+// The metadata key of the SHA-256 (hex) of every byte after the tensors= line: the writer sets it, and the parser
+// refuses a file whose tensors do not match it (a file without it, written before, is read as it is).
+constexpr const char* kTensorsSha256Key = "tensors_sha256";
 
 enum class WeightsDtype { kFloat32, kInt64 };
 std::string WeightsDtypeName(WeightsDtype dtype);  // "float32" | "int64"
@@ -43,7 +47,7 @@ struct WeightsFileRecords {
 
 // Parses and checks everything but the tensor values: magic line, version, kind, configuration, metadata and the
 // tensor table, whose data must lie within `bytes`. Throws std::runtime_error naming `source` and the problem
-// (not a weights file, newer version, malformed line, truncated).
+// (not a weights file, newer version, malformed line, truncated, tensors that do not match their digest).
 WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string& source);
 
 // The writer's half: everything before the first tensor, and one tensor's header line (its data follow it).

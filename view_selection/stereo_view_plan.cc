@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "view_selection/stereo_view_plan.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -12,16 +14,22 @@ StereoViewPlan PlanStereoView(const Workspace& workspace, const PatchMatchEntry&
   StereoViewPlan plan;
   plan.view_index = workspace.ViewIndex(entry.reference);
   const View& view = workspace.view(plan.view_index);
+  // With allow_missing_files an image no decoder accepts (zero bytes, another file's bytes) counts as missing, so that
+  // the next best source takes its place; without it such an image fails the views that read it.
+  const auto usable = [&](const std::string& path) {
+    return fs::is_regular_file(path) && (!options.allow_missing_files || cv::haveImageReader(path));
+  };
   try {
-    if (!fs::is_regular_file(view.image_path)) {
+    if (!usable(view.image_path)) {
       plan.missing_images.push_back(view.image_path);
       plan.allowed_missing = options.allow_missing_files;
-      throw std::runtime_error(view.image_path + ": its image is missing");
+      throw std::runtime_error(view.image_path + ": its image is missing" +
+                               (fs::is_regular_file(view.image_path) ? " (not an image a decoder reads)" : ""));
     }
     for (const ScoredView& source : SelectSourceViews(workspace, entry).sources) {
       if (static_cast<int>(plan.sources.size()) >= options.max_sources) break;
       const std::string& path = workspace.view(source.view_index).image_path;
-      if (!fs::is_regular_file(path)) {
+      if (!usable(path)) {
         plan.missing_images.push_back(path);
         if (options.allow_missing_files) continue;  // the next best source takes its place
       }

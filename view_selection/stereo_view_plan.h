@@ -16,8 +16,8 @@ namespace mvs {
 struct StereoViewPlanOptions {
   int max_sources = 4;  // at most this many of the selected sources, best first
   DepthRangeOptions depth_range;
-  // COLMAP's allow_missing_files: a source whose image is missing is replaced by the next best, and a reference
-  // whose image is missing is marked `allowed_missing` (skipped, not failed).
+  // COLMAP's allow_missing_files: a source whose image is missing or unreadable (no decoder takes it) is replaced by
+  // the next best, and a reference whose image is missing is marked `allowed_missing` (skipped, not failed).
   bool allow_missing_files = false;
 };
 

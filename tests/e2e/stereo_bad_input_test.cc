@@ -456,6 +456,31 @@ TEST_F(StereoCommand, FailedViewsDoNotHoldShardsUp) {
   }
 }
 
+// With allow_missing_files an unreadable image is a missing one: its view is skipped and the views that had it as a
+// source take the next best one, as COLMAP's option promises; none fails.
+TEST_F(StereoCommand, AnUnreadableImageIsReplacedByTheNextBestSourceWhenMissingFilesAreAllowed) {
+  const std::string workspace_path = CopyWorkspace("zero_byte_allowed");
+  const Workspace workspace(workspace_path);
+  const std::string broken = workspace.view(2).name;
+  WriteFileBytes(workspace.view(2).image_path, "");
+  std::string log;
+  EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.allow_missing_files 1", &log), 0)
+      << log;
+  EXPECT_EQ(log.find("FAILED"), std::string::npos) << log;
+  EXPECT_NE(log.find("skipped: " + broken + ": "), std::string::npos) << log;
+  size_t num_views_with_sources = 0;
+  for (size_t pos = 0; (pos = log.find("  Sources: ", pos)) != std::string::npos; ++pos) {
+    const std::string line = log.substr(pos, log.find('\n', pos) - pos);
+    EXPECT_EQ(line.find(broken), std::string::npos) << line;
+    EXPECT_NE(line.find(", "), std::string::npos) << line;  // still two sources
+    ++num_views_with_sources;
+  }
+  EXPECT_EQ(num_views_with_sources, workspace.views().size() - 1);
+  const std::vector<std::string> fused = ReadFusionConfig(workspace.FusionConfigPath());
+  EXPECT_EQ(fused.size(), workspace.views().size() - 1);
+  EXPECT_EQ(std::count(fused.begin(), fused.end(), broken), 0);
+}
+
 // More shards than views (a Slurm array larger than the workspace): the empty shards exit 0 and say so.
 TEST_F(StereoCommand, AShardWithoutViewsIsANormalTask) {
   const std::string workspace_path = CopyWorkspace("empty_shard");
