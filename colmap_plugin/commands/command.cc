@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/command.h"
 
+#include "colmap_plugin/commands/option_hints.h"
+#include "colmap_plugin/commands/project_file.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -23,43 +27,6 @@ boost::program_options::typed_value<double>* DoubleValue(double* target) {
 }
 
 namespace {
-
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// " (did you mean --X?)" for the option name nearest to `name`, when one is near enough to be a typo.
-std::string NearestOptionHint(const std::string& name, const boost::program_options::options_description& options) {
-  std::string best;
-  size_t best_distance = std::max<size_t>(3, name.size() / 4) + 1;
-  for (const auto& option : options.options()) {
-    const std::string candidate = option->long_name();
-    const size_t distance = EditDistance(name, candidate);
-    if (distance < best_distance) {
-      best_distance = distance;
-      best = candidate;
-    }
-  }
-  return best.empty() ? "" : " (did you mean --" + best + "?)";
-}
-
-std::string OptionName(const std::string& text) {
-  size_t start = 0;
-  while (start < text.size() && text[start] == '-') ++start;
-  const size_t equals = text.find('=');
-  return text.substr(start, equals == std::string::npos ? std::string::npos : equals - start);
-}
 
 // Stores the chosen preset's values after what the user gave: boost keeps the first explicit value of an option,
 // so a given option wins and a preset value replaces only a default.
@@ -131,15 +98,11 @@ bool ParseCommandOptions(const std::string& command, const std::string& summary,
     if (std::filesystem::is_directory(path)) {
       throw std::runtime_error(path + ": --project_path names a folder, not a project (.ini) file");
     }
-    std::ifstream file(path);
+    std::ifstream file(path, std::ios::binary);
     if (!file) throw std::runtime_error(path + ": cannot open the project (.ini) file");
-    try {
-      po::store(po::parse_config_file(file, options, /*allow_unregistered=*/false), vm);
-    } catch (const po::unknown_option& error) {
-      const std::string name = OptionName(error.get_option_name());
-      throw std::invalid_argument(path + ": unknown option " + name + NearestOptionHint(name, all) +
-                                  " (see colmap_pointmvsnet " + command + " --help)");
-    }
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (file.bad()) throw std::runtime_error(path + ": cannot read the project (.ini) file");
+    StoreProjectFile(text, path, command, options, &vm);
   }
   if (presets != nullptr) StorePreset(command, *presets, options, &vm);
   po::notify(vm);

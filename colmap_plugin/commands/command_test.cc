@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The parsing and checks the commands share.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/option_hints.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
 
@@ -138,6 +139,32 @@ TEST(CommandOptions, ProjectFilesAreFilesAndTheirKeysAreChecked) {
   EXPECT_NE(error.find(bad + ": unknown option PointMVSNet.num_thread (did you mean --PointMVSNet.num_threads?)"),
             std::string::npos)
       << error;
+  // A malformed line and a value of the wrong type name the file too.
+  const std::string malformed = dir / "malformed.ini";
+  std::ofstream(malformed) << "[PointMVSNet\nnum_threads=2\n";
+  const std::string malformed_error = Parse({"--project_path", malformed}).error;
+  EXPECT_EQ(malformed_error.rfind(malformed + ": ", 0), 0u) << malformed_error;
+  const std::string wrong_type = dir / "wrong_type.ini";
+  std::ofstream(wrong_type) << "[PointMVSNet]\nnum_threads=two\n";
+  const std::string type_error = Parse({"--project_path", wrong_type}).error;
+  EXPECT_EQ(type_error.rfind(wrong_type + ": ", 0), 0u) << type_error;
+  EXPECT_NE(type_error.find("num_threads"), std::string::npos) << type_error;
+}
+
+// Found by fuzzing project files: boost's what() substitutes the value into its message until no placeholder is
+// left, so a value holding one ("%value%") hung the run, on the command line as in a project file.
+TEST(CommandOptions, APlaceholderInAValueDoesNotHangTheError) {
+  TempDir dir;
+  const std::string path = dir / "percent.ini";
+  std::ofstream(path) << "[PointMVSNet]\nnum_threads=argument ('%value%')\n";
+  const std::string error = Parse({"--project_path", path}).error;
+  EXPECT_EQ(error, path + ": the value of PointMVSNet.num_threads is not valid") << error;
+  boost::program_options::invalid_option_value value_error("%value%");
+  value_error.set_option_name("--PointMVSNet.num_threads");
+  EXPECT_NE(ProgramOptionsMessage(value_error, true).find("PointMVSNet.num_threads is not valid"), std::string::npos);
+  boost::program_options::invalid_option_value plain("2x");
+  plain.set_option_name("--PointMVSNet.num_threads");
+  EXPECT_NE(ProgramOptionsMessage(plain, false).find("'2x'"), std::string::npos);  // boost's own words otherwise
 }
 
 TEST(CommandOptions, APresetFillsTheOptionsNotGivenAndGivenOnesWin) {

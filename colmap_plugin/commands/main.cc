@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // colmap_pointmvsnet <command> [--Section.option value ...]: dense stereo for COLMAP workspaces.
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/commands/option_hints.h"
 
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -41,7 +43,9 @@ int main(int argc, char** argv) {
   try {
     return it->second.run(argc - 1, argv + 1);
   } catch (const boost::program_options::error& e) {
-    std::cerr << "ERROR: " << command << ": " << e.what() << " (see --help)\n";
+    bool has_percent = false;
+    for (int i = 1; i < argc; ++i) has_percent = has_percent || std::strchr(argv[i], '%') != nullptr;
+    std::cerr << "ERROR: " << command << ": " << mvs::ProgramOptionsMessage(e, has_percent) << " (see --help)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "ERROR: " << e.what() << "\n";

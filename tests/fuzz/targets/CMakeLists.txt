@@ -16,6 +16,7 @@ if(CCACHE_PROGRAM)
 endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # colmap_plugin/formats/file_digest.cc
+find_package(Boost REQUIRED COMPONENTS program_options)  # project files (.ini)
 
 get_filename_component(MVS_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 include(${MVS_ROOT}/tests/fuzz/targets.cmake)
@@ -25,13 +26,15 @@ set(MVS_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-o
 add_compile_options(-O1 -g)
 
 # The readers, coverage-instrumented: the sources of mvs_colmap_formats (colmap_plugin/formats/*.cc, which need only
-# Eigen and OpenSSL) and the torch-free half of the weights file.
+# Eigen and OpenSSL), the torch-free half of the weights file, and the project (.ini) file reader (Boost).
 file(GLOB MVS_FORMATS_SOURCES CONFIGURE_DEPENDS ${MVS_ROOT}/colmap_plugin/formats/*.cc)
 list(FILTER MVS_FORMATS_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_library(mvs_fuzz_readers STATIC ${MVS_FORMATS_SOURCES} ${MVS_ROOT}/pointmvsnet/network_config.cc
-                                    ${MVS_ROOT}/pointmvsnet/weights_file_format.cc)
+                                    ${MVS_ROOT}/pointmvsnet/weights_file_format.cc
+                                    ${MVS_ROOT}/colmap_plugin/commands/project_file.cc
+                                    ${MVS_ROOT}/colmap_plugin/commands/option_hints.cc)
 target_include_directories(mvs_fuzz_readers PUBLIC ${MVS_ROOT})
-target_link_libraries(mvs_fuzz_readers PUBLIC Eigen3::Eigen OpenSSL::Crypto)
+target_link_libraries(mvs_fuzz_readers PUBLIC Eigen3::Eigen OpenSSL::Crypto Boost::program_options)
 target_compile_options(mvs_fuzz_readers PUBLIC ${MVS_SANITIZERS} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(mvs_fuzz_readers PUBLIC ${MVS_SANITIZERS})
 
