@@ -29,14 +29,9 @@ mkdir -p "$OUTPUT"
 if [[ ! -f $OUTPUT/checkpoint.pmvs && -f $COMMITTED/checkpoint.pmvs ]]; then
   cp "$COMMITTED/checkpoint.pmvs" "$COMMITTED/training_log.csv" "$COMMITTED/real_validation.csv" "$OUTPUT/"
 fi
+source scripts/recipe_last_phase.sh
 exec $BIN train --output_path "$OUTPUT" \
   --Train.init_weights weights/point_mvsnet.weights \
   --Train.workspace_data_path "$WORKSPACES" --Train.workspace_fraction 0.5 --Train.workspace_max_image_size 320 \
   --Train.freeze_batch_norm 1 --Train.learning_rate 1e-4 --Train.coarse_only_epochs 0 \
-  --Train.flow_scales 0.125,0.25,0.5 --Train.flow_step_fractions 1,0.75,0.15 \
-  --Train.num_views 5 --Train.min_num_views 3 --Train.min_ring_views 16 \
-  --Train.image_width 320 --Train.image_height 256 --Train.max_far_stretch 3 --Train.min_near_stretch 0.6 \
-  --Train.ground_truth_seen_only 1 --Train.drop_worst_sources 1 \
-  --Train.real_validation_path ../shared/data/tum-rgbd-pairs --Train.real_validation_views 16 \
-  --Train.validation_samples 8 --Train.steps_per_epoch 100 --Train.epochs 30 --Train.num_threads 2 \
-  --Train.progress_every 10 "$@"
+  "${LAST_PHASE_OPTIONS[@]}" "$@"

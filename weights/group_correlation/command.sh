@@ -13,14 +13,9 @@ mkdir -p "$OUTPUT"
 if [[ ! -f $OUTPUT/checkpoint.pmvs && -f weights/group_correlation/checkpoint.pmvs ]]; then
   cp weights/group_correlation/{checkpoint.pmvs,training_log.csv,real_validation.csv} "$OUTPUT/"
 fi
+source scripts/recipe_last_phase.sh
 exec $BIN train --output_path "$OUTPUT" \
   --Train.init_weights weights/point_mvsnet.weights --Train.init_weights_matching_only 1 \
   --Train.coarse_cost group_correlation --Train.correlation_groups 8 \
   --Train.learning_rate 5e-4 --Train.coarse_only_epochs 10 \
-  --Train.flow_scales 0.125,0.25,0.5 --Train.flow_step_fractions 1,0.75,0.15 \
-  --Train.num_views 5 --Train.min_num_views 3 --Train.min_ring_views 16 \
-  --Train.image_width 320 --Train.image_height 256 --Train.max_far_stretch 3 --Train.min_near_stretch 0.6 \
-  --Train.ground_truth_seen_only 1 --Train.drop_worst_sources 1 \
-  --Train.real_validation_path ../shared/data/tum-rgbd-pairs --Train.real_validation_views 16 \
-  --Train.validation_samples 8 --Train.steps_per_epoch 100 --Train.epochs 30 --Train.num_threads 2 \
-  --Train.progress_every 10 "$@"
+  "${LAST_PHASE_OPTIONS[@]}" "$@"
