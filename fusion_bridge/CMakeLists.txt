@@ -6,6 +6,7 @@ add_library(mvs_fusion_bridge
   normals.cc
   photometric_filter.cc
   geometric_filter.cc
+  filter_record.cc
   subprocess.cc
   colmap_fusion.cc)
 target_include_directories(mvs_fusion_bridge PUBLIC ${PROJECT_SOURCE_DIR})

@@ -126,20 +126,6 @@ struct GeometricFilterResult {
   double seconds = 0.0;
 };
 
-// What decides a filter's output besides its input maps, as "key=value" lines in a fixed order: written beside
-// the output maps (FilterRecordPath) so that a later run knows whether they were made with its own options.
-std::string GeometricFilterRecord(const GeometricFilterOptions& options);
-// stereo/<output_type>.filter.txt: the record of the last filter that wrote <output_type> maps, and its views.
-std::string FilterRecordPath(const Workspace& workspace, const std::string& output_type);
-// SHA-256 over the maps the filter reads for `name`: its input depth and normal maps and its alternatives' depths.
-std::string FilterInputDigest(const Workspace& workspace, const GeometricFilterOptions& options,
-                              const std::string& name);
-// "" when the maps of `names` were written by a filter with `options`' record from the input maps there now (their
-// digests, not file times), else what differs (the keys and both values, that there is no record, that a view was
-// not filtered, or that its inputs changed).
-std::string FilterRecordMismatch(const Workspace& workspace, const GeometricFilterOptions& options,
-                                 const std::vector<std::string>& names);
-
 // Reads the input depth maps (and normal maps; missing ones, or all with recompute_normals, are computed from
 // depth and written under the input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
 // stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the depth was removed). Existing outputs

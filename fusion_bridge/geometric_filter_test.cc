@@ -2,6 +2,7 @@
 #include "fusion_bridge/geometric_filter.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
+#include "fusion_bridge/filter_record.h"
 #include "fusion_bridge/testing/plane_scene.h"
 
 #include <gtest/gtest.h>

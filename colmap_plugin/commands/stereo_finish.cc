@@ -6,6 +6,7 @@
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/colmap_fusion.h"
+#include "fusion_bridge/filter_record.h"
 #include "fusion_bridge/geometric_filter.h"
 
 #include <algorithm>
