@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,16 @@ std::vector<Eigen::Vector3f> GroundTruthVisibleCloud(const Workspace& workspace,
 
 // Runs a shell command, returning its exit status and appending its output to *log.
 int RunShell(const std::string& command, std::string* log);
+
+#ifdef MVS_BINARY_ROOT
+// The colmap_pointmvsnet the end-to-end tests run: this build's, or the one MVS_PLUGIN_BINARY names, so that a
+// regression test can be shown to fail on an older build (MVS_PLUGIN_BINARY=old/colmap_pointmvsnet ctest ...).
+inline std::string PluginBinary() {
+  const char* chosen = std::getenv("MVS_PLUGIN_BINARY");
+  return chosen != nullptr && *chosen != '\0' ? std::string(chosen)
+                                               : std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+}
+#endif
 
 }  // namespace mvs
 

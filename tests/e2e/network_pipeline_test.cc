@@ -13,7 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+const std::string kBinary = PluginBinary();
 const std::string kShippedWeights = std::string(MVS_SOURCE_ROOT) + "/weights/point_mvsnet.weights";
 
 TEST_F(RenderedSceneE2E, ShippedNetworkThroughColmapFusion) {

@@ -32,19 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string SmallCommand(const std::string& workspace, const std::string& weights) {
-  return kBinary + " patch_match_stereo --workspace_path " + workspace + " --PointMVSNet.weights_path " + weights +
-         " --PointMVSNet.num_depth_planes 16 --PointMVSNet.num_iterations 2 --PointMVSNet.num_source_views 2";
-}
-
-size_t CountMapFiles(const std::string& workspace) {
-  size_t count = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(workspace + "/stereo")) {
-    count += entry.is_regular_file() && entry.path().extension() == ".bin";
-  }
-  return count;
-}
-
 TEST_F(StereoCommand, ResumeRecomputesMapsThatDoNotReadBackAndSaysSo) {
   const std::string reference_path = CopyWorkspace("resume_reference");
   RunStereo(SmallStereo(reference_path, weights_));

@@ -3,7 +3,7 @@
 // (seeded) weights of a small network, and copies of the workspace per test.
 #pragma once
 
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
@@ -16,7 +16,7 @@
 
 namespace mvs {
 
-inline const std::string kBinary = std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+inline const std::string kBinary = PluginBinary();
 
 inline DepthEstimatorOptions SmallNetwork() {
   DepthEstimatorOptions options;
@@ -35,6 +35,21 @@ inline StereoOptions SmallStereo(const std::string& workspace, const std::string
   options.num_source_views = 2;
   options.geometric.verbose = false;
   return options;
+}
+
+// patch_match_stereo with the small network of SmallNetwork().
+inline std::string SmallCommand(const std::string& workspace, const std::string& weights) {
+  return kBinary + " patch_match_stereo --workspace_path " + workspace + " --PointMVSNet.weights_path " + weights +
+         " --PointMVSNet.num_depth_planes 16 --PointMVSNet.num_iterations 2 --PointMVSNet.num_source_views 2";
+}
+
+// How many map files (*.bin) the workspace's stereo folder holds.
+inline size_t CountMapFiles(const std::string& workspace) {
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(workspace + "/stereo")) {
+    count += entry.is_regular_file() && entry.path().extension() == ".bin";
+  }
+  return count;
 }
 
 // Maps of every view, as bytes, to compare runs exactly.
