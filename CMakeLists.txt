@@ -56,8 +56,14 @@ endfunction()
 # Libraries, bottom-up: formats, then geometry users, then the network, then the executable.
 # MVS_FOLDERS restricts a build to some folders (partial builds while developing one library).
 set(MVS_ALL_FOLDERS colmap_plugin/formats view_selection fusion_bridge evaluation pointmvsnet/synthetic pointmvsnet
-    colmap_plugin/commands tests)
+    colmap_plugin/stereo colmap_plugin/commands tests)
 set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order")
+# A build folder whose MVS_FOLDERS is the default of when it was configured follows the default as folders are
+# added (a partial list set by hand stays).
+if(NOT DEFINED CACHE{MVS_DEFAULT_FOLDERS} OR "${MVS_FOLDERS}" STREQUAL "${MVS_DEFAULT_FOLDERS}")
+  set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order" FORCE)
+endif()
+set(MVS_DEFAULT_FOLDERS "${MVS_ALL_FOLDERS}" CACHE INTERNAL "the default MVS_FOLDERS")
 # A build folder configured before a folder moved keeps the old list in its cache: fall back to all folders.
 foreach(folder ${MVS_FOLDERS})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
@@ -71,7 +77,7 @@ foreach(folder ${MVS_FOLDERS})
 endforeach()
 
 # `cmake --install build --prefix P`: P/bin/colmap_pointmvsnet finds its weights in P/share/colmap_pointmvsnet
-# (colmap_plugin/commands/shipped_files.h); `cpack -G DEB` in build/ makes the Debian package of the same tree.
+# (colmap_plugin/stereo/shipped_files.h); `cpack -G DEB` in build/ makes the Debian package of the same tree.
 install(FILES weights/point_mvsnet.weights weights/point_mvsnet.weights.txt
         DESTINATION share/colmap_pointmvsnet/weights)
 # The same network with batch-norm statistics of research-only photographs, as an option (docs/training.md).

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/normals.h"
 
+#include "fusion_bridge/map_camera.h"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -105,6 +108,20 @@ void MaskNormalMap(const MatFile& depth, MatFile* normals) {
       for (int k = 0; k < 3; ++k) normals->at(r, c, k) = 0.0f;
     }
   }
+}
+
+int WriteMissingNormalMaps(const Workspace& workspace, const std::string& type, const NormalMapOptions& options) {
+  int written = 0;
+  for (const View& view : workspace.views()) {
+    const std::string depth_path = workspace.DepthMapPath(view.name, type);
+    const std::string normal_path = workspace.NormalMapPath(view.name, type);
+    if (!std::filesystem::exists(depth_path) || std::filesystem::exists(normal_path)) continue;
+    const MatFile depth = ReadMatFile(depth_path, 1);
+    const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+    WriteMatFile(normal_path, ComputeNormalMap(depth, camera.K, options));
+    ++written;
+  }
+  return written;
 }
 
 }  // namespace mvs

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <Eigen/Core>
 
@@ -31,5 +32,9 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
 
 // Sets the normal to zero wherever `depth` is invalid (<= 0); sizes must match.
 void MaskNormalMap(const MatFile& depth, MatFile* normals);
+
+// Writes the normal map of every view of `workspace` that has a depth map of `type` but no normal map of it
+// (COLMAP's fusion aborts on a missing one), computed from the depth; returns how many it wrote.
+int WriteMissingNormalMaps(const Workspace& workspace, const std::string& type, const NormalMapOptions& options);
 
 }  // namespace mvs

@@ -3,6 +3,7 @@
 # training/trainer.h carry no torch types, so other libraries compile without its headers.
 add_library(mvs_pointmvsnet
   network_config.cc
+  libtorch_version.cc
   network/feature_net.cc
   network/view_geometry.cc
   network/fused_variance.cc
@@ -28,3 +29,4 @@ mvs_add_test(pointmvsnet_test
  LABELS unit)
 add_subdirectory(methods)
 add_subdirectory(training)
+add_subdirectory(research)

@@ -3,7 +3,7 @@
 // files, image sizes, foveated inference.
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/point_mvsnet.h"
-#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/research/plane_scene.h"
 #include "pointmvsnet/view_input.h"
 #include "pointmvsnet/weights_file.h"
 
@@ -26,10 +26,10 @@ DepthEstimatorOptions SmallOptions() {
   return options;
 }
 
-testing::PlaneScene SmallScene(int width = 128, int height = 96) {
-  const testing::PlaneScene scene =
-      testing::RenderPlaneScene(width, height, 4.0, {{0.08, 0.0}, {-0.08, 0.01}, {0.0, 0.08}});
-  return testing::MoveWorld(scene, Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+research::PlaneScene SmallScene(int width = 128, int height = 96) {
+  const research::PlaneScene scene =
+      research::RenderPlaneScene(width, height, 4.0, {{0.08, 0.0}, {-0.08, 0.01}, {0.0, 0.08}});
+  return research::MoveWorld(scene, Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
                             Eigen::Vector3d(0.5, -1.0, 2.0));
 }
 
@@ -53,7 +53,7 @@ double MaxAbsoluteDifference(const std::vector<float>& a, const std::vector<floa
 
 TEST(DepthEstimator, OutputsMapsAtTheLastIterationsResolution) {
   const auto estimator = DepthEstimator::CreateRandom(SmallOptions(), 1);
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_EQ(estimate.width, 64);
   EXPECT_EQ(estimate.height, 48);
@@ -78,8 +78,8 @@ TEST(DepthEstimator, OutputsMapsAtTheLastIterationsResolution) {
 
 TEST(DepthEstimator, ScaledSceneGivesScaledDepth) {
   const auto estimator = DepthEstimator::CreateRandom(SmallOptions(), 2);
-  const testing::PlaneScene scene = SmallScene();
-  const testing::PlaneScene scaled = testing::ScaleScene(scene, 1000.0);
+  const research::PlaneScene scene = SmallScene();
+  const research::PlaneScene scaled = research::ScaleScene(scene, 1000.0);
   const DepthEstimate a = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   const DepthEstimate b = estimator->Estimate(scaled.reference, scaled.sources, 2000.0, 6000.0);
   EXPECT_LT(MaxRelativeDifference(a.depth, b.depth, 1000.0), 1e-4);
@@ -91,7 +91,7 @@ TEST(DepthEstimator, TilingDoesNotChangeTheResult) {
   DepthEstimatorOptions whole = SmallOptions(), tiled = SmallOptions();
   whole.chunk_points = int64_t{1} << 30;
   tiled.chunk_points = 5 * 20 * 20;  // squares of 8 x 8 pixels plus halo at every iteration
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   const DepthEstimate a = DepthEstimator::CreateRandom(whole, 3)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   const DepthEstimate b = DepthEstimator::CreateRandom(tiled, 3)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_GT(b.points_processed, a.points_processed);  // the halos were recomputed, so it really tiled
@@ -109,8 +109,8 @@ TEST(PointMVSNet, BatchingDoesNotChangeTheResult) {
   model->Initialize(4);
   model->eval();
   torch::NoGradGuard no_grad;
-  const testing::PlaneScene first = SmallScene(), second = testing::RenderPlaneScene(128, 96, 3.0, {{0.1, 0.0}, {0.0, -0.1}, {-0.1, 0.05}});
-  auto prepare = [](const testing::PlaneScene& scene) {
+  const research::PlaneScene first = SmallScene(), second = research::RenderPlaneScene(128, 96, 3.0, {{0.1, 0.0}, {0.0, -0.1}, {-0.1, 0.05}});
+  auto prepare = [](const research::PlaneScene& scene) {
     std::vector<PreparedView> views{PrepareView(scene.reference, -1, torch::kCPU)};
     for (const InputView& source : scene.sources) views.push_back(PrepareView(source, -1, torch::kCPU));
     return views;
@@ -145,7 +145,7 @@ TEST(DepthEstimatorOptions, BFloat16IsResolvedForTheCpuAndOnlyWithTheFusedKernel
 TEST(DepthEstimator, AnyImageSizeIsPaddedAndCroppedBack) {
   DepthEstimatorOptions options = SmallOptions();
   const auto estimator = DepthEstimator::CreateRandom(options, 5);
-  const testing::PlaneScene scene = SmallScene(100, 75);  // rounded to 104 x 72, padded to 128 x 128
+  const research::PlaneScene scene = SmallScene(100, 75);  // rounded to 104 x 72, padded to 128 x 128
   const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_EQ(estimate.width, 52);
   EXPECT_EQ(estimate.height, 36);
@@ -174,7 +174,7 @@ TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
   limited.coarse_max_image_size = 64;
   // Padded to 192 x 128; decimated to 96 x 64, padded to 128 x 64 for the coarse stage, whose 16 x 8 grid is
   // cropped to the 12 x 8 cells of the full image.
-  const testing::PlaneScene scene = SmallScene(136, 104);
+  const research::PlaneScene scene = SmallScene(136, 104);
   const DepthEstimate a = DepthEstimator::CreateRandom(full, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   const auto estimator = DepthEstimator::CreateRandom(limited, 6);
   const DepthEstimate b = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
@@ -197,7 +197,7 @@ TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
     EXPECT_GT(d, 2.0 - 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
     EXPECT_LT(d, 6.0 + 2 * (1.0 + 0.75 + 0.15) * 4.0 / 15);
   }
-  const testing::PlaneScene scaled = testing::ScaleScene(scene, 1000.0);
+  const research::PlaneScene scaled = research::ScaleScene(scene, 1000.0);
   const DepthEstimate c = estimator->Estimate(scaled.reference, scaled.sources, 2000.0, 6000.0);
   EXPECT_LT(MaxRelativeDifference(b.depth, c.depth, 1000.0), 1e-4);
   limited.coarse_max_image_size = 32;
@@ -205,7 +205,7 @@ TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
 }
 
 TEST(DepthEstimator, FoveatedInferenceRefinesOnlyTheRegion) {
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   DepthEstimatorOptions options = SmallOptions();
   // One iteration at 1/4: every refined pixel then sees the same coarse input as in a full run.
   options.network.flow_scales = {0.25};
@@ -245,7 +245,7 @@ TEST(WeightsFile, RoundTripGivesTheSameDepth) {
   const auto original = DepthEstimator::CreateRandom(SmallOptions(), 8);
   original->SaveWeights(path);
   const auto loaded = DepthEstimator::Create(SmallOptions(), path);
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   const DepthEstimate a = original->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   const DepthEstimate b = loaded->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_EQ(a.depth, b.depth);
@@ -268,7 +268,7 @@ TEST(WeightsFile, TheOcclusionHandlingTheWeightsWereTrainedWithIsTheDefault) {
   EXPECT_EQ(a->options().network.drop_worst_sources, 1);
   EXPECT_EQ(b->options().network.drop_worst_sources, 0);
   // Four views, so that the worst source is left out where three are visible: other maps.
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   ASSERT_GE(scene.sources.size(), 3u);
   EXPECT_NE(a->Estimate(scene.reference, scene.sources, 2.0, 6.0).depth,
             b->Estimate(scene.reference, scene.sources, 2.0, 6.0).depth);
@@ -358,7 +358,7 @@ TEST(WeightsFile, AGroupCorrelationNetworkStartsFromVarianceWeightsWhereTheyFit)
   WriteWeightsFile(path, saved);
   const auto estimator = DepthEstimator::Create(SmallOptions(), path);
   EXPECT_EQ(estimator->options().network.coarse_cost, CoarseCost::kGroupCorrelation);
-  const testing::PlaneScene scene = SmallScene();
+  const research::PlaneScene scene = SmallScene();
   const DepthEstimate estimate = estimator->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   for (float d : estimate.depth) ASSERT_TRUE(std::isfinite(d));
   std::filesystem::remove(path);

@@ -16,6 +16,7 @@ packages=(
   xvfb                                    # headless display for COLMAP's Qt parts
   slurm-wlm munge                         # tests/slurm: a one-node Slurm cluster on localhost (scripts/slurm/)
   clang libclang-rt-14-dev                # libFuzzer and sanitizers for the fuzz targets of the readers (tests/fuzz)
+  clang-format                            # the code's one format (.clang-format), checked by tests/format_check.sh
 )
 
 missing=()

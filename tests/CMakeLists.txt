@@ -7,3 +7,8 @@ add_subdirectory(install) # cmake --install into a temporary prefix, the demo fr
 # LICENSE is BSD-3-Clause and every source file says so (SPDX line).
 add_test(NAME licence_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/licence_headers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(licence_headers PROPERTIES LABELS unit TIMEOUT 60)
+# The include graph points downwards, LibTorch stays in pointmvsnet/, product sources include no research tool.
+add_test(NAME include_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_graph PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME include_graph_self_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh --self-check)
+set_tests_properties(include_graph_self_check PROPERTIES LABELS unit TIMEOUT 120)

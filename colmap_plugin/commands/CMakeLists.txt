@@ -5,15 +5,8 @@ file(GLOB MVS_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 list(FILTER MVS_COMMAND_SOURCES EXCLUDE REGEX "(_test|/main)\\.cc$")
 add_library(mvs_commands OBJECT ${MVS_COMMAND_SOURCES})
 target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
-# Only shipped_files.cc turns this into paths; every default is resolved at run time (installed or source tree).
-target_compile_definitions(mvs_commands PRIVATE MVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# version.cc reads LibTorch's version macros only (torch/version.h), not the library's headers; its folder
-# alone, since TORCH_INCLUDE_DIRS holds /usr/include, which as -I breaks the C++ library's #include_next.
-find_path(MVS_TORCH_VERSION_INCLUDE torch/version.h PATHS ${TORCH_INCLUDE_DIRS} PATH_SUFFIXES torch/csrc/api/include
-          NO_DEFAULT_PATH REQUIRED)
-set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS MVS_VERSION="${PROJECT_VERSION}"
-                            INCLUDE_DIRECTORIES "${MVS_TORCH_VERSION_INCLUDE}")
-target_link_libraries(mvs_commands PUBLIC mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
+set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS MVS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mvs_commands PUBLIC mvs_stereo mvs_research mvs_colmap_formats mvs_view_selection mvs_fusion_bridge mvs_evaluation
                       mvs_depth_methods_whole
                       mvs_synthetic mvs_pointmvsnet mvs_training mvs_training_runs Boost::program_options
                       opencv_imgcodecs OpenSSL::Crypto)

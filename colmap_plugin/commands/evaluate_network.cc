@@ -6,7 +6,7 @@
 // prints (and writes) the tables.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/refinement_options.h"
-#include "colmap_plugin/commands/shipped_files.h"
+#include "colmap_plugin/stereo/shipped_files.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/training/network_evaluation.h"
 

@@ -3,6 +3,7 @@
 // few-view learned depth.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/fusion_options.h"
+#include "fusion_bridge/normals.h"
 
 #include <filesystem>
 #include <iomanip>
@@ -50,18 +51,8 @@ int RunFusion(int argc, char** argv) {
     PrintGeometricFilterSummary(GeometricFilter(workspace, filter.filter));
     fusion.input_type = filter.filter.output_type;
   } else {
-    // Fusion aborts on a missing normal map: compute the missing ones from depth.
     fusion.input_type = filter.filter.input_type;
-    int written = 0;
-    for (const View& view : workspace.views()) {
-      const std::string depth_path = workspace.DepthMapPath(view.name, fusion.input_type);
-      const std::string normal_path = workspace.NormalMapPath(view.name, fusion.input_type);
-      if (!fs::exists(depth_path) || fs::exists(normal_path)) continue;
-      const MatFile depth = ReadMatFile(depth_path, 1);
-      const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
-      WriteMatFile(normal_path, ComputeNormalMap(depth, camera.K, filter.filter.normals));
-      ++written;
-    }
+    const int written = WriteMissingNormalMaps(workspace, fusion.input_type, filter.filter.normals);
     std::cout << "Computed " << written << " missing normal maps" << std::endl;
   }
   const std::vector<std::string> fused = WriteWorkspaceFusionConfig(workspace, fusion.input_type);

@@ -2,7 +2,7 @@
 // The geometric_filter, fusion, evaluate_depth and evaluate_cloud commands, run in-process on an analytic
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"

@@ -3,7 +3,7 @@
 // another MVS tool) into a workspace as COLMAP photometric maps with normals, so that the filters and
 // `colmap stereo_fusion` run on them unchanged.
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"

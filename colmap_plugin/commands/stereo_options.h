@@ -5,7 +5,7 @@
 
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/fusion_options.h"
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 
 #include <boost/program_options.hpp>
 

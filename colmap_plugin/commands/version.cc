@@ -3,10 +3,9 @@
 #include "colmap_plugin/commands/version.h"
 
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/shipped_files.h"
+#include "colmap_plugin/stereo/shipped_files.h"
 #include "fusion_bridge/subprocess.h"
-
-#include <torch/version.h>  // macros only: keeps this file free of torch/torch.h
+#include "pointmvsnet/libtorch_version.h"
 
 #include <array>
 #include <cstdio>
@@ -37,8 +36,7 @@ std::string ColmapVersionLine(const std::string& colmap_path) {
 std::string VersionReport(const std::string& colmap_path, const std::string& weights_path) {
   std::ostringstream out;
   out << "colmap_pointmvsnet " << MVS_VERSION << " (BSD-3-Clause)\n"
-      << "LibTorch " << TORCH_VERSION_MAJOR << "." << TORCH_VERSION_MINOR << "." << TORCH_VERSION_PATCH
-      << " (built against)\n"
+      << "LibTorch " << LibTorchVersion() << " (built against)\n"
       << "COLMAP: " << ColmapVersionLine(colmap_path) << "\n";
   if (std::filesystem::is_regular_file(weights_path)) {
     out << "weights: " << weights_path << " sha256 " << FileSha256(weights_path) << "\n";

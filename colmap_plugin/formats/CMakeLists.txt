@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_library(mvs_colmap_formats
   sparse_model.cc
+  sparse_model_writer.cc
   mat_file.cc
   workspace.cc
   file_lock.cc

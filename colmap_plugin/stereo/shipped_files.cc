@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/shipped_files.h"
+#include "colmap_plugin/stereo/shipped_files.h"
 
 #include <filesystem>
 #include <system_error>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/stereo_finish.h"
+#include "colmap_plugin/stereo/stereo_finish.h"
 
-#include "colmap_plugin/commands/stereo_view_maps.h"
+#include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/option_values.h"

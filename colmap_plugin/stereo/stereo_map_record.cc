@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
 
 #include "colmap_plugin/formats/option_values.h"
 

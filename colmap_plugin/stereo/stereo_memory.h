@@ -4,7 +4,7 @@
 // instead of ending in the kernel's OOM killer minutes later.
 #pragma once
 
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/stereo_memory.h"
+#include "colmap_plugin/stereo/stereo_memory.h"
 
 #include <gtest/gtest.h>
 

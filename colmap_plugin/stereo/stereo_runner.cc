@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
 
-#include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/commands/shipped_files.h"
-#include "colmap_plugin/commands/stereo_finish.h"
-#include "colmap_plugin/commands/stereo_map_record.h"
-#include "colmap_plugin/commands/stereo_memory.h"
-#include "colmap_plugin/commands/stereo_view_maps.h"
-#include "colmap_plugin/commands/version.h"
+#include "colmap_plugin/formats/option_values.h"
+#include "colmap_plugin/stereo/shipped_files.h"
+#include "colmap_plugin/stereo/stereo_finish.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
+#include "colmap_plugin/stereo/stereo_memory.h"
+#include "colmap_plugin/stereo/stereo_view_maps.h"
+#include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/option_values.h"

@@ -82,7 +82,7 @@ struct StereoOptions {
   // further candidates of the per-pixel choice. The fine window follows small shapes, the wide one matches weak
   // texture; the sources' agreement picks the one that fits. Two windows were chosen on the real validation: they
   // raise its fused F at every threshold, and a third extra window lowered it (docs/quality.md).
-  std::vector<double> extra_sweep_window_shares = {0.014, 0.048};
+  std::vector<double> extra_sweep_window_shares = kDefaultExtraSweepWindowShares;
   bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels (false: the tensor path, for comparisons)
   int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16 (-1: where the CPU has AVX512_BF16)
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "colmap_plugin/commands/stereo_view_maps.h"
+#include "colmap_plugin/stereo/stereo_view_maps.h"
 
-#include "colmap_plugin/commands/shipped_files.h"
-#include "colmap_plugin/commands/stereo_map_record.h"
+#include "colmap_plugin/stereo/shipped_files.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "fusion_bridge/depth_sampling.h"

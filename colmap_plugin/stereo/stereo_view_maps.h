@@ -4,7 +4,7 @@
 // of a view that failed.
 #pragma once
 
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "pointmvsnet/depth_estimator.h"

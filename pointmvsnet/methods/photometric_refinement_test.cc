@@ -4,7 +4,7 @@
 #include "pointmvsnet/methods/photometric_refinement.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
-#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/research/plane_scene.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>
@@ -17,13 +17,13 @@ namespace {
 
 constexpr double kPlaneDepth = 4.0;
 
-testing::PlaneScene Scene() {
-  return testing::RenderPlaneScene(160, 120, kPlaneDepth, {{0.25, 0.0}, {-0.2, 0.1}, {0.0, -0.22}});
+research::PlaneScene Scene() {
+  return research::RenderPlaneScene(160, 120, kPlaneDepth, {{0.25, 0.0}, {-0.2, 0.1}, {0.0, -0.22}});
 }
 
 PlaneSweepView Full(const InputView& view) { return ToPlaneSweepView(view, view.image.size()); }
 
-std::vector<PlaneSweepView> Sources(const testing::PlaneScene& scene) {
+std::vector<PlaneSweepView> Sources(const research::PlaneScene& scene) {
   std::vector<PlaneSweepView> sources;
   for (const InputView& source : scene.sources) sources.push_back(Full(source));
   return sources;
@@ -41,7 +41,7 @@ double ShareOnPlane(const cv::Mat& depth, double tolerance) {
 }
 
 // The share of `depth` refined with `options` that ends within `tolerance` of the plane.
-double RefinedShareOnPlane(const testing::PlaneScene& scene, const cv::Mat& depth,
+double RefinedShareOnPlane(const research::PlaneScene& scene, const cv::Mat& depth,
                            const PhotometricRefinementOptions& options, double tolerance) {
   return ShareOnPlane(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth,
                       tolerance);
@@ -54,7 +54,7 @@ PhotometricRefinementOptions TwoRounds() {
 }
 
 TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F);
   for (int r = 0; r < depth.rows; ++r)
     for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = kPlaneDepth * (c < depth.cols / 2 ? 1.25 : 0.8);
@@ -74,7 +74,7 @@ TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
 
 // The hypotheses of a round run on OpenCV's threads; the refined map must not depend on how many there are.
 TEST(PhotometricRefinement, GivesTheSameMapOnOneThreadAndOnSeveral) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F);
   for (int r = 0; r < depth.rows; ++r)
     for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = kPlaneDepth * (1.1 + 0.1 * std::sin(0.1 * c + r));
@@ -93,7 +93,7 @@ TEST(PhotometricRefinement, GivesTheSameMapOnOneThreadAndOnSeveral) {
 }
 
 TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   // Twice the depth: beyond the first round's 40 %. The mean NCC over the searched depths still peaks by chance
   // (0.2 - 0.6 on this texture), but nowhere near the plane's 0.9: a strict min_ncc keeps the depth.
   const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
@@ -108,7 +108,7 @@ TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
   EXPECT_LT(ShareOnPlane(loose.depth, 0.05), 0.01);  // nothing comes onto the plane from beyond the range
 
   // No texture: every view flat grey.
-  testing::PlaneScene flat = scene;
+  research::PlaneScene flat = scene;
   flat.reference.image.setTo(cv::Scalar(128, 128, 128));
   for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
   const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
@@ -122,7 +122,7 @@ TEST(PhotometricRefinement, KeepsDepthsItFindsNoPeakFor) {
 
 // A move beyond gain_free_range must raise the NCC over the input depth's by min_gain; smaller moves are free.
 TEST(PhotometricRefinement, LargeMovesNeedTheirGain) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.25));
   PhotometricRefinementOptions options = TwoRounds();
   options.min_gain = 1.5;  // more than the plane's NCC (about 0.9) minus all but strongly negative NCCs 25 % off it
@@ -134,7 +134,7 @@ TEST(PhotometricRefinement, LargeMovesNeedTheirGain) {
 }
 
 TEST(PhotometricRefinement, PixelsWithoutDepthStayWithout) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
   depth(cv::Rect(40, 30, 20, 20)).setTo(0);
   const PhotometricRefinementResult result =
@@ -144,7 +144,7 @@ TEST(PhotometricRefinement, PixelsWithoutDepthStayWithout) {
 }
 
 TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   const cv::Mat depth(60, 80, CV_32F, cv::Scalar(kPlaneDepth * 0.96));
   PhotometricRefinementOptions options = TwoRounds();
   options.window_radius = 2;
@@ -160,7 +160,7 @@ TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
 // A window follows the map's surface, so an isolated wrong pixel is judged by its neighbours' depths: its NCC
 // peaks where it already is. Later rounds that follow the median bring it onto the plane.
 TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth));
   std::vector<cv::Point> isolated;
   for (int r = 12; r < depth.rows - 12; r += 6)
@@ -189,7 +189,7 @@ TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
 // it matches nowhere and the pixel keeps its part of the ripple; following the input blurred, the first round
 // brings the ripple onto the plane.
 TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFineShape) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   cv::Mat depth(scene.reference.image.size(), CV_32F);
   for (int r = 0; r < depth.rows; ++r)
     for (int c = 0; c < depth.cols; ++c)
@@ -210,7 +210,7 @@ TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFine
 // Following the median doubles the later rounds' hypotheses; with few first-round steps they outnumber the
 // first round's, and the per-hypothesis scores must have room for them.
 TEST(PhotometricRefinement, LaterRoundsMayTestMoreHypothesesThanTheFirst) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.04));
   PhotometricRefinementOptions options = TwoRounds();
   options.steps_per_side = 2;  // 5 first-round hypotheses, 17 in the second
@@ -223,7 +223,7 @@ TEST(PhotometricRefinement, LaterRoundsMayTestMoreHypothesesThanTheFirst) {
 }
 
 TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   const cv::Mat far_off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 2.0));
   PhotometricRefinementOptions strict = TwoRounds();
   strict.min_ncc = 0.8;  // no peak: see KeepsDepthsItFindsNoPeakFor
@@ -234,7 +234,7 @@ TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
   EXPECT_NEAR(1.0 - cv::countNonZero(textured.depth) / static_cast<double>(far_off.total()),
               textured.dropped_fraction, 1e-9);
 
-  testing::PlaneScene flat = scene;
+  research::PlaneScene flat = scene;
   flat.reference.image.setTo(cv::Scalar(128, 128, 128));
   for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
   const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
@@ -266,7 +266,7 @@ TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("--PhotometricRefinement.search_range"), std::string::npos) << error.what();
   }
-  const testing::PlaneScene scene = Scene();
+  const research::PlaneScene scene = Scene();
   EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), {}, cv::Mat(120, 160, CV_32F, 1.0f), TwoRounds()),
                std::invalid_argument);
   EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), cv::Mat(60, 80, CV_32F, 1.0f),

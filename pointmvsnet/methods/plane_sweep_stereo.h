@@ -30,6 +30,9 @@ struct PlaneSweepView {
 // The default window's side as a share of the image's longest side: 19x19 at 640 px, 9x9 at 320. The real
 // validation's fused F peaked near this share at both sizes (docs/quality.md, "The plane sweep's window").
 constexpr double kPlaneSweepWindowShare = 0.03;
+// The further windows of the defaults' sweep candidates (StereoOptions::extra_sweep_window_shares): 9x9 and 31x31
+// at 640 px.
+inline const std::vector<double> kDefaultExtraSweepWindowShares = {0.014, 0.048};
 
 struct PlaneSweepOptions {
   int num_planes = 48;          // D planes between depth_min and depth_max

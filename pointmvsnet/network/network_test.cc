@@ -3,7 +3,7 @@
 #include "pointmvsnet/network/coarse_depth.h"
 #include "pointmvsnet/network/point_flow.h"
 #include "pointmvsnet/network/view_geometry.h"
-#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/research/plane_scene.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -45,7 +45,7 @@ struct PlaneSweepViews {
 };
 
 PlaneSweepViews RenderPlaneSweepViews() {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(
+  const research::PlaneScene scene = research::RenderPlaneScene(
       160, 128, 10.0, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
   PlaneSweepViews views{{ToTensor(scene.reference.image)}, {ToCamera(scene.reference)}, torch::Tensor()};
   for (const InputView& source : scene.sources) {

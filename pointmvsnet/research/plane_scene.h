@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Test fixture: a textured fronto-parallel plane seen by a reference camera at the origin and sources
-// shifted sideways, rendered exactly with the plane homography (OpenCV warpPerspective of a real photo).
+// The scene of benchmark_network and of the network's tests: a textured fronto-parallel plane seen by a reference
+// camera at the origin and sources shifted sideways, rendered exactly with the plane homography (OpenCV
+// warpPerspective of a real photo). A research tool: no product source includes it (tests/include_graph.sh).
 #pragma once
 
 #include "pointmvsnet/depth_estimator.h"
@@ -14,7 +15,7 @@
 #include <vector>
 
 namespace mvs {
-namespace testing {
+namespace research {
 
 inline cv::Mat LoadTexture() {
   for (const char* path : {"/usr/share/doc/opencv-doc/examples/data/baboon.jpg",
@@ -89,5 +90,5 @@ inline PlaneScene ScaleScene(PlaneScene scene, double factor) {
   return scene;
 }
 
-}  // namespace testing
+}  // namespace research
 }  // namespace mvs

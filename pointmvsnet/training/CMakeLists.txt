@@ -15,7 +15,8 @@ mvs_add_test(training_test SOURCES training_data_test.cc training_log_test.cc re
 # network_evaluation.h): data sources, validation, checkpoints and logs; the per-iteration tables of the network
 # against the plane sweep. Uses the network through its torch-free interfaces (depth_estimator.h, trainer.h), so
 # it compiles without torch headers. The methods are linked whole, as everywhere (methods/CMakeLists.txt).
-add_library(mvs_training_runs training_run.cc network_evaluation.cc statistics_adaptation.cc
+add_library(mvs_training_runs training_run.cc training_run_options.cc network_evaluation.cc evaluation_pictures.cc
+            tum_source_registration.cc statistics_adaptation.cc
             sample_scaling.cc)
 target_include_directories(mvs_training_runs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_training_runs PUBLIC mvs_training mvs_pointmvsnet mvs_depth_methods_whole mvs_fusion_bridge

@@ -6,13 +6,13 @@
 #include "colmap_plugin/formats/workspace.h"
 #include "evaluation/covisibility.h"
 #include "evaluation/miss_budget.h"
-#include "evaluation/photometric_pose_refinement.h"
-#include "evaluation/statistics.h"
 #include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/training/depth_accuracy.h"
+#include "pointmvsnet/training/evaluation_pictures.h"
+#include "pointmvsnet/training/tum_source_registration.h"
 #include "pointmvsnet/training/real_scenes.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -186,36 +186,6 @@ std::string DropText(const Evaluation& evaluation) {
                                                  std::to_string(evaluation.drop_worst_sources) +
                                                  " worst-matching source(s) per sample while two remain"
                                            : "";
-}
-
-// A depth map (w x h, row-major) coloured over [depth_min, depth_max] at `size`; no depth is black.
-cv::Mat DepthImage(const cv::Mat& depth, double depth_min, double depth_max, const cv::Size& size) {
-  cv::Mat scaled, coloured, resized;
-  depth.convertTo(scaled, CV_8U, 255.0 / (depth_max - depth_min), -255.0 * depth_min / (depth_max - depth_min));
-  cv::applyColorMap(scaled, coloured, cv::COLORMAP_TURBO);
-  coloured.setTo(cv::Scalar::all(0), depth <= 0);
-  cv::resize(coloured, resized, size, 0, 0, cv::INTER_NEAREST);
-  return resized;
-}
-
-// |d - d_gt| / d_gt from 1 % (black) to 5 % (white), at the ground truth's size; red where d has no depth.
-cv::Mat ErrorImage(const cv::Mat& depth, const cv::Mat& truth) {
-  cv::Mat sampled;
-  cv::resize(depth, sampled, truth.size(), 0, 0, cv::INTER_NEAREST);
-  cv::Mat image(truth.size(), CV_8UC3, cv::Scalar::all(0));
-  for (int r = 0; r < truth.rows; ++r)
-    for (int c = 0; c < truth.cols; ++c) {
-      const float t = truth.at<float>(r, c), d = sampled.at<float>(r, c);
-      if (!(t > 0)) continue;
-      if (!(d > 0)) {
-        image.at<cv::Vec3b>(r, c) = cv::Vec3b(0, 0, 255);
-        continue;
-      }
-      const double error = std::abs(d - t) / t;
-      const double shade = std::clamp((error - 0.01) / 0.04, 0.0, 1.0);
-      image.at<cv::Vec3b>(r, c) = cv::Vec3b::all(static_cast<uint8_t>(shade * 255));
-    }
-  return image;
 }
 
 void DumpView(const std::string& folder, size_t index, const EvalView& view, const DepthEstimate& coarse,
@@ -435,32 +405,6 @@ std::string SeenNote(const SeenCounts& counts, double tolerance, PixelSet pixels
   return note.str();
 }
 
-// What registering the TUM source poses to the images changed (medians over the pairs), for the table note.
-struct TumRegistration {
-  std::vector<double> rotation_deg, translation_mm, residual_before, residual_after;
-};
-
-// Registers every source pose of `sample` to its images (real_scenes.h) and keeps what moved for the table note;
-// `where` names the data in errors and progress.
-void RegisterSources(TrainingSample* sample, const std::string& where, TumRegistration* registration) {
-  std::vector<PhotometricPoseRefinementResult> results;
-  try {
-    results = RegisterSourcePoses(sample, where);
-  } catch (const std::invalid_argument& error) {
-    throw std::runtime_error(std::string(error.what()) + " (--Evaluate.tum_register_poses 0 skips it)");
-  }
-  for (const PhotometricPoseRefinementResult& refined : results) {
-    registration->rotation_deg.push_back(refined.rotation_change_deg);
-    registration->translation_mm.push_back(1000 * refined.translation_change);
-    registration->residual_before.push_back(refined.initial_residual);
-    registration->residual_after.push_back(refined.final_residual);
-    std::printf("Registered a source of %s: pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey "
-                "levels\n", where.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
-                refined.initial_residual, refined.final_residual);
-  }
-  std::fflush(stdout);
-}
-
 // The evaluation view of a real sample: its sources registered first when asked, then which pixels they see.
 EvalView RealEvalView(TrainingSample sample, const std::string& name, bool register_poses, SeenCounts* counts,
                       TumRegistration* registration) {
@@ -474,19 +418,6 @@ EvalView RealEvalView(TrainingSample sample, const std::string& name, bool regis
   view.ground_truth = sample.depth;
   AddSeenGroundTruth(&view, sample.source_depths, kRealSeenTolerance, counts);
   return view;
-}
-
-// The table note's words on the poses.
-std::string RegistrationText(bool registered, const TumRegistration& registration) {
-  if (!registered) return "Source poses as given (not registered to the images).";
-  char text[512];
-  std::snprintf(text, sizeof(text),
-                "Source poses registered to the images through the Kinect depth (photometric least squares, "
-                "evaluation/photometric_pose_refinement.h): median change %.2f deg and %.1f mm, median residual "
-                "%.1f -> %.1f grey levels.",
-                Median(registration.rotation_deg), Median(registration.translation_mm),
-                Median(registration.residual_before), Median(registration.residual_after));
-  return text;
 }
 
 // The synthetic views of the split: rendered held-out scenes, two reference views a scene.

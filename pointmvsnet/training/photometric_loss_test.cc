@@ -3,7 +3,7 @@
 // and its gradient points there; the trainer takes unlabelled samples with it and refuses them without it.
 #include "pointmvsnet/training/photometric_loss.h"
 
-#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/research/plane_scene.h"
 #include "pointmvsnet/training/trainer.h"
 #include "pointmvsnet/view_input.h"
 
@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kPlaneDepth = 4.0;
 
-ModelInput PlaneInput(const testing::PlaneScene& scene) {
+ModelInput PlaneInput(const research::PlaneScene& scene) {
   std::vector<PreparedView> views{PrepareView(scene.reference, -1, torch::kCPU)};
   for (const InputView& source : scene.sources) views.push_back(PrepareView(source, -1, torch::kCPU));
   return BatchInput({views}, {2.5}, {6.0});
@@ -24,7 +24,7 @@ ModelInput PlaneInput(const testing::PlaneScene& scene) {
 
 // The plane seen by two sources, without a label.
 TrainingSample UnlabelledPlaneSample() {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
+  const research::PlaneScene scene = research::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
   TrainingSample sample;
   sample.reference = scene.reference;
   sample.sources = scene.sources;
@@ -34,7 +34,7 @@ TrainingSample UnlabelledPlaneSample() {
 }
 
 TEST(PhotometricLoss, LeastAtTheTrueDepthWithAGradientTowardsIt) {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
+  const research::PlaneScene scene = research::RenderPlaneScene(128, 64, kPlaneDepth, {{0.1, 0.0}, {-0.1, 0.02}});
   const ModelInput input = PlaneInput(scene);
   const PhotometricLossOptions options;
   for (const double scale : {0.125, 0.25, 0.5}) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Smoke test of the training path: the loss falls on one rendered sample; checkpoints resume exactly.
 #include "pointmvsnet/training/trainer.h"
-#include "pointmvsnet/testing/plane_scene.h"
+#include "pointmvsnet/research/plane_scene.h"
 #include "pointmvsnet/weights_file.h"
 
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@ namespace mvs {
 namespace {
 
 TrainingSample PlaneSample(double depth = 4.0) {
-  const testing::PlaneScene scene = testing::RenderPlaneScene(128, 64, depth, {{0.1, 0.0}, {-0.1, 0.02}});
+  const research::PlaneScene scene = research::RenderPlaneScene(128, 64, depth, {{0.1, 0.0}, {-0.1, 0.02}});
   TrainingSample sample;
   sample.reference = scene.reference;
   sample.sources = scene.sources;
@@ -244,8 +244,8 @@ TEST(Trainer, FrozenBatchNormStepsKeepTheRunningStatistics) {
 
 TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {
   // Four sources, so that the worst one is left out of the variance where three are visible.
-  const testing::PlaneScene scene =
-      testing::RenderPlaneScene(128, 64, 4.0, {{0.1, 0.0}, {-0.1, 0.02}, {0.0, 0.1}, {0.02, -0.1}});
+  const research::PlaneScene scene =
+      research::RenderPlaneScene(128, 64, 4.0, {{0.1, 0.0}, {-0.1, 0.02}, {0.0, 0.1}, {0.02, -0.1}});
   TrainingSample sample = PlaneSample();
   sample.sources = scene.sources;
   TrainerOptions options = SmallTrainer();

@@ -11,7 +11,8 @@ mvs_add_test(pipeline_e2e_test
   WHOLE_BINARY)
 
 mvs_add_test(stereo_command_test
-  SOURCES stereo_command_test.cc stereo_bad_input_test.cc
+  SOURCES stereo_command_test.cc stereo_bad_input_test.cc workspace_bad_input_test.cc method_interface_test.cc
+          fronto_parallel_method.cc
   LIBS mvs_e2e_support mvs_commands
   LABELS e2e
   WHOLE_BINARY)

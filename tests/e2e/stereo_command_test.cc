@@ -2,7 +2,7 @@
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
-#include "colmap_plugin/commands/stereo_runner.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/lock_holder.h"
