@@ -102,11 +102,11 @@ TEST_F(StereoCommand, VersionNamesTheBuildAndWhatItRunsWith) {
   EXPECT_NE(log.find("\nCOLMAP: "), std::string::npos) << log;
 }
 
-// Four flipped bytes inside the tensors: the weights' checksum refuses the file, naming it, before any map.
+// Four flipped bytes in the middle of the tensors' data: the checksum refuses the file, naming it, before any map.
 TEST_F(StereoCommand, AWeightsFileWithFlippedBytesIsRefused) {
   const std::string workspace_path = CopyWorkspace("flipped_weights");
   std::string bytes = ReadFileBytes(weights_);
-  for (size_t k = 0; k < 4; ++k) bytes[bytes.size() - 1000 - 97 * k] ^= 0x5a;
+  for (size_t k = 0; k < 4; ++k) bytes[bytes.size() / 2 + 97 * k] ^= 0x5a;
   const std::string flipped = *root_ / "flipped.weights";
   WriteFileBytes(flipped, bytes);
   std::string log;
