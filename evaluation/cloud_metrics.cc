@@ -31,13 +31,12 @@ double Mean(const std::vector<double>& values) {
 }
 
 double FractionWithin(const std::vector<double>& distances, double threshold) {
-  return static_cast<double>(std::count_if(distances.begin(), distances.end(),
-                                           [threshold](double d) { return d < threshold; })) /
+  return static_cast<double>(
+             std::count_if(distances.begin(), distances.end(), [threshold](double d) { return d < threshold; })) /
          distances.size();
 }
 
-CloudMetrics Summarize(const std::vector<double>& accuracy, const std::vector<double>& completeness,
-                       double threshold) {
+CloudMetrics Summarize(const std::vector<double>& accuracy, const std::vector<double>& completeness, double threshold) {
   CloudMetrics metrics;
   metrics.threshold = threshold;
   metrics.num_points = accuracy.size();
@@ -105,9 +104,9 @@ CloudMetrics EvaluatePointCloudAgainstMesh(const std::vector<Eigen::Vector3f>& p
       if (f == last_face) continue;  // neighbouring samples often share a face
       last_face = f;
       const Eigen::Vector3i& face = mesh.faces[f];
-      best = std::min(best, PointTriangleDistance(p, mesh.vertices[face[0]].cast<double>(),
-                                                  mesh.vertices[face[1]].cast<double>(),
-                                                  mesh.vertices[face[2]].cast<double>()));
+      best = std::min(
+          best, PointTriangleDistance(p, mesh.vertices[face[0]].cast<double>(), mesh.vertices[face[1]].cast<double>(),
+                                      mesh.vertices[face[2]].cast<double>()));
     }
     accuracy[i] = best;
   });

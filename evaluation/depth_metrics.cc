@@ -89,8 +89,8 @@ void DepthErrorAccumulator::Add(const MatFile& predicted, const MatFile& ground_
 }
 
 void DepthErrorAccumulator::AddMissing(const MatFile& ground_truth) {
-  num_gt_valid_ += static_cast<size_t>(std::count_if(ground_truth.data().begin(), ground_truth.data().end(),
-                                                     [](float g) { return g > 0.0f; }));
+  num_gt_valid_ += static_cast<size_t>(
+      std::count_if(ground_truth.data().begin(), ground_truth.data().end(), [](float g) { return g > 0.0f; }));
 }
 
 namespace {
@@ -103,8 +103,8 @@ double Mean(const std::vector<float>& values) {
 void Fractions(const std::vector<float>& errors, const std::vector<double>& thresholds, size_t num_gt,
                std::vector<double>* accurate, std::vector<double>* recall) {
   for (const double t : thresholds) {
-    const size_t within = static_cast<size_t>(
-        std::count_if(errors.begin(), errors.end(), [t](float e) { return e <= t; }));
+    const size_t within =
+        static_cast<size_t>(std::count_if(errors.begin(), errors.end(), [t](float e) { return e <= t; }));
     accurate->push_back(errors.empty() ? 0.0 : static_cast<double>(within) / errors.size());
     recall->push_back(num_gt == 0 ? 0.0 : static_cast<double>(within) / num_gt);
   }

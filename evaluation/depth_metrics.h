@@ -31,15 +31,15 @@ struct DepthEvaluationOptions {
 };
 
 struct DepthMetrics {
-  size_t num_gt_valid = 0;               // pixels with ground truth (> 0)
-  size_t num_predicted = 0;              // of those, pixels with a prediction (> 0)
-  size_t num_predicted_without_gt = 0;   // predictions where there is no ground truth (not scored)
-  double completeness = 0.0;             // num_predicted / num_gt_valid
-  double mean_abs_error = 0.0;           // over the predicted pixels, in scene units
+  size_t num_gt_valid = 0;              // pixels with ground truth (> 0)
+  size_t num_predicted = 0;             // of those, pixels with a prediction (> 0)
+  size_t num_predicted_without_gt = 0;  // predictions where there is no ground truth (not scored)
+  double completeness = 0.0;            // num_predicted / num_gt_valid
+  double mean_abs_error = 0.0;          // over the predicted pixels, in scene units
   double median_abs_error = 0.0;
-  double mean_relative_error = 0.0;      // |d - d_gt| / d_gt
+  double mean_relative_error = 0.0;  // |d - d_gt| / d_gt
   double median_relative_error = 0.0;
-  double mean_range_error = 0.0;         // |d - d_gt| / (depth_max - depth_min)
+  double mean_range_error = 0.0;  // |d - d_gt| / (depth_max - depth_min)
   double median_range_error = 0.0;
   std::vector<double> relative_thresholds;
   std::vector<double> accurate_fraction_relative;  // of the predicted pixels, those within each threshold

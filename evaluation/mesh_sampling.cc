@@ -46,9 +46,8 @@ std::vector<Eigen::Vector3f> SampleMeshSurface(const PlyData& mesh, const MeshSa
   const double expected = density * area;
   if (expected > static_cast<double>(options.max_samples)) {
     std::ostringstream message;
-    message << "mesh sampling: " << expected << " samples (area " << area << ", spacing "
-            << 1.0 / std::sqrt(density) << ") exceed max_samples " << options.max_samples
-            << "; use a coarser spacing";
+    message << "mesh sampling: " << expected << " samples (area " << area << ", spacing " << 1.0 / std::sqrt(density)
+            << ") exceed max_samples " << options.max_samples << "; use a coarser spacing";
     throw std::runtime_error(message.str());
   }
   std::mt19937 random(options.seed);

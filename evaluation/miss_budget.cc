@@ -13,18 +13,25 @@ namespace mvs {
 
 void MissBudgetOptions::Check() const {
   if (!(tolerance > 0) || !(edge_jump > 0) || !(coarse_reach > 0) || edge_radius < 0)
-    throw std::invalid_argument("MissBudgetOptions: tolerance, edge_jump and coarse_reach must be > 0, "
-                                "edge_radius >= 0");
+    throw std::invalid_argument(
+        "MissBudgetOptions: tolerance, edge_jump and coarse_reach must be > 0, "
+        "edge_radius >= 0");
 }
 
 std::string MissBudget::ClassName(Class c) {
   switch (c) {
-    case kUnseen: return "no source sees them";
-    case kEdge: return "at a depth edge";
-    case kCoarseOff: return "coarse stage off beyond the refinement's reach";
-    case kSeenBySome: return "seen by some of the sources";
-    case kSeenByAll: return "seen by every source";
-    default: return "?";
+    case kUnseen:
+      return "no source sees them";
+    case kEdge:
+      return "at a depth edge";
+    case kCoarseOff:
+      return "coarse stage off beyond the refinement's reach";
+    case kSeenBySome:
+      return "seen by some of the sources";
+    case kSeenByAll:
+      return "seen by every source";
+    default:
+      return "?";
   }
 }
 
@@ -68,10 +75,14 @@ void MissBudget::Add(int w, int h, const std::vector<float>& depth, const std::v
         }
       const size_t i = static_cast<size_t>(r) * w + c;
       Class kind = kSeenByAll;
-      if (!(s.at<float>(r, c) > 0)) kind = kUnseen;
-      else if (edge) kind = kEdge;
-      else if (!(std::abs(coarse[i] - truth_depth) <= options_.coarse_reach * range)) kind = kCoarseOff;
-      else if (!(a.at<float>(r, c) > 0)) kind = kSeenBySome;
+      if (!(s.at<float>(r, c) > 0))
+        kind = kUnseen;
+      else if (edge)
+        kind = kEdge;
+      else if (!(std::abs(coarse[i] - truth_depth) <= options_.coarse_reach * range))
+        kind = kCoarseOff;
+      else if (!(a.at<float>(r, c) > 0))
+        kind = kSeenBySome;
       ++pixels_[kind];
       const float d = depth[i];
       if (!(d > 0) || !(std::abs(d - truth_depth) < options_.tolerance * truth_depth)) ++misses_[kind];

@@ -14,10 +14,10 @@
 namespace mvs {
 
 struct MissBudgetOptions {
-  double tolerance = 0.01;            // a miss: |d - g| >= tolerance * g, or no depth
-  double edge_jump = 0.05;            // a depth edge: a neighbour's truth differs by more than this * g ...
-  int edge_radius = 2;                // ... within this many map pixels (a missing truth counts as a jump)
-  double coarse_reach = 0.05;         // coarse off: |coarse - g| > this fraction of the depth range
+  double tolerance = 0.01;     // a miss: |d - g| >= tolerance * g, or no depth
+  double edge_jump = 0.05;     // a depth edge: a neighbour's truth differs by more than this * g ...
+  int edge_radius = 2;         // ... within this many map pixels (a missing truth counts as a jump)
+  double coarse_reach = 0.05;  // coarse off: |coarse - g| > this fraction of the depth range
 
   void Check() const;
 };

@@ -13,15 +13,15 @@ TEST(MissBudget, EachPixelGoesToTheFirstClassThatHolds) {
   cv::Mat truth(h, w, CV_32F, cv::Scalar(4.0f));
   truth.col(9).setTo(8.0f);
   cv::Mat seen = truth.clone(), all_seen = truth.clone();
-  seen.row(0).setTo(0.0f);      // row 0: no source sees it
+  seen.row(0).setTo(0.0f);  // row 0: no source sees it
   all_seen.row(0).setTo(0.0f);
   all_seen.row(2).setTo(0.0f);  // row 2: only some sources
   std::vector<float> depth(truth.begin<float>(), truth.end<float>()), coarse = depth;
   auto at = [&](std::vector<float>& map, int r, int c) -> float& { return map[static_cast<size_t>(r) * w + c]; };
-  for (int c = 0; c < w; ++c) at(depth, 0, c) = 6.0f;  // unseen: all wrong
+  for (int c = 0; c < w; ++c) at(depth, 0, c) = 6.0f;                  // unseen: all wrong
   for (int c = 0; c < 7; ++c) at(coarse, 1, c) = 4.0f + 0.06f * 8.0f;  // row 1: coarse beyond 5 % of the range
-  at(depth, 1, 0) = 4.0f * 1.015f;  // one miss among the coarse failures
-  at(depth, 2, 0) = 0.0f;           // no depth: two misses among the partly seen
+  at(depth, 1, 0) = 4.0f * 1.015f;                                     // one miss among the coarse failures
+  at(depth, 2, 0) = 0.0f;                                              // no depth: two misses among the partly seen
   at(depth, 2, 1) = 0.0f;
   at(depth, 3, 0) = 4.0f * 1.02f;   // one miss among the fully seen
   at(depth, 3, 1) = 4.0f * 1.009f;  // within 1 %: not a miss

@@ -23,8 +23,8 @@ struct PointsAdaptor {
 };
 
 // Squared distances accumulate in double: large coordinates keep their precision.
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor, double>,
-                                                   PointsAdaptor, 3>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor, double>, PointsAdaptor, 3>;
 
 }  // namespace
 

@@ -13,8 +13,10 @@ TEST(PointKdTree, MatchesBruteForce) {
   std::mt19937 random(5);
   std::normal_distribution<float> normal(0.0f, 100.0f);
   std::vector<Eigen::Vector3f> points(3000), queries(500);
-  for (auto& p : points) p = Eigen::Vector3f(normal(random), normal(random), normal(random)) + Eigen::Vector3f(1e4f, 0, 0);
-  for (auto& q : queries) q = Eigen::Vector3f(normal(random), normal(random), normal(random)) + Eigen::Vector3f(1e4f, 0, 0);
+  for (auto& p : points)
+    p = Eigen::Vector3f(normal(random), normal(random), normal(random)) + Eigen::Vector3f(1e4f, 0, 0);
+  for (auto& q : queries)
+    q = Eigen::Vector3f(normal(random), normal(random), normal(random)) + Eigen::Vector3f(1e4f, 0, 0);
   const PointKdTree tree(points);
   const std::vector<double> distances = tree.NearestDistances(queries, 2);
   for (size_t i = 0; i < queries.size(); ++i) {
@@ -34,7 +36,8 @@ TEST(PointKdTree, MatchesBruteForce) {
     return (points[a] - queries[3]).squaredNorm() < (points[b] - queries[3]).squaredNorm();
   });
   for (int k = 0; k < 5; ++k) EXPECT_EQ(nearest[k], order[k]);
-  EXPECT_EQ(PointKdTree(std::vector<Eigen::Vector3f>(points.begin(), points.begin() + 2)).KNearest(queries[0], 5).size(), 2u);
+  EXPECT_EQ(
+      PointKdTree(std::vector<Eigen::Vector3f>(points.begin(), points.begin() + 2)).KNearest(queries[0], 5).size(), 2u);
   EXPECT_THROW(PointKdTree(std::vector<Eigen::Vector3f>()), std::runtime_error);
 }
 

@@ -78,8 +78,9 @@ void PhotometricPoseRefinementOptions::Check() const {
     if (!(sigma > 0)) throw std::invalid_argument("PhotometricPoseRefinementOptions: blur sigmas must be > 0");
   if (!(textured_fraction > 0 && textured_fraction <= 1) || pixel_stride < 1 || border < 2 || !(huber_delta > 0) ||
       max_iterations < 1)
-    throw std::invalid_argument("PhotometricPoseRefinementOptions: textured_fraction in (0, 1], pixel_stride >= 1, "
-                                "border >= 2, huber_delta > 0 and max_iterations >= 1 are required");
+    throw std::invalid_argument(
+        "PhotometricPoseRefinementOptions: textured_fraction in (0, 1], pixel_stride >= 1, "
+        "border >= 2, huber_delta > 0 and max_iterations >= 1 are required");
 }
 
 PhotometricPoseRefinementResult RefineSourcePose(const cv::Mat& reference_gray, const cv::Mat& reference_depth,
@@ -113,8 +114,8 @@ PhotometricPoseRefinementResult RefineSourcePose(const cv::Mat& reference_gray, 
       for (int c = 0; c < ref.cols; c += options.pixel_stride)
         if (reference_depth.at<float>(r, c) > 0) candidates.push_back(gradient.at<float>(r, c));
     if (candidates.empty()) throw std::invalid_argument("RefineSourcePose: the reference has no depth");
-    const size_t cut = std::min(candidates.size() - 1,
-                                static_cast<size_t>((1.0 - options.textured_fraction) * candidates.size()));
+    const size_t cut =
+        std::min(candidates.size() - 1, static_cast<size_t>((1.0 - options.textured_fraction) * candidates.size()));
     std::nth_element(candidates.begin(), candidates.begin() + cut, candidates.end());
     const float min_gradient = candidates[cut];
 

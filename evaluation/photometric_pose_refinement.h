@@ -15,10 +15,10 @@ namespace mvs {
 struct PhotometricPoseRefinementOptions {
   std::vector<double> blur_sigmas = {4.0, 2.0, 1.0};  // coarse to fine (pixels); one solve per level
   double textured_fraction = 0.3;  // the pixels with depth whose blurred reference gradient is in this top share
-  int pixel_stride = 2;          // every n-th textured pixel in rows and columns takes part
-  int border = 16;               // pixels projecting closer to the source's border are left out
-  double huber_delta = 10.0;     // grey levels
-  int max_iterations = 50;       // per level
+  int pixel_stride = 2;            // every n-th textured pixel in rows and columns takes part
+  int border = 16;                 // pixels projecting closer to the source's border are left out
+  double huber_delta = 10.0;       // grey levels
+  int max_iterations = 50;         // per level
 
   void Check() const;  // throws std::invalid_argument
 };
@@ -26,13 +26,13 @@ struct PhotometricPoseRefinementOptions {
 struct PhotometricPoseRefinementResult {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // the refined source pose: x_source = R x_world + t
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  double rotation_change_deg = 0;   // of the source's orientation
-  double translation_change = 0;    // of the source's camera centre, scene units
+  double rotation_change_deg = 0;  // of the source's orientation
+  double translation_change = 0;   // of the source's camera centre, scene units
   // Median |reference - gain * source - bias| on the finest level's pixels, grey levels: at the input pose (with
   // the brightness fitted) and at the refined one.
   double initial_residual = 0;
   double final_residual = 0;
-  int num_pixels = 0;               // residuals at the finest level
+  int num_pixels = 0;  // residuals at the finest level
 };
 
 // `reference_gray` and `source_gray`: CV_8U or CV_32F single-channel images; `reference_depth`: CV_32F camera z

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/photometric_pose_refinement.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 
@@ -55,9 +55,8 @@ TEST(RefineSourcePose, RecoversAPerturbedSourcePoseAndTheExposure) {
   const Eigen::Matrix3d R_off =
       Eigen::AngleAxisd(0.6 * M_PI / 180, Eigen::Vector3d(1, 2, 0.5).normalized()).toRotationMatrix() * R_true;
   const Eigen::Vector3d t_off = R_off * -(centre_true + Eigen::Vector3d(0.02, -0.02, 0.01));
-  const PhotometricPoseRefinementResult result =
-      RefineSourcePose(reference, depth, Intrinsics(), identity, Eigen::Vector3d::Zero(), source, Intrinsics(), R_off,
-                       t_off);
+  const PhotometricPoseRefinementResult result = RefineSourcePose(
+      reference, depth, Intrinsics(), identity, Eigen::Vector3d::Zero(), source, Intrinsics(), R_off, t_off);
   const double rotation_error = Eigen::AngleAxisd(result.R * R_true.transpose()).angle() * 180 / M_PI;
   const double centre_error = (-result.R.transpose() * result.t - centre_true).norm();
   EXPECT_LT(rotation_error, 0.02);
@@ -69,9 +68,8 @@ TEST(RefineSourcePose, RecoversAPerturbedSourcePoseAndTheExposure) {
   EXPECT_GT(result.num_pixels, 1000);
 
   // From the true pose it stays there.
-  const PhotometricPoseRefinementResult stay =
-      RefineSourcePose(reference, depth, Intrinsics(), identity, Eigen::Vector3d::Zero(), source, Intrinsics(), R_true,
-                       t_true);
+  const PhotometricPoseRefinementResult stay = RefineSourcePose(
+      reference, depth, Intrinsics(), identity, Eigen::Vector3d::Zero(), source, Intrinsics(), R_true, t_true);
   EXPECT_LT(stay.rotation_change_deg, 0.01);
   EXPECT_LT(stay.translation_change, 0.002);
 }

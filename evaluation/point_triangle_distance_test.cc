@@ -10,13 +10,13 @@ namespace {
 
 TEST(PointTriangleDistance, RegionsOfTheTriangle) {
   const Eigen::Vector3d a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
-  EXPECT_NEAR(PointTriangleDistance({0.5, 0.5, 3}, a, b, c), 3.0, 1e-12);               // above the interior
-  EXPECT_NEAR(PointTriangleDistance({1, -1, 0}, a, b, c), 1.0, 1e-12);                  // beside edge ab
-  EXPECT_NEAR(PointTriangleDistance({2, 2, 0}, a, b, c), std::sqrt(2.0), 1e-12);        // beyond edge bc
-  EXPECT_NEAR(PointTriangleDistance({-1, -1, 1}, a, b, c), std::sqrt(3.0), 1e-12);      // corner a
-  EXPECT_NEAR(PointTriangleDistance({3, -1, 0}, a, b, c), std::sqrt(2.0), 1e-12);       // corner b
-  EXPECT_NEAR(PointTriangleDistance({0.3, 0.3, 0}, a, b, c), 0.0, 1e-12);               // on it
-  EXPECT_NEAR(PointTriangleDistance({5, 0, 0}, a, a, a), 5.0, 1e-12);                   // degenerate
+  EXPECT_NEAR(PointTriangleDistance({0.5, 0.5, 3}, a, b, c), 3.0, 1e-12);           // above the interior
+  EXPECT_NEAR(PointTriangleDistance({1, -1, 0}, a, b, c), 1.0, 1e-12);              // beside edge ab
+  EXPECT_NEAR(PointTriangleDistance({2, 2, 0}, a, b, c), std::sqrt(2.0), 1e-12);    // beyond edge bc
+  EXPECT_NEAR(PointTriangleDistance({-1, -1, 1}, a, b, c), std::sqrt(3.0), 1e-12);  // corner a
+  EXPECT_NEAR(PointTriangleDistance({3, -1, 0}, a, b, c), std::sqrt(2.0), 1e-12);   // corner b
+  EXPECT_NEAR(PointTriangleDistance({0.3, 0.3, 0}, a, b, c), 0.0, 1e-12);           // on it
+  EXPECT_NEAR(PointTriangleDistance({5, 0, 0}, a, a, a), 5.0, 1e-12);               // degenerate
 }
 
 TEST(PointTriangleDistance, MatchesDenseBarycentricSearch) {

@@ -57,8 +57,8 @@ std::vector<std::string> ErrorLines(const std::string& log) {
   std::istringstream stream(log);
   std::string line;
   while (std::getline(stream, line)) {
-    const bool glog_error = line.size() > 5 && (line[0] == 'E' || line[0] == 'F') && std::isdigit(line[1]) &&
-                            std::isdigit(line[4]);
+    const bool glog_error =
+        line.size() > 5 && (line[0] == 'E' || line[0] == 'F') && std::isdigit(line[1]) && std::isdigit(line[4]);
     if (glog_error || line.find("ERROR") != std::string::npos) lines.push_back(line);
   }
   return lines;
@@ -85,21 +85,36 @@ std::string TailWithoutStackTrace(const std::string& log, int max_lines) {
 std::vector<std::string> StereoFusionCommand(const StereoFusionOptions& options) {
   std::vector<std::string> argv = {options.colmap_path,
                                    "stereo_fusion",
-                                   "--log_to_stderr", "1",  // COLMAP's glog lines into our captured output
-                                   "--workspace_path", options.workspace_path,
-                                   "--workspace_format", "COLMAP",
-                                   "--input_type", options.input_type,
-                                   "--output_type", "PLY",
-                                   "--output_path", options.output_path,
-                                   "--StereoFusion.num_threads", std::to_string(options.num_threads),
-                                   "--StereoFusion.max_image_size", std::to_string(options.max_image_size),
-                                   "--StereoFusion.min_num_pixels", std::to_string(options.min_num_pixels),
-                                   "--StereoFusion.max_num_pixels", std::to_string(options.max_num_pixels),
-                                   "--StereoFusion.max_traversal_depth", std::to_string(options.max_traversal_depth),
-                                   "--StereoFusion.max_reproj_error", Number(options.max_reproj_error),
-                                   "--StereoFusion.max_depth_error", Number(options.max_depth_error),
-                                   "--StereoFusion.max_normal_error", Number(options.max_normal_error),
-                                   "--StereoFusion.check_num_images", std::to_string(options.check_num_images)};
+                                   "--log_to_stderr",
+                                   "1",  // COLMAP's glog lines into our captured output
+                                   "--workspace_path",
+                                   options.workspace_path,
+                                   "--workspace_format",
+                                   "COLMAP",
+                                   "--input_type",
+                                   options.input_type,
+                                   "--output_type",
+                                   "PLY",
+                                   "--output_path",
+                                   options.output_path,
+                                   "--StereoFusion.num_threads",
+                                   std::to_string(options.num_threads),
+                                   "--StereoFusion.max_image_size",
+                                   std::to_string(options.max_image_size),
+                                   "--StereoFusion.min_num_pixels",
+                                   std::to_string(options.min_num_pixels),
+                                   "--StereoFusion.max_num_pixels",
+                                   std::to_string(options.max_num_pixels),
+                                   "--StereoFusion.max_traversal_depth",
+                                   std::to_string(options.max_traversal_depth),
+                                   "--StereoFusion.max_reproj_error",
+                                   Number(options.max_reproj_error),
+                                   "--StereoFusion.max_depth_error",
+                                   Number(options.max_depth_error),
+                                   "--StereoFusion.max_normal_error",
+                                   Number(options.max_normal_error),
+                                   "--StereoFusion.check_num_images",
+                                   std::to_string(options.check_num_images)};
   if (!options.mask_path.empty()) {
     argv.push_back("--StereoFusion.mask_path");
     argv.push_back(options.mask_path);
@@ -115,7 +130,8 @@ StereoFusionResult RunColmapStereoFusion(const StereoFusionOptions& options) {
   }
   const fs::path fusion_cfg = workspace / "stereo" / "fusion.cfg";
   if (!fs::exists(fusion_cfg)) {
-    throw std::runtime_error(fusion_cfg.string() + ": missing; COLMAP fuses only the images listed there "
+    throw std::runtime_error(fusion_cfg.string() +
+                             ": missing; COLMAP fuses only the images listed there "
                              "(write it with the geometric_filter or fusion command)");
   }
   CheckColmapRuns(options.colmap_path);
@@ -161,17 +177,18 @@ StereoFusionResult RunColmapStereoFusion(const StereoFusionOptions& options) {
     std::string status = run.signal != 0 ? "killed by signal " + std::to_string(run.signal) + " (exit status " +
                                                std::to_string(run.exit_code) + ")"
                                          : "exit status " + std::to_string(run.exit_code);
-    throw failure(status, "COLMAP aborts on a missing or unreadable depth / normal map and on an image name in "
-                          "fusion.cfg that the model lacks; the COLMAP lines above say which");
+    throw failure(status,
+                  "COLMAP aborts on a missing or unreadable depth / normal map and on an image name in "
+                  "fusion.cfg that the model lacks; the COLMAP lines above say which");
   }
   if (!fs::exists(partial)) throw failure("it exited with 0 but wrote no " + partial.string(), "");
   result.num_points = ReadPlyVertexCount(partial.string());
   if (result.num_points < options.min_num_points) {
-    throw failure("it fused " + std::to_string(result.num_points) + " points (" + options.output_path +
-                      " is left as it was)",
-                  "too few views agree: lower --StereoFusion.min_num_pixels (now " +
-                      std::to_string(options.min_num_pixels) + ") or raise max_depth_error / max_reproj_error; "
-                      "fusion also needs sparse points with tracks in sparse/ and the images in images/");
+    throw failure(
+        "it fused " + std::to_string(result.num_points) + " points (" + options.output_path + " is left as it was)",
+        "too few views agree: lower --StereoFusion.min_num_pixels (now " + std::to_string(options.min_num_pixels) +
+            ") or raise max_depth_error / max_reproj_error; "
+            "fusion also needs sparse points with tracks in sparse/ and the images in images/");
   }
   // The .vis first: a cloud beside a stale visibility file would mislead COLMAP's meshers.
   const fs::path vis = output.string() + ".vis";

@@ -14,7 +14,7 @@ namespace mvs {
 struct StereoFusionOptions {
   std::string colmap_path = "colmap";  // the executable: a path, or a name on PATH
   std::string workspace_path;
-  std::string output_path;             // fused.ply; its folder is created (COLMAP aborts without it)
+  std::string output_path;               // fused.ply; its folder is created (COLMAP aborts without it)
   std::string input_type = "geometric";  // photometric | geometric
   // --StereoFusion.* (COLMAP's defaults in brackets). Learned depth comes from few views, so a point needs
   // fewer supporting pixels than COLMAP's default [5], which fuses nothing with 3 views.
@@ -27,8 +27,8 @@ struct StereoFusionOptions {
   int check_num_images = 50;
   int max_image_size = -1;
   int num_threads = -1;
-  std::string mask_path;  // optional --StereoFusion.mask_path
-  bool echo_output = false;  // copy COLMAP's output to stdout as it runs
+  std::string mask_path;      // optional --StereoFusion.mask_path
+  bool echo_output = false;   // copy COLMAP's output to stdout as it runs
   size_t min_num_points = 1;  // fewer fused points is a failure
 
   void Check() const;

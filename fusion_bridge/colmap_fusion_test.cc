@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/colmap_fusion.h"
 
+#include "colmap_plugin/formats/ply.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/formats/ply.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 

@@ -17,9 +17,9 @@
 #include <iostream>
 #include <limits>
 #include <map>
-#include <optional>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -49,7 +49,8 @@ double ConsistencyOptions::MaxRelativeDepthError(bool has_alternatives) const {
 }
 
 int ConsistencyOptions::MinNumConsistent(size_t num_sources) const {
-  if (num_sources >= static_cast<size_t>(many_sources)) return std::max(min_num_consistent, many_sources_min_num_consistent);
+  if (num_sources >= static_cast<size_t>(many_sources))
+    return std::max(min_num_consistent, many_sources_min_num_consistent);
   return min_num_consistent;
 }
 
@@ -89,7 +90,8 @@ void GeometricFilterOptions::Check() const {
       throw std::runtime_error("geometric filter: alternative type '" + type +
                                "' must differ from input_type and output_type");
     }
-    if (!seen.insert(type).second) throw std::runtime_error("geometric filter: alternative type '" + type + "' listed twice");
+    if (!seen.insert(type).second)
+      throw std::runtime_error("geometric filter: alternative type '" + type + "' listed twice");
   }
   if (input_type == output_type) {
     throw std::runtime_error("geometric filter: input_type and output_type must differ (both '" + input_type + "')");
@@ -131,8 +133,7 @@ void CheckAlternatives(const CameraDepthMap& map, const char* what) {
 }
 
 size_t CountValid(const MatFile& depth) {
-  return static_cast<size_t>(
-      std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
+  return static_cast<size_t>(std::count_if(depth.data().begin(), depth.data().end(), [](float d) { return d > 0.0f; }));
 }
 
 constexpr double kNoAgreement = std::numeric_limits<double>::infinity();
@@ -141,13 +142,12 @@ constexpr double kNoAgreement = std::numeric_limits<double>::infinity();
 struct SourceCheck {
   const MatFile* depth;
   std::vector<const MatFile*> alternatives;  // the non-null ones
-  Eigen::Matrix3d H_rs;  // K_s R_rs K_r^-1: reference pixel ray to source pixel (times depth)
-  Eigen::Vector3d h_rs;  // K_s t_rs
-  Eigen::Matrix3d R_sr_K_s_inv;  // R_sr K_s^-1: source pixel ray to the reference frame
+  Eigen::Matrix3d H_rs;                      // K_s R_rs K_r^-1: reference pixel ray to source pixel (times depth)
+  Eigen::Vector3d h_rs;                      // K_s t_rs
+  Eigen::Matrix3d R_sr_K_s_inv;              // R_sr K_s^-1: source pixel ray to the reference frame
   Eigen::Vector3d t_sr;
 
-  SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source)
-      : depth(source.depth) {
+  SourceCheck(const CameraDepthMap& reference, const CameraDepthMap& source) : depth(source.depth) {
     for (const MatFile* alternative : source.alternatives) {
       if (alternative != nullptr) alternatives.push_back(alternative);
     }
@@ -171,8 +171,8 @@ struct SourceCheck {
     double best = RoundTripDisagreement(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq);
     for (const MatFile* alternative : alternatives) {
       if (first && best < kNoAgreement) return best;
-      best = std::min(best, RoundTripDisagreement(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options,
-                                                  max_error_sq));
+      best = std::min(
+          best, RoundTripDisagreement(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq));
     }
     return best;
   }
@@ -354,8 +354,7 @@ MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::
                                     const ConsistencyOptions& options, size_t* num_kept) {
   const int min_num_consistent = options.MinNumConsistent(sources.size());
   std::vector<int> counts;
-  const MatFile chosen =
-      ChooseAndCount(reference, sources, options, std::max(1, min_num_consistent), &counts, nullptr);
+  const MatFile chosen = ChooseAndCount(reference, sources, options, std::max(1, min_num_consistent), &counts, nullptr);
   return KeepConsistent(chosen, counts, min_num_consistent, num_kept);
 }
 
@@ -477,15 +476,13 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         view_result.num_after_photometric = CountValid(ref_depth);
         std::vector<int> counts;
         const int min_num_consistent = options.consistency.MinNumConsistent(sources.size());
-        const MatFile chosen =
-            ChooseAndCount(reference, sources, options.consistency, std::max(1, min_num_consistent),
-                           &counts, &view_result.num_from_alternatives);
+        const MatFile chosen = ChooseAndCount(reference, sources, options.consistency, std::max(1, min_num_consistent),
+                                              &counts, &view_result.num_from_alternatives);
         view_result.num_alternative = std::accumulate(view_result.num_from_alternatives.begin(),
                                                       view_result.num_from_alternatives.end(), size_t{0});
         const bool has_alternative = std::any_of(reference.alternatives.begin(), reference.alternatives.end(),
                                                  [](const MatFile* map) { return map != nullptr; });
-        const MatFile filtered =
-            KeepConsistent(chosen, counts, min_num_consistent, &view_result.num_kept);
+        const MatFile filtered = KeepConsistent(chosen, counts, min_num_consistent, &view_result.num_kept);
 
         // Normals of the input type, computed from the unfiltered input depth when missing (or when asked to);
         // with an alternative, from the chosen depths (unfiltered, so that the kept pixels have whole windows).
@@ -534,8 +531,8 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
     }
   };
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int num_threads =
-      std::max(1, std::min(options.num_threads > 0 ? options.num_threads : hardware, static_cast<int>(references.size())));
+  const int num_threads = std::max(
+      1, std::min(options.num_threads > 0 ? options.num_threads : hardware, static_cast<int>(references.size())));
   std::vector<std::thread> threads;
   for (int i = 1; i < num_threads; ++i) threads.emplace_back(worker);
   worker();
@@ -550,7 +547,8 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
   // Last, so that a record always describes maps that were all written.
   std::string record = GeometricFilterRecord(options);
   for (const GeometricFilterViewResult& view : result.views) {
-    record += "view=" + view.name + "\ninput=" + FilterInputDigest(workspace, options, view.name) + " " + view.name + "\n";
+    record +=
+        "view=" + view.name + "\ninput=" + FilterInputDigest(workspace, options, view.name) + " " + view.name + "\n";
   }
   WriteFileAtomically(FilterRecordPath(workspace, options.output_type), record);
   return result;

@@ -22,14 +22,14 @@ namespace mvs {
 // scenes, with 2-5 sources a view, 2 agreeing sources everywhere (COLMAP's rule) lose the pixels only one of
 // two or three sources sees; with 4 or more sources they gain.
 struct ConsistencyOptions {
-  double max_reprojection_error = 1.0;      // pixels of the reference map
-  double max_relative_depth_error = 0.01;   // |d_back - d| / d
+  double max_reprojection_error = 1.0;     // pixels of the reference map
+  double max_relative_depth_error = 0.01;  // |d_back - d| / d
   // Instead of max_relative_depth_error for a view with further candidate depths (CameraDepthMap::alternatives):
   // with the refined depth and three sweeps a pixel, and as many per source, a loose check lets chance agreements
   // through. The value is the real validation's best (docs/quality.md, "Filters on real images"); the plane sweep
   // alone, without candidates, is best near max_relative_depth_error's.
   double candidates_max_relative_depth_error = 0.004;
-  int min_num_consistent = 1;               // COLMAP's filter_min_num_consistent (COLMAP: 2)
+  int min_num_consistent = 1;  // COLMAP's filter_min_num_consistent (COLMAP: 2)
   // A view checked against at least many_sources sources needs many_sources_min_num_consistent of them instead
   // (when that is larger): with 2-3 sources a second one sees only part of the view, with 4 or more a lone
   // confirmation is more often the network's own bias, repeated in every view.
@@ -114,10 +114,10 @@ struct GeometricFilterOptions {
 struct GeometricFilterViewResult {
   std::string name;
   size_t num_sources = 0;
-  size_t num_input = 0;                 // valid input depths
+  size_t num_input = 0;  // valid input depths
   size_t num_after_photometric = 0;
-  size_t num_kept = 0;                  // valid after the geometric filter
-  size_t num_alternative = 0;           // pixels that took an alternative depth
+  size_t num_kept = 0;                        // valid after the geometric filter
+  size_t num_alternative = 0;                 // pixels that took an alternative depth
   std::vector<size_t> num_from_alternatives;  // of them, per alternative type (options' order)
 };
 
@@ -127,9 +127,10 @@ struct GeometricFilterResult {
 };
 
 // Reads the input depth maps (and normal maps; missing ones, or all with recompute_normals, are computed from
-// depth and written under the input type too), filters every reference and writes stereo/depth_maps/<name>.<output_type>.bin and
-// stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the depth was removed). Existing outputs
-// are overwritten. Errors name the file. Writes the record (FilterRecordPath) last.
+// depth and written under the input type too), filters every reference and writes
+// stereo/depth_maps/<name>.<output_type>.bin and stereo/normal_maps/<name>.<output_type>.bin (normals zeroed where the
+// depth was removed). Existing outputs are overwritten. Errors name the file. Writes the record (FilterRecordPath)
+// last.
 GeometricFilterResult GeometricFilter(const Workspace& workspace, const GeometricFilterOptions& options);
 
 }  // namespace mvs

@@ -7,15 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -174,8 +174,8 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
   }
   MatFile wrong_alternative = scaled(exact[ref], 0.95f);  // wrong everywhere now
   size_t num_third = 0;
-  const MatFile chosen3 = ChooseConsistentDepths({&depth, cameras[ref], {nullptr, &wrong_alternative, &third}},
-                                                 sources, options, &num_third);
+  const MatFile chosen3 = ChooseConsistentDepths({&depth, cameras[ref], {nullptr, &wrong_alternative, &third}}, sources,
+                                                 options, &num_third);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const Eigen::Vector3d world = cameras[ref].BackprojectToWorld(c, r, exact[ref].at(r, c));
@@ -241,13 +241,11 @@ TEST(FilterDepthMapGeometrically, ViewsWithCandidatesAreCheckedMoreTightly) {
   EXPECT_EQ(options.MaxRelativeDepthError(true), 0.004);
   size_t alone = 0, with_candidate = 0;
   FilterDepthMapGeometrically({&reference, cameras[0]}, {{&source, cameras[1]}}, options, &alone);
-  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options,
-                              &with_candidate);
+  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options, &with_candidate);
   EXPECT_GT(alone, reference.data().size() / 3);
   EXPECT_EQ(with_candidate, 0u);
   options.candidates_max_relative_depth_error = 0.01;
-  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options,
-                              &with_candidate);
+  FilterDepthMapGeometrically({&reference, cameras[0], {&no_depth}}, {{&source, cameras[1]}}, options, &with_candidate);
   EXPECT_EQ(with_candidate, alone);
   options.candidates_max_relative_depth_error = 0;
   EXPECT_THROW(options.Check(), std::runtime_error);
@@ -438,7 +436,7 @@ TEST(GeometricFilter, AFailedWriteLeavesNoDepthMapBesideOtherNormals) {
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG instead of killing the process
+    std::signal(SIGXFSZ, SIG_IGN);         // a write past the limit fails with EFBIG instead of killing the process
     const rlim_t bytes = 80 * 60 * 4 * 2;  // a depth map fits, a normal map does not
     const rlimit limit{bytes, bytes};
     setrlimit(RLIMIT_FSIZE, &limit);
@@ -491,7 +489,8 @@ TEST(GeometricFilter, RecordsTheOptionsThatMadeItsMaps) {
     const std::string original = ReadFileContents(depth_path);
     WriteMatFile(depth_path, depth);
     fs::last_write_time(depth_path, time - std::chrono::hours(24));
-    EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "view_0.png's input maps changed since they were filtered");
+    EXPECT_EQ(FilterRecordMismatch(workspace, options, names),
+              "view_0.png's input maps changed since they were filtered");
     std::ofstream(depth_path, std::ios::binary) << original;  // the same bytes again: up to date
     EXPECT_EQ(FilterRecordMismatch(workspace, options, names), "");
     // A record without the inputs' digests (an older version's) is not up to date.

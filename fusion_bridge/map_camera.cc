@@ -11,8 +11,8 @@ namespace mvs {
 Eigen::Matrix3d ScaleIntrinsics(const Eigen::Matrix3d& K, int image_width, int image_height, int map_width,
                                 int map_height) {
   if (image_width <= 0 || image_height <= 0 || map_width <= 0 || map_height <= 0) {
-    throw std::runtime_error("ScaleIntrinsics: sizes must be positive (image " + std::to_string(image_width) +
-                             "x" + std::to_string(image_height) + ", map " + std::to_string(map_width) + "x" +
+    throw std::runtime_error("ScaleIntrinsics: sizes must be positive (image " + std::to_string(image_width) + "x" +
+                             std::to_string(image_height) + ", map " + std::to_string(map_width) + "x" +
                              std::to_string(map_height) + ")");
   }
   Eigen::Matrix3d scaled = K;

@@ -14,7 +14,7 @@ Eigen::Matrix3d ScaleIntrinsics(const Eigen::Matrix3d& K, int image_width, int i
                                 int map_height);
 
 struct MapCamera {
-  int width = 0;   // of the map
+  int width = 0;  // of the map
   int height = 0;
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // for map pixels
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world-to-camera

@@ -16,7 +16,8 @@
 namespace mvs {
 
 void NormalMapOptions::Check() const {
-  if (window_radius < 1 || window_radius > 10) throw std::runtime_error("normal map: window_radius must lie in [1, 10]");
+  if (window_radius < 1 || window_radius > 10)
+    throw std::runtime_error("normal map: window_radius must lie in [1, 10]");
   if (window_step < 1) throw std::runtime_error("normal map: window_step must be >= 1");
   if (!(max_relative_depth_difference > 0.0)) {
     throw std::runtime_error("normal map: max_relative_depth_difference must be > 0");

@@ -33,8 +33,8 @@ void ExpectPlaneNormals(const MapCamera& camera, const testing::Plane& plane) {
   ASSERT_EQ(normals.width(), depth.width());
   // The plane normal in the camera frame, oriented towards the camera (the origin).
   Eigen::Vector3d expected = camera.R * plane.normal;
-  const Eigen::Vector3d point_on_plane = camera.BackprojectToCamera(camera.width / 2, camera.height / 2,
-                                                                    depth.at(camera.height / 2, camera.width / 2));
+  const Eigen::Vector3d point_on_plane =
+      camera.BackprojectToCamera(camera.width / 2, camera.height / 2, depth.at(camera.height / 2, camera.width / 2));
   if (expected.dot(point_on_plane) > 0) expected = -expected;
   int checked = 0;
   for (int r = 0; r < depth.height(); ++r) {
@@ -78,7 +78,7 @@ TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero)
   for (int r = 0; r < 30; ++r) {
     for (int c = 20; c < 40; ++c) depth.at(r, c) = 10.0f;  // a second fronto-parallel plane
   }
-  depth.at(5, 5) = 0.0f;   // a hole
+  depth.at(5, 5) = 0.0f;  // a hole
   for (int r = 10; r <= 12; ++r) {
     for (int c = 8; c <= 10; ++c) depth.at(r, c) = 0.0f;
   }

@@ -13,8 +13,10 @@ void PhotometricFilterOptions::Check() const {
   for (const double value : min_confidence) {
     // Confidences are probabilities: a threshold above 1 would remove every depth.
     if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
-      throw std::runtime_error("photometric filter: min_confidence values must be in [0, 1] (confidences are "
-                               "probabilities), got " + std::to_string(value));
+      throw std::runtime_error(
+          "photometric filter: min_confidence values must be in [0, 1] (confidences are "
+          "probabilities), got " +
+          std::to_string(value));
     }
   }
 }

@@ -41,7 +41,8 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
   if (argv.empty() || argv[0].empty()) throw std::runtime_error("RunSubprocess: no program given");
   int pipe_fds[2];
   // Close-on-exec, so children spawned by other threads do not inherit (and hold open) this pipe.
-  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("RunSubprocess: pipe2() failed: " + std::string(strerror(errno)));
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("RunSubprocess: pipe2() failed: " + std::string(strerror(errno)));
 
   FileActions file_actions;
   posix_spawn_file_actions_addclose(&file_actions.actions, pipe_fds[0]);

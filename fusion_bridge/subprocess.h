@@ -9,9 +9,9 @@
 namespace mvs {
 
 struct SubprocessResult {
-  int exit_code = -1;     // the program's exit status, or 128 + signal when a signal ended it (as shells report)
-  int signal = 0;         // the signal that ended it, 0 if it exited
-  std::string output;     // stdout and stderr interleaved as written, at most max_output_bytes (the tail)
+  int exit_code = -1;  // the program's exit status, or 128 + signal when a signal ended it (as shells report)
+  int signal = 0;      // the signal that ended it, 0 if it exited
+  std::string output;  // stdout and stderr interleaved as written, at most max_output_bytes (the tail)
   bool output_truncated = false;
 
   bool Succeeded() const { return signal == 0 && exit_code == 0; }

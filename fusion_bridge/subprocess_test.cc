@@ -10,8 +10,7 @@ TEST(RunSubprocess, CapturesStdoutStderrAndTheExitStatus) {
   std::string streamed;
   SubprocessOptions options;
   options.on_output = [&](const std::string& chunk) { streamed += chunk; };
-  const SubprocessResult result =
-      RunSubprocess({"sh", "-c", "echo to-stdout; echo to-stderr >&2; exit 3"}, options);
+  const SubprocessResult result = RunSubprocess({"sh", "-c", "echo to-stdout; echo to-stderr >&2; exit 3"}, options);
   EXPECT_EQ(result.exit_code, 3);
   EXPECT_EQ(result.signal, 0);
   EXPECT_FALSE(result.Succeeded());

@@ -15,7 +15,8 @@ namespace mvs {
 ComputePeak MeasureMatmulPeak(int matrix_size, int repeats, int num_threads) {
   ComputePeak peak;
   peak.matrix_size = matrix_size;
-  peak.num_threads = num_threads > 0 ? num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  peak.num_threads =
+      num_threads > 0 ? num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(peak.num_threads);
   torch::NoGradGuard no_grad;
   torch::manual_seed(0);

@@ -8,7 +8,7 @@
 namespace mvs {
 
 struct ComputePeak {
-  double gflops = 0;   // best of the repeats, 2 n^3 / seconds / 1e9
+  double gflops = 0;  // best of the repeats, 2 n^3 / seconds / 1e9
   int matrix_size = 0;
   int num_threads = 0;
 };

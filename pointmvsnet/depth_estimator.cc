@@ -85,10 +85,11 @@ std::vector<float> CropToVector(const torch::Tensor& map, int width, int height)
 static std::string LibTorchErrorLine(const c10::Error& error) {
   std::string message = error.what_without_backtrace();
   message = message.substr(0, message.find('\n'));
-  const bool out_of_memory = message.find("allocate") != std::string::npos ||
-                             message.find("out of memory") != std::string::npos;
+  const bool out_of_memory =
+      message.find("allocate") != std::string::npos || message.find("out of memory") != std::string::npos;
   if (out_of_memory) {
-    return "out of memory in the network (" + message + "); lower --PatchMatchStereo.max_image_size or "
+    return "out of memory in the network (" + message +
+           "); lower --PatchMatchStereo.max_image_size or "
            "--PointMVSNet.num_depth_planes";
   }
   return "the network failed: " + message;
@@ -161,8 +162,9 @@ DepthEstimate DepthEstimator::EstimateUnguarded(const InputView& reference, cons
                                 std::to_string(depth_min) + ", " + std::to_string(depth_max));
   const DepthEstimatorOptions& options = impl_->options;
   c10::InferenceMode inference_mode;
-  const int coarse_downscale = CoarseDownscale(
-      NetworkImageSize(reference.image.cols, reference.image.rows, options.max_image_size), options.coarse_max_image_size);
+  const int coarse_downscale =
+      CoarseDownscale(NetworkImageSize(reference.image.cols, reference.image.rows, options.max_image_size),
+                      options.coarse_max_image_size);
   std::vector<PreparedView> views;
   views.push_back(PrepareView(reference, options.max_image_size, impl_->device));
   for (const InputView& source : sources) views.push_back(PrepareView(source, options.max_image_size, impl_->device));
@@ -196,8 +198,8 @@ DepthEstimate DepthEstimator::EstimateUnguarded(const InputView& reference, cons
   estimate.coarse_confidence = CropToVector(coarse_confidence, estimate.width, estimate.height);
   estimate.flow_confidence = CropToVector(last.confidence, estimate.width, estimate.height);
   for (const StageOutput& stage : output.timings) {
-    estimate.stages.push_back({stage.name, stage.seconds, stage.macs, stage.points_processed, stage.points_refined,
-                               stage.points_full});
+    estimate.stages.push_back(
+        {stage.name, stage.seconds, stage.macs, stage.points_processed, stage.points_refined, stage.points_full});
     estimate.points_processed += stage.points_processed;
     estimate.points_refined += stage.points_refined;
     estimate.points_full += stage.points_full;

@@ -52,7 +52,7 @@ struct DepthEstimatorOptions {
   int drop_worst_sources = -1;
   // Points (hypotheses x pixels) per PointFlow tile: bounds memory as the image grows.
   int64_t chunk_points = kDefaultFlowChunkPoints;
-  int num_threads = 0;       // 0: std::thread::hardware_concurrency()
+  int num_threads = 0;  // 0: std::thread::hardware_concurrency()
   // The CPU's inference kernels (network/fused_variance.h, PointFlow's point-major layers); false runs the
   // tensor path they replace, the same values to rounding (the benchmark's reference).
   bool fused_kernels = true;
@@ -61,13 +61,13 @@ struct DepthEstimatorOptions {
   // (AVX512_BF16). The real validation's F-scores stay within noise of float32's (docs/benchmark.md).
   int bfloat16 = -1;
   bool UsesBFloat16() const;  // resolved for this CPU
-  bool use_cuda = true;      // when LibTorch has a CUDA device
-  int cuda_device_index = 0; // which one (COLMAP's gpu_index); an index LibTorch does not have is an error
+  bool use_cuda = true;       // when LibTorch has a CUDA device
+  int cuda_device_index = 0;  // which one (COLMAP's gpu_index); an index LibTorch does not have is an error
   FoveationMode foveation = FoveationMode::kNone;  // a roi_mask passed to Estimate takes precedence
   double foveation_confidence_threshold = 0.5;
   double foveation_gradient_threshold = 1.0;  // in coarse depth intervals between neighbouring coarse pixels
   int foveation_dilation = 1;                 // coarse pixels
-  int foveation_tile_size = 32;  // refinement tiles (pixels of each iteration) without region are skipped
+  int foveation_tile_size = 32;               // refinement tiles (pixels of each iteration) without region are skipped
   // Called with (stage, true) before and (stage, false) after each stage (the benchmark measures memory).
   std::function<void(const std::string&, bool)> stage_observer;
 
@@ -82,7 +82,7 @@ struct StageReport {
 };
 
 struct DepthEstimate {
-  int width = 0, height = 0;  // of the maps (the last iteration's resolution, padding cropped)
+  int width = 0, height = 0;             // of the maps (the last iteration's resolution, padding cropped)
   std::vector<float> depth;              // row-major, width * height
   std::vector<float> coarse_confidence;  // upsampled (nearest) to width x height
   std::vector<float> flow_confidence;    // of the last iteration; pixels not refined keep the earlier one

@@ -46,15 +46,14 @@ void NetworkConfig::Check() const {
   // Upper bounds far above any useful value, so that the sizes below (and the network's) cannot overflow.
   if (hypotheses_half < 1 || hypotheses_half > 100) fail("hypotheses_half (m) must be in [1, 100]");
   if (knn_window < 3 || knn_window > 101 || knn_window % 2 == 0) fail("knn_window must be odd and in [3, 101]");
-  const int min_candidates = (knn_window / 2 + 1) * (knn_window / 2 + 1) * std::min(knn_window / 2 + 1, 2 * hypotheses_half + 1);
+  const int min_candidates =
+      (knn_window / 2 + 1) * (knn_window / 2 + 1) * std::min(knn_window / 2 + 1, 2 * hypotheses_half + 1);
   if (num_neighbors < 1 || num_neighbors > min_candidates)
     fail("num_neighbors (k) must be in [1, " + std::to_string(min_candidates) +
          "] so that a corner point of the window has enough candidates");
 }
 
-std::string DepthSpacingName(DepthSpacing spacing) {
-  return spacing == DepthSpacing::kLinear ? "linear" : "inverse";
-}
+std::string DepthSpacingName(DepthSpacing spacing) { return spacing == DepthSpacing::kLinear ? "linear" : "inverse"; }
 
 DepthSpacing DepthSpacingFromName(const std::string& name) {
   if (name == "linear") return DepthSpacing::kLinear;
@@ -62,9 +61,7 @@ DepthSpacing DepthSpacingFromName(const std::string& name) {
   throw std::invalid_argument("depth spacing must be linear or inverse, got '" + name + "'");
 }
 
-std::string CoarseCostName(CoarseCost cost) {
-  return cost == CoarseCost::kVariance ? "variance" : "group_correlation";
-}
+std::string CoarseCostName(CoarseCost cost) { return cost == CoarseCost::kVariance ? "variance" : "group_correlation"; }
 
 CoarseCost CoarseCostFromName(const std::string& name) {
   if (name == "variance") return CoarseCost::kVariance;
@@ -104,22 +101,38 @@ NetworkConfig NetworkConfig::FromText(const std::string& text, const std::string
     const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
     try {
       if (key == "normalization") {
-        if (value == "batch_norm") config.normalization = Normalization::kBatchNorm;
-        else if (value == "group_norm") config.normalization = Normalization::kGroupNorm;
-        else throw std::invalid_argument(value);
-      } else if (key == "coordinate_tiling") config.coordinate_tiling = std::stoi(value);
-      else if (key == "coarse_cost") config.coarse_cost = CoarseCostFromName(value);
-      else if (key == "correlation_groups") config.correlation_groups = std::stoi(value);
-      else if (key == "num_depth_planes") config.num_depth_planes = std::stoi(value);
-      else if (key == "depth_spacing") config.depth_spacing = DepthSpacingFromName(value);
-      else if (key == "visibility_aware_variance") config.visibility_aware_variance = std::stoi(value) != 0;
-      else if (key == "drop_worst_sources") config.drop_worst_sources = std::stoi(value);
-      else if (key == "flow_scales") config.flow_scales = SplitDoubles(value);
-      else if (key == "flow_step_fractions") config.flow_step_fractions = SplitDoubles(value);
-      else if (key == "hypotheses_half") config.hypotheses_half = std::stoi(value);
-      else if (key == "num_neighbors") config.num_neighbors = std::stoi(value);
-      else if (key == "knn_window") config.knn_window = std::stoi(value);
-      else throw std::runtime_error(source_name + ": unknown configuration key '" + key + "'");
+        if (value == "batch_norm")
+          config.normalization = Normalization::kBatchNorm;
+        else if (value == "group_norm")
+          config.normalization = Normalization::kGroupNorm;
+        else
+          throw std::invalid_argument(value);
+      } else if (key == "coordinate_tiling")
+        config.coordinate_tiling = std::stoi(value);
+      else if (key == "coarse_cost")
+        config.coarse_cost = CoarseCostFromName(value);
+      else if (key == "correlation_groups")
+        config.correlation_groups = std::stoi(value);
+      else if (key == "num_depth_planes")
+        config.num_depth_planes = std::stoi(value);
+      else if (key == "depth_spacing")
+        config.depth_spacing = DepthSpacingFromName(value);
+      else if (key == "visibility_aware_variance")
+        config.visibility_aware_variance = std::stoi(value) != 0;
+      else if (key == "drop_worst_sources")
+        config.drop_worst_sources = std::stoi(value);
+      else if (key == "flow_scales")
+        config.flow_scales = SplitDoubles(value);
+      else if (key == "flow_step_fractions")
+        config.flow_step_fractions = SplitDoubles(value);
+      else if (key == "hypotheses_half")
+        config.hypotheses_half = std::stoi(value);
+      else if (key == "num_neighbors")
+        config.num_neighbors = std::stoi(value);
+      else if (key == "knn_window")
+        config.knn_window = std::stoi(value);
+      else
+        throw std::runtime_error(source_name + ": unknown configuration key '" + key + "'");
     } catch (const std::logic_error&) {  // std::sto* throw invalid_argument, or out_of_range for huge values
       throw std::runtime_error(source_name + ": bad value '" + value + "' for configuration key '" + key + "'");
     }
@@ -144,9 +157,7 @@ void NetworkConfig::UseArchitectureOf(const NetworkConfig& other) {
   correlation_groups = other.correlation_groups;
 }
 
-int NetworkConfig::CoarseCostChannels() const {
-  return coarse_cost == CoarseCost::kVariance ? 64 : correlation_groups;
-}
+int NetworkConfig::CoarseCostChannels() const { return coarse_cost == CoarseCost::kVariance ? 64 : correlation_groups; }
 
 NetworkConfig TrainingNetworkConfig() {
   NetworkConfig config;

@@ -26,9 +26,9 @@ enum class DepthSpacing { kLinear, kInverse };
 // or the mean over the sources of each channel group's correlation with the reference, features L2-normalised
 // per group (as group-wise correlation MVS networks do): bounded, and blind to the features' scale.
 enum class CoarseCost { kVariance, kGroupCorrelation };
-std::string CoarseCostName(CoarseCost cost);           // "variance" | "group_correlation"
-CoarseCost CoarseCostFromName(const std::string& name);  // throws std::invalid_argument naming the value
-std::string DepthSpacingName(DepthSpacing spacing);  // "linear" | "inverse"
+std::string CoarseCostName(CoarseCost cost);                 // "variance" | "group_correlation"
+CoarseCost CoarseCostFromName(const std::string& name);      // throws std::invalid_argument naming the value
+std::string DepthSpacingName(DepthSpacing spacing);          // "linear" | "inverse"
 DepthSpacing DepthSpacingFromName(const std::string& name);  // throws std::invalid_argument naming the value
 
 struct NetworkConfig {

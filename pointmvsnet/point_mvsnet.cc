@@ -55,7 +55,6 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
-
 // Region to refine at the coarse resolution from low confidence or sharp depth changes.
 torch::Tensor AutomaticRegion(const torch::Tensor& depth, const torch::Tensor& confidence,
                               const torch::Tensor& interval, const Foveation& foveation) {
@@ -63,10 +62,12 @@ torch::Tensor AutomaticRegion(const torch::Tensor& depth, const torch::Tensor& c
   const torch::Tensor padded = F::pad(depth, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReplicate));
   const int64_t h = depth.size(2), w = depth.size(3);
   using torch::indexing::Slice;
-  const torch::Tensor dx = (padded.index({Slice(), Slice(), Slice(1, h + 1), Slice(2, w + 2)}) - depth).abs().maximum(
-      (padded.index({Slice(), Slice(), Slice(1, h + 1), Slice(0, w)}) - depth).abs());
-  const torch::Tensor dy = (padded.index({Slice(), Slice(), Slice(2, h + 2), Slice(1, w + 1)}) - depth).abs().maximum(
-      (padded.index({Slice(), Slice(), Slice(0, h), Slice(1, w + 1)}) - depth).abs());
+  const torch::Tensor dx = (padded.index({Slice(), Slice(), Slice(1, h + 1), Slice(2, w + 2)}) - depth)
+                               .abs()
+                               .maximum((padded.index({Slice(), Slice(), Slice(1, h + 1), Slice(0, w)}) - depth).abs());
+  const torch::Tensor dy = (padded.index({Slice(), Slice(), Slice(2, h + 2), Slice(1, w + 1)}) - depth)
+                               .abs()
+                               .maximum((padded.index({Slice(), Slice(), Slice(0, h), Slice(1, w + 1)}) - depth).abs());
   region = region.logical_or(dx.maximum(dy) > foveation.gradient_threshold * interval);
   if (foveation.dilation > 0) {
     const int size = 2 * foveation.dilation + 1;
@@ -101,7 +102,8 @@ PointMVSNetImpl::PointMVSNetImpl(const NetworkConfig& config) : config_(config) 
 void PointMVSNetImpl::SetSchedule(const NetworkConfig& config) {
   config.Check();
   if (!config.SameArchitecture(config_))
-    throw std::invalid_argument("PointMVSNet: the architecture (normalization, coordinate_tiling, coarse cost) cannot change");
+    throw std::invalid_argument(
+        "PointMVSNet: the architecture (normalization, coordinate_tiling, coarse cost) cannot change");
   config_ = config;
 }
 
@@ -164,13 +166,12 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
   StageClock volume_clock("cost_volume", settings, &output.timings);
   const torch::Tensor planes =
       DepthPlanes(input.depth_min, input.depth_max, config_.num_depth_planes, config_.depth_spacing);
-  torch::Tensor volume =
-      config_.coarse_cost == CoarseCost::kGroupCorrelation
-          ? WarpedCorrelationVolume(coarse_features, input.cameras, planes, coarse_scale, config_.correlation_groups,
-                                    config_.drop_worst_sources)
-          : WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale,
-                                 config_.visibility_aware_variance, config_.drop_worst_sources, /*plane_chunk=*/8,
-                                 settings.fused_kernels);
+  torch::Tensor volume = config_.coarse_cost == CoarseCost::kGroupCorrelation
+                             ? WarpedCorrelationVolume(coarse_features, input.cameras, planes, coarse_scale,
+                                                       config_.correlation_groups, config_.drop_worst_sources)
+                             : WarpedVarianceVolume(coarse_features, input.cameras, planes, coarse_scale,
+                                                    config_.visibility_aware_variance, config_.drop_worst_sources,
+                                                    /*plane_chunk=*/8, settings.fused_kernels);
   coarse_features.clear();
   volume_clock.Stop();
 
@@ -221,9 +222,9 @@ ModelOutput PointMVSNetImpl::ForwardNormalized(const ModelInput& input, const Ru
     const torch::Tensor interval = UpsampleNearest(coarse.interval, h, w);
     if (settings.foveation.mode == Foveation::Mode::kMask) {
       const int64_t factor = static_cast<int64_t>(std::llround(1.0 / flow.scale));
-      flow.roi = settings.foveation.mask.index(
-          {torch::indexing::Slice(), torch::indexing::Slice(), torch::indexing::Slice(0, torch::indexing::None, factor),
-           torch::indexing::Slice(0, torch::indexing::None, factor)});
+      flow.roi = settings.foveation.mask.index({torch::indexing::Slice(), torch::indexing::Slice(),
+                                                torch::indexing::Slice(0, torch::indexing::None, factor),
+                                                torch::indexing::Slice(0, torch::indexing::None, factor)});
     } else if (settings.foveation.mode == Foveation::Mode::kAuto) {
       flow.roi = UpsampleNearest(coarse_region, h, w);
     }

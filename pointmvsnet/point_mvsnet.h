@@ -21,8 +21,8 @@ namespace mvs {
 void KeepFreedMemory();
 
 struct ModelInput {
-  std::vector<torch::Tensor> images;  // [view] (B, 3, H, W) normalised, H and W multiples of 64; [0] = reference
-  std::vector<CameraBatch> cameras;   // [view]
+  std::vector<torch::Tensor> images;   // [view] (B, 3, H, W) normalised, H and W multiples of 64; [0] = reference
+  std::vector<CameraBatch> cameras;    // [view]
   torch::Tensor depth_min, depth_max;  // (B) float64
 };
 

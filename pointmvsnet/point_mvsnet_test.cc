@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The whole model through DepthEstimator: output geometry, scale, tiling and batch invariance, weights
 // files, image sizes, foveated inference.
-#include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/point_mvsnet.h"
+#include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/research/plane_scene.h"
 #include "pointmvsnet/view_input.h"
 #include "pointmvsnet/weights_file.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <filesystem>
@@ -30,11 +30,12 @@ research::PlaneScene SmallScene(int width = 128, int height = 96) {
   const research::PlaneScene scene =
       research::RenderPlaneScene(width, height, 4.0, {{0.08, 0.0}, {-0.08, 0.01}, {0.0, 0.08}});
   return research::MoveWorld(scene, Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
-                            Eigen::Vector3d(0.5, -1.0, 2.0));
+                             Eigen::Vector3d(0.5, -1.0, 2.0));
 }
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("pointmvsnet_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("pointmvsnet_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 double MaxRelativeDifference(const std::vector<float>& a, const std::vector<float>& b, double scale_b = 1.0) {
@@ -47,7 +48,8 @@ double MaxRelativeDifference(const std::vector<float>& a, const std::vector<floa
 
 double MaxAbsoluteDifference(const std::vector<float>& a, const std::vector<float>& b) {
   double worst = 0;
-  for (size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
   return worst;
 }
 
@@ -109,7 +111,8 @@ TEST(PointMVSNet, BatchingDoesNotChangeTheResult) {
   model->Initialize(4);
   model->eval();
   torch::NoGradGuard no_grad;
-  const research::PlaneScene first = SmallScene(), second = research::RenderPlaneScene(128, 96, 3.0, {{0.1, 0.0}, {0.0, -0.1}, {-0.1, 0.05}});
+  const research::PlaneScene first = SmallScene(),
+                             second = research::RenderPlaneScene(128, 96, 3.0, {{0.1, 0.0}, {0.0, -0.1}, {-0.1, 0.05}});
   auto prepare = [](const research::PlaneScene& scene) {
     std::vector<PreparedView> views{PrepareView(scene.reference, -1, torch::kCPU)};
     for (const InputView& source : scene.sources) views.push_back(PrepareView(source, -1, torch::kCPU));
@@ -118,7 +121,9 @@ TEST(PointMVSNet, BatchingDoesNotChangeTheResult) {
   RunSettings settings;
   const torch::Tensor alone = model->forward(BatchInput({prepare(second)}, {1.5}, {5.0}), settings).final_stage().depth;
   const torch::Tensor together =
-      model->forward(BatchInput({prepare(first), prepare(second)}, {2.0, 1.5}, {6.0, 5.0}), settings).final_stage().depth;
+      model->forward(BatchInput({prepare(first), prepare(second)}, {2.0, 1.5}, {6.0, 5.0}), settings)
+          .final_stage()
+          .depth;
   // The same to rounding: matrix products over more rows may round differently, and a rounding-level change
   // can swap a nearly tied neighbour of the kNN at a pixel or two.
   const torch::Tensor difference = (together[1] - alone[0]).abs();
@@ -152,7 +157,8 @@ TEST(DepthEstimator, AnyImageSizeIsPaddedAndCroppedBack) {
   for (float d : estimate.depth) ASSERT_TRUE(std::isfinite(d));
   // max_image_size scales the network input down; the maps follow.
   options.max_image_size = 64;
-  const DepthEstimate small = DepthEstimator::CreateRandom(options, 5)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate small =
+      DepthEstimator::CreateRandom(options, 5)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_EQ(small.width, 32);
   EXPECT_EQ(small.height, 24);
 }
@@ -184,7 +190,8 @@ TEST(DepthEstimator, CoarseStageOnDecimatedImages) {
   auto blocks_constant = [](const DepthEstimate& e, int block) {
     for (int r = 0; r < e.height; ++r)
       for (int c = 0; c < e.width; ++c)
-        if (e.coarse_confidence[r * e.width + c] != e.coarse_confidence[(r / block * block) * e.width + c / block * block])
+        if (e.coarse_confidence[r * e.width + c] !=
+            e.coarse_confidence[(r / block * block) * e.width + c / block * block])
           return false;
     return true;
   };
@@ -220,7 +227,8 @@ TEST(DepthEstimator, FoveatedInferenceRefinesOnlyTheRegion) {
   EXPECT_LT(foveated.points_refined, full.points_refined / 4);
   options.network.flow_scales = {};
   options.network.flow_step_fractions = {};
-  const DepthEstimate coarse = DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate coarse =
+      DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   ASSERT_EQ(full.width, 32);
   ASSERT_EQ(coarse.width, 16);
   for (int r = 0; r < full.height; ++r)
@@ -235,7 +243,8 @@ TEST(DepthEstimator, FoveatedInferenceRefinesOnlyTheRegion) {
   options = SmallOptions();
   options.foveation = FoveationMode::kAuto;
   options.foveation_confidence_threshold = 0.3;
-  const DepthEstimate automatic = DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
+  const DepthEstimate automatic =
+      DepthEstimator::CreateRandom(options, 6)->Estimate(scene.reference, scene.sources, 2.0, 6.0);
   EXPECT_LE(automatic.points_refined, automatic.points_full);
   for (float d : automatic.depth) ASSERT_TRUE(std::isfinite(d));
 }

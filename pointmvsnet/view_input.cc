@@ -34,10 +34,14 @@ PreparedView PrepareView(const InputView& view, int max_image_size, const torch:
   if (view.image.empty()) throw std::invalid_argument("PrepareView: empty image");
   cv::Mat rgb;
   const int channels = view.image.channels();
-  if (channels == 3) cv::cvtColor(view.image, rgb, cv::COLOR_BGR2RGB);
-  else if (channels == 1) cv::cvtColor(view.image, rgb, cv::COLOR_GRAY2RGB);
-  else if (channels == 4) cv::cvtColor(view.image, rgb, cv::COLOR_BGRA2RGB);
-  else throw std::invalid_argument("PrepareView: images must have 1, 3 or 4 channels");
+  if (channels == 3)
+    cv::cvtColor(view.image, rgb, cv::COLOR_BGR2RGB);
+  else if (channels == 1)
+    cv::cvtColor(view.image, rgb, cv::COLOR_GRAY2RGB);
+  else if (channels == 4)
+    cv::cvtColor(view.image, rgb, cv::COLOR_BGRA2RGB);
+  else
+    throw std::invalid_argument("PrepareView: images must have 1, 3 or 4 channels");
   rgb.convertTo(rgb, CV_32F);
   PreparedView prepared;
   prepared.original_width = view.image.cols;
@@ -50,9 +54,8 @@ PreparedView PrepareView(const InputView& view, int max_image_size, const torch:
     cv::resize(rgb, rgb, size, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
   }
   const int Hp = PaddedSize(size.height), Wp = PaddedSize(size.width);
-  torch::Tensor image = torch::from_blob(rgb.data, {size.height, size.width, 3}, torch::kFloat32)
-                            .permute({2, 0, 1})
-                            .unsqueeze(0);
+  torch::Tensor image =
+      torch::from_blob(rgb.data, {size.height, size.width, 3}, torch::kFloat32).permute({2, 0, 1}).unsqueeze(0);
   image = torch::constant_pad_nd(image, {0, Wp - size.width, 0, Hp - size.height}, 0.0);
   prepared.image = NormalizeImage(image, size.width, size.height).to(device);
 

@@ -14,8 +14,8 @@
 namespace mvs {
 
 struct PreparedView {
-  torch::Tensor image;  // (1, 3, Hp, Wp) normalised, zero padding
-  CameraBatch camera;   // batch of one
+  torch::Tensor image;        // (1, 3, Hp, Wp) normalised, zero padding
+  CameraBatch camera;         // batch of one
   int width = 0, height = 0;  // resized content size (multiples of 8)
   int original_width = 0, original_height = 0;
 };

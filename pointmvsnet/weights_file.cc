@@ -102,8 +102,8 @@ void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const
       problems.push_back("tensor '" + name + "' has shape " + ShapeText(tensor.sizes()) + ", the network expects " +
                          ShapeText(target->second.sizes()));
     } else if (target->second.scalar_type() != tensor.scalar_type()) {
-      problems.push_back("tensor '" + name + "' has type " + DtypeName(tensor.scalar_type()) + ", the network expects " +
-                         DtypeName(target->second.scalar_type()));
+      problems.push_back("tensor '" + name + "' has type " + DtypeName(tensor.scalar_type()) +
+                         ", the network expects " + DtypeName(target->second.scalar_type()));
     }
   }
   for (const auto& [name, tensor] : targets)
@@ -113,7 +113,8 @@ void LoadModuleTensors(const WeightsFile& file, torch::nn::Module& module, const
     problems.clear();
   }
   if (!problems.empty()) {
-    std::string message = path + ": the weights do not fit the network (" + std::to_string(problems.size()) + " problems):";
+    std::string message =
+        path + ": the weights do not fit the network (" + std::to_string(problems.size()) + " problems):";
     for (const std::string& problem : problems) message += "\n  " + problem;
     throw std::runtime_error(message);
   }

@@ -98,9 +98,12 @@ WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string&
       header >> d;
       if (!header || d < 0) fail("bad shape in tensor header '" + line + "'");
     }
-    if (dtype == "float32") tensor.dtype = WeightsDtype::kFloat32;
-    else if (dtype == "int64") tensor.dtype = WeightsDtype::kInt64;
-    else fail("tensor '" + tensor.name + "' has unsupported type '" + dtype + "'");
+    if (dtype == "float32")
+      tensor.dtype = WeightsDtype::kFloat32;
+    else if (dtype == "int64")
+      tensor.dtype = WeightsDtype::kInt64;
+    else
+      fail("tensor '" + tensor.name + "' has unsupported type '" + dtype + "'");
     // The data must fit in what is left of the file; checked factor by factor, so that a huge shape neither
     // overflows nor makes ReadWeightsFile allocate it.
     tensor.data_offset = in.pos();
@@ -109,14 +112,14 @@ WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string&
     tensor.data_bytes = empty ? 0 : WeightsDtypeSize(tensor.dtype);
     for (int64_t d : tensor.shape) {
       if (tensor.data_bytes > 0 && static_cast<uint64_t>(d) > left / tensor.data_bytes) {
-        fail("truncated in the data of tensor '" + tensor.name + "' (its header '" + line + "' asks for more than the " +
-             std::to_string(left) + " bytes left in the file)");
+        fail("truncated in the data of tensor '" + tensor.name + "' (its header '" + line +
+             "' asks for more than the " + std::to_string(left) + " bytes left in the file)");
       }
       tensor.data_bytes *= static_cast<size_t>(d);
     }
     if (tensor.data_bytes > left) {
-      fail("truncated in the data of tensor '" + tensor.name + "' (" + std::to_string(tensor.data_bytes) +
-           " bytes, " + std::to_string(left) + " left in the file)");
+      fail("truncated in the data of tensor '" + tensor.name + "' (" + std::to_string(tensor.data_bytes) + " bytes, " +
+           std::to_string(left) + " left in the file)");
     }
     in.Skip(tensor.data_bytes);
     file.tensors.push_back(std::move(tensor));
@@ -136,8 +139,8 @@ WeightsFileRecords ParseWeightsFile(const std::string& bytes, const std::string&
 std::string WeightsFileHeader(const std::string& kind, const NetworkConfig& config,
                               const std::map<std::string, std::string>& metadata, size_t num_tensors) {
   std::ostringstream out;
-  out << kMagic << "\nversion=" << kWeightsFileVersion << "\nkind=" << kind << "\n[config]\n" << config.ToText()
-      << "[metadata]\n";
+  out << kMagic << "\nversion=" << kWeightsFileVersion << "\nkind=" << kind << "\n[config]\n"
+      << config.ToText() << "[metadata]\n";
   for (const auto& [key, value] : metadata) {
     if (key.find_first_of("=\n") != std::string::npos || value.find('\n') != std::string::npos)
       throw std::invalid_argument("weights file: metadata keys/values must be single lines without '='");

@@ -39,8 +39,8 @@ DepthRange DepthRangeFromDepths(std::vector<double> depths, const std::string& v
   const int count = static_cast<int>(depths.size());
   if (count < options.min_num_points) {
     std::ostringstream message;
-    message << "image " << view_name << " sees only " << count
-            << " sparse point(s) in front of its camera; at least " << options.min_num_points
+    message << "image " << view_name << " sees only " << count << " sparse point(s) in front of its camera; at least "
+            << options.min_num_points
             << " are needed to bound its depth range. Give the range explicitly "
                "(--PatchMatchStereo.depth_min / depth_max) or improve the sparse model.";
     throw std::runtime_error(message.str());

@@ -24,8 +24,8 @@ double TriangulationAngleWeight(double theta_deg, const ViewScoreOptions& option
   return std::exp(-d * d / (2.0 * sigma * sigma));
 }
 
-std::vector<double> ComputeViewScores(const std::vector<View>& views, const SparseModel& model,
-                                      size_t reference, const ViewScoreOptions& options) {
+std::vector<double> ComputeViewScores(const std::vector<View>& views, const SparseModel& model, size_t reference,
+                                      const ViewScoreOptions& options) {
   options.Check();
   if (reference >= views.size()) {
     throw std::runtime_error("view score: reference index " + std::to_string(reference) + " out of range (" +
@@ -43,8 +43,8 @@ std::vector<double> ComputeViewScores(const std::vector<View>& views, const Spar
   for (const uint64_t point_id : ref.point3D_ids) {
     const auto point_it = model.points3D.find(point_id);
     if (point_it == model.points3D.end()) {
-      throw std::runtime_error("view score: view " + ref.name + " observes point3D " +
-                               std::to_string(point_id) + ", which the sparse model lacks");
+      throw std::runtime_error("view score: view " + ref.name + " observes point3D " + std::to_string(point_id) +
+                               ", which the sparse model lacks");
     }
     const Point3D& point = point_it->second;
     const Eigen::Vector3d to_ref = ref_center - point.xyz;
@@ -66,15 +66,13 @@ std::vector<double> ComputeViewScores(const std::vector<View>& views, const Spar
   return scores;
 }
 
-std::vector<double> ComputeViewScores(const Workspace& workspace, size_t reference,
-                                      const ViewScoreOptions& options) {
+std::vector<double> ComputeViewScores(const Workspace& workspace, size_t reference, const ViewScoreOptions& options) {
   return ComputeViewScores(workspace.views(), workspace.model(), reference, options);
 }
 
 namespace {
 
-std::vector<ScoredView> RankByScore(const Workspace& workspace, size_t reference,
-                                    const std::vector<double>& scores) {
+std::vector<ScoredView> RankByScore(const Workspace& workspace, size_t reference, const std::vector<double>& scores) {
   std::vector<ScoredView> ranked;
   for (size_t j = 0; j < scores.size(); ++j) {
     if (j != reference) ranked.push_back({j, workspace.view(j).name, scores[j]});

@@ -27,8 +27,8 @@ double TriangulationAngleWeight(double theta_deg, const ViewScoreOptions& option
 
 // Score of every view against `reference` (index into views(); the reference itself gets 0). Views must
 // list the sparse points they observe (View::point3D_ids) and the model must hold those points.
-std::vector<double> ComputeViewScores(const std::vector<View>& views, const SparseModel& model,
-                                      size_t reference, const ViewScoreOptions& options = {});
+std::vector<double> ComputeViewScores(const std::vector<View>& views, const SparseModel& model, size_t reference,
+                                      const ViewScoreOptions& options = {});
 std::vector<double> ComputeViewScores(const Workspace& workspace, size_t reference,
                                       const ViewScoreOptions& options = {});
 
@@ -53,7 +53,6 @@ struct SourceViewSelection {
 SourceViewSelection SelectSourceViews(const Workspace& workspace, const PatchMatchEntry& entry,
                                       const ViewScoreOptions& options = {});
 // One selection per entry of the workspace's stereo/patch-match.cfg (missing file: "__auto__, 20" for all).
-std::vector<SourceViewSelection> SelectSourceViews(const Workspace& workspace,
-                                                   const ViewScoreOptions& options = {});
+std::vector<SourceViewSelection> SelectSourceViews(const Workspace& workspace, const ViewScoreOptions& options = {});
 
 }  // namespace mvs

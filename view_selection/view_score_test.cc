@@ -53,8 +53,8 @@ class ViewScoreTest : public ::testing::Test {
 
 TEST(TriangulationAngleWeight, MatchesMvsnetGaussian) {
   EXPECT_DOUBLE_EQ(TriangulationAngleWeight(5.0), 1.0);
-  EXPECT_NEAR(TriangulationAngleWeight(4.0), std::exp(-0.5), 1e-12);    // sigma 1 below theta0
-  EXPECT_NEAR(TriangulationAngleWeight(15.0), std::exp(-0.5), 1e-12);   // sigma 10 above theta0
+  EXPECT_NEAR(TriangulationAngleWeight(4.0), std::exp(-0.5), 1e-12);   // sigma 1 below theta0
+  EXPECT_NEAR(TriangulationAngleWeight(15.0), std::exp(-0.5), 1e-12);  // sigma 10 above theta0
   EXPECT_NEAR(TriangulationAngleWeight(25.0), std::exp(-2.0), 1e-12);
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet benchmark_network: its options, then RunNetworkBenchmark (pointmvsnet/research/network_benchmark.h).
+// colmap_pointmvsnet benchmark_network: its options, then RunNetworkBenchmark
+// (pointmvsnet/research/network_benchmark.h).
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/research/network_benchmark.h"
 
@@ -15,6 +16,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
   NetworkBenchmarkOptions options;
   po::options_description description("Benchmark");
+  // clang-format off
   description.add_options()
       ("Benchmark.sizes", po::value(&options.sizes)->default_value(options.sizes), "image sizes WxH, comma separated")
       ("Benchmark.num_views", po::value(&options.num_views)->default_value(options.num_views), "reference + sources")
@@ -44,6 +46,7 @@ int RunBenchmarkNetwork(int argc, char** argv) {
       ("Benchmark.classical_stages", po::value(&options.classical_stages)->default_value(options.classical_stages),
        "also time the plane sweep and the photometric refinement that patch_match_stereo runs beside the network, "
        "on the same scene: all threads against one, the baseline");
+  // clang-format on
   if (!ParseCommandOptions("benchmark_network", kSummary, description, argc, argv)) return 0;
   RunNetworkBenchmark(options);
   return 0;

@@ -63,8 +63,10 @@ bool ParseCommandOptions(const std::string& command, const std::string& summary,
   namespace po = boost::program_options;
   std::string project_path;
   po::options_description general("General");
+  // clang-format off
   general.add_options()("help,h", "print the options with their defaults")(
       "project_path", po::value<std::string>(&project_path), "read options from this .ini file");
+  // clang-format on
   po::options_description all;
   all.add(general).add(options);
   po::variables_map vm;

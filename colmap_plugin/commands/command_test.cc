@@ -86,11 +86,13 @@ Parsed Parse(std::vector<std::string> words, const OptionPresets* presets = null
   namespace po = boost::program_options;
   Parsed parsed;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()("workspace_path", po::value<std::string>())(
       "image_names", po::value<std::string>(&parsed.image_names)->default_value(""))(
       "PointMVSNet.num_threads", po::value<int>(&parsed.num_threads)->default_value(-1))(
       "PointMVSNet.num_depth_planes", po::value<int>(&parsed.num_depth_planes)->default_value(96))(
       "preset", po::value<std::string>()->default_value("default"));
+  // clang-format on
   words.insert(words.begin(), "some_command");
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());

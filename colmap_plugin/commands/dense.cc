@@ -18,8 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 namespace po = boost::program_options;
 
-constexpr const char* kDenseSummary =
-    "patch_match_stereo, then `colmap stereo_fusion` into <workspace>/fused.ply";
+constexpr const char* kDenseSummary = "patch_match_stereo, then `colmap stereo_fusion` into <workspace>/fused.ply";
 constexpr const char* kBatchSummary =
     "dense over every scene workspace in a folder (<root>/<scene>/sparse ...), continuing past failures";
 
@@ -81,8 +80,10 @@ int RunDense(int argc, char** argv) {
   StereoCommandOptions stereo;
   StereoFusionOptions fusion;
   stereo.Add(&options);
+  // clang-format off
   options.add_options()("output_path", po::value<std::string>(&fusion.output_path)->default_value(""),
                         "fused point cloud (empty = <workspace>/fused.ply)");
+  // clang-format on
   AddStereoFusionOptions(&options, &fusion);
   if (!ParseCommandOptions("dense", kDenseSummary, options, argc, argv, &StereoCommandOptions::Presets())) {
     return 0;
@@ -98,8 +99,10 @@ int RunBatch(int argc, char** argv) {
   std::string root;
   StereoCommandOptions stereo;
   StereoFusionOptions fusion;
+  // clang-format off
   options.add_options()("root_path", po::value<std::string>(&root)->required(),
                         "folder of scene workspaces, each a COLMAP dense workspace; fused.ply goes into each");
+  // clang-format on
   stereo.Add(&options, /*with_workspace=*/false);
   AddStereoFusionOptions(&options, &fusion);
   stereo.stereo.workspace_path = "(per scene)";

@@ -2,8 +2,8 @@
 // colmap_pointmvsnet evaluate_cloud: a fused point cloud against a ground-truth mesh or cloud (Tanks and Temples
 // precision / recall / F-score at a threshold, and the distances both ways).
 #include "colmap_plugin/commands/command.h"
-#include "evaluation/cloud_metrics.h"
 #include "colmap_plugin/formats/ply.h"
+#include "evaluation/cloud_metrics.h"
 
 #include <cstdio>
 #include <stdexcept>
@@ -21,6 +21,7 @@ int RunEvaluateCloud(int argc, char** argv) {
   MeshSamplingOptions sampling;
   int num_threads = -1;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("input_path", po::value<std::string>(&input_path)->required(), "the reconstruction (PLY)")
       ("gt_mesh_path", po::value<std::string>(&gt_mesh_path), "ground-truth mesh (PLY with faces), sampled uniformly")
@@ -30,6 +31,7 @@ int RunEvaluateCloud(int argc, char** argv) {
        "mesh sampling spacing (0 = threshold / 10)")
       ("Evaluation.seed", po::value<uint32_t>(&sampling.seed)->default_value(0), "mesh sampling seed")
       ("Evaluation.num_threads", po::value<int>(&num_threads)->default_value(-1), "threads (-1 = all cores)");
+  // clang-format on
   if (!ParseCommandOptions("evaluate_cloud", kSummary, options, argc, argv)) return 0;
   if (gt_mesh_path.empty() == gt_cloud_path.empty()) {
     throw std::runtime_error("evaluate_cloud: give exactly one of --gt_mesh_path and --gt_cloud_path");

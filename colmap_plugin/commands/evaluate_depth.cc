@@ -29,6 +29,7 @@ int RunEvaluateDepth(int argc, char** argv) {
   bool per_view = true;
   DepthEvaluationOptions evaluation;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("workspace_path", po::value<std::string>(&workspace_path)->required(), "COLMAP dense workspace")
       ("gt_path", po::value<std::string>(&gt_path)->required(), "folder with depth_maps/<name>.bin ground truth")
@@ -42,6 +43,7 @@ int RunEvaluateDepth(int argc, char** argv) {
        "depth range for range-relative errors (-1 = each view's sparse range)")
       ("Evaluation.depth_max", po::value<double>(&evaluation.depth_max)->default_value(evaluation.depth_max), "")
       ("Evaluation.per_view", po::value<bool>(&per_view)->default_value(per_view), "print a row per view");
+  // clang-format on
   if (!ParseCommandOptions("evaluate_depth", kSummary, options, argc, argv)) return 0;
   if (input_type.empty() || input_type.find_first_of("/. ") != std::string::npos) {
     throw std::runtime_error("evaluate_depth: --input_type must be a map type such as photometric or geometric, got '" +
@@ -55,7 +57,8 @@ int RunEvaluateDepth(int argc, char** argv) {
   const WorkspaceDepthEvaluation result = EvaluateWorkspaceDepthMaps(workspace, gt_path, input_type, evaluation);
   if (!result.views.empty() && result.without_prediction.size() == result.views.size()) {
     throw std::runtime_error("evaluate_depth: no view has a " + input_type + " depth map (" +
-                             workspace.DepthMapPath(result.without_prediction.front(), input_type) + " and the others)");
+                             workspace.DepthMapPath(result.without_prediction.front(), input_type) +
+                             " and the others)");
   }
 
   std::printf("%-24s %7s %10s %10s %9s %9s", "view", "compl%", "mean_abs", "med_abs", "mean_rel%", "med_rel%");

@@ -6,8 +6,8 @@
 // prints (and writes) the tables.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/refinement_options.h"
-#include "colmap_plugin/stereo/shipped_files.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/shipped_files.h"
 #include "pointmvsnet/training/network_evaluation.h"
 
 #include <chrono>
@@ -25,11 +25,12 @@ constexpr const char* kSummary =
 
 int RunEvaluateNetwork(int argc, char** argv) {
   namespace po = boost::program_options;
-  EvaluateNetworkOptions o;  // weights_path empty: the shipped weights (shipped_files.h)
-  std::string output_path;   // markdown tables; empty = print only
-  std::string tum_path = "auto";  // auto: the source tree's shared data (shipped_files.h); empty: skip
+  EvaluateNetworkOptions o;         // weights_path empty: the shipped weights (shipped_files.h)
+  std::string output_path;          // markdown tables; empty = print only
+  std::string tum_path = "auto";    // auto: the source tree's shared data (shipped_files.h); empty: skip
   std::string refinement_variants;  // ';'-separated
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("weights_path", po::value<std::string>(&o.weights_path)->default_value(o.weights_path),
        "network weights (empty = the shipped ones)")
@@ -88,7 +89,9 @@ int RunEvaluateNetwork(int argc, char** argv) {
       ("Evaluate.bfloat16", po::value<int>(&o.bfloat16)->default_value(o.bfloat16),
        "PointFlow's matrix products in bfloat16: 1, 0, or -1 where the CPU has AVX512_BF16")
       ;
+  // clang-format on
   AddPhotometricRefinementOptions(&options, "Refinement", &o.refinement);
+  // clang-format off
   options.add_options()
       ("Evaluate.refinement_variants", po::value<std::string>(&refinement_variants)->default_value(""),
        "more NCC-refined rows from the same network maps: ';'-separated 'name=value,...' overriding --Refinement.* "
@@ -98,13 +101,15 @@ int RunEvaluateNetwork(int argc, char** argv) {
        "network / sweep depth (colours over the view's range) "
        "and their errors (black: within 1 %, white: 5 % or more, red: no depth); the same maps as COLMAP .bin "
        "(truth, seen truth, coarse, network, confidences, sweep) and the depth range");
+  // clang-format on
   if (!ParseCommandOptions("evaluate_network", kSummary, options, argc, argv)) return 0;
   if (o.weights_path.empty()) o.weights_path = ShippedWeightsPath();
   o.tum_path = tum_path;
   std::stringstream variants(refinement_variants);
   for (std::string variant; std::getline(variants, variant, ';');)
     if (!variant.empty()) o.refinement_variants.push_back(variant);
-  if (tum_path == "auto") o.tum_path = std::filesystem::is_directory(DefaultTumPairsPath()) ? DefaultTumPairsPath() : "";
+  if (tum_path == "auto")
+    o.tum_path = std::filesystem::is_directory(DefaultTumPairsPath()) ? DefaultTumPairsPath() : "";
 
   const auto start = std::chrono::steady_clock::now();
   const NetworkEvaluation evaluation = EvaluateNetwork(o);

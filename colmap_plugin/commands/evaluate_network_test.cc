@@ -11,8 +11,8 @@
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -34,9 +34,9 @@ int RunEvaluateNetwork(std::vector<std::string> args) {
 
 // Two small synthetic validation views, no TUM pairs, and `extra`.
 int RunEvaluate(const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {"--Evaluate.num_samples", "2", "--Evaluate.image_width", "192",
-                                   "--Evaluate.image_height", "128", "--Evaluate.tum_pairs", "0",
-                                   "--Evaluate.tum_multiview_views", "0", "--Evaluate.split", "validation"};
+  std::vector<std::string> args = {"--Evaluate.num_samples",         "2",   "--Evaluate.image_width", "192",
+                                   "--Evaluate.image_height",        "128", "--Evaluate.tum_pairs",   "0",
+                                   "--Evaluate.tum_multiview_views", "0",   "--Evaluate.split",       "validation"};
   args.insert(args.end(), extra.begin(), extra.end());
   return RunEvaluateNetwork(args);
 }
@@ -202,7 +202,8 @@ TEST(EvaluateNetworkCommand, TableOfEveryStageWithTheBaselineAndLooseRanges) {
   const std::string d = ReadFile(inverse);
   EXPECT_NE(d.find("D = 48 planes in inverse depth"), std::string::npos) << d;
   EXPECT_NE(a.find("the plane sweep's planes even in inverse depth, windows of 3 % of the image's side"),
-            std::string::npos) << a;
+            std::string::npos)
+      << a;
   EXPECT_NE(Cell(d, "coarse", 2), Cell(a, "coarse", 2));
   EXPECT_EQ(Cell(d, "plane sweep NCC", 2), Cell(a, "plane sweep NCC", 2));
   const std::string even = dir / "even.md";
@@ -237,8 +238,8 @@ TEST(EvaluateNetworkCommand, RegistersTumSourcePosesToTheImages) {
   const std::string root = dir / "tum";
   WriteTumStylePair(root, 0.8);
   const std::string registered = dir / "registered.md", given = dir / "given.md";
-  const std::vector<std::string> tum = {"--Evaluate.num_samples", "0", "--Evaluate.tum_path", root,
-                                        "--Evaluate.tum_pairs", "1", "--Evaluate.tum_max_image_size", "192",
+  const std::vector<std::string> tum = {"--Evaluate.num_samples",         "0", "--Evaluate.tum_path",           root,
+                                        "--Evaluate.tum_pairs",           "1", "--Evaluate.tum_max_image_size", "192",
                                         "--Evaluate.tum_multiview_views", "0"};
   std::vector<std::string> args = tum;
   args.insert(args.end(), {"--output_path", registered});
@@ -265,8 +266,8 @@ TEST(EvaluateNetworkCommand, ScoresRealMultiViewScenesMergedFromPairsThatShareAF
   WriteRealSampleFolder(root + "/rgbd_000", sample, 0, 1);
   WriteRealSampleFolder(root + "/rgbd_001", sample, 1, 2);  // frame 1 again: one scene of three frames
   const std::string out = dir / "multiview.md";
-  ASSERT_EQ(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0", "--Evaluate.tum_path",
-                                root, "--Evaluate.tum_max_image_size", "192", "--output_path", out}),
+  ASSERT_EQ(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0", "--Evaluate.tum_path", root,
+                                "--Evaluate.tum_max_image_size", "192", "--output_path", out}),
             0);
   const std::string a = ReadFile(out);
   EXPECT_NE(a.find("### TUM RGB-D multi-view scenes (real images)"), std::string::npos) << a;
@@ -277,8 +278,8 @@ TEST(EvaluateNetworkCommand, ScoresRealMultiViewScenesMergedFromPairsThatShareAF
   EXPECT_GT(Cell(a, "flow_3", 8), 0.0) << a;
   // One pair alone makes no multi-view scene: a clear error, not an empty table.
   std::filesystem::remove_all(root + "/rgbd_001");
-  EXPECT_THROW(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0",
-                                   "--Evaluate.tum_path", root, "--Evaluate.tum_max_image_size", "192"}),
+  EXPECT_THROW(RunEvaluateNetwork({"--Evaluate.num_samples", "0", "--Evaluate.tum_pairs", "0", "--Evaluate.tum_path",
+                                   root, "--Evaluate.tum_max_image_size", "192"}),
                std::runtime_error);
 }
 

@@ -17,8 +17,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -90,8 +90,8 @@ void ExportScene(const RealScene& scene, const std::string& root, int index, con
   }
 
   SparseModel model;
-  model.cameras[1] = Camera::Pinhole(1, first.width, first.height, first.K(0, 0), first.K(1, 1), first.K(0, 2),
-                                     first.K(1, 2));
+  model.cameras[1] =
+      Camera::Pinhole(1, first.width, first.height, first.K(0, 0), first.K(1, 1), first.K(0, 2), first.K(1, 2));
   Eigen::AlignedBox3d bounds;
   double depth_min = std::numeric_limits<double>::infinity(), depth_max = 0;
   size_t num_points = 0;
@@ -101,8 +101,8 @@ void ExportScene(const RealScene& scene, const std::string& root, int index, con
     if (image.empty()) throw std::runtime_error(frame.image_path + ": cannot decode the image");
     if (image.cols != frame.width || image.rows != frame.height) {
       throw std::runtime_error(frame.image_path + ": image is " + std::to_string(image.cols) + "x" +
-                               std::to_string(image.rows) + " but its camera is " + std::to_string(frame.width) +
-                               "x" + std::to_string(frame.height));
+                               std::to_string(image.rows) + " but its camera is " + std::to_string(frame.width) + "x" +
+                               std::to_string(frame.height));
     }
     const cv::Mat depth = ReadRealFrameDepth(frame);  // metres
     WriteFileAtomically((images_dir / names[i]).string(), ReadFileContents(frame.image_path));
@@ -157,6 +157,7 @@ int RunExportRealScene(int argc, char** argv) {
   int index = -1, min_frames = 3;
   bool list = false, register_poses = false;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("input_path", po::value<std::string>(&input_path)->required(),
        "folder of two-view samples (<name>/{images,gt_depth,sparse}, e.g. tum-rgbd-pairs)")
@@ -170,6 +171,7 @@ int RunExportRealScene(int argc, char** argv) {
       ("RealScene.register_poses", po::value<bool>(&register_poses)->default_value(register_poses),
        "register the frames' poses to each other through their ground-truth depth first (Ceres; frame 0 keeps its "
        "pose): sensor poses are off by a few pixels, which a fused comparison would otherwise measure");
+  // clang-format on
   if (!ParseCommandOptions("export_real_scene", kSummary, options, argc, argv)) return 0;
   if (min_frames < 2) throw std::invalid_argument("export_real_scene: --RealScene.min_frames must be >= 2");
   if (index < -1) throw std::invalid_argument("export_real_scene: --RealScene.index must be >= 0 (or -1: none)");
@@ -189,9 +191,9 @@ int RunExportRealScene(int argc, char** argv) {
   if (index >= static_cast<int>(scenes.size())) {
     const std::string indices =
         scenes.empty() ? std::string() : " (indices 0 to " + std::to_string(scenes.size() - 1) + ")";
-    throw std::runtime_error("export_real_scene: --RealScene.index " + std::to_string(index) + " is out of range: " +
-                             input_path + " has " + std::to_string(scenes.size()) + " scenes of at least " +
-                             std::to_string(min_frames) + " frames" + indices);
+    throw std::runtime_error("export_real_scene: --RealScene.index " + std::to_string(index) +
+                             " is out of range: " + input_path + " has " + std::to_string(scenes.size()) +
+                             " scenes of at least " + std::to_string(min_frames) + " frames" + indices);
   }
   RealScene scene = scenes[index];
   std::cout << "Exporting scene " << index << " (" << scene.name << ", " << scene.frames.size() << " frames)"
@@ -200,10 +202,11 @@ int RunExportRealScene(int argc, char** argv) {
   if (register_poses) {
     const std::vector<RealFrameRegistration> registrations = RegisterSceneFrames(&scene, RealSampleOptions());
     for (const RealFrameRegistration& r : registrations) {
-      std::printf("Registered frame %d through frame %d (overlap %.0f %%): pose moved %.2f deg and %.1f mm, median "
-                  "residual %.1f -> %.1f grey levels\n", r.frame, r.through, 100 * r.overlap,
-                  r.result.rotation_change_deg, 1000 * r.result.translation_change, r.result.initial_residual,
-                  r.result.final_residual);
+      std::printf(
+          "Registered frame %d through frame %d (overlap %.0f %%): pose moved %.2f deg and %.1f mm, median "
+          "residual %.1f -> %.1f grey levels\n",
+          r.frame, r.through, 100 * r.overlap, r.result.rotation_change_deg, 1000 * r.result.translation_change,
+          r.result.initial_residual, r.result.final_residual);
     }
     std::fflush(stdout);
     registration_note = "registered " + std::to_string(registrations.size()) + " of " +

@@ -24,7 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // The value of line "<key> <value>" of a scene_info.txt (NaN when absent).
 double InfoValue(const std::string& path, const std::string& key) {
   std::ifstream in(path);
@@ -65,9 +64,9 @@ TEST_F(ExportRealSceneTest, WritesTheMergedSceneInTheRenderedSceneLayout) {
   ASSERT_EQ(RunCommand({"export_real_scene", "--input_path", root_, "--output_path", out_, "--RealScene.index", "0"}),
             0);
   // The shared frame once: rgbd_001/0000.png is rgbd_000/0001.png.
-  const std::vector<std::pair<std::string, std::string>> expected = {
-      {"rgbd_000_0000.png", "rgbd_000/0000"}, {"rgbd_000_0001.png", "rgbd_000/0001"},
-      {"rgbd_001_0001.png", "rgbd_001/0001"}};
+  const std::vector<std::pair<std::string, std::string>> expected = {{"rgbd_000_0000.png", "rgbd_000/0000"},
+                                                                     {"rgbd_000_0001.png", "rgbd_000/0001"},
+                                                                     {"rgbd_001_0001.png", "rgbd_001/0001"}};
   std::set<std::string> written;
   for (const auto& entry : fs::directory_iterator(out_ + "/images")) written.insert(entry.path().filename().string());
   EXPECT_EQ(written, (std::set<std::string>{"rgbd_000_0000.png", "rgbd_000_0001.png", "rgbd_001_0001.png"}));

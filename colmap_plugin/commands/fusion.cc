@@ -24,6 +24,7 @@ int RunFusion(int argc, char** argv) {
   FilterCommandOptions filter;
   StereoFusionOptions fusion;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("workspace_path", po::value<std::string>(&workspace_path)->required(),
        "COLMAP dense workspace with stereo/depth_maps/<name>.photometric.bin")
@@ -32,6 +33,7 @@ int RunFusion(int argc, char** argv) {
        "1: filter into *.geometric.bin and fuse those; 0: fuse the photometric maps as they are")
       ("allow_partial", po::value<bool>(&filter.allow_partial)->default_value(filter.allow_partial),
        "fuse even when some views of patch-match.cfg have no depth maps (else exit 2, nothing written)");
+  // clang-format on
   filter.Add(&options);
   AddStereoFusionOptions(&options, &fusion);
   if (!ParseCommandOptions("fusion", kSummary, options, argc, argv)) return 0;
@@ -41,7 +43,7 @@ int RunFusion(int argc, char** argv) {
   fusion.echo_output = true;  // COLMAP's own progress ("Fusing image [i/N] ...")
   fusion.Check();
 
-  CheckColmapRuns(fusion.colmap_path);  // before the filter rewrites any map
+  CheckColmapRuns(fusion.colmap_path);        // before the filter rewrites any map
   const Workspace workspace(workspace_path);  // fusion reads the images for colours: check they exist
   if (!CheckEveryViewHasMaps(workspace, filter.filter.input_type, filter.allow_partial)) return 2;
   std::cout << "\n==============================================================================\n"

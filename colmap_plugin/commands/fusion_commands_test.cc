@@ -2,11 +2,11 @@
 // The geometric_filter, fusion, evaluate_depth and evaluate_cloud commands, run in-process on an analytic
 // workspace (a textured plane seen by four PINHOLE views, exact depth maps).
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/commands/testing/run_command.h"
 #include "colmap_plugin/formats/mat_file.h"
-#include "colmap_plugin/formats/testing/temp_dir.h"
 #include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/testing/temp_dir.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "fusion_bridge/subprocess.h"
 #include "fusion_bridge/testing/plane_scene.h"
 
@@ -21,7 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 class FusionCommandsTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -34,7 +33,8 @@ class FusionCommandsTest : public ::testing::Test {
     for (int i = 0; i < 4; ++i) {
       const std::string name = "view_" + std::to_string(i) + ".png";
       fs::create_directories(dir_ / "gt/depth_maps");
-      fs::copy_file(dir_ / ("stereo/depth_maps/" + name + ".photometric.bin"), dir_ / ("gt/depth_maps/" + name + ".bin"));
+      fs::copy_file(dir_ / ("stereo/depth_maps/" + name + ".photometric.bin"),
+                    dir_ / ("gt/depth_maps/" + name + ".bin"));
     }
   }
   TempDir dir_;
@@ -42,8 +42,8 @@ class FusionCommandsTest : public ::testing::Test {
 
 TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
   EXPECT_EQ(RunCommand({"geometric_filter", "--help"}), 0);
-  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.min_num_consistent", "2",
-                 "--PhotometricFilter.min_confidence", "0.2,0.1"}),
+  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.min_num_consistent",
+                        "2", "--PhotometricFilter.min_confidence", "0.2,0.1"}),
             0);
   for (int i = 0; i < 4; ++i) {
     const std::string name = "view_" + std::to_string(i) + ".png";
@@ -51,10 +51,12 @@ TEST_F(FusionCommandsTest, GeometricFilterWritesMapsAndFusionConfig) {
     EXPECT_TRUE(fs::exists(dir_ / ("stereo/normal_maps/" + name + ".geometric.bin"))) << name;
   }
   EXPECT_EQ(ReadFusionConfig(dir_ / "stereo/fusion.cfg").size(), 4u);
-  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.max_reprojection_error", "0"}),
+  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(),
+                           "--GeometricFilter.max_reprojection_error", "0"}),
                std::runtime_error);
-  EXPECT_THROW(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--PhotometricFilter.min_confidence", "x"}),
-               std::runtime_error);
+  EXPECT_THROW(
+      RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--PhotometricFilter.min_confidence", "x"}),
+      std::runtime_error);
 }
 
 // Maps for some views only (a stereo run over --image_names): filter and fusion say how many of patch-match.cfg's
@@ -94,8 +96,9 @@ TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesA
   };
   ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path()}), 0);
   const size_t with_choice = kept();
-  ASSERT_EQ(RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types", "none"}),
-            0);
+  ASSERT_EQ(
+      RunCommand({"geometric_filter", "--workspace_path", dir_.path(), "--GeometricFilter.alternative_types", "none"}),
+      0);
   const size_t without = kept();
   EXPECT_GT(with_choice, truth.data().size() / 2);
   EXPECT_LT(without, with_choice / 10);
@@ -119,19 +122,21 @@ TEST_F(FusionCommandsTest, GeometricFilterTakesTheUnrefinedDepthWhereTheSourcesA
 TEST_F(FusionCommandsTest, FusionThenEvaluation) {
   if (!RunSubprocess({"sh", "-c", "command -v colmap"}).Succeeded()) GTEST_SKIP() << "colmap is not on PATH";
   const std::string fused = dir_ / "out/fused.ply";
-  ASSERT_EQ(RunCommand({"fusion", "--workspace_path", dir_.path(), "--output_path", fused, "--StereoFusion.min_num_pixels", "2"}),
+  ASSERT_EQ(RunCommand({"fusion", "--workspace_path", dir_.path(), "--output_path", fused,
+                        "--StereoFusion.min_num_pixels", "2"}),
             0);
   const PlyData cloud = ReadPly(fused);
   EXPECT_GT(cloud.vertices.size(), 300u);
 
   EXPECT_EQ(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type",
-                 "geometric"}),
+                        "geometric"}),
             0);
-  EXPECT_THROW(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type", "x"}),
-               std::runtime_error);  // no view has such maps
-  EXPECT_THROW(RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type",
-                           "../x"}),
-               std::runtime_error);
+  EXPECT_THROW(
+      RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type", "x"}),
+      std::runtime_error);  // no view has such maps
+  EXPECT_THROW(
+      RunCommand({"evaluate_depth", "--workspace_path", dir_.path(), "--gt_path", dir_ / "gt", "--input_type", "../x"}),
+      std::runtime_error);
   // Against itself as ground truth: every distance is 0.
   EXPECT_EQ(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_cloud_path", fused, "--threshold", "0.01"}), 0);
   EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--threshold", "0.01"}), std::runtime_error);

@@ -16,8 +16,10 @@ namespace po = boost::program_options;
 void FilterCommandOptions::Add(po::options_description* options) {
   GeometricFilterOptions& f = filter;
   alternative_types.clear();
-  for (const std::string& type : f.alternative_types) alternative_types += (alternative_types.empty() ? "" : ",") + type;
+  for (const std::string& type : f.alternative_types)
+    alternative_types += (alternative_types.empty() ? "" : ",") + type;
   if (alternative_types.empty()) alternative_types = "none";
+  // clang-format off
   options->add_options()
       ("GeometricFilter.max_reprojection_error",
        DoubleValue(&f.consistency.max_reprojection_error),
@@ -67,6 +69,7 @@ void FilterCommandOptions::Add(po::options_description* options) {
       ("NormalMap.max_relative_depth_difference",
        DoubleValue(&f.normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");
+  // clang-format on
 }
 
 void FilterCommandOptions::Finish(const std::string& command) {
@@ -106,6 +109,7 @@ bool CheckEveryViewHasMaps(const Workspace& workspace, const std::string& type, 
 }
 
 void AddStereoFusionOptions(po::options_description* options, StereoFusionOptions* o) {
+  // clang-format off
   options->add_options()
       ("colmap_path", po::value<std::string>(&o->colmap_path)->default_value(o->colmap_path),
        "the colmap executable (a path, or a name on PATH)")
@@ -124,6 +128,7 @@ void AddStereoFusionOptions(po::options_description* options, StereoFusionOption
       ("StereoFusion.max_image_size", po::value<int>(&o->max_image_size)->default_value(o->max_image_size), "")
       ("StereoFusion.num_threads", po::value<int>(&o->num_threads)->default_value(o->num_threads), "")
       ("StereoFusion.mask_path", po::value<std::string>(&o->mask_path)->default_value(o->mask_path), "");
+  // clang-format on
 }
 
 void PrintGeometricFilterSummary(const GeometricFilterResult& result) {
@@ -132,9 +137,9 @@ void PrintGeometricFilterSummary(const GeometricFilterResult& result) {
     input += view.num_input;
     kept += view.num_kept;
   }
-  std::cout << "Geometric filter kept " << kept << " of " << input << " depths ("
-            << std::fixed << std::setprecision(1) << (input > 0 ? 100.0 * kept / input : 0.0) << " %) in "
-            << result.views.size() << " views" << std::defaultfloat << std::endl;
+  std::cout << "Geometric filter kept " << kept << " of " << input << " depths (" << std::fixed << std::setprecision(1)
+            << (input > 0 ? 100.0 * kept / input : 0.0) << " %) in " << result.views.size() << " views"
+            << std::defaultfloat << std::endl;
   std::cout << "Elapsed time: " << std::fixed << std::setprecision(3) << result.seconds / 60.0 << " [minutes]"
             << std::defaultfloat << std::endl;
 }

@@ -15,8 +15,8 @@ namespace mvs {
 struct FilterCommandOptions {
   GeometricFilterOptions filter;
   std::string min_confidence = "0.2,0.1";  // text form of filter.photometric.min_confidence (coarse, flow)
-  std::string alternative_types;  // text form of filter.alternative_types ("none": empty), set by Add()
-  bool allow_partial = false;     // --allow_partial (geometric_filter, fusion): go on when some views lack maps
+  std::string alternative_types;           // text form of filter.alternative_types ("none": empty), set by Add()
+  bool allow_partial = false;  // --allow_partial (geometric_filter, fusion): go on when some views lack maps
 
   void Add(boost::program_options::options_description* options);
   // Parses the text options into `filter` and checks everything; errors name `command`.

@@ -17,10 +17,12 @@ int RunGeometricFilter(int argc, char** argv) {
   std::string workspace_path;
   FilterCommandOptions filter;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()("workspace_path", po::value<std::string>(&workspace_path)->required(),
                         "COLMAP dense workspace (image_undistorter output)")(
       "allow_partial", po::value<bool>(&filter.allow_partial)->default_value(filter.allow_partial),
       "filter even when some views of patch-match.cfg have no depth maps (else exit 2, nothing written)");
+  // clang-format on
   filter.Add(&options);
   if (!ParseCommandOptions("geometric_filter", kSummary, options, argc, argv)) return 0;
   filter.Finish("geometric_filter");

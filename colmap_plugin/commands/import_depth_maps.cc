@@ -3,10 +3,10 @@
 // another MVS tool) into a workspace as COLMAP photometric maps with normals, so that the filters and
 // `colmap stereo_fusion` run on them unchanged.
 #include "colmap_plugin/commands/command.h"
-#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "fusion_bridge/geometric_filter.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
@@ -28,6 +28,7 @@ int RunImportDepthMaps(int argc, char** argv) {
   bool overwrite = true;
   NormalMapOptions normals;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("workspace_path", po::value<std::string>(&workspace_path)->required(), "COLMAP dense workspace")
       ("input_path", po::value<std::string>(&input_path)->required(),
@@ -40,6 +41,7 @@ int RunImportDepthMaps(int argc, char** argv) {
       ("NormalMap.max_relative_depth_difference",
        DoubleValue(&normals.max_relative_depth_difference),
        "neighbours beyond this relative depth jump are not used for normals");
+  // clang-format on
   if (!ParseCommandOptions("import_depth_maps", kSummary, options, argc, argv)) return 0;
   normals.Check();
   const Workspace workspace(workspace_path, /*check_images=*/false);

@@ -19,16 +19,14 @@ void PrintUsage() {
   std::cout << "colmap_pointmvsnet: learned dense stereo (Point-MVSNet) for COLMAP workspaces\n\n"
                "Usage: colmap_pointmvsnet <command> [options]   (each command takes --help)\n\nCommands:\n";
   for (const auto& [name, info] : mvs::CommandRegistry()) {
-    std::cout << "  " << name << std::string(name.size() < 22 ? 22 - name.size() : 1, ' ') << info.summary
-              << "\n";
+    std::cout << "  " << name << std::string(name.size() < 22 ? 22 - name.size() : 1, ' ') << info.summary << "\n";
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "help" || std::string(argv[1]) == "-h" ||
-      std::string(argv[1]) == "--help") {
+  if (argc < 2 || std::string(argv[1]) == "help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
     PrintUsage();
     return argc < 2 ? 1 : 0;
   }

@@ -35,8 +35,9 @@ cv::Mat DrawPointCloud(const PlyData& cloud, const View& view, const CloudDrawOp
     if (x.z() <= 0) continue;
     const Eigen::Vector3d p = K * x;
     const int c = static_cast<int>(std::lround(p.x() / p.z())), r = static_cast<int>(std::lround(p.y() / p.z()));
-    const cv::Vec3b colour = cloud.colors.empty() ? cv::Vec3b(80, 80, 80)
-                                                  : cv::Vec3b(cloud.colors[i][2], cloud.colors[i][1], cloud.colors[i][0]);
+    const cv::Vec3b colour = cloud.colors.empty()
+                                 ? cv::Vec3b(80, 80, 80)
+                                 : cv::Vec3b(cloud.colors[i][2], cloud.colors[i][1], cloud.colors[i][0]);
     bool any = false;
     for (int dr = -radius; dr <= radius; ++dr) {
       for (int dc = -radius; dc <= radius; ++dc) {
@@ -111,7 +112,8 @@ cv::Mat DrawColourBar(double depth_min, double depth_max, int width, const std::
   width = std::max(width, 3 * kMargin);
   const int bar_width = width - 2 * kMargin;
   cv::Mat levels(1, bar_width, CV_8U);
-  for (int c = 0; c < bar_width; ++c) levels.at<uint8_t>(0, c) = static_cast<uint8_t>(std::lround(255.0 * c / (bar_width - 1)));
+  for (int c = 0; c < bar_width; ++c)
+    levels.at<uint8_t>(0, c) = static_cast<uint8_t>(std::lround(255.0 * c / (bar_width - 1)));
   cv::Mat colour;
   cv::applyColorMap(levels, colour, cv::COLORMAP_TURBO);
   cv::resize(colour, colour, cv::Size(bar_width, kBar), 0, 0, cv::INTER_NEAREST);

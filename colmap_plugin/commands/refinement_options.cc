@@ -18,6 +18,7 @@ std::string Text(double value) {  // as --help shows it: 0.4, not 0.400000000000
 void AddPhotometricRefinementOptions(po::options_description* options, const std::string& section,
                                      PhotometricRefinementOptions* r) {
   const std::string s = section + ".";
+  // clang-format off
   options->add_options()
       ((s + "rounds").c_str(), po::value<int>(&r->rounds)->default_value(r->rounds),
        "rounds of the NCC search around the network's depth (0: none)")
@@ -61,6 +62,7 @@ void AddPhotometricRefinementOptions(po::options_description* options, const std
        po::value<int>(&r->drop_unconfirmed)->default_value(r->drop_unconfirmed),
        "pixels no round found an NCC peak for: 0 keep the network's depth, 1 drop it where the window has texture, "
        "2 drop it everywhere (also the unrefined candidate)");
+  // clang-format on
 }
 
 }  // namespace mvs

@@ -30,6 +30,7 @@ int RunRenderFigure(int argc, char** argv) {
   bool colour_bar = true;
   std::string depth_unit;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("panels", po::value<std::string>(&panels_text)->required(),
        "caption=path;caption=path;... (path: .ply cloud, .bin depth map, else an image file)")
@@ -48,6 +49,7 @@ int RunRenderFigure(int argc, char** argv) {
        "a colour bar of the depth scale under the panels (when a depth panel is drawn)")
       ("depth_unit", po::value<std::string>(&depth_unit)->default_value(depth_unit),
        "unit written after the colour bar's values (the workspace's: e.g. m)");
+  // clang-format on
   if (!ParseCommandOptions("render_figure", kSummary, options, argc, argv)) return 0;
 
   std::vector<std::pair<std::string, std::string>> specs;
@@ -67,7 +69,8 @@ int RunRenderFigure(int argc, char** argv) {
   const View* view = nullptr;
   std::vector<std::pair<std::string, cv::Mat>> panels;
   for (const auto& [caption, path] : specs) {
-    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no such file (panel '" + caption + "')");
+    if (!std::filesystem::is_regular_file(path))
+      throw std::runtime_error(path + ": no such file (panel '" + caption + "')");
     cv::Mat panel;
     if (EndsWith(path, ".ply")) {
       if (!workspace) {
@@ -87,7 +90,8 @@ int RunRenderFigure(int argc, char** argv) {
     panels.emplace_back(caption, panel);
   }
   cv::Mat figure = JoinPanels(panels);
-  const bool any_depth = std::any_of(specs.begin(), specs.end(), [](const auto& spec) { return EndsWith(spec.second, ".bin"); });
+  const bool any_depth =
+      std::any_of(specs.begin(), specs.end(), [](const auto& spec) { return EndsWith(spec.second, ".bin"); });
   if (colour_bar && any_depth) {
     figure = StackCentred(figure, DrawColourBar(depth_min, depth_max, std::min(figure.cols, 480), depth_unit));
   }

@@ -19,6 +19,7 @@ int RunRenderPointCloud(int argc, char** argv) {
   double scale = 1.0, orbit_deg = 0.0;
   int splat_radius = 1;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("input_path", po::value<std::string>(&input_path)->required(), "point cloud (PLY with colours)")
       ("workspace_path", po::value<std::string>(&workspace_path)->required(), "workspace whose camera to use")
@@ -28,6 +29,7 @@ int RunRenderPointCloud(int argc, char** argv) {
       ("orbit_deg", po::value<double>(&orbit_deg)->default_value(orbit_deg),
        "turn the camera about the cloud's centre (vertical axis of the camera) to see it from aside")
       ("splat_radius", po::value<int>(&splat_radius)->default_value(splat_radius), "pixels per point");
+  // clang-format on
   if (!ParseCommandOptions("render_point_cloud", kSummary, options, argc, argv)) return 0;
   if (!(scale > 0) || splat_radius < 0) throw std::runtime_error("render_point_cloud: bad --scale or --splat_radius");
   const Workspace workspace(workspace_path, /*check_images=*/false);
@@ -42,8 +44,8 @@ int RunRenderPointCloud(int argc, char** argv) {
   size_t drawn = 0;
   const cv::Mat image = DrawPointCloud(cloud, view, draw, &drawn);
   WritePicture(output_path, image);
-  std::cout << "Drew " << drawn << " of " << cloud.vertices.size() << " points through camera " << view.name
-            << " into " << output_path << std::endl;
+  std::cout << "Drew " << drawn << " of " << cloud.vertices.size() << " points through camera " << view.name << " into "
+            << output_path << std::endl;
   return 0;
 }
 

@@ -28,6 +28,7 @@ int RunRenderScene(int argc, char** argv) {
   std::string output_path;
   SceneOptions scene;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("output_path", po::value<std::string>(&output_path)->required(), "folder to write (created if needed)")
       ("Scene.kind", po::value<std::string>(&scene.kind)->default_value(scene.kind),
@@ -60,6 +61,7 @@ int RunRenderScene(int argc, char** argv) {
        "Gaussian image noise, 8-bit units")
       ("Scene.blur_sigma", po::value<double>(&scene.blur_sigma)->default_value(scene.blur_sigma, Text(scene.blur_sigma)),
        "Gaussian image blur, pixels");
+  // clang-format on
   if (!ParseCommandOptions("render_scene", kSummary, options, argc, argv)) return 0;
   if (output_path.empty()) throw std::runtime_error("render_scene: --output_path is empty");
   scene.Check();

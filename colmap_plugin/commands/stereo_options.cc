@@ -27,9 +27,12 @@ StereoCommandOptions::StereoCommandOptions() {
 void StereoCommandOptions::Add(po::options_description* options, bool with_workspace) {
   StereoOptions& s = stereo;
   if (with_workspace) {
+    // clang-format off
     options->add_options()("workspace_path", po::value<std::string>(&s.workspace_path)->required(),
                            "COLMAP dense workspace (from `colmap image_undistorter --output_type COLMAP`)");
+    // clang-format on
   }
+  // clang-format off
   options->add_options()
       ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
        "COLMAP (the only format)")
@@ -146,7 +149,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "the network's parts whose statistics adapt, comma-separated: coarse_feature, flow_feature (the 2-D feature "
        "networks, which see the images: a pass of them alone is cheap), volume_unet, point_flow; all = every part "
        "(a pass costs about 2.5 network runs of its view, and 5.5 GB at 640x480)");
+  // clang-format on
   AddPhotometricRefinementOptions(options, "PhotometricRefinement", &s.refinement);
+  // clang-format off
   options->add_options()
       ("PhotometricRefinement.keep_unrefined",
        po::value<bool>(&s.keep_unrefined)->default_value(s.keep_unrefined),
@@ -170,31 +175,44 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "i/n: take every n-th view starting at i (e.g. ${SLURM_ARRAY_TASK_ID}/8)")
       ("overwrite", po::value<bool>(&s.overwrite)->default_value(s.overwrite),
        "recompute views whose maps exist (default: skip them, so a killed run resumes)");
+  // clang-format on
   for (const std::string& name : ColmapOnlyOptionNames()) {
+    // clang-format off
     options->add_options()(("PatchMatchStereo." + name).c_str(), po::value<std::string>(&colmap_only_values[name]),
                            "COLMAP's PatchMatch parameter: accepted, no effect here");
+    // clang-format on
   }
   filter.Add(options);
 }
 
 const OptionPresets& StereoCommandOptions::Presets() {
-  static const OptionPresets presets = {
-      "PatchMatchStereo.preset",
-      {{"default", {}},
-       {"fast",
-        {{"PatchMatchStereo.method", "plane_sweep"},
-         {"PlaneSweep.extra_window_shares", "0.014,0.048"},
-         {"PlaneSweep.num_planes", "48"}}}}};
+  static const OptionPresets presets = {"PatchMatchStereo.preset",
+                                        {{"default", {}},
+                                         {"fast",
+                                          {{"PatchMatchStereo.method", "plane_sweep"},
+                                           {"PlaneSweep.extra_window_shares", "0.014,0.048"},
+                                           {"PlaneSweep.num_planes", "48"}}}}};
   return presets;
 }
 
 const std::vector<std::string>& StereoCommandOptions::ColmapOnlyOptionNames() {
   // COLMAP 3.8's PatchMatchOptions that tune its PatchMatch sampler, its photometric cost or its own cache.
-  static const std::vector<std::string> names = {
-      "window_radius", "window_step", "sigma_spatial", "sigma_color", "num_samples", "ncc_sigma",
-      "min_triangulation_angle", "incident_angle_sigma", "num_iterations", "geom_consistency_regularizer",
-      "geom_consistency_max_cost", "filter_min_ncc", "filter_min_triangulation_angle",
-      "filter_geom_consistency_max_cost", "cache_size", "write_consistency_graph"};
+  static const std::vector<std::string> names = {"window_radius",
+                                                 "window_step",
+                                                 "sigma_spatial",
+                                                 "sigma_color",
+                                                 "num_samples",
+                                                 "ncc_sigma",
+                                                 "min_triangulation_angle",
+                                                 "incident_angle_sigma",
+                                                 "num_iterations",
+                                                 "geom_consistency_regularizer",
+                                                 "geom_consistency_max_cost",
+                                                 "filter_min_ncc",
+                                                 "filter_min_triangulation_angle",
+                                                 "filter_geom_consistency_max_cost",
+                                                 "cache_size",
+                                                 "write_consistency_graph"};
   return names;
 }
 
@@ -205,12 +223,12 @@ void StereoCommandOptions::Finish(const std::string& command) {
   stereo.filter = stereo.filter || filter.filter.use_photometric_filter;
   stereo.min_confidence = filter.filter.photometric.min_confidence;
   stereo.image_names = ParseNameList(image_names, command, "--image_names");
-  stereo.extra_sweep_window_shares =
-      extra_sweep_window_shares == "none"
-          ? std::vector<double>()
-          : ParseNumberList(extra_sweep_window_shares, command, "--PatchMatchStereo.sweep_candidate_extra_window_shares");
-  stereo.adapt_modules =
-      adapt_modules == "all" ? std::vector<std::string>() : ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
+  stereo.extra_sweep_window_shares = extra_sweep_window_shares == "none"
+                                         ? std::vector<double>()
+                                         : ParseNumberList(extra_sweep_window_shares, command,
+                                                           "--PatchMatchStereo.sweep_candidate_extra_window_shares");
+  stereo.adapt_modules = adapt_modules == "all" ? std::vector<std::string>()
+                                                : ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
   stereo.plane_sweep_extra_window_shares =
       plane_sweep_extra_window_shares == "none"
           ? std::vector<double>()

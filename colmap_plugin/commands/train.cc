@@ -26,6 +26,7 @@ int RunTrain(int argc, char** argv) {
   namespace po = boost::program_options;
   TrainingRunOptions o;
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("output_path", po::value<std::string>(&o.output_path)->required(),
        "folder of the checkpoint, the exported weights, the CSV log and the curve")
@@ -157,6 +158,7 @@ int RunTrain(int argc, char** argv) {
        po::value<bool>(&o.real_validation_register_poses)->default_value(o.real_validation_register_poses),
        "register each real validation source pose to the images through the reference's ground truth first (sensor "
        "poses are off by a few pixels); the rows go to real_validation.csv either way");
+  // clang-format on
   if (!ParseCommandOptions("train", kSummary, options, argc, argv)) return 0;
   const TrainingRunResult result = RunTraining(o);
   std::printf("Trained to step %lld; %.2f h in all\n", static_cast<long long>(result.step), result.hours);

@@ -23,13 +23,33 @@ namespace mvs {
 namespace {
 
 int RunTrain(const std::string& output, int max_steps, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"train", "--output_path", output, "--Train.image_width", "128",
-                                   "--Train.image_height", "64", "--Train.num_depth_planes", "16",
-                                   "--Train.steps_per_epoch", "2", "--Train.epochs", "3",
-                                   "--Train.coarse_only_epochs", "1", "--Train.progress_every", "1",
-                                   "--Train.checkpoint_every_steps", "1", "--Train.validation_samples", "1",
-                                   "--Train.samples_per_scene", "8", "--Train.num_threads", "1",
-                                   "--Train.max_steps", std::to_string(max_steps)};
+  std::vector<std::string> args = {"train",
+                                   "--output_path",
+                                   output,
+                                   "--Train.image_width",
+                                   "128",
+                                   "--Train.image_height",
+                                   "64",
+                                   "--Train.num_depth_planes",
+                                   "16",
+                                   "--Train.steps_per_epoch",
+                                   "2",
+                                   "--Train.epochs",
+                                   "3",
+                                   "--Train.coarse_only_epochs",
+                                   "1",
+                                   "--Train.progress_every",
+                                   "1",
+                                   "--Train.checkpoint_every_steps",
+                                   "1",
+                                   "--Train.validation_samples",
+                                   "1",
+                                   "--Train.samples_per_scene",
+                                   "8",
+                                   "--Train.num_threads",
+                                   "1",
+                                   "--Train.max_steps",
+                                   std::to_string(max_steps)};
   args.insert(args.end(), extra.begin(), extra.end());
   return RunCommand(std::move(args));
 }
@@ -125,10 +145,18 @@ TEST(TrainCommand, TrainsOnRealScenesResumesThemAndValidatesOnRealViews) {
   TempDir dir;
   const std::string real = dir / "real";
   WriteRealSet(real);
-  const std::vector<std::string> with_real = {"--Train.real_data_path", real, "--Train.real_fraction", "1",
-                                              "--Train.real_max_image_size", "128", "--Train.real_validation_path",
-                                              real, "--Train.real_validation_views", "2",
-                                              "--Train.real_validation_max_image_size", "128"};
+  const std::vector<std::string> with_real = {"--Train.real_data_path",
+                                              real,
+                                              "--Train.real_fraction",
+                                              "1",
+                                              "--Train.real_max_image_size",
+                                              "128",
+                                              "--Train.real_validation_path",
+                                              real,
+                                              "--Train.real_validation_views",
+                                              "2",
+                                              "--Train.real_validation_max_image_size",
+                                              "128"};
   const std::string resumed = dir / "resumed", straight = dir / "straight";
   ASSERT_EQ(RunTrain(resumed, 3, with_real), 0);
   ASSERT_EQ(RunTrain(resumed, 1, with_real), 0);
@@ -166,7 +194,9 @@ TEST(TrainCommand, StatisticsOnlyRunChangesNoParameter) {
   TempDir dir;
   const std::string start = dir / "start", adapted = dir / "adapted";
   ASSERT_EQ(RunTrain(start, 3), 0);
-  ASSERT_EQ(RunTrain(adapted, 2, {"--Train.statistics_only", "1", "--Train.init_weights", start + "/point_mvsnet.weights"}), 0);
+  ASSERT_EQ(
+      RunTrain(adapted, 2, {"--Train.statistics_only", "1", "--Train.init_weights", start + "/point_mvsnet.weights"}),
+      0);
   const std::string a = ReadText(start + "/point_mvsnet.weights"), b = ReadText(adapted + "/point_mvsnet.weights");
   const WeightsFileRecords ra = ParseWeightsFile(a, "start"), rb = ParseWeightsFile(b, "adapted");
   ASSERT_EQ(ra.tensors.size(), rb.tensors.size());

@@ -55,11 +55,13 @@ int RunVersion(int argc, char** argv) {
   std::string colmap_path = "colmap";
   std::string weights_path;  // empty: the shipped file (resolved at run time, so --help names no machine path)
   po::options_description options("Options");
+  // clang-format off
   options.add_options()
       ("colmap_path", po::value<std::string>(&colmap_path)->default_value(colmap_path),
        "the COLMAP executable the fusion runs (a path, or a name on PATH)")
       ("weights_path", po::value<std::string>(&weights_path)->default_value(weights_path),
        "weights to hash (empty = the shipped weights)");
+  // clang-format on
   if (!ParseCommandOptions("version", kSummary, options, argc, argv)) return 0;
   if (weights_path.empty()) weights_path = ShippedWeightsPath();
   std::cout << VersionReport(colmap_path, weights_path);

@@ -47,8 +47,10 @@ std::string MapRecord::DifferencesTo(const MapRecord& wanted) const {
   };
   for (const auto& [key, value] : wanted.values) {
     const auto found = values.find(key);
-    if (found == values.end()) add(key, "(none)", value);
-    else if (found->second != value) add(key, found->second, value);
+    if (found == values.end())
+      add(key, "(none)", value);
+    else if (found->second != value)
+      add(key, found->second, value);
   }
   for (const auto& [key, value] : values) {
     if (!wanted.values.count(key)) add(key, value, "(none)");

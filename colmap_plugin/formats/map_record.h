@@ -17,7 +17,7 @@ struct MapRecord {
 
   void Set(const std::string& key, const std::string& value) { values[key] = value; }
   std::string Get(const std::string& key) const;  // "" when absent
-  std::string ToText() const;                      // sorted key=value lines
+  std::string ToText() const;                     // sorted key=value lines
   // Throws naming `path` on a line without '=' or a key given twice (a damaged record).
   static MapRecord Parse(const std::string& text, const std::string& path);
   // "" when `wanted` has the same values, else each differing key with both values, "key had -> wanted", comma

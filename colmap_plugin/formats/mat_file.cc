@@ -68,9 +68,9 @@ MatFile ParseMatFile(const std::string& bytes, const std::string& path, int expe
                    std::to_string(data_bytes) + " bytes follow");
   }
   if (data_bytes > expected_bytes) {
-    Fail(path, "oversized: " + std::to_string(data_bytes - expected_bytes) +
-                   " bytes more than the header's " + std::to_string(width) + "x" + std::to_string(height) + "x" +
-                   std::to_string(channels) + " floats (a newline after the header?)");
+    Fail(path, "oversized: " + std::to_string(data_bytes - expected_bytes) + " bytes more than the header's " +
+                   std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(channels) +
+                   " floats (a newline after the header?)");
   }
   MatFile mat(static_cast<int>(width), static_cast<int>(height), static_cast<int>(channels));
   std::memcpy(mat.data().data(), bytes.data() + pos, expected_bytes);
@@ -89,8 +89,8 @@ void WriteMatFile(const std::string& path, const MatFile& mat) {
   for (float value : mat.data()) {
     if (!std::isfinite(value)) Fail(path, "refusing to write a non-finite value (write 0 for invalid pixels)");
   }
-  std::string bytes = std::to_string(mat.width()) + "&" + std::to_string(mat.height()) + "&" +
-                      std::to_string(mat.channels()) + "&";
+  std::string bytes =
+      std::to_string(mat.width()) + "&" + std::to_string(mat.height()) + "&" + std::to_string(mat.channels()) + "&";
   const size_t header = bytes.size();
   bytes.resize(header + mat.data().size() * sizeof(float));
   std::memcpy(&bytes[header], mat.data().data(), mat.data().size() * sizeof(float));

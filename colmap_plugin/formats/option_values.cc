@@ -67,8 +67,8 @@ void CheckImageSizeLimit(int value, const std::string& command, const std::strin
 
 void CheckDropWorstSources(int value, const std::string& command, const std::string& option) {
   if (value < -1)
-    throw std::invalid_argument(command + ": " + option +
-                                " must be >= 0 (or -1: as the weights were trained), got " + std::to_string(value));
+    throw std::invalid_argument(command + ": " + option + " must be >= 0 (or -1: as the weights were trained), got " +
+                                std::to_string(value));
 }
 
 std::string JoinFirst(const std::vector<std::string>& names, size_t limit) {

@@ -72,13 +72,17 @@ Type ParseType(const std::string& name, const std::string& path) {
 size_t TypeSize(Type type) {
   switch (type) {
     case Type::kInt8:
-    case Type::kUint8: return 1;
+    case Type::kUint8:
+      return 1;
     case Type::kInt16:
-    case Type::kUint16: return 2;
+    case Type::kUint16:
+      return 2;
     case Type::kInt32:
     case Type::kUint32:
-    case Type::kFloat32: return 4;
-    case Type::kFloat64: return 8;
+    case Type::kFloat32:
+      return 4;
+    case Type::kFloat64:
+      return 8;
   }
   return 0;
 }
@@ -108,8 +112,8 @@ Header ParseHeader(const std::string& bytes, const std::string& path) {
     std::string keyword;
     tokens >> keyword;
     const auto bad = [&](const std::string& what) {
-      return std::runtime_error(path + ": PLY header line " + std::to_string(line_number) + ": " + what + " ('" +
-                                line + "')");
+      return std::runtime_error(path + ": PLY header line " + std::to_string(line_number) + ": " + what + " ('" + line +
+                                "')");
     };
     if (line_number == 1) {
       if (keyword != "ply") throw std::runtime_error(path + ": not a PLY file (no 'ply' magic)");
@@ -181,14 +185,46 @@ class ValueReader {
     pos_ += size;
     if (format_ == Format::kBinaryBigEndian) std::reverse(raw, raw + size);  // this code runs little-endian
     switch (type) {
-      case Type::kInt8: { int8_t v; std::memcpy(&v, raw, 1); return v; }
-      case Type::kUint8: { uint8_t v; std::memcpy(&v, raw, 1); return v; }
-      case Type::kInt16: { int16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Type::kUint16: { uint16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Type::kInt32: { int32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kUint32: { uint32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kFloat32: { float v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kFloat64: { double v; std::memcpy(&v, raw, 8); return v; }
+      case Type::kInt8: {
+        int8_t v;
+        std::memcpy(&v, raw, 1);
+        return v;
+      }
+      case Type::kUint8: {
+        uint8_t v;
+        std::memcpy(&v, raw, 1);
+        return v;
+      }
+      case Type::kInt16: {
+        int16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Type::kUint16: {
+        uint16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Type::kInt32: {
+        int32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kUint32: {
+        uint32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kFloat32: {
+        float v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kFloat64: {
+        double v;
+        std::memcpy(&v, raw, 8);
+        return v;
+      }
     }
     return 0.0;
   }
@@ -315,8 +351,8 @@ PlyData ParsePly(const std::string& bytes, const std::string& path) {
         data.vertices.emplace_back(values[ix], values[iy], values[iz]);
         if (inx >= 0 && iny >= 0 && inz >= 0) data.normals.emplace_back(values[inx], values[iny], values[inz]);
         if (ir >= 0 && ig >= 0 && ib >= 0) {
-          const bool is_float = element.properties[ir].type == Type::kFloat32 ||
-                                element.properties[ir].type == Type::kFloat64;
+          const bool is_float =
+              element.properties[ir].type == Type::kFloat32 || element.properties[ir].type == Type::kFloat64;
           const auto channel = [&](int index) {
             const double v = is_float ? values[index] * 255.0 : values[index];
             return static_cast<uint8_t>(std::isfinite(v) ? std::lround(std::clamp(v, 0.0, 255.0)) : 0);
@@ -367,7 +403,8 @@ void WritePly(const std::string& path, const PlyData& data) {
          << "property float x\nproperty float y\nproperty float z\n";
   if (has_normals) header << "property float nx\nproperty float ny\nproperty float nz\n";
   if (has_colors) header << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  if (!data.faces.empty()) header << "element face " << data.faces.size() << "\nproperty list uchar int vertex_indices\n";
+  if (!data.faces.empty())
+    header << "element face " << data.faces.size() << "\nproperty list uchar int vertex_indices\n";
   header << "end_header\n";
   std::string bytes = header.str();
   const size_t vertex_size = 12 + (has_normals ? 12 : 0) + (has_colors ? 3 : 0);

@@ -14,9 +14,9 @@ namespace mvs {
 
 struct PlyData {
   std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3f> normals;             // empty, or one per vertex
-  std::vector<std::array<uint8_t, 3>> colors;       // empty, or one per vertex
-  std::vector<Eigen::Vector3i> faces;               // triangles (polygons are fan-triangulated on reading)
+  std::vector<Eigen::Vector3f> normals;        // empty, or one per vertex
+  std::vector<std::array<uint8_t, 3>> colors;  // empty, or one per vertex
+  std::vector<Eigen::Vector3i> faces;          // triangles (polygons are fan-triangulated on reading)
 
   // Throws naming `source` when normals / colors do not match the vertices or a face index is out of range.
   void Check(const std::string& source) const;

@@ -65,8 +65,9 @@ TEST(Ply, ReadsAsciiWithQuadsAndExtraProperties) {
 
 TEST(Ply, ReadsBigEndian) {
   TempDir dir;
-  std::string bytes = "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  std::string bytes =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
   for (const float v : {1.5f, -2.0f, 8.0f}) {
     unsigned char raw[4];
     std::memcpy(raw, &v, 4);
@@ -111,12 +112,11 @@ TEST(Ply, BadFilesAreClearErrors) {
 
 // Inputs found by fuzzing ParsePly (tests/fuzz/corpus/ply/crash-*).
 TEST(Ply, AbsurdCountsAndIndicesAreClearErrors) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                           "property float z\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
   const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
-  const auto error_of = [](const std::string& bytes) {
-    return ErrorOf([&] { ParsePly(bytes, "in-memory.ply"); });
-  };
+  const auto error_of = [](const std::string& bytes) { return ErrorOf([&] { ParsePly(bytes, "in-memory.ply"); }); };
   // A vertex index outside int's range was converted anyway (undefined behaviour; on x86 the error then
   // named vertex -2147483648).
   std::string error = error_of(head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n" +
@@ -131,16 +131,18 @@ TEST(Ply, AbsurdCountsAndIndicesAreClearErrors) {
   error = error_of(head + "element junk 22222222222222222222222222\nend_header\n" + vertices);
   EXPECT_NE(error.find("malformed element"), std::string::npos) << error;
   // More vertices than the data can hold: an error before anything is reserved (this asked for 48 GB).
-  error = error_of("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
-                   "property float y\nproperty float z\nend_header\n");
+  error = error_of(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n");
   EXPECT_NE(error.find("declares 4000000000 vertex elements"), std::string::npos) << error;
 }
 
 TEST(Ply, ElementsWithoutPropertiesHoldNoData) {
   // Any number of them, without looping over the count.
-  const PlyData read = ParsePly("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                "property float z\nelement junk 9000000000000000000\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
-                                "in-memory.ply");
+  const PlyData read = ParsePly(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement junk 9000000000000000000\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+      "in-memory.ply");
   EXPECT_EQ(read.vertices.size(), 3u);
 }
 

@@ -69,8 +69,8 @@ class BinaryReader {
 
   std::string ReadNullTerminated() {
     const size_t end = bytes_.find('\0', offset_);
-    if (end == std::string::npos) Fail(path_, "truncated file (unterminated image name at byte " +
-                                                  std::to_string(offset_) + ")");
+    if (end == std::string::npos)
+      Fail(path_, "truncated file (unterminated image name at byte " + std::to_string(offset_) + ")");
     std::string value = bytes_.substr(offset_, end - offset_);
     offset_ = end + 1;
     return value;
@@ -88,8 +88,8 @@ class BinaryReader {
 
   void ExpectEnd() const {
     if (offset_ != bytes_.size()) {
-      Fail(path_, "corrupt file: " + std::to_string(bytes_.size() - offset_) +
-                      " unexpected bytes after the last record");
+      Fail(path_,
+           "corrupt file: " + std::to_string(bytes_.size() - offset_) + " unexpected bytes after the last record");
     }
   }
 
@@ -99,8 +99,8 @@ class BinaryReader {
  private:
   void Need(size_t n) const {
     if (offset_ + n > bytes_.size()) {
-      Fail(path_, "truncated file (needed " + std::to_string(n) + " bytes at byte " + std::to_string(offset_) +
-                      " of " + std::to_string(bytes_.size()) + ")");
+      Fail(path_, "truncated file (needed " + std::to_string(n) + " bytes at byte " + std::to_string(offset_) + " of " +
+                      std::to_string(bytes_.size()) + ")");
     }
   }
 
@@ -120,8 +120,8 @@ Camera ValidatedCamera(Camera camera, const std::string& path) {
                    std::to_string(camera.params.size()) + " parameters, expected " + std::to_string(expected));
   }
   if (camera.width == 0 || camera.height == 0 || camera.width > 1000000 || camera.height > 1000000) {
-    Fail(path, "camera " + std::to_string(camera.camera_id) + " has an invalid size " +
-                   std::to_string(camera.width) + "x" + std::to_string(camera.height));
+    Fail(path, "camera " + std::to_string(camera.camera_id) + " has an invalid size " + std::to_string(camera.width) +
+                   "x" + std::to_string(camera.height));
   }
   for (double p : camera.params) CheckFinite(p, path, "camera parameter");
   return camera;
@@ -174,8 +174,7 @@ std::map<uint32_t, Image> ParseImagesBinary(const std::string& bytes, const std:
       image.points2D[p].x() = reader.Read<double>();
       image.points2D[p].y() = reader.Read<double>();
       const uint64_t id = reader.Read<uint64_t>();
-      image.point3D_ids[p] = id == std::numeric_limits<uint64_t>::max() ? kInvalidPoint3DId
-                                                                        : static_cast<int64_t>(id);
+      image.point3D_ids[p] = id == std::numeric_limits<uint64_t>::max() ? kInvalidPoint3DId : static_cast<int64_t>(id);
     }
     for (int k = 0; k < 4; ++k) CheckFinite(image.qvec[k], path, "quaternion of image " + image.name);
     for (int k = 0; k < 3; ++k) CheckFinite(image.tvec[k], path, "translation of image " + image.name);
@@ -203,7 +202,8 @@ std::map<uint64_t, Point3D> ParsePoints3DBinary(const std::string& bytes, const 
       element.image_id = reader.Read<uint32_t>();
       element.point2D_idx = reader.Read<uint32_t>();
     }
-    for (int k = 0; k < 3; ++k) CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
+    for (int k = 0; k < 3; ++k)
+      CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
     if (!points.emplace(point.point3D_id, std::move(point)).second) {
       Fail(path, "duplicate point3D id " + std::to_string(point.point3D_id));
     }
@@ -341,7 +341,8 @@ std::map<uint64_t, Point3D> ParsePoints3DText(const std::string& text, const std
       point.track.push_back(element);
     }
     if (!stream.eof()) lines.FailLine("malformed TRACK");
-    for (int k = 0; k < 3; ++k) CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
+    for (int k = 0; k < 3; ++k)
+      CheckFinite(point.xyz[k], path, "coordinate of point " + std::to_string(point.point3D_id));
     const uint64_t point_id = point.point3D_id;
     if (!points.emplace(point_id, std::move(point)).second) {
       lines.FailLine("duplicate point3D id " + std::to_string(point_id));

@@ -28,8 +28,7 @@ SparseModel MakeModel() {
     image.image_id = id;
     image.camera_id = id == 5 ? 7 : 1;
     image.name = id == 5 ? "sub dir/image 5.png" : "img" + std::to_string(id) + ".jpg";
-    const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(0.1 * id, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.1 * id, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
     image.SetPose(R, Eigen::Vector3d(0.5 * id, -0.25, 1.0 / 3.0));
     image.points2D = {{10.5, 20.25}, {100.125, 200.0}, {3, 4}};
     image.point3D_ids = {11, kInvalidPoint3DId, 12};
@@ -184,8 +183,7 @@ TEST(SparseModel, MalformedTextLineNamesFileAndLine) {
   EXPECT_NE(ErrorOf([&] { ReadSparseModel(dir / "m"); }).find("cameras.txt: line 1: malformed or missing"),
             std::string::npos);
   WriteFileBytes(dir / "m/cameras.txt", "1 FISHEYE_X 640 480 500 500 320 240\n");
-  EXPECT_NE(ErrorOf([&] { ReadSparseModel(dir / "m"); }).find("unknown camera model 'FISHEYE_X'"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadSparseModel(dir / "m"); }).find("unknown camera model 'FISHEYE_X'"), std::string::npos);
 }
 
 TEST(SparseModel, BrokenReferencesAreRejected) {

@@ -83,8 +83,7 @@ void WriteSparseModelText(const SparseModel& model, const std::string& dir) {
              "# Number of cameras: "
           << model.cameras.size() << "\n";
   for (const auto& [id, camera] : model.cameras) {
-    cameras << camera.camera_id << " " << CameraModelName(camera.model) << " " << camera.width << " "
-            << camera.height;
+    cameras << camera.camera_id << " " << CameraModelName(camera.model) << " " << camera.width << " " << camera.height;
     for (double p : camera.params) cameras << " " << FormatDouble(p);
     cameras << "\n";
   }

@@ -3,6 +3,7 @@
 
 #include "colmap_plugin/formats/option_values.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -14,7 +15,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -123,8 +123,8 @@ std::vector<PatchMatchEntry> ReadPatchMatchConfig(const std::string& path) {
 std::vector<PatchMatchEntry> ParsePatchMatchConfig(const std::string& text, const std::string& path) {
   const auto lines = ConfigLines(text);
   if (lines.size() % 2 != 0) {
-    throw std::runtime_error(path + ": line " + std::to_string(lines.back().first) +
-                             ": reference image '" + lines.back().second + "' has no source line after it");
+    throw std::runtime_error(path + ": line " + std::to_string(lines.back().first) + ": reference image '" +
+                             lines.back().second + "' has no source line after it");
   }
   std::vector<PatchMatchEntry> entries;
   for (size_t i = 0; i < lines.size(); i += 2) {
@@ -140,8 +140,8 @@ std::vector<PatchMatchEntry> ParsePatchMatchConfig(const std::string& text, cons
     if (items[0] == "__auto__") {
       entry.kind = PatchMatchEntry::Kind::kAuto;
       if (items.size() != 2) {
-        throw std::runtime_error(path + ": line " + std::to_string(line_number) +
-                                 ": expected '__auto__, N', got '" + sources + "'");
+        throw std::runtime_error(path + ": line " + std::to_string(line_number) + ": expected '__auto__, N', got '" +
+                                 sources + "'");
       }
       try {
         size_t used = 0;
@@ -206,7 +206,8 @@ Workspace::Workspace(const std::string& path, bool check_images) : path_(path) {
   if (!fs::is_directory(path)) throw std::runtime_error(path + ": workspace folder does not exist");
   const std::string sparse = (fs::path(path) / "sparse").string();
   if (!fs::is_directory(sparse)) {
-    throw std::runtime_error(sparse + ": missing sparse/ folder; is this a dense workspace written by "
+    throw std::runtime_error(sparse +
+                             ": missing sparse/ folder; is this a dense workspace written by "
                              "`colmap image_undistorter --output_type COLMAP`?");
   }
   model_ = ReadSparseModel(sparse);
@@ -257,9 +258,7 @@ bool Workspace::HasView(const std::string& name) const { return index_by_name_.c
 
 std::string Workspace::StereoPath() const { return (fs::path(path_) / "stereo").string(); }
 
-std::string Workspace::PatchMatchConfigPath() const {
-  return (fs::path(StereoPath()) / "patch-match.cfg").string();
-}
+std::string Workspace::PatchMatchConfigPath() const { return (fs::path(StereoPath()) / "patch-match.cfg").string(); }
 
 std::string Workspace::FusionConfigPath() const { return (fs::path(StereoPath()) / "fusion.cfg").string(); }
 
@@ -364,8 +363,8 @@ size_t RemoveStaleTemporaryFiles(const std::string& folder) {
     std::getline(fields, pid_text, '.');
     std::getline(fields, counter_text, '.');
     std::getline(fields, writer_host);
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos ||
-        counter_text.empty() || counter_text.find_first_not_of("0123456789") != std::string::npos) {
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos || counter_text.empty() ||
+        counter_text.find_first_not_of("0123456789") != std::string::npos) {
       continue;
     }
     bool stale = false;

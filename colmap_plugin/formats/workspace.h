@@ -35,7 +35,7 @@ struct View {
 struct PatchMatchEntry {
   std::string reference;
   enum class Kind { kAuto, kAll, kExplicit } kind = Kind::kAuto;
-  int auto_count = 20;                   // for "__auto__, N"
+  int auto_count = 20;                    // for "__auto__, N"
   std::vector<std::string> source_names;  // for explicit lists, in the file's order
 };
 
@@ -64,9 +64,9 @@ class Workspace {
   size_t ViewIndex(const std::string& name) const;
   bool HasView(const std::string& name) const;
 
-  std::string StereoPath() const;                    // <ws>/stereo
-  std::string PatchMatchConfigPath() const;          // <ws>/stereo/patch-match.cfg
-  std::string FusionConfigPath() const;              // <ws>/stereo/fusion.cfg
+  std::string StereoPath() const;            // <ws>/stereo
+  std::string PatchMatchConfigPath() const;  // <ws>/stereo/patch-match.cfg
+  std::string FusionConfigPath() const;      // <ws>/stereo/fusion.cfg
   // <ws>/stereo/depth_maps/<name>.<type>.bin with type "photometric" | "geometric".
   std::string DepthMapPath(const std::string& name, const std::string& type) const;
   std::string NormalMapPath(const std::string& name, const std::string& type) const;

@@ -5,11 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <random>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -208,11 +208,21 @@ TEST(PatchMatchConfig, DamagedFilesAreReadOrRejectedNamingTheFile) {
     for (int e = 0; e < edits; ++e) {
       const size_t at = random() % (text.size() + 1);
       switch (random() % 5) {
-        case 0: text.insert(at, 1, alphabet[random() % alphabet.size()]); break;
-        case 1: text.erase(at, random() % 6); break;
-        case 2: text.insert(at, std::to_string(random()) + std::to_string(random())); break;  // huge counts
-        case 3: if (!text.empty()) text.insert(at, text.substr(random() % text.size(), random() % 20)); break;
-        case 4: text.resize(at); break;
+        case 0:
+          text.insert(at, 1, alphabet[random() % alphabet.size()]);
+          break;
+        case 1:
+          text.erase(at, random() % 6);
+          break;
+        case 2:
+          text.insert(at, std::to_string(random()) + std::to_string(random()));
+          break;  // huge counts
+        case 3:
+          if (!text.empty()) text.insert(at, text.substr(random() % text.size(), random() % 20));
+          break;
+        case 4:
+          text.resize(at);
+          break;
       }
     }
     WriteFileBytes(workspace.PatchMatchConfigPath(), text);

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/stereo/stereo_finish.h"
 
-#include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/option_values.h"
+#include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/filter_record.h"
 #include "fusion_bridge/geometric_filter.h"
@@ -103,7 +103,8 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
     std::cout << "\nGeometric consistency filter (" << names.size() << " views)" << std::endl;
     try {
       report->num_geometric_depths = 0;
-      for (const auto& view : GeometricFilter(workspace, geometric).views) report->num_geometric_depths += view.num_kept;
+      for (const auto& view : GeometricFilter(workspace, geometric).views)
+        report->num_geometric_depths += view.num_kept;
     } catch (const std::exception& error) {
       report->geometric_filter_error = error.what();
       return;

@@ -3,8 +3,8 @@
 // (or finds the filtered maps up to date) and writes fusion.cfg, so shards and ranges need no final step.
 #pragma once
 
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "view_selection/stereo_view_plan.h"
 
 #include <map>

@@ -3,7 +3,6 @@
 
 #include "colmap_plugin/formats/option_values.h"
 
-
 namespace mvs {
 namespace {
 

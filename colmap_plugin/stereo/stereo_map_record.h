@@ -4,8 +4,8 @@
 // sources and the depth range. A view whose record differs is recomputed, and the log says which settings differ.
 #pragma once
 
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/map_record.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 
 #include <string>
 #include <vector>

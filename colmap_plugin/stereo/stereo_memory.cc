@@ -57,7 +57,8 @@ int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int heigh
   }
   // The coarse stage's grid: the image decimated to coarse_max_image_size, padded to multiples of 64, at 1/8.
   const int factor = CoarseDownscale(size, options.coarse_max_image_size);
-  const double coarse_width = (size.width / factor + 63) / 64 * 64, coarse_height = (size.height / factor + 63) / 64 * 64;
+  const double coarse_width = (size.width / factor + 63) / 64 * 64,
+               coarse_height = (size.height / factor + 63) / 64 * 64;
   const double cells = coarse_width / 8 * coarse_height / 8;
   const double network_bytes = kNetworkBytesPerPlaneCell * options.num_depth_planes * cells;  // any view count
   const double sweeps = options.sweep_candidate ? sweep_volume_bytes : 0.0;
@@ -66,7 +67,8 @@ int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int heigh
 
 int64_t MachineMemory::UsableBytes() const {
   int64_t usable = available_bytes >= 0 ? available_bytes : total_bytes;
-  if (address_space_left_bytes >= 0) usable = usable < 0 ? address_space_left_bytes : std::min(usable, address_space_left_bytes);
+  if (address_space_left_bytes >= 0)
+    usable = usable < 0 ? address_space_left_bytes : std::min(usable, address_space_left_bytes);
   return usable;
 }
 
@@ -87,8 +89,10 @@ MachineMemory ReadMachineMemory() {
 
 std::string FormatBytes(int64_t bytes) {
   char text[32];
-  if (bytes >= 1000000000) std::snprintf(text, sizeof(text), "%.1f GB", bytes / 1e9);
-  else std::snprintf(text, sizeof(text), "%.0f MB", bytes / 1e6);
+  if (bytes >= 1000000000)
+    std::snprintf(text, sizeof(text), "%.1f GB", bytes / 1e9);
+  else
+    std::snprintf(text, sizeof(text), "%.0f MB", bytes / 1e6);
   return text;
 }
 
@@ -102,8 +106,8 @@ std::string ViewMemoryProblem(const StereoOptions& options, const std::string& v
   std::ostringstream message;
   message << view_name << " (" << size.width << "x" << size.height << ", " << num_views << " views";
   if (options.method != "plane_sweep") message << ", " << options.num_depth_planes << " planes";
-  message << ") needs about " << FormatBytes(needed) << " (estimated), more than this machine can give: "
-          << FormatBytes(usable);
+  message << ") needs about " << FormatBytes(needed)
+          << " (estimated), more than this machine can give: " << FormatBytes(usable);
   if (memory.address_space_left_bytes >= 0 && memory.address_space_left_bytes == usable) {
     message << " of address space left under its limit (ulimit -v)";
   } else {

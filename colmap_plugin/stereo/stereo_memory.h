@@ -19,8 +19,8 @@ namespace mvs {
 int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int height, int num_views);
 
 struct MachineMemory {
-  int64_t total_bytes = -1;      // MemTotal (-1: unknown)
-  int64_t available_bytes = -1;  // MemAvailable: what can be allocated without swapping (-1: unknown)
+  int64_t total_bytes = -1;               // MemTotal (-1: unknown)
+  int64_t available_bytes = -1;           // MemAvailable: what can be allocated without swapping (-1: unknown)
   int64_t address_space_left_bytes = -1;  // RLIMIT_AS (ulimit -v) less what the process maps now (-1: no limit)
   // The bytes a run may count on: the smaller of the available memory and the address space left.
   int64_t UsableBytes() const;

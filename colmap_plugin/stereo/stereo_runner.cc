@@ -3,17 +3,16 @@
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
 
-#include "colmap_plugin/formats/option_values.h"
-#include "colmap_plugin/stereo/shipped_files.h"
-#include "colmap_plugin/stereo/stereo_finish.h"
-#include "colmap_plugin/stereo/stereo_map_record.h"
-#include "colmap_plugin/stereo/stereo_memory.h"
-#include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/shipped_files.h"
+#include "colmap_plugin/stereo/stereo_finish.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
+#include "colmap_plugin/stereo/stereo_memory.h"
+#include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/map_camera.h"
@@ -26,6 +25,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,7 +41,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -85,8 +84,7 @@ std::vector<PatchMatchEntry> SelectEntries(const std::vector<PatchMatchEntry>& a
   }
   if (sharded.empty()) {
     std::ostringstream why;
-    why << workspace.PatchMatchConfigPath() << ": the options select no views (" << entries.size()
-        << " entries";
+    why << workspace.PatchMatchConfigPath() << ": the options select no views (" << entries.size() << " entries";
     if (!options.image_names.empty()) why << " named by --image_names";
     why << ", --first_view " << options.first_view << ", --last_view " << options.last_view << ", --shard "
         << options.shard_index << "/" << options.shard_count << ")";
@@ -114,7 +112,8 @@ void CheckOutputFoldersWritable(const Workspace& workspace) {
       if (!file) {
         file.close();
         fs::remove(probe, error);
-        throw std::runtime_error(path.string() + ": the output folder is not writable (read-only, full, or "
+        throw std::runtime_error(path.string() +
+                                 ": the output folder is not writable (read-only, full, or "
                                  "no permission); nothing was written");
       }
     }
@@ -214,12 +213,14 @@ void StereoOptions::Check() const {
     throw std::invalid_argument(what);
   }
   for (const double share : extra_sweep_window_shares) {
-    require(share > 0 && share < 0.5, "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
-                                      "in (0, 0.5), got " + std::to_string(share));
+    require(share > 0 && share < 0.5,
+            "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
+            "in (0, 0.5), got " +
+                std::to_string(share));
   }
   for (const double share : plane_sweep_extra_window_shares) {
-    require(share > 0 && share < 0.5, "--PlaneSweep.extra_window_shares: each share must be in (0, 0.5), got " +
-                                          std::to_string(share));
+    require(share > 0 && share < 0.5,
+            "--PlaneSweep.extra_window_shares: each share must be in (0, 0.5), got " + std::to_string(share));
   }
   require(plane_sweep_extra_window_shares.empty() || method == "plane_sweep",
           "--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep (the network's further sweeps "
@@ -229,7 +230,8 @@ void StereoOptions::Check() const {
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(adapt_max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
-  require(adapt_chunk_points == 0 || adapt_chunk_points >= 1000, "--PointMVSNet.adapt_chunk_points must be 0 or >= 1000");
+  require(adapt_chunk_points == 0 || adapt_chunk_points >= 1000,
+          "--PointMVSNet.adapt_chunk_points must be 0 or >= 1000");
   for (const std::string& module : adapt_modules) {
     require(module == "coarse_feature" || module == "flow_feature" || module == "volume_unet" || module == "point_flow",
             "--PointMVSNet.adapt_modules: unknown part '" + module +
@@ -318,7 +320,8 @@ StereoReport RunStereo(const StereoOptions& options) {
   // Images are checked below for the views this run needs: a missing image elsewhere is no reason to stop.
   const Workspace workspace(options.workspace_path, /*check_images=*/false);
   if (!fs::is_directory(workspace.StereoPath())) {
-    throw std::runtime_error(workspace.StereoPath() + ": missing stereo/ folder; is this a dense workspace "
+    throw std::runtime_error(workspace.StereoPath() +
+                             ": missing stereo/ folder; is this a dense workspace "
                              "written by `colmap image_undistorter --output_type COLMAP`?");
   }
   // Everything that can stop the run is checked before the first map is written.
@@ -331,7 +334,8 @@ StereoReport RunStereo(const StereoOptions& options) {
   const std::string weights_sha256 = WeightsSha256(options);
   std::map<std::string, MapRecord> wanted_records;
   for (const PatchMatchEntry& entry : entries) {
-    wanted_records.emplace(entry.reference, ViewMapRecord(workspace, plans.at(entry.reference), options, weights_sha256));
+    wanted_records.emplace(entry.reference,
+                           ViewMapRecord(workspace, plans.at(entry.reference), options, weights_sha256));
   }
   std::map<std::string, std::string> map_problems;  // this run's views: why their maps must be (re)computed
   for (const PatchMatchEntry& entry : entries) {
@@ -370,8 +374,9 @@ StereoReport RunStereo(const StereoOptions& options) {
   if (options.method == "point_mvsnet") {
     const int num_cuda = DepthEstimator::NumCudaDevices();
     if (options.device == "cuda" && num_cuda == 0) {
-      throw std::runtime_error("--PointMVSNet.device cuda: there is no CUDA device here (this build's LibTorch "
-                               "is for the CPU, or no GPU is visible); use --PointMVSNet.device cpu or auto");
+      throw std::runtime_error(
+          "--PointMVSNet.device cuda: there is no CUDA device here (this build's LibTorch "
+          "is for the CPU, or no GPU is visible); use --PointMVSNet.device cpu or auto");
     }
     if (options.device != "cpu" && num_cuda > 0 && options.CudaDeviceIndex() >= num_cuda) {
       throw std::runtime_error("--PatchMatchStereo.gpu_index " + options.gpu_index + ": there are only " +
@@ -465,8 +470,9 @@ StereoReport RunStereo(const StereoOptions& options) {
       finish(StereoViewReport::Status::kBusy, "another process is computing it");
       continue;
     }
-    const std::string problem = options.overwrite ? map_problems.at(view.name)
-                                                  : ProblemWithViewMaps(workspace, view.name, wanted_records.at(view.name));
+    const std::string problem = options.overwrite
+                                    ? map_problems.at(view.name)
+                                    : ProblemWithViewMaps(workspace, view.name, wanted_records.at(view.name));
     if (problem.empty()) {
       std::cout << "  Skipped: its maps were written by another run meanwhile" << std::endl;
       finish(StereoViewReport::Status::kSkipped, "maps exist");
@@ -485,8 +491,8 @@ StereoReport RunStereo(const StereoOptions& options) {
       if (plan.range.num_view_points > 0 && plan.range.num_points_inside == 0) {
         std::cout << "  WARNING: the range holds none of the view's " << plan.range.num_view_points
                   << " sparse points (their depths " << plan.range.view_points_min << " to "
-                  << plan.range.view_points_max
-                  << "): check --PatchMatchStereo.depth_min / depth_max against the scene" << std::endl;
+                  << plan.range.view_points_max << "): check --PatchMatchStereo.depth_min / depth_max against the scene"
+                  << std::endl;
       }
 
       const InputView reference = ReadWorkspaceView(view);
@@ -514,9 +520,8 @@ StereoReport RunStereo(const StereoOptions& options) {
         }
         std::cout << "\n";
       }
-      const WrittenMaps written =
-          WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(), reference, sources,
-                        sweeps, first_sweep, wanted_records.at(view.name));
+      const WrittenMaps written = WriteViewMaps(workspace, view, estimate, options, method->RefinedPhotometrically(),
+                                                reference, sources, sweeps, first_sweep, wanted_records.at(view.name));
       if (written.refinement_seconds > 0) {
         std::cout << "  " << std::left << std::setw(15) << "refinement" << std::right << std::fixed
                   << std::setprecision(3) << written.refinement_seconds << " s  (" << std::setprecision(1)
@@ -524,8 +529,8 @@ StereoReport RunStereo(const StereoOptions& options) {
       }
       view_report.num_valid = written.num_valid;
       std::cout << "  Wrote " << written.width << "x" << written.height << " maps, " << std::fixed
-                << std::setprecision(1) << 100.0 * written.num_valid / (written.width * written.height)
-                << "% valid" << std::defaultfloat << std::endl;
+                << std::setprecision(1) << 100.0 * written.num_valid / (written.width * written.height) << "% valid"
+                << std::defaultfloat << std::endl;
       view_report.status = StereoViewReport::Status::kDone;
       std::error_code ignored;
       fs::remove(FailureRecordPath(workspace, view.name), ignored);
@@ -539,8 +544,8 @@ StereoReport RunStereo(const StereoOptions& options) {
       RecordFailure(workspace, view.name, view_report.message);
     }
     view_report.seconds = SecondsSince(view_start);
-    std::cout << "  Elapsed time: " << std::fixed << std::setprecision(3) << SecondsSince(start) / 60.0
-              << " [minutes]" << std::defaultfloat << std::endl;
+    std::cout << "  Elapsed time: " << std::fixed << std::setprecision(3) << SecondsSince(start) / 60.0 << " [minutes]"
+              << std::defaultfloat << std::endl;
     report.views.push_back(view_report);
   }
 
@@ -573,8 +578,8 @@ void PrintStereoReport(const StereoReport& report) {
               << " depths kept" << (report.num_geometric_depths == 0 ? " (nothing to fuse)" : "") << std::endl;
   }
   if (!report.fusion_input_type.empty()) {
-    std::cout << "fusion.cfg lists " << report.fused_views.size() << " views (" << report.fusion_input_type
-              << " maps)" << std::endl;
+    std::cout << "fusion.cfg lists " << report.fused_views.size() << " views (" << report.fusion_input_type << " maps)"
+              << std::endl;
   }
   std::cout << "Elapsed time: " << std::fixed << std::setprecision(3) << report.seconds / 60.0 << " [minutes]"
             << std::defaultfloat << std::endl;

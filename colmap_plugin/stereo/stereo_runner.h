@@ -38,27 +38,27 @@ struct StereoOptions {
   std::vector<double> plane_sweep_extra_window_shares;
 
   // Network and inference (--PointMVSNet.*).
-  int max_image_size = -1;      // longest side fed to the network, -1 = image size
+  int max_image_size = -1;  // longest side fed to the network, -1 = image size
   // The coarse stage sees images decimated by powers of 2 to at most this side (-1: the full image); it was
   // trained at 320x256 and loses accuracy on much larger grids (docs/training.md, "Resolution").
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;
-  int num_source_views = 4;     // at most this many of the selected sources (5 views with the reference)
+  int num_source_views = 4;  // at most this many of the selected sources (5 views with the reference)
   int num_depth_planes = 96;
   int drop_worst_sources = -1;  // DepthEstimatorOptions::drop_worst_sources (-1: as the weights were trained)
   int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
   // Comma-separated depth steps of the iterations as fractions of the coarse interval; empty = the paper's
   // test schedule (1, 0.75, 0.15, 0.1) cut to num_iterations.
   std::string flow_step_fractions;
-  std::string device = "auto";  // auto | cpu | cuda
-  std::string gpu_index = "-1"; // COLMAP's: the CUDA device (first of a comma list); -1 = the first device
-  int num_threads = -1;         // -1 = all cores
-  bool foveated = false;        // refine only where coarse confidence is low or depth changes sharply
+  std::string device = "auto";   // auto | cpu | cuda
+  std::string gpu_index = "-1";  // COLMAP's: the CUDA device (first of a comma list); -1 = the first device
+  int num_threads = -1;          // -1 = all cores
+  bool foveated = false;         // refine only where coarse confidence is low or depth changes sharply
   // The network's batch-norm statistics adapted to this workspace's images before the first view
   // (pointmvsnet/training/statistics_adaptation.h), over at most adapt_max_views views: by default those of the two
   // feature networks, which see the images (a pass of them alone costs a fraction of a view's network run).
   bool adapt_statistics = true;
   int adapt_max_views = 40;
-  double adapt_crop_share = 1.0;  // StatisticsAdaptationOptions::crop_share
+  double adapt_crop_share = 1.0;                         // StatisticsAdaptationOptions::crop_share
   int64_t adapt_chunk_points = kDefaultFlowChunkPoints;  // StatisticsAdaptationOptions::chunk_points (0: one tile)
   std::vector<std::string> adapt_modules = {"coarse_feature", "flow_feature"};  // (empty: all)
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/stereo/stereo_view_maps.h"
 
-#include "colmap_plugin/stereo/shipped_files.h"
-#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/mat_file.h"
+#include "colmap_plugin/stereo/shipped_files.h"
+#include "colmap_plugin/stereo/stereo_map_record.h"
 #include "fusion_bridge/depth_sampling.h"
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
@@ -161,7 +161,8 @@ std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std
   } else {
     for (const int radius : radii) {
       unique.push_back(EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(),
-                                                   {radius}, options.max_image_size).front());
+                                                   {radius}, options.max_image_size)
+                           .front());
     }
   }
   std::vector<DepthEstimate> sweeps;
@@ -210,7 +211,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     const PhotometricRefinementResult refined =
         RefineDepthMapPhotometrically(reference, sources, map, options.refinement);
     refined.depth.copyTo(map);  // map shares depth's pixels
-    if (unrefined) {  // a dropped depth must not come back as the filter's other candidate
+    if (unrefined) {            // a dropped depth must not come back as the filter's other candidate
       cv::Mat(unrefined->height(), unrefined->width(), CV_32F, unrefined->data().data()).setTo(0.0f, map == 0);
     }
     written.refinement_seconds = SecondsSince(start);

@@ -4,9 +4,9 @@
 // of a view that failed.
 #pragma once
 
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "view_selection/depth_range.h"

@@ -52,8 +52,8 @@ SparseModel MakePlaneSceneModel(const PlaneSceneOptions& options) {
   model.cameras[1] = camera;
 
   // The plane point straight ahead of the origin.
-  const Eigen::Vector3d target = RayPlane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), options.plane) *
-                                 Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d target =
+      RayPlane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), options.plane) * Eigen::Vector3d::UnitZ();
   for (int i = 0; i < options.num_views; ++i) {
     const Eigen::Vector3d center((i - (options.num_views - 1) / 2.0) * options.baseline, 0.05 * (i % 2), 0.0);
     Image image;
@@ -69,13 +69,14 @@ SparseModel MakePlaneSceneModel(const PlaneSceneOptions& options) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   const Eigen::Matrix3d K = camera.K();
   uint64_t next_id = 1;
-  for (int attempt = 0; attempt < options.num_sparse_points * 4 && next_id <= static_cast<uint64_t>(options.num_sparse_points);
+  for (int attempt = 0;
+       attempt < options.num_sparse_points * 4 && next_id <= static_cast<uint64_t>(options.num_sparse_points);
        ++attempt) {
     // A random pixel of the middle view, lifted to the plane.
     const Image& middle = model.images.at(static_cast<uint32_t>(options.num_views / 2 + 1));
-    const Eigen::Vector3d ray = middle.R().transpose() *
-                                (K.inverse() * Eigen::Vector3d((0.5 + 0.5 * uniform(random)) * options.width,
-                                                               (0.5 + 0.5 * uniform(random)) * options.height, 1.0));
+    const Eigen::Vector3d ray =
+        middle.R().transpose() * (K.inverse() * Eigen::Vector3d((0.5 + 0.5 * uniform(random)) * options.width,
+                                                                (0.5 + 0.5 * uniform(random)) * options.height, 1.0));
     const double s = RayPlane(middle.ProjectionCenter(), ray, options.plane);
     if (s <= 0) continue;
     const Eigen::Vector3d xyz = middle.ProjectionCenter() + s * ray;

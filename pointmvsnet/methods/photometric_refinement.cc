@@ -129,28 +129,42 @@ PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const s
     } catch (const std::exception&) {
       throw std::invalid_argument("photometric refinement: '" + item + "' is not name=number");
     }
-    if (name == "rounds") result.rounds = static_cast<int>(value);
-    else if (name == "search_range") result.search_range = value;
-    else if (name == "steps_per_side") result.steps_per_side = static_cast<int>(value);
-    else if (name == "refine_steps_per_side") result.refine_steps_per_side = static_cast<int>(value);
-    else if (name == "window_radius") result.window_radius = static_cast<int>(value);
-    else if (name == "min_ncc") result.min_ncc = value;
-    else if (name == "min_peak_margin") result.min_peak_margin = value;
-    else if (name == "min_gain") result.min_gain = value;
-    else if (name == "gain_free_range") result.gain_free_range = value;
-    else if (name == "min_texture_sigma") result.min_texture_sigma = value;
-    else if (name == "num_best_sources") result.num_best_sources = static_cast<int>(value);
-    else if (name == "drop_unconfirmed") result.drop_unconfirmed = static_cast<int>(value);
-    else if (name == "first_shape_sigma") result.first_shape_sigma = value;
-    else if (name == "shape_median_size") result.shape_median_size = static_cast<int>(value);
-    else throw std::invalid_argument("photometric refinement: unknown option '" + name + "'");
+    if (name == "rounds")
+      result.rounds = static_cast<int>(value);
+    else if (name == "search_range")
+      result.search_range = value;
+    else if (name == "steps_per_side")
+      result.steps_per_side = static_cast<int>(value);
+    else if (name == "refine_steps_per_side")
+      result.refine_steps_per_side = static_cast<int>(value);
+    else if (name == "window_radius")
+      result.window_radius = static_cast<int>(value);
+    else if (name == "min_ncc")
+      result.min_ncc = value;
+    else if (name == "min_peak_margin")
+      result.min_peak_margin = value;
+    else if (name == "min_gain")
+      result.min_gain = value;
+    else if (name == "gain_free_range")
+      result.gain_free_range = value;
+    else if (name == "min_texture_sigma")
+      result.min_texture_sigma = value;
+    else if (name == "num_best_sources")
+      result.num_best_sources = static_cast<int>(value);
+    else if (name == "drop_unconfirmed")
+      result.drop_unconfirmed = static_cast<int>(value);
+    else if (name == "first_shape_sigma")
+      result.first_shape_sigma = value;
+    else if (name == "shape_median_size")
+      result.shape_median_size = static_cast<int>(value);
+    else
+      throw std::invalid_argument("photometric refinement: unknown option '" + name + "'");
   }
   return result;
 }
 
 PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& reference,
-                                                       const std::vector<PlaneSweepView>& sources,
-                                                       const cv::Mat& depth,
+                                                       const std::vector<PlaneSweepView>& sources, const cv::Mat& depth,
                                                        const PhotometricRefinementOptions& options) {
   options.Check();
   if (sources.empty()) throw std::invalid_argument("RefineDepthPhotometrically: need at least one source view");
@@ -177,7 +191,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   cv::Mat moved = cv::Mat::zeros(size, CV_8U);
   cv::Mat confirmed = cv::Mat::zeros(size, CV_8U);  // some round accepted an NCC peak
   double step = options.search_range / options.steps_per_side;
-  std::vector<cv::Mat> score(max_hypotheses);   // mean NCC of the best sources per hypothesis
+  std::vector<cv::Mat> score(max_hypotheses);  // mean NCC of the best sources per hypothesis
   for (int round = 0; round < options.rounds; ++round) {
     const bool follow_median = round > 0 && options.shape_median_size > 0;
     int n = round == 0 ? options.steps_per_side : options.refine_steps_per_side;

@@ -25,18 +25,19 @@ struct PhotometricRefinementOptions {
   // Search rounds (0: no refinement). The defaults below were chosen on the real validation with registered
   // poses (docs/quality.md gives the figures).
   int rounds = 2;
-  double search_range = 0.4;      // first round: relative offsets in [-search_range, search_range]
-  int steps_per_side = 24;        // first round: hypotheses on each side of the current depth
+  double search_range = 0.4;  // first round: relative offsets in [-search_range, search_range]
+  int steps_per_side = 24;    // first round: hypotheses on each side of the current depth
   // Later rounds search one step of the round before on each side, in this many steps.
   int refine_steps_per_side = 4;
-  int window_radius = 3;          // (2 r + 1)^2 NCC windows
-  double min_ncc = 0.2;           // best mean NCC below this keeps the input depth
+  int window_radius = 3;  // (2 r + 1)^2 NCC windows
+  double min_ncc = 0.2;   // best mean NCC below this keeps the input depth
   // The best NCC must exceed the mean over the searched hypotheses by this much: a window whose NCC stays high
   // along the whole search (an edge or a smooth gradient matches itself when shifted along it) has no peak.
   double min_peak_margin = 0.05;
   // First round: a move of more than gain_free_range (relative) must raise the NCC over the NCC at the search's
-  // centre by min_gain (the input depth; with first_shape_sigma, the input blurred, where the search is centred). Where the input is right its own NCC is high and a chance peak far from it rarely beats it by
-  // much; where it is wrong its NCC is low. Small moves, where the NCC curve is still rising, are free.
+  // centre by min_gain (the input depth; with first_shape_sigma, the input blurred, where the search is centred). Where
+  // the input is right its own NCC is high and a chance peak far from it rarely beats it by much; where it is wrong its
+  // NCC is low. Small moves, where the NCC curve is still rising, are free.
   double min_gain = 0.0;
   double gain_free_range = 0.05;
   // 8-bit grey levels: flatter reference windows keep the input depth. The sweep's 1 raises the real validation's
@@ -66,8 +67,8 @@ struct PhotometricRefinementOptions {
 };
 
 struct PhotometricRefinementResult {
-  cv::Mat depth;             // CV_32F, the input's size; 0 where the input was 0
-  cv::Mat best_ncc;          // CV_32F, mean NCC at the last round's winner (-1 where no source saw the window)
+  cv::Mat depth;                // CV_32F, the input's size; 0 where the input was 0
+  cv::Mat best_ncc;             // CV_32F, mean NCC at the last round's winner (-1 where no source saw the window)
   double changed_fraction = 0;  // of the pixels with a depth, those the search moved
   double dropped_fraction = 0;  // of the pixels with a depth, those drop_unconfirmed set to 0
 };
@@ -75,8 +76,7 @@ struct PhotometricRefinementResult {
 // `depth` (CV_32F, 0 = none) is the reference's depth at the reference image's size; sources keep their own
 // sizes (K for each). Throws std::invalid_argument when there is no source or the sizes disagree.
 PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& reference,
-                                                       const std::vector<PlaneSweepView>& sources,
-                                                       const cv::Mat& depth,
+                                                       const std::vector<PlaneSweepView>& sources, const cv::Mat& depth,
                                                        const PhotometricRefinementOptions& options);
 
 // The same for views as the stereo methods take them: they are scaled to the map's size first (pixel c of a

@@ -62,8 +62,7 @@ TEST(PhotometricRefinement, BringsDepthsWithinItsRangeBackOntoThePlane) {
   PhotometricRefinementOptions options = TwoRounds();
   // The blurred first-round shape straddles the input's step for 2 sigma on each side, and there windows follow a
   // slope the plane does not have: 87 % come onto the plane with it, against over 90 % without.
-  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005),
-            0.8);
+  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005), 0.8);
   options.first_shape_sigma = 0;
   const PhotometricRefinementResult result =
       RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options);
@@ -126,11 +125,9 @@ TEST(PhotometricRefinement, LargeMovesNeedTheirGain) {
   const cv::Mat off(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.25));
   PhotometricRefinementOptions options = TwoRounds();
   options.min_gain = 1.5;  // more than the plane's NCC (about 0.9) minus all but strongly negative NCCs 25 % off it
-  EXPECT_LT(RefinedShareOnPlane(scene, off, options, 0.005),
-            0.1);
+  EXPECT_LT(RefinedShareOnPlane(scene, off, options, 0.005), 0.1);
   options.gain_free_range = 0.3;  // the 20 % move back onto the plane is now free
-  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.005),
-            0.9);
+  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.005), 0.9);
 }
 
 TEST(PhotometricRefinement, PixelsWithoutDepthStayWithout) {
@@ -154,7 +151,8 @@ TEST(PhotometricRefinement, ScalesTheViewsToAHalfSizeMap) {
   EXPECT_GT(ShareOnPlane(refined.depth, 0.005), 0.8);
   options.rounds = 0;  // off: the map comes back as it was
   EXPECT_EQ(cv::norm(RefineDepthMapPhotometrically(scene.reference, scene.sources, depth, options).depth, depth,
-                     cv::NORM_INF), 0.0);
+                     cv::NORM_INF),
+            0.0);
 }
 
 // A window follows the map's surface, so an isolated wrong pixel is judged by its neighbours' depths: its NCC
@@ -176,8 +174,7 @@ TEST(PhotometricRefinement, LaterRoundsFollowingTheMedianMendIsolatedPixels) {
   PhotometricRefinementOptions options = TwoRounds();
   options.first_shape_sigma = 0;  // the blurred first round would mend them too
   options.shape_median_size = 0;
-  EXPECT_LT(share_mended(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth),
-            0.2);
+  EXPECT_LT(share_mended(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options).depth), 0.2);
   options.shape_median_size = 5;
   const PhotometricRefinementResult mended =
       RefineDepthPhotometrically(Full(scene.reference), Sources(scene), depth, options);
@@ -200,11 +197,9 @@ TEST(PhotometricRefinement, FirstRoundFollowingTheBlurredInputFlattensAWrongFine
   options.drop_unconfirmed = 0;
   options.first_shape_sigma = 0;
   const double rippled = ShareOnPlane(depth, 0.005);
-  EXPECT_LT(RefinedShareOnPlane(scene, depth, options, 0.005),
-            rippled + 0.2);
+  EXPECT_LT(RefinedShareOnPlane(scene, depth, options, 0.005), rippled + 0.2);
   options.first_shape_sigma = 12;
-  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005),
-            0.9);
+  EXPECT_GT(RefinedShareOnPlane(scene, depth, options, 0.005), 0.9);
 }
 
 // Following the median doubles the later rounds' hypotheses; with few first-round steps they outnumber the
@@ -218,8 +213,7 @@ TEST(PhotometricRefinement, LaterRoundsMayTestMoreHypothesesThanTheFirst) {
   ASSERT_EQ(options.shape_median_size, 5);
   ASSERT_EQ(ShareOnPlane(off, 0.01), 0.0);
   // The coarse first round leaves part of the pixels off (about half come within 1 %).
-  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.01),
-            0.4);
+  EXPECT_GT(RefinedShareOnPlane(scene, off, options, 0.01), 0.4);
 }
 
 TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
@@ -231,14 +225,15 @@ TEST(PhotometricRefinement, DropsTheDepthsItFindsNoPeakForWhenAsked) {
   const PhotometricRefinementResult textured =
       RefineDepthPhotometrically(Full(scene.reference), Sources(scene), far_off, strict);
   EXPECT_GT(textured.dropped_fraction, 0.9);
-  EXPECT_NEAR(1.0 - cv::countNonZero(textured.depth) / static_cast<double>(far_off.total()),
-              textured.dropped_fraction, 1e-9);
+  EXPECT_NEAR(1.0 - cv::countNonZero(textured.depth) / static_cast<double>(far_off.total()), textured.dropped_fraction,
+              1e-9);
 
   research::PlaneScene flat = scene;
   flat.reference.image.setTo(cv::Scalar(128, 128, 128));
   for (InputView& source : flat.sources) source.image.setTo(cv::Scalar(128, 128, 128));
   const cv::Mat near(scene.reference.image.size(), CV_32F, cv::Scalar(kPlaneDepth * 1.03));
-  const PhotometricRefinementResult kept = RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, strict);
+  const PhotometricRefinementResult kept =
+      RefineDepthPhotometrically(Full(flat.reference), Sources(flat), near, strict);
   EXPECT_EQ(kept.dropped_fraction, 0.0);  // flat windows keep their depth under 1
   EXPECT_EQ(cv::norm(kept.depth, near, cv::NORM_INF), 0.0);
   strict.drop_unconfirmed = 2;
@@ -264,14 +259,15 @@ TEST(PhotometricRefinement, RejectsBadOptionsNamingThem) {
     options.Check("--PhotometricRefinement.");
     FAIL() << "no error";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("--PhotometricRefinement.search_range"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("--PhotometricRefinement.search_range"), std::string::npos)
+        << error.what();
   }
   const research::PlaneScene scene = Scene();
   EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), {}, cv::Mat(120, 160, CV_32F, 1.0f), TwoRounds()),
                std::invalid_argument);
-  EXPECT_THROW(RefineDepthPhotometrically(Full(scene.reference), Sources(scene), cv::Mat(60, 80, CV_32F, 1.0f),
-                                          TwoRounds()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      RefineDepthPhotometrically(Full(scene.reference), Sources(scene), cv::Mat(60, 80, CV_32F, 1.0f), TwoRounds()),
+      std::invalid_argument);
 }
 
 }  // namespace

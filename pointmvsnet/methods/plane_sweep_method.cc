@@ -13,8 +13,10 @@ namespace mvs {
 
 PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
   PlaneSweepView out;
-  if (size == view.image.size()) out.image = view.image;
-  else cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
+  if (size == view.image.size())
+    out.image = view.image;
+  else
+    cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
   Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();
   scale(0, 0) = static_cast<double>(size.width) / view.image.cols;
   scale(1, 1) = static_cast<double>(size.height) / view.image.rows;
@@ -37,17 +39,17 @@ std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, cons
 
 std::string PlaneSweepDescription(const PlaneSweepOptions& options) {
   return "plane-sweep NCC stereo (" + std::to_string(options.num_planes) + " planes, " + options.WindowDescription() +
-         (options.semi_global ? ", semi-global aggregation over " + std::to_string(options.semi_global_options.num_paths) +
-                                    " paths"
-                              : std::string()) +
+         (options.semi_global
+              ? ", semi-global aggregation over " + std::to_string(options.semi_global_options.num_paths) + " paths"
+              : std::string()) +
          ")";
 }
 
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size) {
   const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
-  return EstimateByPlaneSweepWindows(reference, sources, depth_min, depth_max, options,
-                                     {options.WindowRadiusFor(size)}, max_image_size)
+  return EstimateByPlaneSweepWindows(reference, sources, depth_min, depth_max, options, {options.WindowRadiusFor(size)},
+                                     max_image_size)
       .front();
 }
 

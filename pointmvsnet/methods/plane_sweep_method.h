@@ -5,8 +5,8 @@
 // reference beside every quality figure); `evaluate_network` scores it beside the network.
 #pragma once
 
-#include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <string>
 #include <vector>
@@ -23,8 +23,8 @@ std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, cons
 // "plane-sweep NCC stereo (96 planes, windows of 3 % of the image's side)": the method's and each sweep candidate's.
 std::string PlaneSweepDescription(const PlaneSweepOptions& options);
 
-// Depth of `reference` at NetworkImageSize (depth_estimator.h); both confidence channels carry the sweep's confidence, so a
-// photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.
+// Depth of `reference` at NetworkImageSize (depth_estimator.h); both confidence channels carry the sweep's confidence,
+// so a photometric filter on (coarse, flow) confidence applies the stricter of its two thresholds.
 DepthEstimate EstimateByPlaneSweep(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                                    double depth_max, const PlaneSweepOptions& options, int max_image_size);
 // The same with several windows in one pass (PlaneSweepStereoWindows), one estimate per radius; the pass's time is

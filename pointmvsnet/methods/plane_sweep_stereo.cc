@@ -16,9 +16,12 @@ namespace mvs {
 cv::Mat GrayFloatImage(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("stereo: empty image");
   cv::Mat gray;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else if (image.channels() == 4) cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
-  else gray = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+  else
+    gray = image;
   cv::Mat result;
   gray.convertTo(result, CV_32F);
   return result;
@@ -81,16 +84,19 @@ SeenRuns SeenRuns::FromHomography(const cv::Matx33d& H, cv::Size source_size, cv
     // On the row, w, w x and w y are linear in c: each bound is a half-line (w > 0 multiplies through).
     double low = 0, high = max_column;
     const auto bound = [&](double slope, double offset) {  // slope * c + offset >= 0
-      if (slope > 0) low = std::max(low, -offset / slope);
-      else if (slope < 0) high = std::min(high, -offset / slope);
-      else if (offset < 0) high = -1;
+      if (slope > 0)
+        low = std::max(low, -offset / slope);
+      else if (slope < 0)
+        high = std::min(high, -offset / slope);
+      else if (offset < 0)
+        high = -1;
     };
     const double w_slope = H(2, 0), w_offset = H(2, 1) * r + H(2, 2);
     bound(w_slope, w_offset);
     for (int axis = 0; axis < 2; ++axis) {
       const double slope = H(axis, 0), offset = H(axis, 1) * r + H(axis, 2);
       const double size = axis == 0 ? source_size.width : source_size.height;
-      bound(slope + 0.5 * w_slope, offset + 0.5 * w_offset);                        // x >= -0.5
+      bound(slope + 0.5 * w_slope, offset + 0.5 * w_offset);                    // x >= -0.5
       bound((size - 0.5) * w_slope - slope, (size - 0.5) * w_offset - offset);  // x <= size - 0.5
     }
     if (!(low <= high + 2)) continue;
@@ -180,8 +186,7 @@ namespace {
 // aggregate's own curve is biased towards whole planes, which would terrace slanted surfaces.
 class WinnerFold {
  public:
-  WinnerFold(const cv::Size& size, double temperature)
-      : size_(size), inverse_temperature_(1.0 / temperature) {
+  WinnerFold(const cv::Size& size, double temperature) : size_(size), inverse_temperature_(1.0 / temperature) {
     const size_t pixels = static_cast<size_t>(size.area());
     best_choice_.assign(pixels, -std::numeric_limits<float>::infinity());
     max_ncc_.assign(pixels, -std::numeric_limits<float>::infinity());
@@ -348,14 +353,14 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       // X_src = R_rel X_ref + t_rel; on the plane z_ref = depth: X_src = (R_rel + t_rel [0 0 1] / depth) X_ref.
       const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
       const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
-      const Eigen::Matrix3d H =
-          source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) * K_ref_inv;  // ref pixel -> source pixel
+      const Eigen::Matrix3d H = source.K * (R_rel + t_rel * Eigen::RowVector3d(0, 0, 1) / depths[d]) *
+                                K_ref_inv;  // ref pixel -> source pixel
       cv::Matx33d M;
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) M(r, c) = H(r, c);
       cv::Mat warped;
-      cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                          cv::BORDER_CONSTANT, 0);
+      cv::warpPerspective(source_gray[s], warped, M, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT,
+                          0);
       // Points behind the source camera map through the homography too: they are not seen.
       const SeenRuns seen_runs = SeenRuns::FromHomography(M, source_gray[s].size(), size);
       for (size_t k = 0; k < num_windows; ++k) {

@@ -35,16 +35,16 @@ constexpr double kPlaneSweepWindowShare = 0.03;
 inline const std::vector<double> kDefaultExtraSweepWindowShares = {0.014, 0.048};
 
 struct PlaneSweepOptions {
-  int num_planes = 48;          // D planes between depth_min and depth_max
+  int num_planes = 48;  // D planes between depth_min and depth_max
   // Planes evenly spaced in 1 / depth, i.e. in even steps of disparity (false: evenly in depth, as the network's).
   // Evenly in depth, a near surface moves several pixels from one plane to the next and its NCC peak falls
   // between them (docs/quality.md, "The plane sweep's planes", compares the two on the real validation).
   bool inverse_depth = true;
-  int window_radius = -1;       // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
+  int window_radius = -1;                        // (2r+1)^2 NCC window; -1: WindowRadiusFor the image's size
   double window_share = kPlaneSweepWindowShare;  // with window_radius -1: the window's side over the longest side
-  double min_texture_sigma = 1.0;  // 8-bit units: flatter reference windows get no depth (0)
-  double min_ncc = -1.0;        // best mean NCC below this gets no depth
-  double confidence_temperature = 0.1;  // of the softmax over NCC that gives the confidence
+  double min_texture_sigma = 1.0;                // 8-bit units: flatter reference windows get no depth (0)
+  double min_ncc = -1.0;                         // best mean NCC below this gets no depth
+  double confidence_temperature = 0.1;           // of the softmax over NCC that gives the confidence
   // Semi-global aggregation of the costs (1 - NCC) / 2 before the winners are taken (semi_global_aggregation.h):
   // each pixel's plane is the aggregate's best; its parabola, confidence and best_ncc come from the NCC curve.
   bool semi_global = false;

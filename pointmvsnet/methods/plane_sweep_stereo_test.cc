@@ -3,8 +3,8 @@
 // where nothing is textured.
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,7 +18,8 @@ namespace {
 // The runs of a mask (CV_8U or CV_32F, nonzero = seen) whose seen pixels are a convex region: the reference the
 // runs solved from the homography are checked against.
 SeenRuns SeenRunsOfMask(const cv::Mat& seen) {
-  if (seen.type() != CV_8U && seen.type() != CV_32F) throw std::invalid_argument("SeenRuns: mask must be CV_8U or CV_32F");
+  if (seen.type() != CV_8U && seen.type() != CV_32F)
+    throw std::invalid_argument("SeenRuns: mask must be CV_8U or CV_32F");
   SeenRuns runs;
   runs.width = seen.cols;
   runs.first.assign(seen.rows, seen.cols);
@@ -182,7 +183,7 @@ TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
       PlaneViews(Texture(width, height), width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
   PlaneSweepOptions options;
   options.num_planes = 32;
-  options.window_radius = 3;  // 7x7; the default for 96 px would be 5x5
+  options.window_radius = 3;      // 7x7; the default for 96 px would be 5x5
   options.inverse_depth = false;  // the planes' step below is in depth
   const PlaneSweepResult result = PlaneSweepStereo(views[0], {views[1], views[2]}, 3.0, 6.0, options);
   ASSERT_EQ(result.depth.size(), cv::Size(width, height));
@@ -240,7 +241,8 @@ TEST(PlaneSweepStereo, SeveralWindowsInOnePassGiveEachWindowsOwnMaps) {
   }
   EXPECT_GT(cv::norm(together[0].depth, together[2].depth, cv::NORM_INF), 0.0) << "other windows, other maps";
   EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {}), std::invalid_argument);
-  EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {0}), std::invalid_argument);
+  EXPECT_THROW(PlaneSweepStereoWindows(views[0], {views[1]}, 3.0, 6.0, PlaneSweepOptions(), {0}),
+               std::invalid_argument);
 }
 
 // A plane whose middle is nearly flat: winner-take-all over small windows scatters there, the semi-global

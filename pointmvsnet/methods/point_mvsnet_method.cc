@@ -12,7 +12,8 @@ class PointMVSNetMethod : public DepthMethod {
  public:
   explicit PointMVSNetMethod(const DepthMethodOptions& options) : weights_path_(options.weights_path) {
     if (!std::filesystem::exists(weights_path_)) {
-      throw std::runtime_error(weights_path_ + ": weights file not found (train with `colmap_pointmvsnet train` "
+      throw std::runtime_error(weights_path_ +
+                               ": weights file not found (train with `colmap_pointmvsnet train` "
                                "or pass --PointMVSNet.weights_path)");
     }
     estimator_ = DepthEstimator::Create(options.network, weights_path_);

@@ -17,11 +17,11 @@
 namespace mvs {
 
 struct SemiGlobalOptions {
-  int num_paths = 8;             // 4: the rows and columns both ways; 8: also the diagonals
+  int num_paths = 8;  // 4: the rows and columns both ways; 8: also the diagonals
   // The penalties are in cost units ((1 - NCC) / 2), the real validation's best pair (docs/quality.md,
   // "Semi-global aggregation").
-  double small_penalty = 0.04;   // P1: the neighbour's plane is one plane off
-  double large_penalty = 0.3;    // P2: the neighbour's plane is further off, where the image is flat along the path
+  double small_penalty = 0.04;  // P1: the neighbour's plane is one plane off
+  double large_penalty = 0.3;   // P2: the neighbour's plane is further off, where the image is flat along the path
   // The large penalty is divided by 1 + |grey step| / edge_gray_levels (8-bit units) along the path, never
   // below the small one: depth may jump where the image has an edge.
   double edge_gray_levels = 8.0;

@@ -29,7 +29,7 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
   fused.drop_worst_sources = drop_worst_sources;
   fused.reference_on_grid = true;
   if (fused_kernels && FusedVarianceApplies(rays, fused)) {
-    const torch::Tensor depths = planes.to(torch::kFloat32);  // (B, D)
+    const torch::Tensor depths = planes.to(torch::kFloat32);                                        // (B, D)
     const torch::Tensor points = (rays.unsqueeze(2) * depths.view({B, 1, D, 1})).view({B, 3, -1});  // (B, 3, D h w)
     std::vector<std::vector<torch::Tensor>> maps;
     for (const torch::Tensor& map : features) maps.push_back({map});
@@ -38,7 +38,7 @@ torch::Tensor WarpedVarianceVolume(const std::vector<torch::Tensor>& features, c
   std::vector<torch::Tensor> chunks;
   for (int64_t d0 = 0; d0 < D; d0 += plane_chunk) {
     const int64_t nd = std::min<int64_t>(plane_chunk, D - d0);
-    const torch::Tensor depths = planes.narrow(1, d0, nd).to(torch::kFloat32);                 // (B, nd)
+    const torch::Tensor depths = planes.narrow(1, d0, nd).to(torch::kFloat32);                       // (B, nd)
     const torch::Tensor points = (rays.unsqueeze(2) * depths.view({B, 1, nd, 1})).view({B, 3, -1});  // (B,3,nd*h*w)
     VarianceAccumulator variance(visibility_aware, drop_worst_sources);
     variance.Add(reference.unsqueeze(2).expand({B, C, nd, h, w}).reshape({B, C, -1}), torch::Tensor());

@@ -19,7 +19,7 @@ struct ViewProjection {
 };
 
 struct LevelMap {
-  const float* data;  // (B, h, w, C) channels-last
+  const float* data;               // (B, h, w, C) channels-last
   int64_t h, w, channels, offset;  // offset: first output channel of this level
   float to_grid_x, to_grid_y;      // image coordinate -> grid_sample's [-1, 1]
 };
@@ -71,7 +71,6 @@ inline float Project(const ViewProjection& view, const float p[3], float* u, flo
   const bool inside = *u >= 0.0f && *u <= view.max_u && *v >= 0.0f && *v <= view.max_v && z > 0.0f;
   return inside ? 1.0f : 0.0f;
 }
-
 
 // What one pass over points [begin, end) needs.
 struct FusedKernel {
@@ -245,12 +244,27 @@ torch::Tensor FusedVariance(const torch::Tensor& points_in, const std::vector<Ca
   void* out = result.data_ptr();
   const bool streaming = SourcesLeftOut(options) == 1;
   const int64_t C_all = total_channels;
-  FusedKernel kernel{point_data, out, options.bfloat16_output, B, N, V, L, C_all, batch_stride, point_stride,
-                     channel_stride, streaming,
-                     options.visibility_aware, options.reference_on_grid, projections.data(), levels.data()};
+  FusedKernel kernel{point_data,
+                     out,
+                     options.bfloat16_output,
+                     B,
+                     N,
+                     V,
+                     L,
+                     C_all,
+                     batch_stride,
+                     point_stride,
+                     channel_stride,
+                     streaming,
+                     options.visibility_aware,
+                     options.reference_on_grid,
+                     projections.data(),
+                     levels.data()};
   at::parallel_for(0, B * N, 256, [&](int64_t begin, int64_t end) {
-    if (kernel.bfloat16) FusedVarianceRange<c10::BFloat16>(kernel, begin, end);
-    else FusedVarianceRange<float>(kernel, begin, end);
+    if (kernel.bfloat16)
+      FusedVarianceRange<c10::BFloat16>(kernel, begin, end);
+    else
+      FusedVarianceRange<float>(kernel, begin, end);
   });
   return result;
 }

@@ -20,8 +20,8 @@ std::vector<CameraBatch> RandomCameras(int num_views, int64_t batch) {
     camera.K = torch::tensor({{60.0, 0.0, 31.7}, {0.0, 60.0, 24.2}, {0.0, 0.0, 1.0}}, torch::kFloat64)
                    .unsqueeze(0)
                    .repeat({batch, 1, 1});
-    const torch::Tensor angle = v == 0 ? torch::zeros({batch, 3}, torch::kFloat64)
-                                       : 0.15 * torch::randn({batch, 3}, torch::kFloat64);
+    const torch::Tensor angle =
+        v == 0 ? torch::zeros({batch, 3}, torch::kFloat64) : 0.15 * torch::randn({batch, 3}, torch::kFloat64);
     std::vector<torch::Tensor> rotations;
     for (int64_t b = 0; b < batch; ++b) {
       // Rodrigues: exp of the skew matrix of a small rotation vector.
@@ -74,8 +74,7 @@ TEST(FusedVariance, EqualsTheTensorPathForEveryInferenceMode) {
   torch::manual_seed(3);
   const std::vector<double> scales = {0.5, 0.25, 0.125};
   const int64_t B = 2, N = 4000;
-  for (const Mode& mode : {Mode{true, 1, 5}, Mode{true, 1, 3}, Mode{true, 1, 2}, Mode{true, 0, 4},
-                           Mode{false, 0, 4}}) {
+  for (const Mode& mode : {Mode{true, 1, 5}, Mode{true, 1, 3}, Mode{true, 1, 2}, Mode{true, 0, 4}, Mode{false, 0, 4}}) {
     SCOPED_TRACE("visibility_aware " + std::to_string(mode.visibility_aware) + ", drop " +
                  std::to_string(mode.drop_worst_sources) + ", views " + std::to_string(mode.num_views));
     const std::vector<CameraBatch> cameras = RandomCameras(mode.num_views, B);

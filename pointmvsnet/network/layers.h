@@ -52,11 +52,13 @@ class Conv2dBlockImpl : public torch::nn::Module {
  public:
   Conv2dBlockImpl(int in, int out, int kernel, int stride, Normalization normalization, bool norm_relu = true)
       : norm_relu_(norm_relu) {
-    conv_ = register_module("conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel)
-                                                          .stride(stride)
-                                                          .padding(kernel / 2)
-                                                          .bias(false)));
-    if (norm_relu_) { norm_ = MakeNorm(normalization, out, 2); register_module("bn", norm_.ptr()); }
+    conv_ = register_module(
+        "conv",
+        torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2).bias(false)));
+    if (norm_relu_) {
+      norm_ = MakeNorm(normalization, out, 2);
+      register_module("bn", norm_.ptr());
+    }
   }
   torch::Tensor forward(const torch::Tensor& x) {
     torch::Tensor y = conv_->forward(x);
@@ -77,7 +79,10 @@ class Conv1dBlockImpl : public torch::nn::Module {
  public:
   Conv1dBlockImpl(int in, int out, Normalization normalization) {
     conv_ = register_module("conv", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
-    { norm_ = MakeNorm(normalization, out, 1); register_module("bn", norm_.ptr()); }
+    {
+      norm_ = MakeNorm(normalization, out, 1);
+      register_module("bn", norm_.ptr());
+    }
   }
   torch::Tensor forward(const torch::Tensor& x) {
     torch::Tensor y = conv_->forward(x);
@@ -103,18 +108,21 @@ TORCH_MODULE(Conv1dBlock);
 // Conv3d (k3 p1, no bias) or its transpose (k3 s2 p1 output_padding 1) -> norm -> ReLU.
 class Conv3dBlockImpl : public torch::nn::Module {
  public:
-  Conv3dBlockImpl(int in, int out, int stride, bool transposed, Normalization normalization,
-                  bool norm_relu = true)
+  Conv3dBlockImpl(int in, int out, int stride, bool transposed, Normalization normalization, bool norm_relu = true)
       : transposed_(transposed), norm_relu_(norm_relu) {
     if (transposed_) {
       deconv_ = register_module(
-          "conv", torch::nn::ConvTranspose3d(
-                      torch::nn::ConvTranspose3dOptions(in, out, 3).stride(2).padding(1).output_padding(1).bias(false)));
+          "conv",
+          torch::nn::ConvTranspose3d(
+              torch::nn::ConvTranspose3dOptions(in, out, 3).stride(2).padding(1).output_padding(1).bias(false)));
     } else {
       conv_ = register_module(
           "conv", torch::nn::Conv3d(torch::nn::Conv3dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
     }
-    if (norm_relu_) { norm_ = MakeNorm(normalization, out, 3); register_module("bn", norm_.ptr()); }
+    if (norm_relu_) {
+      norm_ = MakeNorm(normalization, out, 3);
+      register_module("bn", norm_.ptr());
+    }
   }
   torch::Tensor forward(const torch::Tensor& x) {
     torch::Tensor y;
@@ -145,8 +153,10 @@ inline void InitializeWeights(torch::nn::Module& module) {
     torch::Tensor& p = item.value();
     const bool is_norm = name.find("bn.") != std::string::npos || name.find("norm") != std::string::npos;
     if (is_norm) {
-      if (name.size() >= 6 && name.compare(name.size() - 6, 6, "weight") == 0) p.fill_(1.0);
-      else p.zero_();
+      if (name.size() >= 6 && name.compare(name.size() - 6, 6, "weight") == 0)
+        p.fill_(1.0);
+      else
+        p.zero_();
     } else if (p.dim() >= 2) {
       torch::nn::init::xavier_uniform_(p);
     } else {

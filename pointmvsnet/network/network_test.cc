@@ -5,8 +5,8 @@
 #include "pointmvsnet/network/view_geometry.h"
 #include "pointmvsnet/research/plane_scene.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -26,14 +26,18 @@ CameraBatch ToCamera(const InputView& view) {
   camera.K = matrix(view.K);
   camera.R = matrix(view.R);
   camera.t = torch::tensor({view.t.x(), view.t.y(), view.t.z()}, torch::kFloat64).view({1, 3});
-  camera.extent = torch::tensor({static_cast<float>(view.image.cols), static_cast<float>(view.image.rows)}).view({1, 2});
+  camera.extent =
+      torch::tensor({static_cast<float>(view.image.cols), static_cast<float>(view.image.rows)}).view({1, 2});
   return camera;
 }
 
 torch::Tensor ToTensor(const cv::Mat& bgr) {
   cv::Mat values;
   bgr.convertTo(values, CV_32F, 1.0 / 255);
-  return torch::from_blob(values.data, {values.rows, values.cols, 3}, torch::kFloat32).permute({2, 0, 1}).unsqueeze(0).clone();
+  return torch::from_blob(values.data, {values.rows, values.cols, 3}, torch::kFloat32)
+      .permute({2, 0, 1})
+      .unsqueeze(0)
+      .clone();
 }
 
 // A plane at depth 10 seen by a reference and four sources, as images and cameras, with 33 planes over
@@ -45,8 +49,8 @@ struct PlaneSweepViews {
 };
 
 PlaneSweepViews RenderPlaneSweepViews() {
-  const research::PlaneScene scene = research::RenderPlaneScene(
-      160, 128, 10.0, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
+  const research::PlaneScene scene =
+      research::RenderPlaneScene(160, 128, 10.0, {{0.15, 0.0}, {-0.15, 0.02}, {0.0, 0.15}, {0.03, -0.15}});
   PlaneSweepViews views{{ToTensor(scene.reference.image)}, {ToCamera(scene.reference)}, torch::Tensor()};
   for (const InputView& source : scene.sources) {
     views.images.push_back(ToTensor(source.image));
@@ -65,7 +69,8 @@ TEST(PlaneSweep, VarianceOfRawIntensitiesIsLowestAtTheTrueDepth) {
   const torch::Tensor cost = WarpedVarianceVolume(images, cameras, planes, 1.0, true).mean(1);  // (1, D, h, w)
   const torch::Tensor best = cost.argmin(1).squeeze(0);                                         // (h, w)
   const int margin = 12;  // pixels whose sources fall outside the images have fewer views
-  const torch::Tensor inner = best.index({torch::indexing::Slice(margin, -margin), torch::indexing::Slice(margin, -margin)});
+  const torch::Tensor inner =
+      best.index({torch::indexing::Slice(margin, -margin), torch::indexing::Slice(margin, -margin)});
   const double exact = (inner == 16).to(torch::kFloat32).mean().item<double>();
   const double within_one = ((inner - 16).abs() <= 1).to(torch::kFloat32).mean().item<double>();
   EXPECT_GT(exact, 0.9);
@@ -87,7 +92,8 @@ std::vector<torch::Tensor> PatchFeatures(const std::vector<torch::Tensor>& image
 
 TEST(GroupCorrelation, IsHighestAtTheTrueDepthAndACosine) {
   const PlaneSweepViews views = RenderPlaneSweepViews();
-  const torch::Tensor volume = WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3);
+  const torch::Tensor volume =
+      WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3);
   ASSERT_EQ(volume.sizes(), (std::vector<int64_t>{1, 3, 33, 128, 160}));
   EXPECT_LE(volume.abs().max().item<double>(), 1.0 + 1e-5);
   const torch::Tensor best = volume.mean(1).argmax(1).squeeze(0);
@@ -102,7 +108,8 @@ TEST(GroupCorrelation, IsHighestAtTheTrueDepthAndACosine) {
   // Scaling one source's features changes nothing: the cost is blind to the features' scale.
   std::vector<torch::Tensor> scaled = PatchFeatures(views.images);
   scaled[2] = scaled[2] * 7.0;
-  EXPECT_TRUE(torch::allclose(WarpedCorrelationVolume(scaled, views.cameras, views.planes, 1.0, 3), volume, 1e-4, 1e-5));
+  EXPECT_TRUE(
+      torch::allclose(WarpedCorrelationVolume(scaled, views.cameras, views.planes, 1.0, 3), volume, 1e-4, 1e-5));
   EXPECT_THROW(WarpedCorrelationVolume(scaled, views.cameras, views.planes, 1.0, 4), std::invalid_argument);
 }
 
@@ -112,11 +119,11 @@ TEST(GroupCorrelation, LeavingOutTheLeastCorrelatedSourceToleratesAnOccludedSour
   const int64_t half = views.images[1].size(3) / 2;
   views.images[1].narrow(3, 0, half).copy_(torch::rand({1, 3, views.images[1].size(2), half}));
   auto exact_share = [&](int drop_worst_sources) {
-    const torch::Tensor best = WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3,
-                                                       drop_worst_sources)
-                                   .mean(1)
-                                   .argmax(1)
-                                   .squeeze(0);
+    const torch::Tensor best =
+        WarpedCorrelationVolume(PatchFeatures(views.images), views.cameras, views.planes, 1.0, 3, drop_worst_sources)
+            .mean(1)
+            .argmax(1)
+            .squeeze(0);
     using torch::indexing::Slice;
     return (best.index({Slice(12, -12), Slice(12, half - 30)}) == 16).to(torch::kFloat32).mean().item<double>();
   };
@@ -131,7 +138,9 @@ TEST(ViewGeometry, ProjectionAndUnprojectionAgreeWithEigen) {
   Eigen::Matrix3d K_ref, K_src;
   K_ref << 500, 0, 321.5, 0, 510, 239.5, 0, 0, 1;
   K_src << 620, 0, 300.2, 0, 615, 250.7, 0, 0, 1;
-  auto random_rotation = [&]() { return Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix(); };
+  auto random_rotation = [&]() {
+    return Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+  };
   InputView ref, src;
   ref.K = K_ref;
   ref.R = random_rotation();
@@ -257,8 +266,7 @@ TEST(VarianceAccumulator, StreamsAtInferenceWithTheSameValuesAsUnderAutograd) {
       streaming.Add(reference, reference_padded ? padding : torch::Tensor());
       for (int s = 0; s < num_sources; ++s) streaming.Add(sources[s], masks[s]);
       EXPECT_TRUE(torch::allclose(streaming.Variance(), expected, 1e-4, 1e-5))
-          << num_sources << " sources, max difference "
-          << (streaming.Variance() - expected).abs().max().item<float>();
+          << num_sources << " sources, max difference " << (streaming.Variance() - expected).abs().max().item<float>();
     }
   }
   // With three or more sources the streamed variance leaves a source out somewhere: it is not the plain one.
@@ -294,7 +302,7 @@ TEST(PlaneSweep, LeavingOutTheWorstSourceToleratesAnOccludedSource) {
     return (occluded == 16).to(torch::kFloat32).mean().item<double>();
   };
   const double plain = exact_share(0), robust = exact_share(1);
-  EXPECT_GT(robust, 0.9);  // measured 0.96
+  EXPECT_GT(robust, 0.9);          // measured 0.96
   EXPECT_GT(robust, plain + 0.3);  // measured 0.47 for the plain variance
 }
 
@@ -351,7 +359,8 @@ TEST(EdgeConv, OutputDoesNotDependOnTheOrderOfNeighbours) {
     }
     const torch::Tensor x = torch::randn({2, 12, 50});
     const torch::Tensor knn = torch::randint(0, 50, {2, 50, 6}, torch::kLong);
-    const torch::Tensor permuted = knn.index({torch::indexing::Slice(), torch::indexing::Slice(), torch::tensor({3, 0, 5, 1, 4, 2})});
+    const torch::Tensor permuted =
+        knn.index({torch::indexing::Slice(), torch::indexing::Slice(), torch::tensor({3, 0, 5, 1, 4, 2})});
     for (bool training : {false, true}) {
       edge->train(training);
       torch::NoGradGuard no_grad;
@@ -374,7 +383,8 @@ TEST(EdgeConv, OutputDoesNotDependOnTheOrderOfNeighbours) {
     const torch::Tensor global = (knn + torch::arange(2, knn.options()).view({2, 1, 1}) * 50).reshape({100, 6});
     torch::Tensor buffer = torch::full({100, 40}, 7.0f);
     const int64_t channels = with_center ? 16 : 8;
-    edge->ForwardPointMajor(x.permute({0, 2, 1}).reshape({100, 12}).contiguous(), global, buffer.narrow(1, 5, channels));
+    edge->ForwardPointMajor(x.permute({0, 2, 1}).reshape({100, 12}).contiguous(), global,
+                            buffer.narrow(1, 5, channels));
     EXPECT_TRUE(torch::allclose(buffer.narrow(1, 5, channels), expected.permute({0, 2, 1}).reshape({100, channels}),
                                 1e-5, 1e-5));
     EXPECT_TRUE(torch::all(buffer.narrow(1, 0, 5) == 7.0f).item<bool>());
@@ -400,7 +410,8 @@ TEST(PointFlow, InferenceKernelsEqualTheModulePath) {
   context.depth_min = torch::tensor({6.0}, torch::kFloat64);
   context.depth_max = torch::tensor({14.0}, torch::kFloat64);
   for (size_t v = 0; v < views.images.size(); ++v)
-    context.pyramids.push_back({torch::rand({1, 16, 64, 80}), torch::rand({1, 32, 32, 40}), torch::rand({1, 64, 16, 20})});
+    context.pyramids.push_back(
+        {torch::rand({1, 16, 64, 80}), torch::rand({1, 32, 32, 40}), torch::rand({1, 64, 16, 20})});
   const torch::Tensor depth = 10.0 + 0.3 * torch::randn({1, 1, 64, 80});
   const torch::Tensor interval = torch::full({1, 1, 64, 80}, 0.25f);
   for (int drop : {0, 1}) {
@@ -420,7 +431,7 @@ TEST(PointFlow, InferenceKernelsEqualTheModulePath) {
     settings.bfloat16 = true;
     const FlowResult rounded = flow->forward(context, depth, interval, settings);
     const torch::Tensor error = (rounded.depth - reference.depth).abs();
-    EXPECT_LT(error.max().item<double>(), 0.01) << "drop " << drop;  // measured 0.0008
+    EXPECT_LT(error.max().item<double>(), 0.01) << "drop " << drop;    // measured 0.0008
     EXPECT_LT(error.mean().item<double>(), 0.001) << "drop " << drop;  // measured 0.00014
   }
 }

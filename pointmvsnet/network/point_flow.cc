@@ -178,9 +178,9 @@ void GatherReluMeanInto(const torch::Tensor& rows, const torch::Tensor& centre, 
                         torch::Tensor& out, const torch::Tensor& also = {}, torch::Tensor* also_out = nullptr) {
   const auto run = [&](auto zero) {
     using T = decltype(zero);
-    GatherReluMeanArguments<T> a{rows.data_ptr<T>(),       rows.stride(0), centre.data_ptr<T>(), centre.stride(0),
-                                 index.data_ptr<int64_t>(), out.data_ptr<T>(), out.stride(0),      centre.size(1),
-                                 index.size(1)};
+    GatherReluMeanArguments<T> a{
+        rows.data_ptr<T>(), rows.stride(0), centre.data_ptr<T>(), centre.stride(0), index.data_ptr<int64_t>(),
+        out.data_ptr<T>(),  out.stride(0),  centre.size(1),       index.size(1)};
     if (also.defined()) {
       a.also = also.data_ptr<T>();
       a.also_stride = also.stride(0);
@@ -189,8 +189,10 @@ void GatherReluMeanInto(const torch::Tensor& rows, const torch::Tensor& centre, 
     }
     at::parallel_for(0, centre.size(0), 2048, [&](int64_t begin, int64_t end) { GatherReluMeanRange(a, begin, end); });
   };
-  if (centre.scalar_type() == torch::kBFloat16) run(c10::BFloat16());
-  else run(0.0f);
+  if (centre.scalar_type() == torch::kBFloat16)
+    run(c10::BFloat16());
+  else
+    run(0.0f);
 }
 
 torch::Tensor GatherReluMean(const torch::Tensor& rows, const torch::Tensor& centre, const torch::Tensor& index) {
@@ -213,7 +215,10 @@ EdgeConvImpl::EdgeConvImpl(int in, int out, bool with_center, Normalization norm
     : out_(out), with_center_(with_center), normalization_(normalization) {
   theta_ = register_module("theta", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
   phi_ = register_module("phi", torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1).bias(false)));
-  { norm_ = MakeNorm(normalization, output_channels(), 2); register_module("bn", norm_.ptr()); }
+  {
+    norm_ = MakeNorm(normalization, output_channels(), 2);
+    register_module("bn", norm_.ptr());
+  }
 }
 
 torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor& knn) {
@@ -246,8 +251,8 @@ torch::Tensor EdgeConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
     }
     const torch::Tensor mean = sum.view({B, N, out_}).permute({0, 2, 1});
     if (!with_center_) return mean;
-    const torch::Tensor centre = torch::relu(theta * scale.narrow(0, 0, out_).view({1, out_, 1}) +
-                                             shift.narrow(0, 0, out_).view({1, out_, 1}));
+    const torch::Tensor centre =
+        torch::relu(theta * scale.narrow(0, 0, out_).view({1, out_, 1}) + shift.narrow(0, 0, out_).view({1, out_, 1}));
     return torch::cat({centre, mean}, 1);
   }
   const torch::Tensor index = knn.reshape({B, 1, N * k}).expand({B, out_, N * k});
@@ -287,8 +292,8 @@ PointFlowImpl::PointFlowImpl(int feature_channels, int coordinate_tiling, Normal
   edge1_ = register_module("edge_conv1", EdgeConv(in, 32, false, n));
   edge2_ = register_module("edge_conv2", EdgeConv(32, 32, true, n));
   edge3_ = register_module("edge_conv3", EdgeConv(64, 64, true, n));
-  head_ = register_module("head", torch::nn::Sequential(Conv1dBlock(32 + 64 + 128, 64, n), Conv1dBlock(64, 64, n),
-                                                        Conv1dBlock(64, 16, n)));
+  head_ = register_module(
+      "head", torch::nn::Sequential(Conv1dBlock(32 + 64 + 128, 64, n), Conv1dBlock(64, 64, n), Conv1dBlock(64, 16, n)));
   score_ = register_module("score", torch::nn::Conv1d(torch::nn::Conv1dOptions(16, 1, 1).bias(true)));
 }
 
@@ -390,8 +395,8 @@ torch::Tensor PointFlowImpl::TileScoresPointMajor(torch::Tensor features, const 
   return score.view({B, s[2], s[3], s[4]});
 }
 
-FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tensor& depth,
-                                  const torch::Tensor& interval, const FlowSettings& settings) {
+FlowResult PointFlowImpl::forward(const FlowContext& context, const torch::Tensor& depth, const torch::Tensor& interval,
+                                  const FlowSettings& settings) {
   const int64_t B = depth.size(0), h = depth.size(2), w = depth.size(3);
   const int m = settings.hypotheses_half, P = 2 * m + 1;
   const int halo = 3 * (settings.knn_window / 2);  // three EdgeConvs, each reaching one window radius

@@ -43,31 +43,31 @@ TORCH_MODULE(EdgeConv);
 
 // What one PointFlow iteration needs besides the depth map.
 struct FlowContext {
-  std::vector<CameraBatch> cameras;                // [0] = reference
+  std::vector<CameraBatch> cameras;                  // [0] = reference
   std::vector<std::vector<torch::Tensor>> pyramids;  // [view] -> {1/2, 1/4, 1/8} flow features
-  torch::Tensor depth_min, depth_max;              // (B)
+  torch::Tensor depth_min, depth_max;                // (B)
 };
 
 struct FlowSettings {
-  double scale = 0.5;       // resolution of this iteration (of the network input)
+  double scale = 0.5;  // resolution of this iteration (of the network input)
   double step_fraction = 1.0;
   int hypotheses_half = 2;  // m
   int num_neighbors = 16;   // k
   int knn_window = 5;
   int coordinate_tiling = 8;
   bool visibility_aware = true;
-  int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
+  int drop_worst_sources = 0;                      // NetworkConfig::drop_worst_sources
   int64_t chunk_points = kDefaultFlowChunkPoints;  // points (hypotheses x pixels) per tile, halo included
-  torch::Tensor roi;               // (B, 1, h, w) bool at this iteration's resolution, or undefined = all
-  int roi_tile_size = 32;          // tile side (pixels) when a region is given: tiles without it are skipped
-  bool fused_kernels = true;       // FusedVariance for the fetching where it applies (CPU inference)
-  bool bfloat16 = false;           // the point-major layers' products in bfloat16 (RunSettings::bfloat16)
+  torch::Tensor roi;          // (B, 1, h, w) bool at this iteration's resolution, or undefined = all
+  int roi_tile_size = 32;     // tile side (pixels) when a region is given: tiles without it are skipped
+  bool fused_kernels = true;  // FusedVariance for the fetching where it applies (CPU inference)
+  bool bfloat16 = false;      // the point-major layers' products in bfloat16 (RunSettings::bfloat16)
 };
 
 struct FlowResult {
-  torch::Tensor depth;       // (B, 1, h, w)
-  torch::Tensor confidence;  // (B, 1, h, w)
-  torch::Tensor step;        // (B, 1, h, w) the step t_j used
+  torch::Tensor depth;           // (B, 1, h, w)
+  torch::Tensor confidence;      // (B, 1, h, w)
+  torch::Tensor step;            // (B, 1, h, w) the step t_j used
   int64_t points_processed = 0;  // hypotheses fed through the network, tile halos included
   int64_t points_refined = 0;    // hypotheses of the pixels that were refined
   int64_t points_full = 0;       // hypotheses a full refinement of the map would have
@@ -91,8 +91,7 @@ class PointFlowImpl : public torch::nn::Module {
   // The same from point-major features (B P rows cols, 112 + 3 tiling): inference with batch norm on the CPU,
   // every layer one matrix product over contiguous rows.
   // `features` is taken by value so that it is freed once the first layer has read it.
-  torch::Tensor TileScoresPointMajor(torch::Tensor features, const torch::Tensor& coords,
-                                     const FlowSettings& settings);
+  torch::Tensor TileScoresPointMajor(torch::Tensor features, const torch::Tensor& coords, const FlowSettings& settings);
   // Whether forward() takes the point-major kernels (settings.fused_kernels, CPU inference, batch norm).
   bool UsesPointMajorKernels(const torch::Tensor& depth, const FlowSettings& settings) const;
 

@@ -50,14 +50,16 @@ void ResetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
 // own peak is the heap's bytes in use, sampled every 2 ms by a background thread.
 class HeapPeakSampler {
  public:
-  HeapPeakSampler() : thread_([this] {
-      while (!stop_) {
-        const int64_t used = InUse();
-        int64_t peak = peak_.load();
-        while (used > peak && !peak_.compare_exchange_weak(peak, used)) {}
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-    }) {}
+  HeapPeakSampler()
+      : thread_([this] {
+          while (!stop_) {
+            const int64_t used = InUse();
+            int64_t peak = peak_.load();
+            while (used > peak && !peak_.compare_exchange_weak(peak, used)) {
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          }
+        }) {}
   ~HeapPeakSampler() {
     stop_ = true;
     thread_.join();
@@ -134,8 +136,8 @@ std::string ClassicalStageTimes(const research::PlaneScene& scene, const Network
   const cv::Mat start_depth(size, CV_32F, cv::Scalar(1.05 * kBenchmarkPlaneDepth));
   const PhotometricRefinementOptions refinement_options;
   std::ostringstream text;
-  text << "\nClassical stages (" << sources.size() << " sources, median of " << options.repeats
-       << " calls), on " << threads << " threads against one thread (the baseline):\n\n"
+  text << "\nClassical stages (" << sources.size() << " sources, median of " << options.repeats << " calls), on "
+       << threads << " threads against one thread (the baseline):\n\n"
        << "| stage | seconds | one thread s | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
   // One table row: `run` timed on all threads and on one, and whether both gave the same depth map.
   const auto row = [&](const std::string& stage, const std::function<cv::Mat()>& run) {
@@ -188,8 +190,8 @@ std::string ClassicalStageTimes(const research::PlaneScene& scene, const Network
        << " threads: one pass sharing the warps against one sweep per window (the baseline):\n\n"
        << "| stage | one pass s | one sweep per window s | ratio | maps identical |\n|---|---:|---:|---:|---|\n";
   char line[256];
-  std::snprintf(line, sizeof(line), "| %zu plane sweeps | %.2f | %.2f | %.2f | %s |\n", radii.size(),
-                shared_seconds, separate_seconds, shared_seconds / separate_seconds, identical ? "yes" : "NO");
+  std::snprintf(line, sizeof(line), "| %zu plane sweeps | %.2f | %.2f | %.2f | %s |\n", radii.size(), shared_seconds,
+                separate_seconds, shared_seconds / separate_seconds, identical ? "yes" : "NO");
   text << line;
 
   // The same one pass, folding each batch of planes into the winners as it is swept, against holding every plane's
@@ -240,26 +242,30 @@ std::string ClassicalStageTimes(const research::PlaneScene& scene, const Network
     }
     std::vector<cv::Mat> by_runs(radii.size()), by_box(radii.size());
     const int calls = 10 * options.repeats;
-    const double runs_seconds = MedianSecondsOnThreads(
-        [&] {
-          for (int call = 0; call < calls; ++call) {
-            const SeenRuns runs = SeenRuns::FromHomography(shift, source.size(), size);
-            for (size_t k = 0; k < radii.size(); ++k)
-              by_runs[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, runs, radii[k], -2.0f);
-          }
-        },
-        1, options.repeats) / calls;
-    const double box_seconds = MedianSecondsOnThreads(
-        [&] {
-          for (int call = 0; call < calls; ++call) {
-            cv::Mat mask;
-            cv::warpPerspective(ones, mask, shift, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                                cv::BORDER_CONSTANT, 0);
-            for (size_t k = 0; k < radii.size(); ++k)
-              by_box[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, mask, radii[k], -2.0f);
-          }
-        },
-        1, options.repeats) / calls;
+    const double runs_seconds =
+        MedianSecondsOnThreads(
+            [&] {
+              for (int call = 0; call < calls; ++call) {
+                const SeenRuns runs = SeenRuns::FromHomography(shift, source.size(), size);
+                for (size_t k = 0; k < radii.size(); ++k)
+                  by_runs[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, runs, radii[k], -2.0f);
+              }
+            },
+            1, options.repeats) /
+        calls;
+    const double box_seconds =
+        MedianSecondsOnThreads(
+            [&] {
+              for (int call = 0; call < calls; ++call) {
+                cv::Mat mask;
+                cv::warpPerspective(ones, mask, shift, size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                                    cv::BORDER_CONSTANT, 0);
+                for (size_t k = 0; k < radii.size(); ++k)
+                  by_box[k] = WindowNccWhereSeen(ref, means[k], variances[k], warped, mask, radii[k], -2.0f);
+              }
+            },
+            1, options.repeats) /
+        calls;
     bool same = true;
     for (size_t k = 0; k < radii.size(); ++k) same = same && cv::norm(by_runs[k], by_box[k], cv::NORM_INF) == 0;
     text << "\nOne plane's NCC maps of one source for the " << radii.size() << " windows (" << windows
@@ -335,8 +341,10 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
   std::map<std::string, int64_t> stage_peak_bytes;
   HeapPeakSampler sampler;
   estimator_options.stage_observer = [&](const std::string& stage, bool begin) {
-    if (begin) sampler.Reset();
-    else stage_peak_bytes[stage] = sampler.Peak();
+    if (begin)
+      sampler.Reset();
+    else
+      stage_peak_bytes[stage] = sampler.Peak();
   };
   auto create = [&](int coarse_max_image_size, int drop_worst_sources, bool fused_kernels = true) {
     DepthEstimatorOptions o = estimator_options;
@@ -345,7 +353,8 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
     o.coarse_max_image_size = coarse_max_image_size;
     o.drop_worst_sources = drop_worst_sources;
     o.fused_kernels = fused_kernels;
-    return options.weights_path.empty() ? DepthEstimator::CreateRandom(o, 1) : DepthEstimator::Create(o, options.weights_path);
+    return options.weights_path.empty() ? DepthEstimator::CreateRandom(o, 1)
+                                        : DepthEstimator::Create(o, options.weights_path);
   };
   const auto estimator = create(options.coarse_max_image_size, options.drop_worst_sources);
   // The reference of every ratio: the tensor path the CPU's inference kernels replace.
@@ -368,8 +377,8 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
     if (options.warmup) {
       const DepthEstimate first = estimator->Estimate(scene.reference, scene.sources, 7.0, 14.0);
       char text[160];
-      std::snprintf(text, sizeof(text), "\nWarm-up (first) Estimate call: %.2f s (memory touched for the first time).\n",
-                    first.seconds);
+      std::snprintf(text, sizeof(text),
+                    "\nWarm-up (first) Estimate call: %.2f s (memory touched for the first time).\n", first.seconds);
       cold = text;
     }
     ResetPeakMemory();
@@ -392,8 +401,10 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
     for (const StageReport& stage : reference.stages) reference_seconds[stage.name] = stage.seconds;
     const auto ratio = [](double value, double base) {
       char text[32];
-      if (base > 0) std::snprintf(text, sizeof(text), "%.2f", value / base);
-      else std::snprintf(text, sizeof(text), "-");
+      if (base > 0)
+        std::snprintf(text, sizeof(text), "%.2f", value / base);
+      else
+        std::snprintf(text, sizeof(text), "-");
       return std::string(text);
     };
 
@@ -401,8 +412,7 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
     table << "\n### " << width << "x" << height << " (" << options.num_views << " views, " << options.num_depth_planes
           << " planes, " << options.num_iterations << " iterations, output " << estimate.width << "x" << estimate.height
           << ")\n\nReference: the tensor path without the CPU kernels, in tiles of 2^18 points ("
-          << (reference_estimator ? "run" : "not run")
-          << " in the same process); ratio = this code / reference.\n\n"
+          << (reference_estimator ? "run" : "not run") << " in the same process); ratio = this code / reference.\n\n"
           << "| stage | seconds | reference s | ratio | peak heap in use (MB) | reference MB | ratio | GMAC | GFLOP/s "
              "| % of matmul peak |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     double total_seconds = 0, total_macs = 0;
@@ -429,9 +439,11 @@ std::string RunNetworkBenchmark(const NetworkBenchmarkOptions& options) {
                   reference_peak_kb / 1024.0, ratio(whole_peak_kb, reference_peak_kb).c_str(), total_macs / 1e9, gflops,
                   100.0 * gflops / peak.gflops);
     table << line;
-    std::snprintf(line, sizeof(line),
-                  "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB. Reference: %.2f s, ratio %s.\n",
-                  estimate.seconds, whole_peak_kb / 1024.0, reference.seconds, ratio(estimate.seconds, reference.seconds).c_str());
+    std::snprintf(
+        line, sizeof(line),
+        "\nWhole Estimate call (preparation included): %.2f s; peak RSS %.0f MB. Reference: %.2f s, ratio %s.\n",
+        estimate.seconds, whole_peak_kb / 1024.0, reference.seconds,
+        ratio(estimate.seconds, reference.seconds).c_str());
     table << line << cold;
     const int downscale = CoarseDownscale(NetworkImageSize(width, height, -1), options.coarse_max_image_size);
     if (downscale > 1) {

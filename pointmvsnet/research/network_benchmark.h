@@ -30,10 +30,10 @@ struct NetworkBenchmarkOptions {
   // run with the plain variance (0) in the same process, the baseline of the ratio printed.
   int drop_worst_sources = -1;
   std::string markdown_path;  // also write the tables here
-  int bfloat16 = -1;  // DepthEstimatorOptions::bfloat16
-  bool reference = true;  // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
-  int repeats = 3;        // measured calls per estimator; the times are their medians
-  bool warmup = true;  // run each size once before measuring (first touch of memory is slow on VMs)
+  int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16
+  bool reference = true;      // also run the tensor path (DepthEstimatorOptions::fused_kernels = false)
+  int repeats = 3;            // measured calls per estimator; the times are their medians
+  bool warmup = true;         // run each size once before measuring (first touch of memory is slow on VMs)
   // Also time the plane sweep and the photometric refinement on the same scene (ClassicalStageTimes).
   bool classical_stages = true;
 

@@ -44,11 +44,11 @@ std::vector<CameraPose> RingPoses(int count, const Eigen::Vector3d& target, doub
   const bool full = arc_deg >= 359.999;
   const double phase = random.Uniform(0, 2 * M_PI);
   for (int i = 0; i < count; ++i) {
-    const double fraction = full ? static_cast<double>(i) / count
-                                 : (count > 1 ? static_cast<double>(i) / (count - 1) : 0.5);
+    const double fraction =
+        full ? static_cast<double>(i) / count : (count > 1 ? static_cast<double>(i) / (count - 1) : 0.5);
     const double azimuth = phase + Radians(arc_deg) * fraction;
-    const double elevation = Radians(elevation_deg + swing_deg * std::sin(4 * M_PI * fraction) +
-                                     random.Uniform(-1.5, 1.5));
+    const double elevation =
+        Radians(elevation_deg + swing_deg * std::sin(4 * M_PI * fraction) + random.Uniform(-1.5, 1.5));
     const double r = radius * random.Uniform(0.95, 1.05);
     const Eigen::Vector3d jitter(random.Uniform(-1, 1), random.Uniform(-1, 1), random.Uniform(-1, 1));
     poses.push_back({OnSphere(target, r, azimuth, elevation), target + 0.04 * radius * jitter});
@@ -68,8 +68,8 @@ std::vector<CameraPose> HemispherePoses(int count, const Eigen::Vector3d& target
     const double elevation = std::asin(z);
     const double azimuth = phase + golden * i;
     const Eigen::Vector3d jitter(random.Uniform(-1, 1), random.Uniform(-1, 1), random.Uniform(-1, 1));
-    poses.push_back({OnSphere(target, radius * random.Uniform(0.95, 1.05), azimuth, elevation),
-                     target + 0.04 * radius * jitter});
+    poses.push_back(
+        {OnSphere(target, radius * random.Uniform(0.95, 1.05), azimuth, elevation), target + 0.04 * radius * jitter});
   }
   return poses;
 }

@@ -20,9 +20,9 @@ class Random {
   explicit Random(uint64_t seed) : state_(seed) {}
 
   uint64_t NextU64();
-  double Uniform();                        // [0, 1)
-  double Uniform(double lo, double hi);    // [lo, hi)
-  int UniformInt(int lo, int hi);          // [lo, hi], both included
+  double Uniform();                      // [0, 1)
+  double Uniform(double lo, double hi);  // [lo, hi)
+  int UniformInt(int lo, int hi);        // [lo, hi], both included
   double Normal(double mean = 0.0, double stddev = 1.0);
   bool Bernoulli(double p) { return Uniform() < p; }
 

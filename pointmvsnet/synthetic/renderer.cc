@@ -34,14 +34,14 @@ struct ClippedTriangle {
 
 // A clipped triangle set up for one sampling grid: sample (i, j) is image coordinate ((i + o) / s, (j + o) / s).
 struct RasterTriangle {
-  int64_t x[3], y[3];           // fixed-point sample coordinates, counter-clockwise in the edge-function sense
-  float sx[3], sy[3];           // the same in floating point (shading barycentrics)
-  float inv_z[3];               // 1 / z at the vertices (perspective-correct interpolation)
+  int64_t x[3], y[3];  // fixed-point sample coordinates, counter-clockwise in the edge-function sense
+  float sx[3], sy[3];  // the same in floating point (shading barycentrics)
+  float inv_z[3];      // 1 / z at the vertices (perspective-correct interpolation)
   float bary_a[3], bary_b[3], bary_c[3];  // screen barycentric k = a*x + b*y + c
   int min_x, max_x, min_y, max_y;
   double inv_z_a, inv_z_b, inv_z_c;  // exact 1/z = a*i + b*j + c from the face plane
-  int clipped = 0;              // index into the clipped triangles
-  int order[3] = {0, 1, 2};     // vertex order of the clipped triangle after orientation fix
+  int clipped = 0;                   // index into the clipped triangles
+  int order[3] = {0, 1, 2};          // vertex order of the clipped triangle after orientation fix
 };
 
 struct Grid {
@@ -77,8 +77,9 @@ ClipVertex Lerp(const ClipVertex& p, const ClipVertex& q, double t) {
 }
 
 // Sutherland-Hodgman against all planes; appends the fan triangles to `out`.
-void ClipTriangle(const ClipVertex (&input)[3], const std::vector<ClipPlane>& planes, const Eigen::Vector3d& plane_normal,
-                  double plane_offset, int face, std::vector<ClippedTriangle>* out) {
+void ClipTriangle(const ClipVertex (&input)[3], const std::vector<ClipPlane>& planes,
+                  const Eigen::Vector3d& plane_normal, double plane_offset, int face,
+                  std::vector<ClippedTriangle>* out) {
   bool all_inside = true;
   for (const auto& plane : planes) {
     const double d0 = plane.Distance(input[0].position);
@@ -162,8 +163,8 @@ int64_t EdgeBias(int64_t ax, int64_t ay, int64_t bx, int64_t by) {
   return (dy > 0 || (dy == 0 && dx < 0)) ? 0 : -1;
 }
 
-std::vector<RasterTriangle> SetupRaster(const SceneCamera& camera,
-                                        const std::vector<ClippedTriangle>& clipped, const Grid& grid) {
+std::vector<RasterTriangle> SetupRaster(const SceneCamera& camera, const std::vector<ClippedTriangle>& clipped,
+                                        const Grid& grid) {
   std::vector<RasterTriangle> raster;
   raster.reserve(clipped.size());
   const double s = grid.scale, o = grid.offset;
@@ -234,8 +235,8 @@ void RasterizeRows(const std::vector<RasterTriangle>& raster, const Grid& grid, 
                    float* inv_depth, int* triangle_ids) {
   const int width = grid.width;
   std::fill(inv_depth + static_cast<size_t>(row_begin) * width, inv_depth + static_cast<size_t>(row_end) * width, 0.0f);
-  std::fill(triangle_ids + static_cast<size_t>(row_begin) * width,
-            triangle_ids + static_cast<size_t>(row_end) * width, -1);
+  std::fill(triangle_ids + static_cast<size_t>(row_begin) * width, triangle_ids + static_cast<size_t>(row_end) * width,
+            -1);
   for (size_t index = 0; index < raster.size(); ++index) {
     const RasterTriangle& r = raster[index];
     const int y0 = std::max(r.min_y, row_begin);
@@ -455,15 +456,15 @@ RenderedView RenderView(const Scene& scene, const SceneCamera& camera, const Ren
     throw std::runtime_error("RenderView: camera '" + camera.name + "' has no valid size / focal length");
   }
   if (options.supersampling < 1 || options.supersampling > 8) {
-    throw std::runtime_error("RenderView: supersampling must be in [1, 8], got " + std::to_string(options.supersampling));
+    throw std::runtime_error("RenderView: supersampling must be in [1, 8], got " +
+                             std::to_string(options.supersampling));
   }
-  if (scene.mesh.face_materials.size() != scene.mesh.faces.size() || scene.mesh.uvs.size() != scene.mesh.vertices.size() ||
-      scene.mesh.normals.size() != scene.mesh.vertices.size()) {
+  if (scene.mesh.face_materials.size() != scene.mesh.faces.size() ||
+      scene.mesh.uvs.size() != scene.mesh.vertices.size() || scene.mesh.normals.size() != scene.mesh.vertices.size()) {
     throw std::runtime_error("RenderView: scene mesh attributes do not match its vertices / faces");
   }
   for (const int material : scene.mesh.face_materials) {
-    if (material < 0 || material >= static_cast<int>(scene.materials.size()) ||
-        scene.materials[material].texture < 0 ||
+    if (material < 0 || material >= static_cast<int>(scene.materials.size()) || scene.materials[material].texture < 0 ||
         scene.materials[material].texture >= static_cast<int>(scene.textures.size()) ||
         !scene.textures[scene.materials[material].texture]) {
       throw std::runtime_error("RenderView: a face refers to a missing material or texture");

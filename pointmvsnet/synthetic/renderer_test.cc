@@ -171,8 +171,7 @@ TEST(RenderViewTest, ViewsOfAGeneratedSceneAgreeWhereBothSeeTheSurface) {
         if (lo <= 0 || hi > 1.01 * lo) continue;  // depth edge in view j
         // 1/z is affine in image coordinates on a plane, so bilinear interpolation of 1/z is exact there.
         const double fu = u - c0, fv = v - r0;
-        const double interpolated =
-            1.0 / ((1 - fv) * ((1 - fu) / d00 + fu / d01) + fv * ((1 - fu) / d10 + fu / d11));
+        const double interpolated = 1.0 / ((1 - fv) * ((1 - fu) / d00 + fu / d01) + fv * ((1 - fu) / d10 + fu / d11));
         if (interpolated < y.z() * (1 - 1e-3)) {
           ++occluded;  // something in front of the point in view j
           continue;

@@ -30,19 +30,19 @@ struct SceneOptions {
   int num_views = 20;
   int width = 640;
   int height = 480;
-  double fov_deg = 55.0;              // horizontal field of view
+  double fov_deg = 55.0;  // horizontal field of view
   // auto (the kind's own path), ring, hemisphere (object_ring only) or free (a smooth random path).
   std::string trajectory = "auto";
-  double ring_arc_deg = 360.0;        // azimuth span of ring cameras
-  int supersampling = 3;              // s x s colour samples a pixel
-  std::string texture_split = "test"; // train | validation | test | all
-  std::string texture_dirs;           // comma-separated folders; empty = DefaultTextureDirs()
+  double ring_arc_deg = 360.0;         // azimuth span of ring cameras
+  int supersampling = 3;               // s x s colour samples a pixel
+  std::string texture_split = "test";  // train | validation | test | all
+  std::string texture_dirs;            // comma-separated folders; empty = DefaultTextureDirs()
   int max_texture_size = 1024;
-  int num_textures = 10;              // photos picked for one scene
-  double exposure_variation = 0.15;   // per-view gain uniformly in [1 - v, 1 + v]
-  double specular = 0.0;              // Blinn-Phong strength (0 = Lambertian only)
-  double noise_sigma = 0.0;           // Gaussian image noise, 8-bit units
-  double blur_sigma = 0.0;            // Gaussian blur of the image, pixels
+  int num_textures = 10;             // photos picked for one scene
+  double exposure_variation = 0.15;  // per-view gain uniformly in [1 - v, 1 + v]
+  double specular = 0.0;             // Blinn-Phong strength (0 = Lambertian only)
+  double noise_sigma = 0.0;          // Gaussian image noise, 8-bit units
+  double blur_sigma = 0.0;           // Gaussian blur of the image, pixels
 
   // Throws std::runtime_error naming the first bad option.
   void Check() const;

@@ -50,8 +50,8 @@ SparseModel SceneSparseModel(const Scene& scene) {
       }
     }
     if (camera_id == 0) {
-      const Camera camera = Camera::Pinhole(static_cast<uint32_t>(model.cameras.size() + 1), view.width,
-                                            view.height, view.fx, view.fy, view.cx, view.cy);
+      const Camera camera = Camera::Pinhole(static_cast<uint32_t>(model.cameras.size() + 1), view.width, view.height,
+                                            view.fx, view.fy, view.cx, view.cy);
       camera_id = camera.camera_id;
       model.cameras[camera_id] = camera;
     }

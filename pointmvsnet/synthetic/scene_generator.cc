@@ -124,7 +124,8 @@ Eigen::Vector3d BuildObjectRing(SceneBuilder& builder, double* camera_radius) {
       builder.Add(MakeBox(c + Eigen::Vector3d(0, 0, half.z()), half, Yaw(a + M_PI / 2 + random.Uniform(-0.4, 0.4))),
                   builder.RandomTexture(), 0.6);
     } else {
-      builder.Add(MakeCylinder(c, random.Uniform(0.03, 0.06), random.Uniform(0.8, 1.5), 12), builder.RandomTexture(), 0.5);
+      builder.Add(MakeCylinder(c, random.Uniform(0.03, 0.06), random.Uniform(0.8, 1.5), 12), builder.RandomTexture(),
+                  0.5);
     }
   }
   *camera_radius = random.Uniform(3.8, 4.4);
@@ -157,10 +158,20 @@ RoomLayout BuildRoom(SceneBuilder& builder) {
     Eigen::Vector3d c;
     double yaw = 0;
     switch (wall) {
-      case 0: c = {along * hx, -hy + half.y(), half.z()}; break;
-      case 1: c = {along * hx, hy - half.y(), half.z()}; break;
-      case 2: c = {-hx + half.y(), along * hy, half.z()}; yaw = M_PI / 2; break;
-      default: c = {hx - half.y(), along * hy, half.z()}; yaw = M_PI / 2; break;
+      case 0:
+        c = {along * hx, -hy + half.y(), half.z()};
+        break;
+      case 1:
+        c = {along * hx, hy - half.y(), half.z()};
+        break;
+      case 2:
+        c = {-hx + half.y(), along * hy, half.z()};
+        yaw = M_PI / 2;
+        break;
+      default:
+        c = {hx - half.y(), along * hy, half.z()};
+        yaw = M_PI / 2;
+        break;
     }
     builder.Add(MakeBox(c, half, Yaw(yaw)), builder.RandomTexture(), random.Uniform(0.5, 1.2));
   }
@@ -174,10 +185,20 @@ RoomLayout BuildRoom(SceneBuilder& builder) {
     Eigen::Vector3d c;
     double yaw = 0;
     switch (wall) {
-      case 0: c = {along * hx, -hy + 0.03, z}; break;
-      case 1: c = {along * hx, hy - 0.03, z}; break;
-      case 2: c = {-hx + 0.03, along * hy, z}; yaw = M_PI / 2; break;
-      default: c = {hx - 0.03, along * hy, z}; yaw = M_PI / 2; break;
+      case 0:
+        c = {along * hx, -hy + 0.03, z};
+        break;
+      case 1:
+        c = {along * hx, hy - 0.03, z};
+        break;
+      case 2:
+        c = {-hx + 0.03, along * hy, z};
+        yaw = M_PI / 2;
+        break;
+      default:
+        c = {hx - 0.03, along * hy, z};
+        yaw = M_PI / 2;
+        break;
     }
     builder.Add(MakeBox(c, half, Yaw(yaw)), builder.RandomTexture(), 2 * half.x());
   }
@@ -195,8 +216,8 @@ RoomLayout BuildRoom(SceneBuilder& builder) {
     for (int leg = 0; leg < 4; ++leg) {
       const Eigen::Vector3d offset((leg & 1 ? 1 : -1) * (top.x() - 0.05), (leg & 2 ? 1 : -1) * (top.y() - 0.05), 0);
       const Eigen::Vector3d base = Eigen::Vector3d(x, y, 0) + Yaw(yaw) * offset;
-      builder.Add(MakeBox(base + Eigen::Vector3d(0, 0, (table_height - 0.05) / 2), {0.02, 0.02, (table_height - 0.05) / 2},
-                          Yaw(yaw)),
+      builder.Add(MakeBox(base + Eigen::Vector3d(0, 0, (table_height - 0.05) / 2),
+                          {0.02, 0.02, (table_height - 0.05) / 2}, Yaw(yaw)),
                   texture, 0.5);
     }
     if (random.Bernoulli(0.7)) {
@@ -241,10 +262,12 @@ FacadeLayout BuildFacade(SceneBuilder& builder) {
     for (int c = 0; c < cols; ++c) {
       const double x = -hw + (c + 0.5) * cell_w;
       const double z = 1.0 + (r + 0.5) * cell_h;
-      const Eigen::Vector3d half(cell_w * random.Uniform(0.2, 0.3), random.Uniform(0.04, 0.12), cell_h * random.Uniform(0.25, 0.35));
+      const Eigen::Vector3d half(cell_w * random.Uniform(0.2, 0.3), random.Uniform(0.04, 0.12),
+                                 cell_h * random.Uniform(0.25, 0.35));
       builder.Add(MakeBox({x, -half.y(), z}, half), window_texture, random.Uniform(0.8, 2));
       // Sill.
-      builder.Add(MakeBox({x, -0.12, z - half.z() - 0.04}, {half.x() * 1.15, 0.12, 0.04}), builder.RandomTexture(), 1.0);
+      builder.Add(MakeBox({x, -0.12, z - half.z() - 0.04}, {half.x() * 1.15, 0.12, 0.04}), builder.RandomTexture(),
+                  1.0);
       if (r > 0 && random.Bernoulli(0.3)) {  // balcony: slab with a railing of thin bars
         const double depth = random.Uniform(0.8, 1.2);
         const double slab_z = z - half.z() - 0.15;
@@ -254,7 +277,8 @@ FacadeLayout BuildFacade(SceneBuilder& builder) {
           const double bx = x - half.x() * 1.5 + b * (3.0 * half.x() / (bars - 1));
           builder.Add(MakeCylinder({bx, -depth + 0.05, slab_z + 0.08}, 0.015, 0.9, 8), builder.RandomTexture(), 0.5);
         }
-        builder.Add(MakeBox({x, -depth + 0.05, slab_z + 1.0}, {half.x() * 1.55, 0.03, 0.03}), builder.RandomTexture(), 0.5);
+        builder.Add(MakeBox({x, -depth + 0.05, slab_z + 1.0}, {half.x() * 1.55, 0.03, 0.03}), builder.RandomTexture(),
+                    0.5);
       }
     }
   }
@@ -262,7 +286,8 @@ FacadeLayout BuildFacade(SceneBuilder& builder) {
   const int pillars = random.UniformInt(0, 4);
   for (int i = 0; i < pillars; ++i) {
     const double x = -hw + (i + 0.5) * facade.width / std::max(1, pillars);
-    builder.Add(MakeCylinder({x, -1.2, 0}, random.Uniform(0.18, 0.3), random.Uniform(2.5, 4), 20), builder.RandomTexture(), 1.0);
+    builder.Add(MakeCylinder({x, -1.2, 0}, random.Uniform(0.18, 0.3), random.Uniform(2.5, 4), 20),
+                builder.RandomTexture(), 1.0);
   }
   const int posts = random.UniformInt(1, 3);
   for (int i = 0; i < posts; ++i) {
@@ -327,7 +352,8 @@ std::vector<CameraPose> FreeOrbit(int count, const Eigen::Vector3d& target, doub
     const double r = radius * random.Uniform(0.8, 1.25);
     centers.push_back(target + r * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
                                                    std::cos(elevation) * std::sin(azimuth), std::sin(elevation)));
-    targets.push_back(target + Eigen::Vector3d(random.Uniform(-0.3, 0.3), random.Uniform(-0.3, 0.3), random.Uniform(-0.2, 0.2)));
+    targets.push_back(target +
+                      Eigen::Vector3d(random.Uniform(-0.3, 0.3), random.Uniform(-0.3, 0.3), random.Uniform(-0.2, 0.2)));
     azimuth += Radians(random.Uniform(20, 60));
   }
   return SplinePoses(count, centers, targets, false);
@@ -430,8 +456,9 @@ Scene GenerateScene(const SceneOptions& options, const std::vector<std::shared_p
   Random lighting_random(MixSeed(options.seed, kLighting));
   const double light_azimuth = lighting_random.Uniform(0, 2 * M_PI);
   const double light_elevation = Radians(lighting_random.Uniform(25, 75));
-  scene.lighting.direction = Eigen::Vector3d(std::cos(light_elevation) * std::cos(light_azimuth),
-                                             std::cos(light_elevation) * std::sin(light_azimuth), std::sin(light_elevation));
+  scene.lighting.direction =
+      Eigen::Vector3d(std::cos(light_elevation) * std::cos(light_azimuth),
+                      std::cos(light_elevation) * std::sin(light_azimuth), std::sin(light_elevation));
   // Ambient + diffuse stays near 1 so bright photos do not clip (clipped areas have nothing to match).
   const float ambient = static_cast<float>(lighting_random.Uniform(0.3, 0.45));
   const float diffuse = static_cast<float>(lighting_random.Uniform(0.8, 1.0)) - ambient;

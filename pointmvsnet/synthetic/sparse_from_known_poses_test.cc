@@ -43,9 +43,10 @@ TEST(SparseFromKnownPosesTest, TriangulatedPointsLieOnTheGroundTruth) {
 
   const SparseGroundTruthReport report =
       CompareSparseWithGroundTruth(model, (root / "dense" / "gt" / "depth_maps").string());
-  std::printf("points %zu, median relative depth error %.4f%%, transfer error at 0 / -0.5 / +0.5: %.3f / %.3f / %.3f px\n",
-              report.num_points, 100 * report.median_relative_depth_error, report.median_transfer_errors[0],
-              report.median_transfer_errors[1], report.median_transfer_errors[2]);
+  std::printf(
+      "points %zu, median relative depth error %.4f%%, transfer error at 0 / -0.5 / +0.5: %.3f / %.3f / %.3f px\n",
+      report.num_points, 100 * report.median_relative_depth_error, report.median_transfer_errors[0],
+      report.median_transfer_errors[1], report.median_transfer_errors[2]);
   EXPECT_GT(report.num_points, 250u);  // about 600 with the Debian photos (8 views of 320x240)
   EXPECT_LT(report.median_relative_depth_error, 0.005);
   ASSERT_EQ(report.median_transfer_errors.size(), 3u);

@@ -12,7 +12,7 @@ namespace mvs {
 
 struct SparseGroundTruthReport {
   size_t num_points = 0;
-  size_t num_compared = 0;  // track elements whose projection lands on a smooth part of the GT depth
+  size_t num_compared = 0;                 // track elements whose projection lands on a smooth part of the GT depth
   double median_relative_depth_error = 0;  // |camera z of the point - GT depth at its projection| / GT depth
   double p90_relative_depth_error = 0;
   double median_reprojection_error = 0;  // px, observed keypoint vs projected point

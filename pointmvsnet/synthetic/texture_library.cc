@@ -88,10 +88,14 @@ TextureSplit TextureSplitFromName(const std::string& name) {
 
 std::string TextureSplitName(TextureSplit split) {
   switch (split) {
-    case TextureSplit::kTrain: return "train";
-    case TextureSplit::kValidation: return "validation";
-    case TextureSplit::kTest: return "test";
-    case TextureSplit::kAll: return "all";
+    case TextureSplit::kTrain:
+      return "train";
+    case TextureSplit::kValidation:
+      return "validation";
+    case TextureSplit::kTest:
+      return "test";
+    case TextureSplit::kAll:
+      return "all";
   }
   return "all";
 }
@@ -124,7 +128,8 @@ std::vector<std::string> DefaultTextureDirs() {
 }
 
 TextureLibrary::TextureLibrary(const std::vector<std::string>& dirs, int max_size) : max_size_(max_size) {
-  if (max_size < 128) throw std::runtime_error("texture max_size must be at least 128, got " + std::to_string(max_size));
+  if (max_size < 128)
+    throw std::runtime_error("texture max_size must be at least 128, got " + std::to_string(max_size));
   // identity -> candidate paths; among resolutions of one picture keep the smallest at least ~2x max_size
   // wide (decoding 5K wallpapers is slow), else the largest.
   std::map<std::string, std::vector<fs::path>> candidates;
@@ -138,7 +143,8 @@ TextureLibrary::TextureLibrary(const std::vector<std::string>& dirs, int max_siz
       if (error) break;
       if (!it->is_regular_file(error) || !IsImageExtension(it->path().extension().string())) continue;
       const std::string path_text = it->path().string();
-      if (path_text.find("/tests/") != std::string::npos || path_text.find("images_dark") != std::string::npos) continue;
+      if (path_text.find("/tests/") != std::string::npos || path_text.find("images_dark") != std::string::npos)
+        continue;
       if (IsNonPhotoName(it->path().stem().string())) continue;
       candidates[TextureIdentity(dir, it->path())].push_back(it->path());
     }
@@ -161,7 +167,8 @@ TextureLibrary::TextureLibrary(const std::vector<std::string>& dirs, int max_siz
         const std::string stem = path.stem().string();
         if (!std::regex_match(stem, match, resolution)) continue;
         const long width = std::max(std::stol(match[1]), std::stol(match[2]));
-        const bool better = best_width < 0 || (width >= 2 * max_size && (best_width < 2 * max_size || width < best_width)) ||
+        const bool better = best_width < 0 ||
+                            (width >= 2 * max_size && (best_width < 2 * max_size || width < best_width)) ||
                             (best_width < 2 * max_size && width > best_width);
         if (better) {
           best_width = width;
@@ -211,8 +218,9 @@ std::shared_ptr<Texture> MakeNoiseTexture(const std::string& name, int size, uin
     cv::Mat coarse(cells, cells, CV_32FC3);
     for (int r = 0; r < cells; ++r) {
       for (int c = 0; c < cells; ++c) {
-        coarse.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(random.Uniform()), static_cast<float>(random.Uniform()),
-                                               static_cast<float>(random.Uniform()));
+        coarse.at<cv::Vec3f>(r, c) =
+            cv::Vec3f(static_cast<float>(random.Uniform()), static_cast<float>(random.Uniform()),
+                      static_cast<float>(random.Uniform()));
       }
     }
     cv::Mat fine;
@@ -269,7 +277,8 @@ std::vector<std::shared_ptr<const Texture>> TextureLibrary::Pick(TextureSplit sp
   }
   if (picked.empty()) {
     throw std::runtime_error("the '" + TextureSplitName(split) + "' texture split holds no usable photograph (" +
-                             std::to_string(pool.size()) + " files); install plasma-workspace-wallpapers / mate-backgrounds");
+                             std::to_string(pool.size()) +
+                             " files); install plasma-workspace-wallpapers / mate-backgrounds");
   }
   for (size_t i = 0; static_cast<int>(picked.size()) < count; ++i) picked.push_back(picked[i]);
   return picked;

@@ -28,10 +28,14 @@ TEST(TextureSplitTest, DependsOnTheNameOnlyAndCoversEverySplit) {
 
 TEST(TextureSplitTest, PhotosOfOneSubjectShareASplit) {
   const std::vector<std::pair<std::string, std::string>> pairs = {
-      {"opencv/aloeL", "opencv/aloeR"},           {"opencv/leuvenA", "opencv/leuvenB"},
-      {"opencv/basketball1", "opencv/basketball2"}, {"skimage/motorcycle_left", "skimage/motorcycle_right"},
-      {"opencv/box", "opencv/box_in_scene"},      {"opencv/left", "opencv/right"},
-      {"opencv/ela_original", "opencv/ela_modified"}, {"opencv/Blender_Suzanne1", "opencv/Blender_Suzanne2"}};
+      {"opencv/aloeL", "opencv/aloeR"},
+      {"opencv/leuvenA", "opencv/leuvenB"},
+      {"opencv/basketball1", "opencv/basketball2"},
+      {"skimage/motorcycle_left", "skimage/motorcycle_right"},
+      {"opencv/box", "opencv/box_in_scene"},
+      {"opencv/left", "opencv/right"},
+      {"opencv/ela_original", "opencv/ela_modified"},
+      {"opencv/Blender_Suzanne1", "opencv/Blender_Suzanne2"}};
   for (const auto& [a, b] : pairs) {
     EXPECT_EQ(TextureGroup(a), TextureGroup(b)) << a << " / " << b;
     EXPECT_EQ(SplitOfTexture(a), SplitOfTexture(b)) << a << " / " << b;

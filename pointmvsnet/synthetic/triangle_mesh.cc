@@ -85,7 +85,8 @@ TriangleMesh MakeSphere(const Eigen::Vector3d& center, double radius, int segmen
     const double polar = M_PI * j / rings;
     for (int i = 0; i <= segments; ++i) {
       const double azimuth = 2.0 * M_PI * i / segments;
-      const Eigen::Vector3d n(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar));
+      const Eigen::Vector3d n(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
+                              std::cos(polar));
       mesh.vertices.push_back((center + radius * n).cast<float>());
       mesh.normals.push_back(n.cast<float>());
       // uvs in metres along the surface, so photos keep their scale.
@@ -134,7 +135,8 @@ TriangleMesh MakeCylinder(const Eigen::Vector3d& base, double radius, double hei
       mesh.vertices.push_back(
           (base + Eigen::Vector3d(radius * std::cos(azimuth), radius * std::sin(azimuth), k * height)).cast<float>());
       mesh.normals.push_back(n);
-      mesh.uvs.emplace_back(static_cast<float>(radius * std::cos(azimuth)), static_cast<float>(radius * std::sin(azimuth)));
+      mesh.uvs.emplace_back(static_cast<float>(radius * std::cos(azimuth)),
+                            static_cast<float>(radius * std::sin(azimuth)));
     }
     for (int i = 0; i < segments; ++i) {
       if (k == 0) {

@@ -17,7 +17,7 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3f> normals;   // unit, per vertex
   std::vector<Eigen::Vector2f> uvs;       // texture coordinates in texture widths (repeating)
   std::vector<Eigen::Vector3i> faces;
-  std::vector<int> face_materials;        // index into Scene::materials, per face
+  std::vector<int> face_materials;  // index into Scene::materials, per face
 
   size_t NumFaces() const { return faces.size(); }
   // Appends `part`, shifting its indices, and gives all its faces `material`.

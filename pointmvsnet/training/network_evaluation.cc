@@ -12,8 +12,8 @@
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/evaluation_pictures.h"
-#include "pointmvsnet/training/tum_source_registration.h"
 #include "pointmvsnet/training/real_scenes.h"
+#include "pointmvsnet/training/tum_source_registration.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -38,8 +38,9 @@ void EvaluateNetworkOptions::Check() const {
   for (const std::string& variant : refinement_variants)
     refinement.WithOverrides(variant).Check("evaluate_network: --Evaluate.refinement_variants " + variant + ": ");
   if (tum_multiview_views < -1 || tum_multiview_sources < 1)
-    throw std::invalid_argument("evaluate_network: --Evaluate.tum_multiview_views must be >= -1 and "
-                                "--Evaluate.tum_multiview_sources >= 1");
+    throw std::invalid_argument(
+        "evaluate_network: --Evaluate.tum_multiview_views must be >= -1 and "
+        "--Evaluate.tum_multiview_sources >= 1");
   if (num_samples < 0 || tum_pairs < 0) throw std::invalid_argument("evaluate_network: sample counts must be >= 0");
   if (image_width % 8 || image_height % 8 || image_width < 64 || image_height < 64)
     throw std::invalid_argument("evaluate_network: image sizes must be multiples of 8, >= 64");
@@ -169,8 +170,8 @@ std::string CoarseSizeText(const EvaluateNetworkOptions& o) {
 
 // For the table notes: the plane sweep's planes and windows.
 std::string SweepText(const EvaluateNetworkOptions& o) {
-  return std::string(", the plane sweep's planes ") + (o.sweep.inverse_depth ? "even in inverse depth" : "even in depth") +
-         ", " + o.sweep.WindowDescription();
+  return std::string(", the plane sweep's planes ") +
+         (o.sweep.inverse_depth ? "even in inverse depth" : "even in depth") + ", " + o.sweep.WindowDescription();
 }
 
 // The rows of one evaluation, and how the network's variance treated the sources (resolved from the weights).
@@ -182,10 +183,10 @@ struct Evaluation {
 
 // For the table notes: the network's occlusion handling, when it is on.
 std::string DropText(const Evaluation& evaluation) {
-  return evaluation.drop_worst_sources > 0 ? ", the network's variance leaves out the " +
-                                                 std::to_string(evaluation.drop_worst_sources) +
-                                                 " worst-matching source(s) per sample while two remain"
-                                           : "";
+  return evaluation.drop_worst_sources > 0
+             ? ", the network's variance leaves out the " + std::to_string(evaluation.drop_worst_sources) +
+                   " worst-matching source(s) per sample while two remain"
+             : "";
 }
 
 void DumpView(const std::string& folder, size_t index, const EvalView& view, const DepthEstimate& coarse,
@@ -239,8 +240,7 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   for (const std::string& variant : o.refinement_variants)
     refinements.emplace_back(variant, o.refinement.WithOverrides(variant));
   std::vector<Method> methods(iterations + 4 + refinements.size());
-  for (Method& method : methods)
-    method.meters.fill(DepthAccuracyMeter(thresholds));
+  for (Method& method : methods) method.meters.fill(DepthAccuracyMeter(thresholds));
   for (int k = 0; k <= iterations; ++k) {
     DepthEstimatorOptions options;
     options.network = schedule;
@@ -276,13 +276,15 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
   for (size_t v = 0; v < views.size(); ++v) {
     const EvalView& view = views[v];
     // The last iteration first: its resolution is the one every map is scored at.
-    const DepthEstimate final_estimate = estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+    const DepthEstimate final_estimate =
+        estimators[iterations]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
     const int width = final_estimate.width, height = final_estimate.height;
-    DepthEstimate coarse_estimate;          // for the dump
+    DepthEstimate coarse_estimate;            // for the dump
     std::vector<float> coarse_on_final_grid;  // for the miss budget
     for (int k = 0; k <= iterations; ++k) {
       const DepthEstimate estimate =
-          k == iterations ? final_estimate : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
+          k == iterations ? final_estimate
+                          : estimators[k]->Estimate(view.reference, view.sources, view.depth_min, view.depth_max);
       if (k == 0) coarse_estimate = estimate;
       std::vector<float> resampled = ResampleNearest(estimate.depth, estimate.width, estimate.height, width, height);
       methods[k].Add(width, height, resampled, view);
@@ -308,8 +310,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
           ResampleNearest(std::vector<float>(refined_map.begin<float>(), refined_map.end<float>()), image_size.width,
                           image_size.height, width, height);
       refined.Add(width, height, on_grid, view);
-      refined.seconds += final_estimate.seconds +
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      refined.seconds +=
+          final_estimate.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++refined.views;
       refined.width = width, refined.height = height;
     }
@@ -343,8 +345,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
     ++filtered_network.views;
     filtered_network.width = width, filtered_network.height = height;
     MatFile baseline_depth = DepthVectorToMatFile(width, height, sampled);
-    const std::vector<float> sampled_confidence = ResampleNearest(
-        sweep_estimate.coarse_confidence, sweep_estimate.width, sweep_estimate.height, width, height);
+    const std::vector<float> sampled_confidence =
+        ResampleNearest(sweep_estimate.coarse_confidence, sweep_estimate.width, sweep_estimate.height, width, height);
     ApplyPhotometricFilter(DepthVectorToMatFile(width, height, sampled_confidence), filter, &baseline_depth,
                            view.name + " sweep confidence");
     filtered_baseline.Add(width, height, baseline_depth.data(), view);
@@ -369,7 +371,8 @@ Evaluation Evaluate(const std::vector<EvalView>& views, const EvaluateNetworkOpt
 std::string Table(const std::string& title, const std::vector<EvaluatedMethod>& methods, const std::string& note,
                   PixelSet pixels = PixelSet::kValid) {
   std::ostringstream out;
-  out << "### " << title << "\n\n" << note << "\n\n"
+  out << "### " << title << "\n\n"
+      << note << "\n\n"
       << "| stage | map | mean abs err / range | median abs err / range | mean abs err / depth |";
   const std::vector<double>& thresholds = methods.at(0).Metrics(PixelSet::kValid).relative_thresholds;
   for (double t : thresholds) out << " within " << 100 * t << " % |";
@@ -429,7 +432,8 @@ std::vector<EvalView> SyntheticViews(const EvaluateNetworkOptions& o, const Trai
     SampleInfo info;
     TrainingSample sample = test.Sample(i, &info);
     EvalView view;
-    view.name = info.kind + " " + std::to_string(info.scene_seed & 0xffffffffu) + " view " + std::to_string(info.reference);
+    view.name =
+        info.kind + " " + std::to_string(info.scene_seed & 0xffffffffu) + " view " + std::to_string(info.reference);
     view.reference = sample.reference;
     view.sources = sample.sources;
     view.depth_min = sample.depth_min;
@@ -473,10 +477,11 @@ std::vector<EvalView> TumMultiViewViews(const std::string& root, const EvaluateN
     const RealScene& scene = scenes[ref.scene];
     TrainingSample sample = LoadRealSample(scene, ref.reference, options);
     const std::string name = scene.frames[ref.reference].sample + "/" +
-                             std::filesystem::path(scene.frames[ref.reference].image_path).filename().string() +
-                             " (" + std::to_string(sample.sources.size()) + " sources)";
+                             std::filesystem::path(scene.frames[ref.reference].image_path).filename().string() + " (" +
+                             std::to_string(sample.sources.size()) + " sources)";
     views.push_back(RealEvalView(std::move(sample), name, o.tum_register_poses, counts, registration));
-    if (std::find(used_scenes.begin(), used_scenes.end(), ref.scene) == used_scenes.end()) used_scenes.push_back(ref.scene);
+    if (std::find(used_scenes.begin(), used_scenes.end(), ref.scene) == used_scenes.end())
+      used_scenes.push_back(ref.scene);
   }
   *num_scenes = static_cast<int>(used_scenes.size());
   return views;
@@ -523,9 +528,7 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
          << "in rotation), " << o.image_width << "x" << o.image_height << ", " << o.num_views - 1 << " sources by the "
          << "geometric MVSNet score, D = " << o.num_depth_planes
          << (schedule.depth_spacing == DepthSpacing::kInverse ? " planes in inverse depth" : "") << CoarseSizeText(o)
-         << SweepText(o)
-         << DropText(evaluation)
-         << ", depth range = GT 1st/99th percentiles ";
+         << SweepText(o) << DropText(evaluation) << ", depth range = GT 1st/99th percentiles ";
     note << data.DepthRangeStretchText() << (data.StretchesDepthRange() ? " (drawn per view). " : ". ");
     note << "Every map scored at the final iteration's resolution; weights " << o.weights_path << ".";
     const std::string title = o.split == "test" ? "Synthetic test scenes" : "Synthetic validation scenes";
@@ -551,8 +554,8 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
     const Evaluation evaluation = Evaluate(views, o, schedule, o.tum_max_image_size, kTumThresholds);
     const std::vector<EvaluatedMethod>& methods = evaluation.methods;
     std::ostringstream note;
-    note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size
-         << " px" << CoarseSizeText(o) << SweepText(o) << DropText(evaluation)
+    note << views.size() << " TUM RGB-D pairs (validation only), 640x480 scaled to " << o.tum_max_image_size << " px"
+         << CoarseSizeText(o) << SweepText(o) << DropText(evaluation)
          << ", one source, Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. ";
     note << RegistrationText(o.tum_register_poses, registration);
     const std::string title = "TUM RGB-D pairs (real images)";
@@ -578,10 +581,8 @@ NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& o) {
          << " real multi-view scenes (TUM RGB-D pairs that share a frame, merged: 3-6 frames of one sequence; "
             "validation only), 640x480 scaled to "
          << o.tum_max_image_size << " px" << CoarseSizeText(o) << SweepText(o) << DropText(evaluation) << ", "
-         << std::fixed
-         << static_cast<double>(sources) / views.size()
-         << " sources a view on average (the frames that see most of the reference, at most "
-         << o.tum_multiview_sources
+         << std::fixed << static_cast<double>(sources) / views.size()
+         << " sources a view on average (the frames that see most of the reference, at most " << o.tum_multiview_sources
          << "), Kinect ground truth (about 1 % noise), depth range from the GT percentiles x0.75 / x1.25. "
          << RegistrationText(o.tum_register_poses, registration);
     const std::string title = "TUM RGB-D multi-view scenes (real images)";

@@ -37,16 +37,16 @@ struct EvaluateNetworkOptions {
   int image_height = 512;
   int num_views = 3;
   int num_depth_planes = 48;
-  std::string depth_spacing = "linear";  // of the network's planes and the sweep's: linear | inverse
-  int drop_worst_sources = -1;           // DepthEstimatorOptions::drop_worst_sources (-1: as trained)
+  std::string depth_spacing = "linear";                    // of the network's planes and the sweep's: linear | inverse
+  int drop_worst_sources = -1;                             // DepthEstimatorOptions::drop_worst_sources (-1: as trained)
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;  // as patch_match_stereo
   // > 1.25 / < 0.75: loose depth ranges drawn per view, as sparse points give them (TrainingDataOptions).
   double max_far_stretch = TrainingDataOptions().max_far_stretch;  // COLMAP-like ranges unless stretched
   double min_near_stretch = TrainingDataOptions().min_near_stretch;
   std::string flow_scales = "0.125,0.25,0.5";  // PointFlow iterations, comma-separated
   std::string flow_step_fractions = "1,0.75,0.15";
-  std::string tum_path;  // TUM RGB-D pairs (real_scenes.h layout); empty: no real tables
-  int tum_pairs = 20;    // the first pairs, two-view (0: no pair table)
+  std::string tum_path;          // TUM RGB-D pairs (real_scenes.h layout); empty: no real tables
+  int tum_pairs = 20;            // the first pairs, two-view (0: no pair table)
   int tum_max_image_size = 640;  // the pairs' own size
   // The real multi-view validation: TUM pairs that share a frame merged into scenes of 3+ views, every frame a
   // reference with the frames that see it as sources (real_scenes.h). -1: all views, 0: no table.
@@ -56,10 +56,10 @@ struct EvaluateNetworkOptions {
   bool tum_register_poses = true;
   PlaneSweepOptions sweep;      // the plane sweep's window and planes; its number of planes is num_depth_planes
   double min_confidence = 0.2;  // the photometric filter of the fusion bridge, on both methods
-  std::string dump_path;  // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
-  int num_threads = 1;    // LibTorch threads
-  bool fused_kernels = true;  // DepthEstimatorOptions::fused_kernels
-  int bfloat16 = -1;          // DepthEstimatorOptions::bfloat16
+  std::string dump_path;        // per-view PNGs (image, truth, network, sweep, errors) and the raw maps (.bin)
+  int num_threads = 1;          // LibTorch threads
+  bool fused_kernels = true;    // DepthEstimatorOptions::fused_kernels
+  int bfloat16 = -1;            // DepthEstimatorOptions::bfloat16
   // The NCC search around the last iteration's depth (patch_match_stereo's --PhotometricRefinement.*); when
   // enabled, one more row scores the refined maps; each entry of refinement_variants ("name=value,...", fields of
   // PhotometricRefinementOptions overriding these) adds another row (one network run serves them all).
@@ -82,7 +82,7 @@ struct EvaluatedMethod {
   std::string name;
   int width = 0, height = 0;  // of its maps (the network's own grid; the sweep's at the final iteration's)
   int views = 0;
-  double seconds = 0;  // over all views
+  double seconds = 0;                                        // over all views
   std::array<DepthMetrics, kNumEvaluatedPixelSets> metrics;  // indexed by EvaluatedPixels
 
   const DepthMetrics& Metrics(EvaluatedPixels pixels) const { return metrics[static_cast<size_t>(pixels)]; }
@@ -96,7 +96,7 @@ struct EvaluatedSet {
   std::vector<EvaluatedMethod> methods;
   int drop_worst_sources = 0;  // how the network's variance treated the sources (resolved from the weights)
   double seen_by_some_share = 0, seen_by_all_share = 0;  // of the ground-truth pixels
-  std::string markdown;  // its tables, each "### title", a note and the rows
+  std::string markdown;                                  // its tables, each "### title", a note and the rows
 };
 
 struct NetworkEvaluation {

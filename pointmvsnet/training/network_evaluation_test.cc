@@ -51,19 +51,20 @@ TEST(NetworkEvaluation, OptionsNameTheCommandLineOptionTheyReject) {
   EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->num_views = 1; }).find("--Evaluate.num_views"), std::string::npos);
   EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->split = "train"; }).find("--Evaluate.split"), std::string::npos);
   EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->image_width = 100; }).find("multiples of 8"), std::string::npos);
-  EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->coarse_max_image_size = 32; })
-                .find("--Evaluate.coarse_max_image_size must be -1 or >= 64"),
+  EXPECT_NE(with([](EvaluateNetworkOptions* o) {
+              o->coarse_max_image_size = 32;
+            }).find("--Evaluate.coarse_max_image_size must be -1 or >= 64"),
             std::string::npos);
   EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->drop_worst_sources = -2; }).find("--Evaluate.drop_worst_sources"),
             std::string::npos);
-  EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->tum_multiview_sources = 0; })
-                .find("--Evaluate.tum_multiview_sources"),
-            std::string::npos);
+  EXPECT_NE(
+      with([](EvaluateNetworkOptions* o) { o->tum_multiview_sources = 0; }).find("--Evaluate.tum_multiview_sources"),
+      std::string::npos);
   EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->depth_spacing = "log"; }).find("--Evaluate.depth_spacing: "),
             std::string::npos);
-  EXPECT_NE(with([](EvaluateNetworkOptions* o) { o->flow_scales = "0.125,half"; })
-                .find("'half' in --Evaluate.flow_scales"),
-            std::string::npos);
+  EXPECT_NE(
+      with([](EvaluateNetworkOptions* o) { o->flow_scales = "0.125,half"; }).find("'half' in --Evaluate.flow_scales"),
+      std::string::npos);
   EvaluateNetworkOptions missing = SmallOptions();
   missing.weights_path = kShippedWeights + ".missing";
   EXPECT_THROW(missing.Check(), std::runtime_error);
@@ -106,7 +107,8 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EXPECT_EQ(set.title, "Synthetic validation scenes");
   EXPECT_EQ(set.num_views, 1);
   EXPECT_EQ(evaluation.markdown, set.markdown);
-  EXPECT_EQ(set.markdown.rfind("### Synthetic validation scenes\n\n1 held-out synthetic views (validation split", 0), 0u)
+  EXPECT_EQ(set.markdown.rfind("### Synthetic validation scenes\n\n1 held-out synthetic views (validation split", 0),
+            0u)
       << set.markdown;
   EXPECT_NE(set.markdown.find("### Synthetic validation scenes, where flow_2 misses"), std::string::npos);
   EXPECT_EQ(set.drop_worst_sources, 1);  // as the shipped weights were trained
@@ -114,8 +116,13 @@ TEST(NetworkEvaluation, RowsOfEachIterationTheSweepAndTheFilteredMaps) {
   EXPECT_LE(set.seen_by_some_share, 1.0);
   EXPECT_LE(set.seen_by_all_share, set.seen_by_some_share);
 
-  const std::vector<std::string> names = {"coarse", "flow_1", "flow_2", "plane sweep NCC", "flow_2, filtered",
-                                          "plane sweep NCC, filtered", "flow_2, NCC-refined",
+  const std::vector<std::string> names = {"coarse",
+                                          "flow_1",
+                                          "flow_2",
+                                          "plane sweep NCC",
+                                          "flow_2, filtered",
+                                          "plane sweep NCC, filtered",
+                                          "flow_2, NCC-refined",
                                           "flow_2, NCC-refined (min_ncc=0.5,drop_unconfirmed=0)"};
   ASSERT_EQ(set.methods.size(), names.size());
   for (size_t i = 0; i < names.size(); ++i) {

@@ -34,8 +34,7 @@ cv::Mat AugmentPhotometrically(const cv::Mat& image, const PhotometricAugmentati
     throw std::invalid_argument("AugmentPhotometrically: expected an 8-bit BGR or gray image");
   if (!random->Bernoulli(options.probability)) return image.clone();
   // Every draw happens whatever is enabled, so that one option does not shift the others' draws.
-  const double exposure =
-      std::exp(random->Uniform(-1.0, 1.0) * std::log1p(options.max_exposure_change));
+  const double exposure = std::exp(random->Uniform(-1.0, 1.0) * std::log1p(options.max_exposure_change));
   double channel_gain[3];
   for (double& gain : channel_gain) gain = 1.0 + random->Uniform(-1.0, 1.0) * options.max_white_balance_change;
   const double gamma = 1.0 + random->Uniform(-1.0, 1.0) * options.max_gamma_change;

@@ -13,7 +13,8 @@ cv::Mat Texture() {
   cv::Mat image(96, 128, CV_8UC3);
   for (int r = 0; r < image.rows; ++r)
     for (int c = 0; c < image.cols; ++c)
-      image.at<cv::Vec3b>(r, c) = cv::Vec3b((c * 7 + r * 3) % 200 + 20, (c * c + r) % 180 + 40, ((r / 8 + c / 8) % 2) * 150 + 50);
+      image.at<cv::Vec3b>(r, c) =
+          cv::Vec3b((c * 7 + r * 3) % 200 + 20, (c * c + r) % 180 + 40, ((r / 8 + c / 8) % 2) * 150 + 50);
   return image;
 }
 

@@ -9,7 +9,8 @@
 namespace mvs {
 
 void PhotometricLossOptions::Check() const {
-  if (!(ssim_weight >= 0 && ssim_weight <= 1)) throw std::invalid_argument("photometric loss: ssim_weight must be in [0, 1]");
+  if (!(ssim_weight >= 0 && ssim_weight <= 1))
+    throw std::invalid_argument("photometric loss: ssim_weight must be in [0, 1]");
   if (!(smoothness_weight >= 0)) throw std::invalid_argument("photometric loss: smoothness_weight must be >= 0");
 }
 
@@ -22,7 +23,8 @@ namespace F = torch::nn::functional;
 torch::Tensor BoxFilter(const torch::Tensor& image, double scale) {
   const int radius = static_cast<int>(std::lround(1.0 / scale)) / 2;
   if (radius < 1) return image;
-  return F::avg_pool2d(image, F::AvgPool2dFuncOptions(2 * radius + 1).stride(1).padding(radius).count_include_pad(false));
+  return F::avg_pool2d(image,
+                       F::AvgPool2dFuncOptions(2 * radius + 1).stride(1).padding(radius).count_include_pad(false));
 }
 
 // SSIM over 3x3 windows (reflection at the border), per channel: (B, C, h, w). The images are normalised (about
@@ -30,7 +32,8 @@ torch::Tensor BoxFilter(const torch::Tensor& image, double scale) {
 torch::Tensor Ssim(const torch::Tensor& x, const torch::Tensor& y) {
   const double c1 = std::pow(0.01 * 4, 2), c2 = std::pow(0.03 * 4, 2);
   const auto pool = [](const torch::Tensor& t) {
-    return F::avg_pool2d(F::pad(t, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect)), F::AvgPool2dFuncOptions(3).stride(1));
+    return F::avg_pool2d(F::pad(t, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect)),
+                         F::AvgPool2dFuncOptions(3).stride(1));
   };
   const torch::Tensor mx = pool(x), my = pool(y);
   const torch::Tensor sx = pool(x * x) - mx * mx, sy = pool(y * y) - my * my, sxy = pool(x * y) - mx * my;
@@ -83,13 +86,19 @@ PhotometricLossTerms PhotometricLoss(const torch::Tensor& depth, double scale, c
   const torch::Tensor normalised = inverse / (inverse.mean({2, 3}, /*keepdim=*/true) + 1e-7);
   using torch::indexing::Slice;
   const torch::Tensor dx = (normalised.index({Slice(), Slice(), Slice(), Slice(1, torch::indexing::None)}) -
-                            normalised.index({Slice(), Slice(), Slice(), Slice(torch::indexing::None, -1)})).abs();
+                            normalised.index({Slice(), Slice(), Slice(), Slice(torch::indexing::None, -1)}))
+                               .abs();
   const torch::Tensor dy = (normalised.index({Slice(), Slice(), Slice(1, torch::indexing::None), Slice()}) -
-                            normalised.index({Slice(), Slice(), Slice(torch::indexing::None, -1), Slice()})).abs();
+                            normalised.index({Slice(), Slice(), Slice(torch::indexing::None, -1), Slice()}))
+                               .abs();
   const torch::Tensor ix = (ref.index({Slice(), Slice(), Slice(), Slice(1, torch::indexing::None)}) -
-                            ref.index({Slice(), Slice(), Slice(), Slice(torch::indexing::None, -1)})).abs().mean(1, true);
+                            ref.index({Slice(), Slice(), Slice(), Slice(torch::indexing::None, -1)}))
+                               .abs()
+                               .mean(1, true);
   const torch::Tensor iy = (ref.index({Slice(), Slice(), Slice(1, torch::indexing::None), Slice()}) -
-                            ref.index({Slice(), Slice(), Slice(torch::indexing::None, -1), Slice()})).abs().mean(1, true);
+                            ref.index({Slice(), Slice(), Slice(torch::indexing::None, -1), Slice()}))
+                               .abs()
+                               .mean(1, true);
   terms.smoothness = (dx * torch::exp(-ix)).mean() + (dy * torch::exp(-iy)).mean();
   terms.total = terms.photometric + options.smoothness_weight * terms.smoothness;
   return terms;

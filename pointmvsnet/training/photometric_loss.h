@@ -21,8 +21,8 @@ struct PhotometricLossOptions {
 struct PhotometricLossTerms {
   torch::Tensor photometric;  // mean over the pixels some source sees
   torch::Tensor smoothness;
-  torch::Tensor total;        // photometric + smoothness_weight * smoothness
-  double seen_fraction = 0;   // of the map's pixels inside the reference's content with a source seeing them
+  torch::Tensor total;       // photometric + smoothness_weight * smoothness
+  double seen_fraction = 0;  // of the map's pixels inside the reference's content with a source seeing them
 };
 
 // `depth` (B, 1, h, w): a stage's depth, its pixel (c, r) at input coordinates (c / scale, r / scale) (the

@@ -40,7 +40,8 @@ TEST(PhotometricLoss, LeastAtTheTrueDepthWithAGradientTowardsIt) {
   for (const double scale : {0.125, 0.25, 0.5}) {
     const int64_t h = std::lround(64 * scale), w = std::lround(128 * scale);
     const auto loss_at = [&](double factor) {
-      return PhotometricLoss(torch::full({1, 1, h, w}, kPlaneDepth * factor), scale, input, options).photometric.item<double>();
+      return PhotometricLoss(torch::full({1, 1, h, w}, kPlaneDepth * factor), scale, input, options)
+          .photometric.item<double>();
     };
     const double at_truth = loss_at(1.0);
     for (const double factor : {0.9, 0.95, 1.05, 1.1}) EXPECT_LT(at_truth, loss_at(factor)) << scale << " x" << factor;

@@ -133,7 +133,6 @@ cv::Mat ReadRealFrameDepth(const RealFrame& frame) {
   return depth;
 }
 
-
 std::vector<RealViewRef> SpreadViews(const std::vector<RealViewRef>& views, int count) {
   if (count < 0 || count >= static_cast<int>(views.size())) return views;
   std::vector<RealViewRef> spread;
@@ -266,8 +265,10 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
     if (image.cols != frame.width || image.rows != frame.height)
       throw std::runtime_error(frame.image_path + ": size differs from its camera in " + frame.sample + "/sparse");
     InputView view;
-    if (image.size() == size) view.image = image;
-    else cv::resize(image, view.image, size, 0, 0, cv::INTER_AREA);
+    if (image.size() == size)
+      view.image = image;
+    else
+      cv::resize(image, view.image, size, 0, 0, cv::INTER_AREA);
     view.K = ScaledK(frame, size);
     view.R = frame.R;
     view.t = frame.t;
@@ -288,8 +289,8 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
     std::vector<DepthView> source_views;
     for (size_t s = 0; s < sample.sources.size(); ++s)
       source_views.push_back(ToDepthView(sample.sources[s], sample.source_depths[s]));
-    sample.depth = MaskedDepth(sample.depth, SeenBySources(ToDepthView(sample.reference, sample.depth), source_views,
-                                                           kRealSeenTolerance));
+    sample.depth = MaskedDepth(
+        sample.depth, SeenBySources(ToDepthView(sample.reference, sample.depth), source_views, kRealSeenTolerance));
   }
   return sample;
 }
@@ -297,8 +298,10 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
 std::vector<PhotometricPoseRefinementResult> RegisterSourcePoses(TrainingSample* sample, const std::string& where) {
   auto gray = [](const cv::Mat& image) {
     cv::Mat out;
-    if (image.channels() == 3) cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
-    else out = image;
+    if (image.channels() == 3)
+      cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
+    else
+      out = image;
     return out;
   };
   const cv::Mat reference_gray = gray(sample->reference.image);
@@ -357,8 +360,8 @@ std::vector<RealFrameRegistration> RegisterSceneFrames(RealScene* scene, const R
       registration.result = RefineSourcePose(gray(through.image_path), ReadRealFrameDepth(through), through.K,
                                              through.R, through.t, gray(frame.image_path), frame.K, frame.R, frame.t);
     } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(frame.image_path + ": cannot register its pose through " + through.image_path +
-                                  ": " + error.what());
+      throw std::invalid_argument(frame.image_path + ": cannot register its pose through " + through.image_path + ": " +
+                                  error.what());
     }
     frame.R = registration.result.R;
     frame.t = registration.result.t;

@@ -34,7 +34,7 @@ struct RealFrame {
 };
 
 struct RealScene {
-  std::string name;              // the sample folders, joined by '+'
+  std::string name;               // the sample folders, joined by '+'
   std::vector<RealFrame> frames;  // distinct frames, in sample then image-name order
 };
 

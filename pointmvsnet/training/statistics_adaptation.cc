@@ -97,7 +97,8 @@ void StatisticsAdaptationOptions::Check() const {
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   require(max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
   require(crop_share >= 0.1 && crop_share <= 1, "--PointMVSNet.adapt_crop_share must be in [0.1, 1]");
-  require(chunk_points == 0 || chunk_points >= 1000, "statistics adaptation: chunk_points must be 0 (one tile) or >= 1000");
+  require(chunk_points == 0 || chunk_points >= 1000,
+          "statistics adaptation: chunk_points must be 0 (one tile) or >= 1000");
   require(num_threads >= 0, "statistics adaptation: num_threads must be >= 0");
   samples.Check();
 }
@@ -118,7 +119,8 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
   const std::vector<size_t> views = samples.Spread(options.max_views);
   const std::string base_bytes = ReadFileContents(options.base_weights_path);
   const WeightsFileRecords base = ParseWeightsFile(base_bytes, options.base_weights_path);
-  if (base.kind != "weights") throw std::runtime_error(options.base_weights_path + ": not a weights file (kind=" + base.kind + ")");
+  if (base.kind != "weights")
+    throw std::runtime_error(options.base_weights_path + ": not a weights file (kind=" + base.kind + ")");
   const std::map<std::string, std::string> record = Record(options, base_bytes, samples, views);
 
   // Shards wait here while one of them adapts; they then find its file and reuse it.
@@ -163,8 +165,8 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
     } catch (const std::runtime_error& error) {
       // An unreadable image fails the views that need it, later, each with its reason; the statistics come from
       // the others (a deterministic choice, so shards still agree on the file).
-      std::printf("  Adaptation view %zu / %zu (%s): left out: %s\n", k + 1, views.size(), samples.name(views[k]).c_str(),
-                  error.what());
+      std::printf("  Adaptation view %zu / %zu (%s): left out: %s\n", k + 1, views.size(),
+                  samples.name(views[k]).c_str(), error.what());
       std::fflush(stdout);
       continue;
     }

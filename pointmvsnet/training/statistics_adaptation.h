@@ -34,8 +34,8 @@ struct StatisticsAdaptationOptions {
   // Which layers adapt (TrainerOptions::statistics_modules): empty = all; {"coarse_feature", "flow_feature"} = the
   // 2-D feature networks only, which see the images (the cost volume and PointFlow keep their trained statistics).
   std::vector<std::string> modules;
-  int num_threads = 0;            // 0: all cores
-  std::string device = "auto";    // TrainerOptions::device
+  int num_threads = 0;             // 0: all cores
+  std::string device = "auto";     // TrainerOptions::device
   WorkspaceSampleOptions samples;  // plan: as patch_match_stereo's; labels are not used
 
   void Check() const;  // throws std::invalid_argument naming the option
@@ -46,9 +46,9 @@ std::string AdaptedWeightsPath(const std::string& workspace_path);
 
 struct StatisticsAdaptationResult {
   std::string weights_path;
-  bool reused = false;          // an earlier run's file matched the record
-  std::string why_computed;     // when computed: "none yet", or what differs from the existing file's record
-  size_t num_views = 0;         // views passed
+  bool reused = false;       // an earlier run's file matched the record
+  std::string why_computed;  // when computed: "none yet", or what differs from the existing file's record
+  size_t num_views = 0;      // views passed
   double seconds = 0;
 };
 

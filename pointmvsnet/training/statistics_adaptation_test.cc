@@ -119,7 +119,8 @@ TEST_F(StatisticsAdaptation, CropsOfTheViewsAreARecordedSetting) {
   EXPECT_FALSE(result.reused);
   EXPECT_NE(result.why_computed.find("the schedule changed"), std::string::npos) << result.why_computed;
   EXPECT_NE(result.why_computed.find("crop_share=0.5"), std::string::npos) << result.why_computed;
-  const std::map<std::string, std::string> crops = TensorBytes(AdaptedWeightsPath(workspace_)), base = TensorBytes(base_);
+  const std::map<std::string, std::string> crops = TensorBytes(AdaptedWeightsPath(workspace_)),
+                                           base = TensorBytes(base_);
   int moved = 0, differing = 0;
   for (const auto& [name, bytes] : crops) {
     if (name.find("running_mean") == std::string::npos) continue;

@@ -17,7 +17,8 @@ namespace mvs {
 void TrainerOptions::Check() const {
   network.Check();
   if (!(learning_rate > 0)) throw std::invalid_argument("TrainerOptions: learning_rate must be > 0");
-  if (!(rmsprop_alpha > 0 && rmsprop_alpha < 1)) throw std::invalid_argument("TrainerOptions: rmsprop_alpha must be in (0, 1)");
+  if (!(rmsprop_alpha > 0 && rmsprop_alpha < 1))
+    throw std::invalid_argument("TrainerOptions: rmsprop_alpha must be in (0, 1)");
   if (weight_decay < 0) throw std::invalid_argument("TrainerOptions: weight_decay must be >= 0");
   if (!(learning_rate_decay > 0 && learning_rate_decay <= 1))
     throw std::invalid_argument("TrainerOptions: learning_rate_decay must be in (0, 1]");
@@ -32,7 +33,8 @@ void TrainerOptions::Check() const {
   if (statistics_coarse_max_image_size != 0 && statistics_coarse_max_image_size < 64)
     throw std::invalid_argument("TrainerOptions: statistics_coarse_max_image_size must be 0 (none) or >= 64");
   if (unlabelled_loss != "none" && unlabelled_loss != "photometric")
-    throw std::invalid_argument("TrainerOptions: unlabelled_loss must be none or photometric, got '" + unlabelled_loss + "'");
+    throw std::invalid_argument("TrainerOptions: unlabelled_loss must be none or photometric, got '" + unlabelled_loss +
+                                "'");
   PhotometricLossOptions{photometric_ssim_weight, photometric_smoothness_weight}.Check();
 }
 
@@ -131,17 +133,18 @@ struct Trainer::Impl {
                                                   options.statistics_coarse_max_image_size);
     }
     // A pass that moves only the feature networks' statistics needs nothing after them.
-    settings.features_only = statistics_pass && !options.statistics_modules.empty() &&
-                             std::all_of(options.statistics_modules.begin(), options.statistics_modules.end(),
-                                         [](const std::string& name) {
-                                           return name == "coarse_feature" || name == "flow_feature";
-                                         });
+    settings.features_only =
+        statistics_pass && !options.statistics_modules.empty() &&
+        std::all_of(options.statistics_modules.begin(), options.statistics_modules.end(),
+                    [](const std::string& name) { return name == "coarse_feature" || name == "flow_feature"; });
     const ModelOutput output = model->forward(input, settings);
     if (settings.features_only || (!labelled && statistics_pass)) return {};
     if (!labelled) {  // self-supervised: the photometric loss of every stage's depth
       const PhotometricLossOptions photometric{options.photometric_ssim_weight, options.photometric_smoothness_weight};
-      std::vector<torch::Tensor> losses{PhotometricLoss(output.coarse.depth, output.coarse.scale, input, photometric).total};
-      for (const StageOutput& flow : output.flows) losses.push_back(PhotometricLoss(flow.depth, flow.scale, input, photometric).total);
+      std::vector<torch::Tensor> losses{
+          PhotometricLoss(output.coarse.depth, output.coarse.scale, input, photometric).total};
+      for (const StageOutput& flow : output.flows)
+        losses.push_back(PhotometricLoss(flow.depth, flow.scale, input, photometric).total);
       return losses;
     }
     const torch::Tensor truth = torch::cat(truths, 0);
@@ -152,8 +155,8 @@ struct Trainer::Impl {
       const int64_t factor = static_cast<int64_t>(std::llround(1.0 / stage->scale));
       using torch::indexing::Slice;
       // Nearest ground truth at the stage's pixels: pixel (c, r) is input pixel (c * factor, r * factor).
-      const torch::Tensor gt = truth.index({Slice(), Slice(), Slice(0, torch::indexing::None, factor),
-                                            Slice(0, torch::indexing::None, factor)});
+      const torch::Tensor gt = truth.index(
+          {Slice(), Slice(), Slice(0, torch::indexing::None, factor), Slice(0, torch::indexing::None, factor)});
       const torch::Tensor valid = gt > 0;
       if (!valid.any().item<bool>()) {
         losses.push_back(torch::zeros({}, truth.options()));
@@ -229,7 +232,8 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
 
 void Trainer::LoadCheckpoint(const std::string& path) {
   const WeightsFile file = ReadWeightsFile(path);
-  if (file.kind != "checkpoint") throw std::runtime_error(path + ": not a training checkpoint (kind=" + file.kind + ")");
+  if (file.kind != "checkpoint")
+    throw std::runtime_error(path + ": not a training checkpoint (kind=" + file.kind + ")");
   if (!file.config.SameArchitecture(impl_->options.network))
     throw std::runtime_error(path + ": the checkpoint's architecture differs from the trainer's configuration");
   LoadModuleTensors(file, *impl_->model, path);
@@ -299,7 +303,8 @@ TrainingLosses Trainer::UpdateStatistics(const std::vector<TrainingSample>& batc
   // A layer runs once per view (the feature nets) or per iteration, so a step updates it several times. Without a
   // momentum LibTorch keeps the cumulative mean over its num_batches_tracked updates: counted from step 0, the
   // statistics are the mean over every update of the run, and a resumed checkpoint carries the count.
-  if (impl_->step == 0) impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions&, torch::Tensor& count) { count.zero_(); });
+  if (impl_->step == 0)
+    impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions&, torch::Tensor& count) { count.zero_(); });
   impl_->ForEachBatchNorm([](torch::nn::BatchNormOptions& o, torch::Tensor&) { o.momentum(c10::nullopt); });
   // Layers left out keep their statistics: copies put back after the pass.
   std::vector<std::pair<torch::Tensor, torch::Tensor>> kept;  // (buffer, copy)
@@ -328,7 +333,8 @@ TrainingLosses Trainer::Evaluate(const std::vector<TrainingSample>& batch) const
 }
 
 PhotometricCheck Trainer::CheckPhotometricLoss(const TrainingSample& sample) const {
-  if (sample.depth.empty()) throw std::invalid_argument("Trainer::CheckPhotometricLoss: the sample has no ground truth");
+  if (sample.depth.empty())
+    throw std::invalid_argument("Trainer::CheckPhotometricLoss: the sample has no ground truth");
   if (sample.sources.empty()) throw std::invalid_argument("Trainer::CheckPhotometricLoss: the sample has no source");
   torch::NoGradGuard no_grad;
   impl_->model->eval();
@@ -344,8 +350,8 @@ PhotometricCheck Trainer::CheckPhotometricLoss(const TrainingSample& sample) con
   const StageOutput& last = output.flows.empty() ? output.coarse : output.flows.back();
   const int64_t factor = static_cast<int64_t>(std::llround(1.0 / last.scale));
   using torch::indexing::Slice;
-  const torch::Tensor gt = truth.index({Slice(), Slice(), Slice(0, torch::indexing::None, factor),
-                                        Slice(0, torch::indexing::None, factor)});
+  const torch::Tensor gt =
+      truth.index({Slice(), Slice(), Slice(0, torch::indexing::None, factor), Slice(0, torch::indexing::None, factor)});
   const torch::Tensor valid = gt > 0;
   const PhotometricLossOptions photometric{o.photometric_ssim_weight, 0.0};
   PhotometricCheck check;

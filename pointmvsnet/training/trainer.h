@@ -78,8 +78,8 @@ struct PhotometricCheck {
 };
 
 struct TrainingLosses {
-  double total = 0;             // mean over the stage terms
-  std::vector<double> stages;   // coarse, flow_1, ... (each L1 / step)
+  double total = 0;            // mean over the stage terms
+  std::vector<double> stages;  // coarse, flow_1, ... (each L1 / step)
 };
 
 class Trainer {

@@ -71,7 +71,8 @@ TEST(Trainer, BatchNormMomentumSetsWhatTheRunningStatisticsKeep) {
 // own, whatever the momentum option: after one step inference repeats that step's loss, after two the running
 // means are the average of each step's alone.
 TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_stats_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_stats_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
   TrainingSample darker = PlaneSample(5.0);  // other images and depth: other statistics
   for (InputView* view : {&darker.reference, &darker.sources[0], &darker.sources[1]})
@@ -100,7 +101,8 @@ TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
   second_alone.UpdateStatistics(second);
   const auto only_second = tensors(second_alone);
   ASSERT_EQ(initial.size(), after_both.size());
-  int means = 0, differing = 0;  // the two steps' own statistics differ (not in the first layers: images are normalised)
+  int means = 0,
+      differing = 0;  // the two steps' own statistics differ (not in the first layers: images are normalised)
   for (size_t i = 0; i < initial.size(); ++i) {
     const std::string& name = initial[i].first;
     ASSERT_EQ(name, after_both[i].first);
@@ -112,7 +114,8 @@ TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
     ++means;
     EXPECT_FALSE(torch::equal(initial[i].second, after_first[i].second)) << name << " did not move";
     const torch::Tensor mean = 0.5 * (after_first[i].second + only_second[i].second);
-    EXPECT_TRUE(torch::allclose(after_both[i].second, mean, 1e-4, 1e-6)) << name << " is not the mean of the two steps'";
+    EXPECT_TRUE(torch::allclose(after_both[i].second, mean, 1e-4, 1e-6))
+        << name << " is not the mean of the two steps'";
     differing += !torch::allclose(after_first[i].second, only_second[i].second, 1e-3, 1e-5);
   }
   EXPECT_GT(means, 5);
@@ -121,9 +124,11 @@ TEST(Trainer, StatisticsStepsMoveOnlyTheRunningStatisticsToTheirMean) {
 }
 
 // A statistics pass needs no label: an unlabelled sample moves every running statistic exactly as the same images with
-// ground truth do, and returns no losses. A batch that mixes both is refused, and gradient steps refuse unlabelled ones.
+// ground truth do, and returns no losses. A batch that mixes both is refused, and gradient steps refuse unlabelled
+// ones.
 TEST(Trainer, UnlabelledStatisticsPassMovesTheStatisticsAsALabelledOne) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_unlabelled_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_unlabelled_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
   TrainingSample unlabelled = PlaneSample();
   unlabelled.depth = cv::Mat();
@@ -150,7 +155,8 @@ TEST(Trainer, UnlabelledStatisticsPassMovesTheStatisticsAsALabelledOne) {
 
 // A pass limited to some modules moves their statistics only; every other buffer stays bit for bit.
 TEST(Trainer, StatisticsPassOfSomeModulesLeavesTheOthers) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_modules_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_modules_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
   TrainerOptions options = SmallTrainer();
   options.statistics_modules = {"coarse_feature", "flow_feature"};
@@ -158,7 +164,8 @@ TEST(Trainer, StatisticsPassOfSomeModulesLeavesTheOthers) {
   trainer.SaveWeights(dir + "/before.weights");
   trainer.UpdateStatistics({PlaneSample()});
   trainer.SaveWeights(dir + "/after.weights");
-  const auto before = ReadWeightsFile(dir + "/before.weights").tensors, after = ReadWeightsFile(dir + "/after.weights").tensors;
+  const auto before = ReadWeightsFile(dir + "/before.weights").tensors,
+             after = ReadWeightsFile(dir + "/after.weights").tensors;
   int features_moved = 0, others = 0;
   for (size_t i = 0; i < before.size(); ++i) {
     const std::string& name = before[i].first;
@@ -179,7 +186,8 @@ TEST(Trainer, StatisticsPassOfSomeModulesLeavesTheOthers) {
 // With inference's tiles the statistics pass updates each layer once per tile: the running means stay close to the
 // one-tile pass's (the same pixels, in parts; halos counted twice), but are not the same numbers.
 TEST(Trainer, StatisticsPassInTilesStaysCloseToTheWholeMap) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_tiles_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_tiles_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
   auto statistics_after = [&](int64_t chunk_points) {
     TrainerOptions options = SmallTrainer();
@@ -210,7 +218,8 @@ TEST(Trainer, StatisticsPassInTilesStaysCloseToTheWholeMap) {
 // With batch norm frozen a gradient step learns (parameters move, the loss falls) but leaves every running
 // statistic bit for bit as it was.
 TEST(Trainer, FrozenBatchNormStepsKeepTheRunningStatistics) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("pointmvsnet_frozen_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_frozen_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
   TrainerOptions options = SmallTrainer();
   options.freeze_batch_norm = true;
@@ -260,7 +269,8 @@ TEST(Trainer, LossDecreasesWithTheWorstSourceLeftOut) {
 }
 
 TEST(Trainer, CheckpointResumesExactly) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("pointmvsnet_ckpt_" + std::to_string(::getpid()))).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("pointmvsnet_ckpt_" + std::to_string(::getpid()))).string();
   const std::vector<TrainingSample> batch{PlaneSample()};
   TrainerOptions options = SmallTrainer();
   Trainer a(options);

@@ -18,8 +18,13 @@ namespace mvs {
 namespace {
 
 // Random streams of one scene, apart from the generator's own.
-enum Stream : uint64_t { kSceneLook = 101, kReference = 102, kLightingOfSample = 103, kRingDensity = 104,
-                      kRangeStretch = 105 };
+enum Stream : uint64_t {
+  kSceneLook = 101,
+  kReference = 102,
+  kLightingOfSample = 103,
+  kRingDensity = 104,
+  kRangeStretch = 105
+};
 
 InputView ToInputView(const SceneCamera& pixel_centre_camera, const cv::Mat& image) {
   InputView view;
@@ -45,9 +50,12 @@ DataSplit DataSplitFromName(const std::string& name) {
 
 std::string DataSplitName(DataSplit split) {
   switch (split) {
-    case DataSplit::kTrain: return "train";
-    case DataSplit::kValidation: return "validation";
-    case DataSplit::kTest: return "test";
+    case DataSplit::kTrain:
+      return "train";
+    case DataSplit::kValidation:
+      return "validation";
+    case DataSplit::kTest:
+      return "test";
   }
   return "?";
 }
@@ -165,7 +173,9 @@ const TrainingSampleGenerator::CachedScene& TrainingSampleGenerator::SceneAt(int
   scene.width = options_.width;
   scene.height = options_.height;
   scene.supersampling = options_.supersampling;
-  scene.texture_split = split_ == DataSplit::kTrain ? "train" : split_ == DataSplit::kValidation ? "validation" : "test";
+  scene.texture_split = split_ == DataSplit::kTrain        ? "train"
+                        : split_ == DataSplit::kValidation ? "validation"
+                                                           : "test";
   scene.texture_dirs = options_.texture_dirs;
   scene.num_textures = options_.num_textures;
   scene.exposure_variation = options_.exposure_variation;
@@ -198,7 +208,8 @@ TrainingSampleGenerator::ReferenceDraw TrainingSampleGenerator::DrawReference(
     draw.scene = &cached;
     const Scene& scene = cached.scene;
     const int num_cameras = static_cast<int>(scene.cameras.size());
-    Random random(MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
+    Random random(
+        MixSeed(scene.options.seed, kReference + 16 * static_cast<uint64_t>(index % options_.samples_per_scene)));
     // Draw references until one has enough ground truth and enough overlapping sources.
     for (int attempt = 0; attempt < 4 * num_cameras && draw.reference < 0; ++attempt) {
       const int candidate = random.UniformInt(0, num_cameras - 1);
@@ -210,9 +221,9 @@ TrainingSampleGenerator::ReferenceDraw TrainingSampleGenerator::DrawReference(
       const SceneCamera ref_camera = PixelCentreCamera(scene.cameras[candidate]);
       for (int j = 0; j < num_cameras; ++j) {
         if (j == candidate) continue;
-        const double score = GeometricViewScore(ref_camera, cached.depths[candidate],
-                                                PixelCentreCamera(scene.cameras[j]), cached.depths[j],
-                                                options_.score_stride, options_.view_score);
+        const double score =
+            GeometricViewScore(ref_camera, cached.depths[candidate], PixelCentreCamera(scene.cameras[j]),
+                               cached.depths[j], options_.score_stride, options_.view_score);
         if (score > 0) draw.ranked.emplace_back(score, j);
       }
       if (static_cast<int>(draw.ranked.size()) < options_.num_views - 1) continue;
@@ -302,8 +313,8 @@ TrainingSample TrainingSampleGenerator::Sample(int64_t index, SampleInfo* info) 
   if (options_.ground_truth_seen_only) {
     std::vector<DepthView> sources;
     for (int s = 0; s < num_sources; ++s) sources.push_back(ToDepthView(sample.sources[s], sample.source_depths[s]));
-    sample.depth = MaskedDepth(sample.depth, SeenBySources(ToDepthView(sample.reference, sample.depth), sources,
-                                                           kRenderedSeenTolerance));
+    sample.depth = MaskedDepth(
+        sample.depth, SeenBySources(ToDepthView(sample.reference, sample.depth), sources, kRenderedSeenTolerance));
   }
 
   if (info != nullptr) {

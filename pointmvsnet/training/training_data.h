@@ -39,9 +39,9 @@ DataSplit DataSplitFromName(const std::string& name);  // train | validation | t
 std::string DataSplitName(DataSplit split);
 
 struct TrainingDataOptions {
-  int width = 160;                 // sample image size (multiples of 8 keep the network's grid exact)
+  int width = 160;  // sample image size (multiples of 8 keep the network's grid exact)
   int height = 128;
-  int num_views = 3;               // reference + sources
+  int num_views = 3;  // reference + sources
   // When > 0: each sample has between min_num_views and num_views views (drawn per sample), so that the network
   // learns the variance cost of as many sources as the stereo command gives it (4 by default).
   int min_num_views = 0;
@@ -51,7 +51,7 @@ struct TrainingDataOptions {
   // When > 0: each ring scene has between min_ring_views and ring_views cameras, so that sources are also as far
   // apart as in the sparse rings users shoot (20 views around an object: 18 degrees between neighbours).
   int min_ring_views = 0;
-  int path_views = 24;             // cameras of room / facade / terrain paths
+  int path_views = 24;  // cameras of room / facade / terrain paths
   // When > 1.25: each sample's far depth bound is stretched by a factor drawn log-uniformly in [1.25, max]
   // instead of COLMAP's fixed 1.25, and the near bound by one drawn in [min_near_stretch, 0.75]. Sparse
   // ranges are that loose: a few badly triangulated two-view points put the 99th percentile of a view's
@@ -62,16 +62,16 @@ struct TrainingDataOptions {
   // no source sees carry no matching signal, only a guess from context. The depth range still comes from all
   // of the reference's ground truth.
   bool ground_truth_seen_only = false;
-  int num_lightings = 7;           // object_ring: lightings a reference is rendered under (DTU has 7)
-  double max_specular = 0.6;       // per-scene specular strength drawn in [0, max] for some scenes
-  double max_noise_sigma = 3.0;    // per-scene image noise (8-bit units) drawn in [0, max]
-  double max_blur_sigma = 0.8;     // per-scene blur drawn in [0, max] for some scenes
+  int num_lightings = 7;         // object_ring: lightings a reference is rendered under (DTU has 7)
+  double max_specular = 0.6;     // per-scene specular strength drawn in [0, max] for some scenes
+  double max_noise_sigma = 3.0;  // per-scene image noise (8-bit units) drawn in [0, max]
+  double max_blur_sigma = 0.8;   // per-scene blur drawn in [0, max] for some scenes
   double exposure_variation = 0.2;
   int supersampling = 2;
   int num_textures = 8;
-  std::string texture_dirs;        // comma-separated; empty = the Debian packages' folders
-  double min_valid_fraction = 0.5; // references with less ground truth are skipped
-  int score_stride = 4;            // pixels between the surface points that score a view pair
+  std::string texture_dirs;         // comma-separated; empty = the Debian packages' folders
+  double min_valid_fraction = 0.5;  // references with less ground truth are skipped
+  int score_stride = 4;             // pixels between the surface points that score a view pair
   ViewScoreOptions view_score;
 
   void Check() const;  // throws std::invalid_argument naming the field
@@ -98,11 +98,11 @@ struct SampleInfo {
   std::string kind;
   uint64_t scene_seed = 0;
   int reference = 0;
-  int num_cameras = 0;               // of the scene
-  std::vector<int> sources;          // camera indices, best score first
+  int num_cameras = 0;       // of the scene
+  std::vector<int> sources;  // camera indices, best score first
   std::vector<double> source_scores;
   std::vector<std::string> texture_names;
-  double valid_fraction = 0;         // pixels of the reference with ground truth
+  double valid_fraction = 0;  // pixels of the reference with ground truth
 };
 
 // MVSNet's pair score from geometry: surface points of the reference's ground-truth depth (every `stride`

@@ -33,8 +33,7 @@ TEST(TrainingData, SceneSeedsOfSplitsNeverMeet) {
   std::set<uint64_t> seen;
   for (DataSplit split : {DataSplit::kTrain, DataSplit::kValidation, DataSplit::kTest})
     for (uint64_t base : {0u, 1u, 7u})
-      for (int64_t index : {0, 1, 2, 100000})
-        EXPECT_TRUE(seen.insert(SceneSeed(split, base, index)).second);
+      for (int64_t index : {0, 1, 2, 100000}) EXPECT_TRUE(seen.insert(SceneSeed(split, base, index)).second);
   EXPECT_THROW(SceneSeed(DataSplit::kTrain, uint64_t{1} << 24, 0), std::invalid_argument);
   EXPECT_EQ(DataSplitFromName(DataSplitName(DataSplit::kValidation)), DataSplit::kValidation);
   EXPECT_THROW(DataSplitFromName("dev"), std::invalid_argument);
@@ -220,7 +219,8 @@ TEST(TrainingData, HeldOutSplitsUseHeldOutPhotos) {
   train.Sample(0, &train_info);
   test.Sample(0, &test_info);
   EXPECT_NE(train_info.scene_seed, test_info.scene_seed);
-  for (const std::string& name : train_info.texture_names) EXPECT_EQ(SplitOfTexture(name), TextureSplit::kTrain) << name;
+  for (const std::string& name : train_info.texture_names)
+    EXPECT_EQ(SplitOfTexture(name), TextureSplit::kTrain) << name;
   for (const std::string& name : test_info.texture_names) EXPECT_EQ(SplitOfTexture(name), TextureSplit::kTest) << name;
 }
 

@@ -115,7 +115,8 @@ void AppendTrainingLog(const std::string& path, const TrainingLogRow& row) {
     std::ifstream in(path);
     std::string header;
     if (!std::getline(in, header) || header != kHeader)
-      throw std::runtime_error(path + ": the training log has another header; rewrite it (resuming does) before "
+      throw std::runtime_error(path +
+                               ": the training log has another header; rewrite it (resuming does) before "
                                "appending");
   }
   std::ofstream out(path, std::ios::app);
@@ -124,8 +125,8 @@ void AppendTrainingLog(const std::string& path, const TrainingLogRow& row) {
   out << row.phase << "," << row.step << "," << row.epoch << "," << Number(row.hours) << ","
       << Number(row.learning_rate) << "," << Number(row.seconds_per_step) << "," << Number(row.loss) << ","
       << Number(row.loss_coarse) << "," << Number(row.loss_flow1) << "," << Number(row.loss_flow2) << ","
-      << Number(row.loss_flow3) << "," << Number(row.range_error) << "," << Number(row.within_0_5) << "," << Number(row.within_1) << ","
-      << Number(row.within_2) << "\n";
+      << Number(row.loss_flow3) << "," << Number(row.range_error) << "," << Number(row.within_0_5) << ","
+      << Number(row.within_1) << "," << Number(row.within_2) << "\n";
   out.flush();
   if (!out) throw std::runtime_error(path + ": writing the training log failed");
 }
@@ -155,11 +156,14 @@ std::vector<TrainingLogRow> ReadTrainingLog(const std::string& path) {
       row.phase = fields[0];
       row.step = std::stoll(fields[1]);
       row.epoch = std::stoi(fields[2]);
-      std::vector<double*> targets = {&row.hours, &row.learning_rate, &row.seconds_per_step, &row.loss,
-                                      &row.loss_coarse, &row.loss_flow1, &row.loss_flow2};
-      if (has_flow3) targets.push_back(&row.loss_flow3);
-      else row.loss_flow3 = kNaN;
-      for (double* target : {&row.range_error, &row.within_0_5, &row.within_1, &row.within_2}) targets.push_back(target);
+      std::vector<double*> targets = {&row.hours,       &row.learning_rate, &row.seconds_per_step, &row.loss,
+                                      &row.loss_coarse, &row.loss_flow1,    &row.loss_flow2};
+      if (has_flow3)
+        targets.push_back(&row.loss_flow3);
+      else
+        row.loss_flow3 = kNaN;
+      for (double* target : {&row.range_error, &row.within_0_5, &row.within_1, &row.within_2})
+        targets.push_back(target);
       for (size_t i = 0; i < targets.size(); ++i) *targets[i] = ParseNumber(fields[3 + i]);
       rows.push_back(row);
     } catch (const std::exception&) {

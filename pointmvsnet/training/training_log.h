@@ -13,7 +13,7 @@ struct TrainingLogRow {
   std::string phase;  // "train" (running mean since the last row) or "validation"
   int64_t step = 0;
   int epoch = 0;
-  double hours = 0;          // training wall-clock time so far, summed over sessions
+  double hours = 0;  // training wall-clock time so far, summed over sessions
   double learning_rate = 0;
   double seconds_per_step = 0;
   // L1 / step losses: total (mean over stages), coarse, flow_1..flow_3; NaN where a stage did not run.

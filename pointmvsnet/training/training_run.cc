@@ -52,8 +52,10 @@ double TrimTrainingLog(const std::string& path, int64_t step) {
     AppendTrainingLog(temp, row);
     hours = std::max(hours, row.hours);
   }
-  if (std::filesystem::exists(temp)) std::filesystem::rename(temp, path);
-  else std::filesystem::remove(path);
+  if (std::filesystem::exists(temp))
+    std::filesystem::rename(temp, path);
+  else
+    std::filesystem::remove(path);
   return hours;
 }
 
@@ -142,7 +144,8 @@ DepthMetrics MeasureAccuracy(const std::string& weights_path, const NetworkConfi
   const std::unique_ptr<DepthEstimator> estimator = DepthEstimator::Create(options, weights_path);
   DepthAccuracyMeter meter;
   for (const TrainingSample& sample : samples) {
-    const DepthEstimate estimate = estimator->Estimate(sample.reference, sample.sources, sample.depth_min, sample.depth_max);
+    const DepthEstimate estimate =
+        estimator->Estimate(sample.reference, sample.sources, sample.depth_min, sample.depth_max);
     meter.Add(estimate.width, estimate.height, estimate.depth, sample.depth, sample.depth_min, sample.depth_max);
   }
   return meter.Metrics();
@@ -178,13 +181,13 @@ std::string DataDescription(const TrainingRunOptions& options, const TrainingDat
                 ? " (photometric self-supervision: no labels, the sources warped into the reference, smoothness " +
                       std::to_string(options.photometric_smoothness) + ")"
                 : " (self-training: the geometric depth maps of these dense workspaces as labels, no ground truth)")
-        << ", " << 100 * options.workspace_fraction << " % of the steps, "
-        << options.workspace_max_image_size << " px, up to " << options.workspace_max_sources << " sources\n";
+        << ", " << 100 * options.workspace_fraction << " % of the steps, " << options.workspace_max_image_size
+        << " px, up to " << options.workspace_max_sources << " sources\n";
   if (options.freeze_batch_norm) out << "freeze_batch_norm=1 (batch norm in inference mode, statistics unchanged)\n";
   if (options.statistics_only)
     out << "statistics_only=1 (these steps moved only the batch-norm running statistics; no parameter changed)\n";
-  out << "augment=" << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG"
-                                        : "none") << "\n";
+  out << "augment="
+      << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG" : "none") << "\n";
   return out.str();
 }
 
@@ -217,12 +220,13 @@ void ValidateOnRealViews(const TrainingRunPaths& paths, const Trainer& trainer, 
                 metrics.accurate_fraction_relative[3]);
   out << line;
   if (!out) throw std::runtime_error(path + ": cannot write");
-  std::printf("Real validation (step %lld, %zu views): abs rel %.4f, within 1%% / 2%% / 5%% / 10%%: %.3f / %.3f / "
-              "%.3f / %.3f in %.1fs\n",
-              static_cast<long long>(trainer.step()), views.size(), metrics.mean_relative_error,
-              metrics.accurate_fraction_relative[0], metrics.accurate_fraction_relative[1],
-              metrics.accurate_fraction_relative[2], metrics.accurate_fraction_relative[3],
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf(
+      "Real validation (step %lld, %zu views): abs rel %.4f, within 1%% / 2%% / 5%% / 10%%: %.3f / %.3f / "
+      "%.3f / %.3f in %.1fs\n",
+      static_cast<long long>(trainer.step()), views.size(), metrics.mean_relative_error,
+      metrics.accurate_fraction_relative[0], metrics.accurate_fraction_relative[1],
+      metrics.accurate_fraction_relative[2], metrics.accurate_fraction_relative[3],
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (!o.workspace_data_path.empty() && o.workspace_labels == "none") {  // the photometric self-supervision
     // Whether the self-supervision prefers the truth on these views (at training's size and schedule).
     double prediction = 0, truth = 0;
@@ -233,9 +237,10 @@ void ValidateOnRealViews(const TrainingRunPaths& paths, const Trainer& trainer, 
       truth += check.at_truth / views.size();
       truth_lower += check.at_truth < check.at_prediction;
     }
-    std::printf("Photometric loss on the real validation (the last stage): the network's depth %.4f, the ground "
-                "truth in its place %.4f; the truth scores lower on %d of %zu views\n",
-                prediction, truth, truth_lower, views.size());
+    std::printf(
+        "Photometric loss on the real validation (the last stage): the network's depth %.4f, the ground "
+        "truth in its place %.4f; the truth scores lower on %d of %zu views\n",
+        prediction, truth, truth_lower, views.size());
   }
   std::fflush(stdout);
 }
@@ -298,8 +303,8 @@ class TrainingSamples {
       if (real_views_.empty()) throw std::runtime_error(o.real_data_path + ": no real view with a source");
       size_t frames = 0;
       for (const RealScene& scene : real_scenes_) frames += scene.frames.size();
-      std::printf("Real training data: %zu scenes, %zu frames, %zu reference views (%s)\n", real_scenes_.size(),
-                  frames, real_views_.size(), o.real_data_path.c_str());
+      std::printf("Real training data: %zu scenes, %zu frames, %zu reference views (%s)\n", real_scenes_.size(), frames,
+                  real_views_.size(), o.real_data_path.c_str());
     }
     if (!o.workspace_data_path.empty() && o.workspace_fraction > 0) {
       WorkspaceSampleOptions options;
@@ -311,7 +316,8 @@ class TrainingSamples {
       while (std::getline(folders, folder, ',')) {
         if (folder.empty()) continue;
         workspaces_.push_back(std::make_unique<WorkspaceSamples>(folder, options));
-        for (size_t i = 0; i < workspaces_.back()->size(); ++i) workspace_views_.emplace_back(workspaces_.size() - 1, i);
+        for (size_t i = 0; i < workspaces_.back()->size(); ++i)
+          workspace_views_.emplace_back(workspaces_.size() - 1, i);
         views += workspaces_.back()->size();
       }
       if (workspace_views_.empty()) throw std::runtime_error(o.workspace_data_path + ": no workspace listed");
@@ -332,7 +338,8 @@ class TrainingSamples {
     if (!workspace_views_.empty()) {
       Random workspace_draw(MixSeed(o_.seed, 0x3053 + 15485863 * static_cast<uint64_t>(index)));
       if (workspace_draw.Bernoulli(o_.workspace_fraction)) {
-        const auto [w, i] = workspace_views_[workspace_draw.UniformInt(0, static_cast<int>(workspace_views_.size()) - 1)];
+        const auto [w, i] =
+            workspace_views_[workspace_draw.UniformInt(0, static_cast<int>(workspace_views_.size()) - 1)];
         TrainingSample sample = workspaces_[w]->Load(i);
         ScaleSampleToNetworkSize(&sample, o_.workspace_max_image_size);
         if (!sample.depth.empty()) Augment(&sample, index);  // the photometric loss compares the views' brightness
@@ -357,7 +364,8 @@ class TrainingSamples {
     if (!o_.augment) return;
     Random random(MixSeed(o_.seed, 0xA06 + 7919 * static_cast<uint64_t>(index)));
     sample->reference.image = AugmentPhotometrically(sample->reference.image, augmentation_, &random);
-    for (InputView& source : sample->sources) source.image = AugmentPhotometrically(source.image, augmentation_, &random);
+    for (InputView& source : sample->sources)
+      source.image = AugmentPhotometrically(source.image, augmentation_, &random);
   }
 
   const TrainingRunOptions& o_;
@@ -388,7 +396,8 @@ std::vector<TrainingSample> RealValidationViews(const TrainingRunOptions& o) {
     real_validation.push_back(std::move(sample));
   }
   std::printf("Real validation: %d views of %s (scenes of 3+ frames), source poses %s\n", count,
-              o.real_validation_path.c_str(), o.real_validation_register_poses ? "registered to the images" : "as given");
+              o.real_validation_path.c_str(),
+              o.real_validation_register_poses ? "registered to the images" : "as given");
   return real_validation;
 }
 
@@ -458,7 +467,8 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
   const int64_t last_step = static_cast<int64_t>(o.epochs) * o.steps_per_epoch;
   const auto session_start = std::chrono::steady_clock::now();
   auto hours_now = [&] {
-    return hours_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count() / 3600;
+    return hours_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count() / 3600;
   };
   auto last_checkpoint = std::chrono::steady_clock::now();
   int64_t checkpoint_step = trainer.step();
@@ -471,10 +481,11 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
          << "step=" << trainer.step() << "\nepoch=" << trainer.epoch() << "\nhours=" << hours_now() << "\n"
          << "steps_per_epoch=" << o.steps_per_epoch << "\nbatch_size=" << o.batch_size
          << "\nlearning_rate=" << trainer.learning_rate() << "\nnum_depth_planes=" << o.num_depth_planes
-         << "\ndrop_worst_sources=" << o.drop_worst_sources
-         << "\nnormalization=" << o.normalization << "\ncoarse_cost=" << o.coarse_cost
-         << "\ncorrelation_groups=" << o.correlation_groups << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
-         << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions << "\n"
+         << "\ndrop_worst_sources=" << o.drop_worst_sources << "\nnormalization=" << o.normalization
+         << "\ncoarse_cost=" << o.coarse_cost << "\ncorrelation_groups=" << o.correlation_groups
+         << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
+         << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions
+         << "\n"
          << DataDescription(o, training_samples.synthetic_options());
     WriteFileAtomically(paths.info, info.str());
     if (std::filesystem::exists(paths.log)) PlotTrainingCurve(ReadTrainingLog(paths.log), paths.curve);
@@ -504,17 +515,17 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
     sum.Fill(&row);
     trainer.SaveWeights(paths.weights);
     const bool coarse_only = trainer.epoch() < o.coarse_only_epochs;
-    FillAccuracy(MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, on_cuda, validation),
-                 &row);
+    FillAccuracy(
+        MeasureAccuracy(paths.weights, trainer_options.network, coarse_only, o.num_threads, on_cuda, validation), &row);
     row.hours = hours_now();
     AppendTrainingLog(paths.log, row);
     if (!real_validation.empty()) ValidateOnRealViews(paths, trainer, o, row.hours, on_cuda, real_validation);
-    std::printf("Validation after epoch %d (step %lld, %zu samples): loss %.4f (%s), "
-                "range error %.4f, within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f [%s] in %.1fs\n",
-                trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, StageText(row).c_str(),
-                row.range_error, row.within_0_5, row.within_1, row.within_2,
-                coarse_only ? "coarse" : "final stage",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::printf(
+        "Validation after epoch %d (step %lld, %zu samples): loss %.4f (%s), "
+        "range error %.4f, within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f [%s] in %.1fs\n",
+        trainer.epoch(), static_cast<long long>(row.step), validation.size(), row.loss, StageText(row).c_str(),
+        row.range_error, row.within_0_5, row.within_1, row.within_2, coarse_only ? "coarse" : "final stage",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     std::fflush(stdout);
   };
 
@@ -557,8 +568,8 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
       // Accuracy of the current weights on this step's first sample (a noisy but honest figure).
       if (!batch.front().depth.empty()) {  // an unlabelled sample has no accuracy to show (NaN in the log)
         trainer.SaveWeights(paths.weights + ".progress");
-        FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network,
-                                     epoch < o.coarse_only_epochs, o.num_threads, on_cuda, {batch.front()}),
+        FillAccuracy(MeasureAccuracy(paths.weights + ".progress", trainer_options.network, epoch < o.coarse_only_epochs,
+                                     o.num_threads, on_cuda, {batch.front()}),
                      &row);
         std::filesystem::remove(paths.weights + ".progress");
       } else {
@@ -566,11 +577,12 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
       }
       row.hours = hours_now();
       AppendTrainingLog(paths.log, row);
-      std::printf("Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (%s), "
-                  "within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f, %.2fs a step + %.2fs data\n",
-                  static_cast<long long>(step), static_cast<long long>(last_step), trainer.epoch(), row.learning_rate,
-                  row.loss, StageText(row).c_str(), row.within_0_5, row.within_1,
-                  row.within_2, running.seconds / running.count, running.data_seconds / running.count);
+      std::printf(
+          "Step %lld / %lld (epoch %d, lr %.3g): loss %.4f (%s), "
+          "within 0.5%% / 1%% / 2%%: %.3f / %.3f / %.3f, %.2fs a step + %.2fs data\n",
+          static_cast<long long>(step), static_cast<long long>(last_step), trainer.epoch(), row.learning_rate, row.loss,
+          StageText(row).c_str(), row.within_0_5, row.within_1, row.within_2, running.seconds / running.count,
+          running.data_seconds / running.count);
       std::fflush(stdout);
       running = RunningLosses();
     }

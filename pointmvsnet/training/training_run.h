@@ -16,12 +16,12 @@ namespace mvs {
 
 // The files of a run under output_path.
 struct TrainingRunPaths {
-  std::string checkpoint;  // <output_path>/checkpoint.pmvs: weights, optimiser state, step and epoch
-  std::string weights;     // <output_path>/point_mvsnet.weights, exported at every checkpoint and validation
-  std::string info;        // <output_path>/point_mvsnet.weights.txt: how the weights were trained
-  std::string log;         // <output_path>/training_log.csv (training_log.h)
+  std::string checkpoint;           // <output_path>/checkpoint.pmvs: weights, optimiser state, step and epoch
+  std::string weights;              // <output_path>/point_mvsnet.weights, exported at every checkpoint and validation
+  std::string info;                 // <output_path>/point_mvsnet.weights.txt: how the weights were trained
+  std::string log;                  // <output_path>/training_log.csv (training_log.h)
   std::string real_validation_log;  // <output_path>/real_validation.csv
-  std::string curve;       // curve_path, or <output_path>/training_curve.png
+  std::string curve;                // curve_path, or <output_path>/training_curve.png
 };
 TrainingRunPaths RunPaths(const TrainingRunOptions& options);
 
@@ -30,11 +30,11 @@ TrainingRunPaths RunPaths(const TrainingRunOptions& options);
 double TrimTrainingLog(const std::string& path, int64_t step);
 
 struct TrainingRunResult {
-  int64_t step = 0;            // the trainer's step at the end (the checkpoint's)
+  int64_t step = 0;  // the trainer's step at the end (the checkpoint's)
   int64_t steps_this_run = 0;
-  bool resumed = false;        // from the checkpoint of an earlier run
-  bool stopped = false;        // by SIGINT / SIGTERM (after a checkpoint)
-  double hours = 0;            // training time in all, over every run of the folder
+  bool resumed = false;  // from the checkpoint of an earlier run
+  bool stopped = false;  // by SIGINT / SIGTERM (after a checkpoint)
+  double hours = 0;      // training time in all, over every run of the folder
 };
 
 // Checks `options` and trains: creates output_path, resumes from its checkpoint (options.resume) or starts afresh

@@ -21,7 +21,8 @@ void TrainingRunOptions::Check() const {
     fail("--Train.min_num_views: a varying view count needs --Train.batch_size 1 (samples of a batch share N)");
   if (batch_size < 1) fail("--Train.batch_size must be >= 1");
   if (steps_per_epoch < 1 || epochs < 1) fail("--Train.steps_per_epoch and --Train.epochs must be >= 1");
-  if (progress_every < 1 || checkpoint_every_steps < 1) fail("--Train.progress_every and checkpoint_every_steps must be >= 1");
+  if (progress_every < 1 || checkpoint_every_steps < 1)
+    fail("--Train.progress_every and checkpoint_every_steps must be >= 1");
   if (!(checkpoint_every_minutes > 0)) fail("--Train.checkpoint_every_minutes must be > 0");
   if (validation_samples < 0) fail("--Train.validation_samples must be >= 0");
   if (normalization != "batch_norm" && normalization != "group_norm")

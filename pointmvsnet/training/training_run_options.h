@@ -23,7 +23,7 @@ struct TrainingRunOptions {
   int min_ring_views = 0;  // > 0: cameras of an object ring drawn in [min_ring_views, 49]
   double max_far_stretch = TrainingDataOptions().max_far_stretch;    // > 1.25: far bound x a draw in [1.25, max]
   double min_near_stretch = TrainingDataOptions().min_near_stretch;  // < 0.75: near bound x a draw in [min, 0.75]
-  bool ground_truth_seen_only = false;  // the loss counts only pixels a source sees
+  bool ground_truth_seen_only = false;                               // the loss counts only pixels a source sees
   int num_depth_planes = 48;
   int drop_worst_sources = 0;  // NetworkConfig::drop_worst_sources
   // PointFlow iterations trained end to end, comma-separated; default: the paper's training schedule
@@ -54,7 +54,7 @@ struct TrainingRunOptions {
   std::string init_weights;  // weights a fresh run starts from (ignored when resuming)
   // The init weights may be of another architecture: the tensors that fit are taken, the rest initialised.
   bool init_weights_matching_only = false;
-  int max_steps = -1;        // steps of this run (-1: to the last epoch)
+  int max_steps = -1;  // steps of this run (-1: to the last epoch)
   int num_threads = 1;
   std::string device = "auto";  // TrainerOptions::device
   std::string curve_path;       // empty: <output_path>/training_curve.png

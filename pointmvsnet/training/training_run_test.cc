@@ -5,8 +5,8 @@
 #include "pointmvsnet/training/training_run.h"
 
 #include "colmap_plugin/formats/testing/temp_dir.h"
-#include "pointmvsnet/training/training_log.h"
 #include "fusion_bridge/testing/plane_scene.h"
+#include "pointmvsnet/training/training_log.h"
 
 #include <cmath>
 

@@ -22,9 +22,11 @@ void RegisterSources(TrainingSample* sample, const std::string& where, TumRegist
     registration->translation_mm.push_back(1000 * refined.translation_change);
     registration->residual_before.push_back(refined.initial_residual);
     registration->residual_after.push_back(refined.final_residual);
-    std::printf("Registered a source of %s: pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey "
-                "levels\n", where.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change,
-                refined.initial_residual, refined.final_residual);
+    std::printf(
+        "Registered a source of %s: pose moved %.2f deg and %.1f mm, median residual %.1f -> %.1f grey "
+        "levels\n",
+        where.c_str(), refined.rotation_change_deg, 1000 * refined.translation_change, refined.initial_residual,
+        refined.final_residual);
   }
   std::fflush(stdout);
 }

@@ -97,7 +97,8 @@ TrainingSample WorkspaceSamples::Load(size_t i) const {
   const View& view = workspace_.view(plan.view_index);
   TrainingSample sample;
   sample.reference = ReadWorkspaceView(view);
-  for (const ScoredView& source : plan.sources) sample.sources.push_back(ReadWorkspaceView(workspace_.view(source.view_index)));
+  for (const ScoredView& source : plan.sources)
+    sample.sources.push_back(ReadWorkspaceView(workspace_.view(source.view_index)));
   sample.depth_min = plan.range.min;
   sample.depth_max = plan.range.max;
   if (options_.labels == WorkspaceLabels::kGeometric) sample.depth = ReadLabel(workspace_, view);

@@ -5,6 +5,7 @@
 #include "pointmvsnet/synthetic/scene_folder.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
 
+#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/wait.h>
 
 namespace mvs {
 

@@ -4,8 +4,8 @@
 #pragma once
 
 #include "colmap_plugin/formats/mat_file.h"
-#include "colmap_plugin/formats/workspace.h"
 #include "colmap_plugin/formats/ply.h"
+#include "colmap_plugin/formats/workspace.h"
 
 #include <Eigen/Core>
 
@@ -43,8 +43,9 @@ int RunShell(const std::string& command, std::string* log);
 // regression test can be shown to fail on an older build (MVS_PLUGIN_BINARY=old/colmap_pointmvsnet ctest ...).
 inline std::string PluginBinary() {
   const char* chosen = std::getenv("MVS_PLUGIN_BINARY");
-  return chosen != nullptr && *chosen != '\0' ? std::string(chosen)
-                                               : std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
+  return chosen != nullptr && *chosen != '\0'
+             ? std::string(chosen)
+             : std::string(MVS_BINARY_ROOT) + "/colmap_plugin/commands/colmap_pointmvsnet";
 }
 #endif
 
@@ -62,7 +63,7 @@ struct SyntheticWorkspaceOptions {
   int width = 128;
   int height = 96;
   double ring_arc_deg = 360.0;  // azimuth span of the cameras (a narrower arc gives stereo-sized baselines)
-  int point_stride = 8;  // a sparse point every point_stride pixels of every view
+  int point_stride = 8;         // a sparse point every point_stride pixels of every view
   int auto_count = 4;
 };
 std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorkspaceOptions& options = {});

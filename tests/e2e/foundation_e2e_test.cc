@@ -3,11 +3,11 @@
 // SfM (CPU SIFT, exhaustive matching, point_triangulator on the known poses, image_undistorter), the
 // ground-truth depth written through our matrix writer, our normals and geometric filter, COLMAP's
 // stereo_fusion, and our evaluator.
+#include "colmap_plugin/formats/ply.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "evaluation/cloud_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/formats/ply.h"
 #include "tests/e2e/rendered_scene_fixture.h"
 
 #include <gtest/gtest.h>
@@ -21,7 +21,6 @@ namespace mvs {
 namespace {
 
 namespace fs = std::filesystem;
-
 
 TEST_F(RenderedSceneE2E, SfmFromColmapGivesSparsePointsOnTheSurface) {
   const Workspace workspace(scene_->workspace_path);
@@ -41,8 +40,8 @@ TEST_F(RenderedSceneE2E, SfmFromColmapGivesSparsePointsOnTheSurface) {
   }
   ASSERT_GT(errors.size(), 1500u);
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  std::cout << "sparse point depth vs ground truth: median relative error " << errors[errors.size() / 2]
-            << " over " << errors.size() << " observations" << std::endl;
+  std::cout << "sparse point depth vs ground truth: median relative error " << errors[errors.size() / 2] << " over "
+            << errors.size() << " observations" << std::endl;
   EXPECT_LT(errors[errors.size() / 2], 0.005);
 }
 

@@ -20,8 +20,10 @@ constexpr int kNumPlanes = 48;
 
 cv::Mat Grey(const cv::Mat& image) {
   cv::Mat grey, grey_float;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else grey = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image;
   grey.convertTo(grey_float, CV_32F);
   return grey_float;
 }

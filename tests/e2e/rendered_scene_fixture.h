@@ -3,11 +3,11 @@
 // (scripts/sparse_from_known_poses.sh) once per test binary, and the steps the tests share.
 #pragma once
 
+#include "colmap_plugin/formats/ply.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "evaluation/cloud_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
-#include "colmap_plugin/formats/ply.h"
 #include "tests/e2e/e2e_support.h"
 
 #include <gtest/gtest.h>
@@ -99,6 +99,5 @@ class RenderedSceneE2E : public ::testing::Test {
   static inline TempDir* root_ = nullptr;
   static inline E2EScene* scene_ = nullptr;
 };
-
 
 }  // namespace mvs

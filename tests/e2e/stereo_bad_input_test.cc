@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -21,9 +23,7 @@
 #include <map>
 #include <regex>
 #include <set>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -84,8 +84,9 @@ TEST_F(StereoCommand, AReadOnlyOutputFolderStopsTheRunBeforeAnyWork) {
     fs::permissions(entry.path(), fs::perms::all, fs::perm_options::add);
   }
   fs::permissions(workspace_path, fs::perms::all, fs::perm_options::add);
-  fs::permissions(depth_maps, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
-                                  fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec,
+  fs::permissions(depth_maps,
+                  fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                      fs::perms::others_read | fs::perms::others_exec,
                   fs::perm_options::replace);
   const std::string as_user = geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
   std::string log;
@@ -102,9 +103,9 @@ TEST_F(StereoCommand, AMissingImageStopsTheRunBeforeWorkUnlessMissingFilesAreAll
   const Workspace workspace(workspace_path);
   const std::string missing_name = workspace.view(3).name;
   // One view's maps are gone and so is its image; another view's depth map is corrupt.
-  for (const std::string& path : {workspace.DepthMapPath(missing_name, "photometric"),
-                                  workspace.NormalMapPath(missing_name, "photometric"),
-                                  workspace.ConfidenceMapPath(missing_name)}) {
+  for (const std::string& path :
+       {workspace.DepthMapPath(missing_name, "photometric"), workspace.NormalMapPath(missing_name, "photometric"),
+        workspace.ConfidenceMapPath(missing_name)}) {
     fs::remove(path);
   }
   fs::remove(workspace.view(3).image_path);
@@ -203,15 +204,30 @@ TEST_F(StereoCommand, AcceptsEveryOptionOfColmapsPatchMatchStereo) {
   // COLMAP 3.8's options with their defaults (src/mvs/patch_match.h), but for the two filters, which act here
   // and would leave random weights' maps empty; the list is checked against the
   // names in the installed COLMAP binary, since `colmap patch_match_stereo --help` needs CUDA to print.
-  const std::map<std::string, std::string> colmap_defaults = {
-      {"max_image_size", "-1"}, {"gpu_index", "-1"}, {"depth_min", "-1"}, {"depth_max", "-1"},
-      {"window_radius", "5"}, {"window_step", "1"}, {"sigma_spatial", "-1"}, {"sigma_color", "0.2"},
-      {"num_samples", "15"}, {"ncc_sigma", "0.6"}, {"min_triangulation_angle", "1"},
-      {"incident_angle_sigma", "0.9"}, {"num_iterations", "5"}, {"geom_consistency", "1"},
-      {"geom_consistency_regularizer", "0.3"}, {"geom_consistency_max_cost", "3"}, {"filter", "0"},
-      {"filter_min_ncc", "0.1"}, {"filter_min_triangulation_angle", "3"}, {"filter_min_num_consistent", "1"},
-      {"filter_geom_consistency_max_cost", "1"}, {"cache_size", "32"}, {"allow_missing_files", "0"},
-      {"write_consistency_graph", "0"}};
+  const std::map<std::string, std::string> colmap_defaults = {{"max_image_size", "-1"},
+                                                              {"gpu_index", "-1"},
+                                                              {"depth_min", "-1"},
+                                                              {"depth_max", "-1"},
+                                                              {"window_radius", "5"},
+                                                              {"window_step", "1"},
+                                                              {"sigma_spatial", "-1"},
+                                                              {"sigma_color", "0.2"},
+                                                              {"num_samples", "15"},
+                                                              {"ncc_sigma", "0.6"},
+                                                              {"min_triangulation_angle", "1"},
+                                                              {"incident_angle_sigma", "0.9"},
+                                                              {"num_iterations", "5"},
+                                                              {"geom_consistency", "1"},
+                                                              {"geom_consistency_regularizer", "0.3"},
+                                                              {"geom_consistency_max_cost", "3"},
+                                                              {"filter", "0"},
+                                                              {"filter_min_ncc", "0.1"},
+                                                              {"filter_min_triangulation_angle", "3"},
+                                                              {"filter_min_num_consistent", "1"},
+                                                              {"filter_geom_consistency_max_cost", "1"},
+                                                              {"cache_size", "32"},
+                                                              {"allow_missing_files", "0"},
+                                                              {"write_consistency_graph", "0"}};
   std::string colmap_path;
   ASSERT_EQ(RunShell("command -v colmap", &colmap_path), 0);
   colmap_path.erase(colmap_path.find_last_not_of("\n") + 1);
@@ -231,7 +247,8 @@ TEST_F(StereoCommand, AcceptsEveryOptionOfColmapsPatchMatchStereo) {
   std::string log;
   EXPECT_EQ(RunShell(command, &log), 0) << log;
   size_t notes = 0;
-  for (size_t at = log.find("has no effect here"); at != std::string::npos; at = log.find("has no effect here", at + 1)) {
+  for (size_t at = log.find("has no effect here"); at != std::string::npos;
+       at = log.find("has no effect here", at + 1)) {
     ++notes;
   }
   EXPECT_EQ(notes, StereoCommandOptions::ColmapOnlyOptionNames().size()) << log;
@@ -273,7 +290,9 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
   for (const char* shares : {"0.01,x", "0.6", "0.01,"}) {
     log.clear();
     EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) +
-                           " --PatchMatchStereo.sweep_candidate_extra_window_shares " + shares, &log), 1)
+                           " --PatchMatchStereo.sweep_candidate_extra_window_shares " + shares,
+                       &log),
+              1)
         << log;
     EXPECT_NE(log.find("--PatchMatchStereo.sweep_candidate_extra_window_shares"), std::string::npos) << log;
   }
@@ -288,8 +307,9 @@ TEST_F(StereoCommand, MessagesNameTheRealProblemAndTheRealOption) {
   }
   // A byte-order mark before the first name (Windows editors) is read through; one inside the file is shown.
   const Workspace workspace(workspace_path);
-  WriteFileBytes(workspace.PatchMatchConfigPath(), "\xEF\xBB\xBF" + workspace.view(0).name + "\n__auto__, 2\n\xEF\xBB\xBF" +
-                                                       workspace.view(1).name + "\n__auto__, 2\n");
+  WriteFileBytes(workspace.PatchMatchConfigPath(), "\xEF\xBB\xBF" + workspace.view(0).name +
+                                                       "\n__auto__, 2\n\xEF\xBB\xBF" + workspace.view(1).name +
+                                                       "\n__auto__, 2\n");
   log.clear();
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 1) << log;
   EXPECT_NE(log.find("'\\xEF\\xBB\\xBF" + workspace.view(1).name + "'"), std::string::npos) << log;
@@ -304,7 +324,10 @@ TEST_F(StereoCommand, MapsFilteredWithOtherOptionsAreRefiltered) {
   ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
   log.clear();
   ASSERT_EQ(RunShell(kBinary + " geometric_filter --workspace_path " + workspace_path +
-                         " --GeometricFilter.min_num_consistent 3", &log), 0) << log;
+                         " --GeometricFilter.min_num_consistent 3",
+                     &log),
+            0)
+      << log;
   log.clear();
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
   EXPECT_NE(log.find("Re-filtering: the maps were filtered with other options: min_num_consistent 3 -> 1"),
@@ -338,8 +361,7 @@ TEST_F(StereoCommand, MapsMadeWithOtherSettingsAreRecomputedAndTheLogSaysWhy) {
   EXPECT_EQ(log.find("Recomputing"), std::string::npos) << log;
   EXPECT_NE(log.find("Skipped: its maps exist"), std::string::npos) << log;
   log.clear();
-  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64", &log), 0)
-      << log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64", &log), 0) << log;
   EXPECT_NE(log.find("Recomputing: its maps were made with other settings: image_size 128x96 -> 64x48, "
                      "max_image_size -1 -> 64"),
             std::string::npos)
@@ -347,19 +369,24 @@ TEST_F(StereoCommand, MapsMadeWithOtherSettingsAreRecomputedAndTheLogSaysWhy) {
   EXPECT_EQ(ReadMatFile(workspace.DepthMapPath(name, "photometric"), 1).width(), 64);
   log.clear();
   ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64"
-                         " --PhotometricRefinement.rounds 1", &log), 0)
+                                                              " --PhotometricRefinement.rounds 1",
+                     &log),
+            0)
       << log;
   EXPECT_NE(log.find("refinement.rounds 2 -> 1"), std::string::npos) << log;
   fs::remove(MapRecordPath(workspace, name));
   log.clear();
   ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --PatchMatchStereo.max_image_size 64"
-                         " --PhotometricRefinement.rounds 1", &log), 0)
+                                                              " --PhotometricRefinement.rounds 1",
+                     &log),
+            0)
       << log;
   EXPECT_NE(log.find("Recomputing: " + MapRecordPath(workspace, name) + ": missing (what made the maps is unknown)"),
             std::string::npos)
       << log;
   EXPECT_EQ(log.find("Processing view 2 / 5 for " + workspace.view(1).name + "\n  Sources"), std::string::npos)
-      << "only the view without a record is recomputed\n" << log;
+      << "only the view without a record is recomputed\n"
+      << log;
 }
 
 // Maps of import_depth_maps are kept by a later patch_match_stereo (they have no confidence map), and the stale
@@ -375,9 +402,8 @@ TEST_F(StereoCommand, ImportedMapsAreKeptAndReplaceWhatWasThere) {
   fs::create_directories(input);
   fs::copy_file(workspace_path + "/gt/depth_maps/" + name + ".bin", input + "/" + name + ".bin");
   log.clear();
-  ASSERT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input,
-                     &log),
-            0)
+  ASSERT_EQ(
+      RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 0)
       << log;
   EXPECT_FALSE(fs::exists(workspace.DepthMapPath(name, "sweep")));
   EXPECT_FALSE(fs::exists(workspace.ConfidenceMapPath(name)));
@@ -397,9 +423,8 @@ TEST_F(StereoCommand, ShardsMadeWithDifferentSettingsAreNotFilteredTogether) {
   const std::string workspace_path = CopyWorkspace("mixed_shards");
   const Workspace workspace(workspace_path);
   std::string log;
-  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 0/2 --PatchMatchStereo.max_image_size 64",
-                     &log),
-            0)
+  ASSERT_EQ(
+      RunShell(SmallCommand(workspace_path, weights_) + " --shard 0/2 --PatchMatchStereo.max_image_size 64", &log), 0)
       << log;
   log.clear();
   EXPECT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --shard 1/2", &log), 2) << log;
@@ -507,8 +532,7 @@ TEST_F(StereoCommand, AViewThatCannotFitInMemoryIsRefusedBeforeAnyWork) {
            weights_ + " --PointMVSNet.num_iterations 2 --PointMVSNet.num_source_views 2 --image_names " + view +
            " --PointMVSNet.num_depth_planes " + std::to_string(planes);
   };
-  EXPECT_EQ(RunShell(with_planes(1000000), &log), 1)
-      << log;
+  EXPECT_EQ(RunShell(with_planes(1000000), &log), 1) << log;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
   EXPECT_NE(log.find(view + " ("), std::string::npos) << log;
   EXPECT_NE(log.find("1000000 planes) needs about"), std::string::npos) << log;
@@ -517,8 +541,7 @@ TEST_F(StereoCommand, AViewThatCannotFitInMemoryIsRefusedBeforeAnyWork) {
   EXPECT_EQ(log.find("Processing view"), std::string::npos) << log;
   EXPECT_EQ(CountMapFiles(workspace_path), 0u);
   // Under an address-space limit (ulimit -v) the limit is what counts, and the message says so.
-  EXPECT_EQ(RunShell("ulimit -v 1500000 && " + with_planes(16384), &log), 1)
-      << log;
+  EXPECT_EQ(RunShell("ulimit -v 1500000 && " + with_planes(16384), &log), 1) << log;
   EXPECT_NE(log.find("of address space left under its limit (ulimit -v)"), std::string::npos) << log;
   // Past the check, an allocation that fails is one line naming the view, without LibTorch's backtrace.
   EXPECT_EQ(RunShell("ulimit -v 1500000 && " + with_planes(16384) +

@@ -3,8 +3,8 @@
 // (seeded) weights of a small network, and copies of the workspace per test.
 #pragma once
 
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
 

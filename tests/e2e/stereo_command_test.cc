@@ -2,29 +2,29 @@
 // The patch_match_stereo command on small synthetic workspaces: COLMAP's file layout, resume after a kill
 // with identical maps, shards, and every bad input a user meets, each with a clear error and nothing
 // corrupt left behind. Random (seeded) weights: these tests check the job, not the network's accuracy.
-#include "colmap_plugin/stereo/stereo_runner.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/testing/lock_holder.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/stereo_runner.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/e2e/stereo_command_fixture.h"
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <limits>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace mvs {
 namespace {
@@ -77,7 +77,8 @@ TEST_F(StereoCommand, PlaneSweepMethodNeedsNoWeightsAndMeasuresTheScene) {
   std::string log;
   const int status = RunShell(kBinary + " patch_match_stereo --workspace_path " + workspace_path +
                                   " --PatchMatchStereo.method plane_sweep --PointMVSNet.num_depth_planes 96"
-                                  " --PointMVSNet.weights_path " + workspace_path + "/no_such.weights",
+                                  " --PointMVSNet.weights_path " +
+                                  workspace_path + "/no_such.weights",
                               &log);
   ASSERT_EQ(status, 0) << log;
   EXPECT_NE(log.find("plane-sweep NCC"), std::string::npos) << log;
@@ -130,7 +131,7 @@ TEST_F(StereoCommand, PhotometricRefinementMovesTheNetworksDepths) {
   const std::string refined_path = CopyWorkspace("refined"), plain_path = CopyWorkspace("unrefined");
   StereoOptions refined = SmallStereo(refined_path, weights_), plain = SmallStereo(plain_path, weights_);
   ASSERT_TRUE(refined.refinement.Enabled());  // the default
-  ASSERT_FALSE(refined.keep_unrefined);      // the default, beside the sweep's candidate
+  ASSERT_FALSE(refined.keep_unrefined);       // the default, beside the sweep's candidate
   refined.keep_unrefined = true;
   plain.refinement.rounds = 0;
   ASSERT_EQ(RunStereo(refined).Count(StereoViewReport::Status::kDone), 5u);
@@ -294,8 +295,10 @@ TEST_F(StereoCommand, FastPresetIsTheSweepsAndTheirChoiceWithoutTheNetwork) {
   for (const View& view : fast.views()) {
     fs::copy_file(fast.DepthMapPath(view.name, "sweep_1"), fast.DepthMapPath(view.name, "sweep"));
   }
-  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset fast --overwrite 1 "
-                               "--PlaneSweep.extra_window_shares none" + common + fast_path,
+  ASSERT_EQ(RunShell(kBinary +
+                         " patch_match_stereo --PatchMatchStereo.preset fast --overwrite 1 "
+                         "--PlaneSweep.extra_window_shares none" +
+                         common + fast_path,
                      &log),
             0)
       << log;
@@ -311,8 +314,7 @@ TEST_F(StereoCommand, FastPresetIsTheSweepsAndTheirChoiceWithoutTheNetwork) {
   EXPECT_NE(log.find("--PatchMatchStereo.preset must be default | fast, got 'quick'"), std::string::npos) << log;
   EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --PlaneSweep.extra_window_shares 0.05" + common + fast_path, &log),
             1);
-  EXPECT_NE(log.find("--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep"),
-            std::string::npos)
+  EXPECT_NE(log.find("--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep"), std::string::npos)
       << log;
 }
 
@@ -400,8 +402,8 @@ TEST_F(StereoCommand, AdaptedStatisticsAreSharedByShardsAndReused) {
   ASSERT_TRUE(fs::exists(adapted_weights));
   const std::map<std::string, std::string> one_run = MapBytes(reference_path);
   const Workspace workspace(reference_path);
-  const std::string first_map = fs::relative(workspace.DepthMapPath(workspace.view(0).name, "photometric"),
-                                             reference_path).string();
+  const std::string first_map =
+      fs::relative(workspace.DepthMapPath(workspace.view(0).name, "photometric"), reference_path).string();
   EXPECT_NE(one_run.at(first_map), MapBytes(plain_path).at(first_map));
 
   const std::string workspace_path = CopyWorkspace("adapted_shards");
@@ -479,9 +481,9 @@ TEST_F(StereoCommand, ViewsWithoutSourcesOrDepthRangeFailAloneOthersAreProcessed
     for (size_t i = keep; i < image.point3D_ids.size(); ++i) {
       if (image.point3D_ids[i] == kInvalidPoint3DId) continue;
       auto& track = model.points3D.at(image.point3D_ids[i]).track;
-      track.erase(std::remove_if(track.begin(), track.end(), [&](const TrackElement& e) {
-                    return e.image_id == image_id && e.point2D_idx == i;
-                  }), track.end());
+      track.erase(std::remove_if(track.begin(), track.end(),
+                                 [&](const TrackElement& e) { return e.image_id == image_id && e.point2D_idx == i; }),
+                  track.end());
       image.point3D_ids[i] = kInvalidPoint3DId;
     }
   };
@@ -493,7 +495,8 @@ TEST_F(StereoCommand, ViewsWithoutSourcesOrDepthRangeFailAloneOthersAreProcessed
   ASSERT_EQ(report.Count(StereoViewReport::Status::kFailed), 2u);
   const Workspace workspace(workspace_path);
   for (const auto& view : report.views) {
-    if (view.name == workspace.view(3).name) EXPECT_NE(view.message.find("no source views"), std::string::npos) << view.message;
+    if (view.name == workspace.view(3).name)
+      EXPECT_NE(view.message.find("no source views"), std::string::npos) << view.message;
     if (view.name == workspace.view(1).name) {
       EXPECT_NE(view.message.find(view.name), std::string::npos) << view.message;
       EXPECT_NE(view.message.find("3"), std::string::npos) << view.message;
@@ -579,7 +582,8 @@ TEST_F(StereoCommand, ImportRejectsADepthMapOfTheWrongSizeAndWritesNothing) {
   }
   WriteMatFile(input + "/" + workspace.view(2).name + ".bin", MatFile(10, 10, 1, 1.0f));
   std::string log;
-  EXPECT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
+  EXPECT_EQ(
+      RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
   EXPECT_NE(log.find(workspace.view(2).name + ".bin: depth map is 10x10"), std::string::npos) << log;
   EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
   // NaN depths are refused the same way, naming the pixel.
@@ -588,7 +592,8 @@ TEST_F(StereoCommand, ImportRejectsADepthMapOfTheWrongSizeAndWritesNothing) {
   std::memcpy(&bytes[bytes.size() - sizeof(float)], &nan, sizeof(float));
   WriteFileBytes(input + "/" + workspace.view(2).name + ".bin", bytes);
   log.clear();
-  EXPECT_EQ(RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
+  EXPECT_EQ(
+      RunShell(kBinary + " import_depth_maps --workspace_path " + workspace_path + " --input_path " + input, &log), 1);
   EXPECT_NE(log.find("non-finite value"), std::string::npos) << log;
   EXPECT_EQ(MapBytes(workspace_path).size(), 0u);
 }

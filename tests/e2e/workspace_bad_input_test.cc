@@ -26,8 +26,9 @@ TEST_F(StereoCommand, AFailedFusionLeavesThePreviousCloud) {
   WriteFileBytes(vis, "the previous visibility");
   std::string dense = SmallCommand(workspace_path, weights_);
   dense.replace(dense.find(" patch_match_stereo "), 20, " dense ");
-  for (const std::string& command : {dense + " --colmap_path /nonexistent/colmap",
-                                     kBinary + " fusion --workspace_path " + workspace_path + " --colmap_path /bin/false"}) {
+  for (const std::string& command :
+       {dense + " --colmap_path /nonexistent/colmap",
+        kBinary + " fusion --workspace_path " + workspace_path + " --colmap_path /bin/false"}) {
     log.clear();
     EXPECT_NE(RunShell(command, &log), 0) << command << "\n" << log;
     EXPECT_EQ(ReadFileBytes(cloud), "the previous cloud") << command << "\n" << log;
@@ -40,8 +41,7 @@ TEST_F(StereoCommand, AFailedFusionLeavesThePreviousCloud) {
 TEST_F(StereoCommand, APartialWorkspaceIsNamedAndRefusedUnlessAskedFor) {
   const std::string workspace_path = CopyWorkspace("partial");
   const Workspace workspace(workspace_path);
-  const std::string some =
-      workspace.view(0).name + "," + workspace.view(1).name + "," + workspace.view(2).name;
+  const std::string some = workspace.view(0).name + "," + workspace.view(1).name + "," + workspace.view(2).name;
   std::string log;
   ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) + " --image_names " + some, &log), 0) << log;
   fs::remove(workspace.FusionConfigPath());
@@ -50,7 +50,8 @@ TEST_F(StereoCommand, APartialWorkspaceIsNamedAndRefusedUnlessAskedFor) {
     EXPECT_EQ(RunShell(kBinary + " " + command + " --workspace_path " + workspace_path, &log), 2) << command << log;
     EXPECT_NE(log.find("3 of 5 views of " + workspace.PatchMatchConfigPath() + " have photometric depth maps"),
               std::string::npos)
-        << command << "\n" << log;
+        << command << "\n"
+        << log;
     EXPECT_FALSE(fs::exists(workspace.FusionConfigPath())) << command;
     EXPECT_FALSE(fs::exists(workspace_path + "/fused.ply")) << command;
   }

@@ -5,11 +5,11 @@
 
 #include "colmap_plugin/formats/file_lock.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <stdexcept>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace mvs {
 

@@ -9,9 +9,9 @@
 #include <opencv2/core/utility.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <cstdio>
 #include <exception>
 #include <string>
 
@@ -47,13 +47,17 @@ int main(int argc, char** argv) {
         const double ms = 1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / views;
         const double cpu_ms = 1000.0 * (std::clock() - c0) / CLOCKS_PER_SEC / views;
         std::printf("1 thread, %s: %.1f ms wall, %.1f ms CPU a view\n",
-                    pass == 0 ? "image + depth" : pass == 1 ? "depth only" : "image only", ms, cpu_ms);
+                    pass == 0   ? "image + depth"
+                    : pass == 1 ? "depth only"
+                                : "image only",
+                    ms, cpu_ms);
       }
       return 0;
     }
-    const auto summary = mvs::WriteSceneFolder(scene, argv[1], [](int i, int n, const mvs::SceneCamera& camera, double s) {
-      std::printf("view %d / %d %s: %.1f ms\n", i + 1, n, camera.name.c_str(), 1000 * s);
-    });
+    const auto summary =
+        mvs::WriteSceneFolder(scene, argv[1], [](int i, int n, const mvs::SceneCamera& camera, double s) {
+          std::printf("view %d / %d %s: %.1f ms\n", i + 1, n, camera.name.c_str(), 1000 * s);
+        });
     std::printf("depth range [%g, %g], render %.3f s\n", summary.depth_min, summary.depth_max, summary.render_seconds);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ERROR: %s\n", e.what());

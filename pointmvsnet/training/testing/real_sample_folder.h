@@ -32,10 +32,10 @@ inline TrainingSample RenderedFacadeSample(int width, int height, int num_views,
 }
 
 struct RealSampleFolderOptions {
-  double metres = 10.0;        // the sample's deepest reference pixel, in metres after scaling
-  double png_step = 0.001;     // depth per PNG unit
-  bool write_scale = false;    // gt_depth/scale.txt (else the reader assumes millimetres)
-  double turn_deg = 0;         // the second view's pose turned about its centre (a mis-registered pose)
+  double metres = 10.0;      // the sample's deepest reference pixel, in metres after scaling
+  double png_step = 0.001;   // depth per PNG unit
+  bool write_scale = false;  // gt_depth/scale.txt (else the reader assumes millimetres)
+  double turn_deg = 0;       // the second view's pose turned about its centre (a mis-registered pose)
 };
 
 // Views `a` and `b` of `sample` (0 = the reference, s = source s - 1) as folder `dir` (0000.png, 0001.png).

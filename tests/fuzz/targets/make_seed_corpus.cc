@@ -65,7 +65,8 @@ void MatSeeds(Corpus& corpus) {
   fs::remove(scratch);
   corpus.Add("mat_file", "invalid-newline-after-header.bin", "4&3&1&\n" + good.substr(6));
   corpus.Add("mat_file", "invalid-truncated.bin", good.substr(0, good.size() - 3));
-  corpus.Add("mat_file", "invalid-nan.bin", "1&1&1&" + Raw(std::vector<float>{std::numeric_limits<float>::quiet_NaN()}));
+  corpus.Add("mat_file", "invalid-nan.bin",
+             "1&1&1&" + Raw(std::vector<float>{std::numeric_limits<float>::quiet_NaN()}));
   corpus.Add("mat_file", "invalid-huge-header.bin", "100000&100000&16&");
   corpus.Add("mat_file", "invalid-zero-width.bin", "0&5&1&");
 }
@@ -173,9 +174,10 @@ void PlySeeds(Corpus& corpus) {
              "property float diffuse_red\nproperty float diffuse_green\nproperty float diffuse_blue\n"
              "element camera 1\nproperty float view_px\nend_header\n1 2 3 0.5 1 0\n4\n");
   // Big-endian doubles, int16 and a list of shorts: every branch of the value decoder.
-  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                    "property double z\nproperty short id\nelement face 1\nproperty list ushort short vertex_index\n"
-                    "end_header\n";
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nproperty short id\nelement face 1\nproperty list ushort short vertex_index\n"
+      "end_header\n";
   const auto put_big = [&big](const void* value, size_t size) {
     for (size_t i = size; i-- > 0;) big.push_back(static_cast<const char*>(value)[i]);
   };
@@ -228,19 +230,20 @@ void WeightsSeeds(Corpus& corpus) {
   NetworkConfig training = TrainingNetworkConfig();
   training.depth_spacing = DepthSpacing::kInverse;
   training.drop_worst_sources = 1;
-  corpus.Add("weights_file", "valid-checkpoint.weights",
-             WeightsFileHeader("checkpoint", training, {{"epoch", "3"}, {"step", "1200"}, {"learning_rate", "0.001"}}, 2) +
-                 Tensor("model/conv.weight", WeightsDtype::kFloat32, {2, 1, 3, 3}) +
-                 Tensor("optimizer/model/conv.weight/exp_avg", WeightsDtype::kFloat32, {2, 1, 3, 3}));
+  corpus.Add(
+      "weights_file", "valid-checkpoint.weights",
+      WeightsFileHeader("checkpoint", training, {{"epoch", "3"}, {"step", "1200"}, {"learning_rate", "0.001"}}, 2) +
+          Tensor("model/conv.weight", WeightsDtype::kFloat32, {2, 1, 3, 3}) +
+          Tensor("optimizer/model/conv.weight/exp_avg", WeightsDtype::kFloat32, {2, 1, 3, 3}));
   corpus.Add("weights_file", "invalid-truncated.weights", weights.substr(0, weights.size() - 9));
   std::string newer = weights;
   newer.replace(newer.find("version=1"), 9, "version=2");
   corpus.Add("weights_file", "invalid-newer-version.weights", newer);
   corpus.Add("weights_file", "invalid-bad-config.weights",
              "PMVSNET-WEIGHTS\nversion=1\nkind=weights\n[config]\nnum_depth_planes=20\n[metadata]\ntensors=0\n");
-  corpus.Add("weights_file", "invalid-huge-shape.weights",
-             WeightsFileHeader("weights", config, {}, 1) + "model/x float32 3 100000 100000 100000\n" +
-                 std::string(16, '\0'));
+  corpus.Add(
+      "weights_file", "invalid-huge-shape.weights",
+      WeightsFileHeader("weights", config, {}, 1) + "model/x float32 3 100000 100000 100000\n" + std::string(16, '\0'));
 }
 
 // Each seed does what its name says: valid-* parse, invalid-* throw.

@@ -14,12 +14,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bool geom_consistency = true;
   std::string image_names, method = "point_mvsnet";
   po::options_description options("fuzz");
+  // clang-format off
   options.add_options()
       ("image_names", po::value<std::string>(&image_names))
       ("PatchMatchStereo.max_image_size", po::value<int>(&max_image_size)->default_value(max_image_size))
       ("PatchMatchStereo.geom_consistency", po::value<bool>(&geom_consistency)->default_value(geom_consistency))
       ("PatchMatchStereo.method", po::value<std::string>(&method)->default_value(method))
       ("PlaneSweep.window_share", po::value<double>(&window_share)->default_value(window_share));
+  // clang-format on
   mvs::fuzz::ParseOrThrowRuntimeError(data, size, [&](const std::string& text) {
     po::variables_map vm;
     mvs::StoreProjectFile(text, mvs::fuzz::kFuzzSource, "patch_match_stereo", options, &vm);

@@ -21,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       if (empty) bytes_of_shape = 0;
       if (overflow && !empty) mvs::fuzz::Abort("tensor size overflows", tensor.name.c_str());
-      if (bytes_of_shape != tensor.data_bytes) mvs::fuzz::Abort("tensor data size differs from its shape", tensor.name.c_str());
+      if (bytes_of_shape != tensor.data_bytes)
+        mvs::fuzz::Abort("tensor data size differs from its shape", tensor.name.c_str());
     }
   });
   return 0;
