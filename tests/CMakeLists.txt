@@ -12,3 +12,6 @@ add_test(NAME include_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_gra
 set_tests_properties(include_graph PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME include_graph_self_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh --self-check)
 set_tests_properties(include_graph_self_check PROPERTIES LABELS unit TIMEOUT 120)
+# Every C++ source is in the format of .clang-format.
+add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 300)
