@@ -49,7 +49,9 @@ function(mvs_add_test name)
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+    # PRE_TEST: the tests are listed when ctest runs, not right after linking, where a parallel link still holding
+    # the new executable open made the listing fail ("Text file busy").
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
   endif()
 endfunction()
 

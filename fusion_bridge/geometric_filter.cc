@@ -54,20 +54,6 @@ int ConsistencyOptions::MinNumConsistent(size_t num_sources) const {
   return min_num_consistent;
 }
 
-std::string SweepCandidateType(size_t k) { return k == 0 ? "sweep" : "sweep_" + std::to_string(k); }
-
-bool IsCandidateType(const std::string& type) {
-  if (type == kUnrefinedCandidateType || type == "sweep") return true;
-  if (type.rfind("sweep_", 0) != 0 || type.size() == 6 || type[6] == '0') return false;
-  return std::all_of(type.begin() + 6, type.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-
-std::vector<std::string> CandidateTypes(size_t num_sweeps) {
-  std::vector<std::string> types = {kUnrefinedCandidateType};
-  for (size_t k = 0; k < num_sweeps; ++k) types.push_back(SweepCandidateType(k));
-  return types;
-}
-
 void GeometricFilterOptions::Check() const {
   consistency.Check();
   photometric.Check();
@@ -82,7 +68,7 @@ void GeometricFilterOptions::Check() const {
   std::set<std::string> seen;
   for (const std::string& type : alternative_types) {
     check_type(type, "alternative type");
-    if (!IsCandidateType(type)) {
+    if (!IsCandidateMapKind(type)) {
       throw std::runtime_error("geometric filter: alternative type '" + type +
                                "' names no candidate map (unrefined, sweep, sweep_1, sweep_2, ...)");
     }

@@ -6,6 +6,7 @@
 // on which fewer than min_num_consistent source views agree are removed.
 #pragma once
 
+#include "colmap_plugin/formats/map_kinds.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "fusion_bridge/map_camera.h"
@@ -72,18 +73,6 @@ MatFile ChooseConsistentDepths(const CameraDepthMap& reference, const std::vecto
 MatFile FilterDepthMapGeometrically(const CameraDepthMap& reference, const std::vector<CameraDepthMap>& sources,
                                     const ConsistencyOptions& options, size_t* num_kept = nullptr);
 
-// The further candidate maps beside a view's photometric map, as patch_match_stereo writes them and the filter
-// reads them (one list, so the two cannot drift apart): "unrefined" (the network's depth before the photometric
-// refinement, when kept), then the plane sweeps "sweep" (k = 0, the --PlaneSweep.* window), "sweep_1", "sweep_2", ...
-// (--PatchMatchStereo.sweep_candidate_extra_window_shares).
-inline constexpr char kUnrefinedCandidateType[] = "unrefined";
-std::string SweepCandidateType(size_t k);
-// Whether `type` names a candidate map (a misspelt one would silently select no map).
-bool IsCandidateType(const std::string& type);
-// "unrefined" and the first `num_sweeps` sweeps: the filter's default list with the stereo's default 3 sweeps.
-std::vector<std::string> CandidateTypes(size_t num_sweeps);
-inline constexpr size_t kDefaultNumSweepCandidates = 3;
-
 struct GeometricFilterOptions {
   ConsistencyOptions consistency;
   // Applied in memory to every input depth map that has stereo/confidence_maps/<name>.bin, before the check.
@@ -99,8 +88,8 @@ struct GeometricFilterOptions {
   std::string output_type = "geometric";   // maps written
   // Where stereo/depth_maps/<name>.<type>.bin exists for a type listed here, it is a further candidate of the
   // view (CameraDepthMap::alternatives) and the output normals are computed from the chosen depths. Empty = none.
-  // Only candidate types (IsCandidateType) are accepted.
-  std::vector<std::string> alternative_types = CandidateTypes(kDefaultNumSweepCandidates);
+  // Only candidate kinds (IsCandidateMapKind, colmap_plugin/formats/map_kinds.h) are accepted.
+  std::vector<std::string> alternative_types = CandidateMapKinds(kDefaultNumSweepCandidates);
   // Sources of each reference: its patch-match.cfg selection (MVSNet score), restricted to views with input
   // depth maps, the first max_num_source_views of them (-1 = all).
   int max_num_source_views = -1;

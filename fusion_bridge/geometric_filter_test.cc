@@ -520,10 +520,42 @@ TEST(GeometricFilter, RecordsTheOptionsThatMadeItsMaps) {
 TEST(GeometricFilterCandidates, OneListOfNames) {
   EXPECT_EQ(GeometricFilterOptions().alternative_types,
             (std::vector<std::string>{"unrefined", "sweep", "sweep_1", "sweep_2"}));
-  for (size_t k = 0; k < 12; ++k) EXPECT_TRUE(IsCandidateType(SweepCandidateType(k))) << k;
-  EXPECT_TRUE(IsCandidateType(kUnrefinedCandidateType));
+  for (size_t k = 0; k < 12; ++k) EXPECT_TRUE(IsCandidateMapKind(SweepMapKind(k))) << k;
+  EXPECT_TRUE(IsCandidateMapKind(kUnrefinedMapKind));
   for (const char* other : {"photometric", "geometric", "sweep_x", "sweep_-1", "", "sweep_1 "}) {
-    EXPECT_FALSE(IsCandidateType(other)) << other;
+    EXPECT_FALSE(IsCandidateMapKind(other)) << other;
+  }
+}
+
+// A kind a method registers joins the filter's default list: where a view's photometric depth is off and the
+// registered map is right, the filtered map takes it; once unregistered, the default list is the built-in one again.
+TEST(GeometricFilterCandidates, ARegisteredKindIsReadByTheDefaultFilter) {
+  TempDir dir;
+  const Workspace workspace = FourViewPlaneWorkspace(dir.path());
+  const std::string photometric = workspace.DepthMapPath("view_3.png", "photometric");
+  const MatFile truth = ReadMatFile(photometric);
+  MatFile off = truth;
+  for (float& d : off.data()) d *= 1.08f;
+  WriteMatFile(photometric, off);
+  WriteMatFile(workspace.DepthMapPath("view_3.png", "test_method_depth"), truth);
+  {
+    const CandidateMapKindRegistration registration("test_method_depth");
+    EXPECT_TRUE(IsCandidateMapKind("test_method_depth"));
+    GeometricFilterOptions options;
+    options.verbose = false;
+    options.image_names = {"view_3.png"};
+    ASSERT_EQ(options.alternative_types.back(), "test_method_depth");
+    const GeometricFilterResult result = GeometricFilter(workspace, options);
+    ASSERT_EQ(result.views.size(), 1u);
+    EXPECT_GT(result.views[0].num_from_alternatives.back(), result.views[0].num_input / 2);
+    EXPECT_EQ(ReadMatFile(workspace.DepthMapPath("view_3.png", "geometric")).at(30, 40), truth.at(30, 40));
+    EXPECT_THROW(CandidateMapKindRegistration("test_method_depth"), std::invalid_argument);
+  }
+  EXPECT_FALSE(IsCandidateMapKind("test_method_depth"));
+  EXPECT_EQ(GeometricFilterOptions().alternative_types, CandidateMapKinds(kDefaultNumSweepCandidates));
+  EXPECT_EQ(GeometricFilterOptions().alternative_types.size(), 1 + kDefaultNumSweepCandidates);
+  for (const char* bad : {"photometric", "geometric", "sweep_2", "Capital", "with space", ""}) {
+    EXPECT_THROW(CandidateMapKindRegistration{bad}, std::invalid_argument) << bad;
   }
 }
 

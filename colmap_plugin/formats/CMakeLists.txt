@@ -8,7 +8,8 @@ add_library(mvs_colmap_formats
   option_values.cc
   ply.cc
   map_record.cc
-  file_digest.cc)
+  file_digest.cc
+  map_kinds.cc)
 target_include_directories(mvs_colmap_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_colmap_formats PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)
 

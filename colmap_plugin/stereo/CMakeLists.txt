@@ -4,6 +4,7 @@
 # (stereo_view_maps), the record of what made each view's maps (stereo_map_record), the memory check before any work
 # (stereo_memory) and the finish of the workspace (stereo_finish). The commands parse options and call RunStereo.
 add_library(mvs_stereo stereo_runner.cc stereo_view_maps.cc stereo_finish.cc stereo_memory.cc stereo_map_record.cc
+            dense_scene.cc import_depth_maps.cc
             shipped_files.cc)
 target_include_directories(mvs_stereo PUBLIC ${PROJECT_SOURCE_DIR})
 # Only shipped_files.cc turns this into paths; every default is resolved at run time (installed or source tree).

@@ -399,7 +399,7 @@ StereoReport RunStereo(const StereoOptions& options) {
   const bool needs_method = std::any_of(entries.begin(), entries.end(), [&](const PatchMatchEntry& entry) {
     return needs_work(entry.reference) && plans.at(entry.reference).problem.empty();
   });
-  // The sweeps' options (SweepCandidateType's order). With method plane_sweep and further windows, the first is the
+  // The sweeps' options (SweepMapKind's order). With method plane_sweep and further windows, the first is the
   // method's own sweep: all are computed in one pass, the first becomes the view's map, the others its candidates.
   std::vector<PlaneSweepOptions> sweep_candidate_options;
   const bool sweep_is_method = options.method == "plane_sweep";
@@ -424,7 +424,7 @@ StereoReport RunStereo(const StereoOptions& options) {
         sweep_candidate_options.push_back(sweep);
       }
       for (size_t k = sweep_is_method ? 1 : 0; k < sweep_candidate_options.size(); ++k) {
-        std::cout << "Further candidate " << SweepCandidateType(k) << ": "
+        std::cout << "Further candidate " << SweepMapKind(k) << ": "
                   << PlaneSweepDescription(sweep_candidate_options[k]) << std::endl;
       }
     }

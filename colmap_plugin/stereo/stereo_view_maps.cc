@@ -89,10 +89,10 @@ std::string ProblemWithViewMaps(const Workspace& workspace, const std::string& n
     if (!imported) maps.emplace_back(confidence_path, ReadMatFile(confidence_path, 2));
     // The filter's further candidates, where this view has them: a damaged one would stop the filter. The sweep
     // candidates are numbered without gaps, so the first missing one ends them.
-    const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedCandidateType);
+    const std::string unrefined_path = workspace.DepthMapPath(name, kUnrefinedMapKind);
     if (fs::exists(unrefined_path)) maps.emplace_back(unrefined_path, ReadMatFile(unrefined_path, 1));
     for (size_t k = 0;; ++k) {
-      const std::string path = workspace.DepthMapPath(name, SweepCandidateType(k));
+      const std::string path = workspace.DepthMapPath(name, SweepMapKind(k));
       if (!fs::exists(path)) break;
       maps.emplace_back(path, ReadMatFile(path, 1));
     }
@@ -202,7 +202,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     }
   }
   WrittenMaps written;
-  const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedCandidateType);
+  const std::string unrefined_path = workspace.DepthMapPath(view.name, kUnrefinedMapKind);
   std::optional<MatFile> unrefined;
   if (refine && options.refinement.Enabled()) {
     if (options.keep_unrefined) unrefined = depth;
@@ -241,13 +241,12 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
     if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
       sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
     }
-    WriteMatFile(workspace.DepthMapPath(view.name, SweepCandidateType(first_sweep + k)), sweep_depth);
+    WriteMatFile(workspace.DepthMapPath(view.name, SweepMapKind(first_sweep + k)), sweep_depth);
   }
   // Stale ones of an earlier run with other sweeps would become the filter's candidates.
-  for (size_t k = 0; k < first_sweep; ++k) fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
-  for (size_t k = first_sweep + sweeps.size(); fs::exists(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
-       ++k) {
-    fs::remove(workspace.DepthMapPath(view.name, SweepCandidateType(k)));
+  for (size_t k = 0; k < first_sweep; ++k) fs::remove(workspace.DepthMapPath(view.name, SweepMapKind(k)));
+  for (size_t k = first_sweep + sweeps.size(); fs::exists(workspace.DepthMapPath(view.name, SweepMapKind(k))); ++k) {
+    fs::remove(workspace.DepthMapPath(view.name, SweepMapKind(k)));
   }
   if (unrefined) {
     WriteMatFile(unrefined_path, *unrefined);

@@ -41,7 +41,7 @@ std::string MixedMapSettings(const Workspace& workspace, const std::vector<std::
 // Whether the view's photometric depth map exists (the last of its maps to be written).
 bool HasPhotometricDepth(const Workspace& workspace, const std::string& name);
 
-// The plane sweep candidates of a view, one per entry of `candidates` (SweepCandidateType's order), in one pass
+// The plane sweep candidates of a view, one per entry of `candidates` (SweepMapKind's order), in one pass
 // that shares the warps (PlaneSweepStereoWindows) while what it holds fits in 1 GiB, else one pass per window. Two
 // entries whose windows round to one size at this image size share one sweep.
 std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std::vector<InputView>& sources,
@@ -58,7 +58,7 @@ struct WrittenMaps {
 // counts as done only once its depth map exists, and every file is renamed into place whole. `refine`: the method's
 // maps get the photometric refinement.
 // `sweeps`: the plane sweep's estimates of the same view, written as the filter's further candidates
-// SweepCandidateType(first_sweep), SweepCandidateType(first_sweep + 1), ...
+// SweepMapKind(first_sweep), SweepMapKind(first_sweep + 1), ...
 WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const DepthEstimate& estimate,
                           const StereoOptions& options, bool refine, const InputView& reference,
                           const std::vector<InputView>& sources, const std::vector<DepthEstimate>& sweeps,
