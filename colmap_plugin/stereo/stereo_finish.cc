@@ -90,6 +90,13 @@ void FinishWorkspace(const Workspace& workspace, const std::vector<PatchMatchEnt
   }
   const bool computed = report->Count(StereoViewReport::Status::kDone) > 0;
   GeometricFilterOptions geometric = options.geometric;
+  // More sweeps than the default's: their further kinds are candidates too, or sweep_3 and on would be written
+  // and never read.
+  const size_t num_sweeps = options.NumSweepMapKinds();
+  if (num_sweeps > kDefaultNumSweepCandidates &&
+      geometric.alternative_types == CandidateMapKinds(kDefaultNumSweepCandidates)) {
+    geometric.alternative_types = CandidateMapKinds(num_sweeps);
+  }
   geometric.image_names = names;
   geometric.input_type = "photometric";
   geometric.output_type = "geometric";

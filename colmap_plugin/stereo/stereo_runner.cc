@@ -284,6 +284,12 @@ int StereoOptions::CudaDeviceIndex() const {
                               gpu_index + "'");
 }
 
+size_t StereoOptions::NumSweepMapKinds() const {
+  if (method == "plane_sweep")
+    return plane_sweep_extra_window_shares.empty() ? 0 : 1 + plane_sweep_extra_window_shares.size();
+  return sweep_candidate ? 1 + extra_sweep_window_shares.size() : 0;
+}
+
 std::vector<double> StereoOptions::FlowStepFractions() const {
   return ParseNumberList(flow_step_fractions, "patch_match_stereo", "--PointMVSNet.flow_step_fractions");
 }

@@ -115,6 +115,9 @@ struct StereoOptions {
   int CudaDeviceIndex() const;  // from gpu_index
   // How each view's sources and depth range are planned (num_source_views, depth_range, allow_missing_files).
   StereoViewPlanOptions ViewPlanOptions() const;
+  // The sweep kinds the views' maps use, SweepMapKind(0 .. n-1) (with method plane_sweep the first is the view's own
+  // map): with more than the default, the geometric filter reads the further ones too.
+  size_t NumSweepMapKinds() const;
 };
 
 // "i/n" -> (i, n); throws on malformed text.

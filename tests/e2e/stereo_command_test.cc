@@ -8,6 +8,7 @@
 #include "colmap_plugin/formats/testing/temp_dir.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "colmap_plugin/stereo/stereo_runner.h"
+#include "fusion_bridge/filter_record.h"
 #include "pointmvsnet/depth_estimator.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/e2e/stereo_command_fixture.h"
@@ -230,12 +231,21 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
   // (measured: 20 % of the kept depths are the sweep's alone).
   EXPECT_GT(from_sweep, kept / 10) << from_sweep << " of " << kept;
 
-  network.extra_sweep_window_shares = {0.014};
+  // A third further window writes sweep_3, and the filter reads it as it reads the others.
+  network.extra_sweep_window_shares = {0.09, 0.15, 0.2};
   network.overwrite = true;
+  ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
+  EXPECT_TRUE(fs::exists(a.DepthMapPath(a.view(0).name, "sweep_3")));
+  const std::string filter_record = ReadFileBytes(FilterRecordPath(a, "geometric"));
+  EXPECT_NE(filter_record.find("alternative_types=unrefined,sweep,sweep_1,sweep_2,sweep_3\n"), std::string::npos)
+      << filter_record;
+
+  network.extra_sweep_window_shares = {0.014};
   ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
   for (const View& view : a.views()) {
     EXPECT_TRUE(fs::exists(a.DepthMapPath(view.name, "sweep_1"))) << view.name;
     EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "sweep_2"))) << view.name << ": stale, it would be a candidate";
+    EXPECT_FALSE(fs::exists(a.DepthMapPath(view.name, "sweep_3"))) << view.name;
   }
   network.sweep_candidate = false;
   ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
