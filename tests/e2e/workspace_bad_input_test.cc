@@ -117,5 +117,28 @@ TEST_F(StereoCommand, AWeightsFileWithFlippedBytesIsRefused) {
   EXPECT_EQ(CountMapFiles(workspace_path), 0u);
 }
 
+// A disk that fills up during the run (a file-size limit, so that writes fail with EFBIG as they fail with ENOSPC on a
+// full disk): the run fails with a message naming the file, and the next run, with room again, ends with the maps of a
+// run that never failed, byte for byte.
+TEST_F(StereoCommand, AFullDiskFailsClearlyAndTheNextRunEndsWithTheSameMaps) {
+  const std::string reference_path = CopyWorkspace("disk_reference"), full_path = CopyWorkspace("disk_full");
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(reference_path, weights_), &log), 0) << log;
+  log.clear();
+  // The first view with room: the adapted weights are written then and reused after.
+  ASSERT_EQ(RunShell(SmallCommand(full_path, weights_) + " --image_names " + Workspace(full_path).view(0).name, &log),
+            0)
+      << log;
+  log.clear();
+  // 40 blocks of 512 bytes: no 128x96 map (49 KB) fits.
+  EXPECT_EQ(RunShell("trap '' XFSZ; ulimit -f 40; " + SmallCommand(full_path, weights_), &log), 2) << log;
+  EXPECT_NE(log.find("FAILED: " + full_path + "/stereo/"), std::string::npos) << log;
+  EXPECT_NE(log.find(": write failed (disk full?)"), std::string::npos) << log;
+  EXPECT_EQ(log.find("terminate called"), std::string::npos) << log;
+  log.clear();
+  EXPECT_EQ(RunShell(SmallCommand(full_path, weights_), &log), 0) << log;
+  EXPECT_EQ(MapBytes(full_path), MapBytes(reference_path));
+}
+
 }  // namespace
 }  // namespace mvs
