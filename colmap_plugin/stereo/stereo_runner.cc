@@ -421,7 +421,7 @@ StereoReport RunStereo(const StereoOptions& options) {
     std::cout << method->Description() << std::endl;
     const std::vector<double>& extra_shares =
         sweep_is_method ? options.plane_sweep_extra_window_shares : options.extra_sweep_window_shares;
-    if (sweep_is_method ? !extra_shares.empty() : options.sweep_candidate) {
+    if (options.NumSweepMapKinds() > 0) {
       PlaneSweepOptions sweep = MethodOptions(options).sweep;
       sweep_candidate_options.push_back(sweep);
       for (const double share : extra_shares) {

@@ -4,6 +4,7 @@
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/sparse_model.h"
 #include "colmap_plugin/formats/workspace.h"
+#include "pointmvsnet/synthetic/scene_folder.h"
 #include "pointmvsnet/training/depth_accuracy.h"
 #include "pointmvsnet/training/real_scenes.h"
 
@@ -36,13 +37,6 @@ std::string ExportedImageName(const RealFrame& frame) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '+' && c != '-') c = '_';
   }
   return name;
-}
-
-std::string Vector3Text(const Eigen::Vector3d& v) {
-  std::ostringstream text;
-  text.precision(9);
-  text << v.x() << " " << v.y() << " " << v.z();
-  return text.str();
 }
 
 // Scenes with at least `min_frames` frames, in ReadRealScenes order: what --RealScene.index counts.

@@ -29,14 +29,14 @@ MatFile ToMatFile(const cv::Mat& map) {
   return mat;
 }
 
+}  // namespace
+
 std::string Vector3Text(const Eigen::Vector3d& v) {
   std::ostringstream text;
   text.precision(9);
   text << v.x() << " " << v.y() << " " << v.z();
   return text.str();
 }
-
-}  // namespace
 
 SparseModel SceneSparseModel(const Scene& scene) {
   SparseModel model;

@@ -21,6 +21,9 @@ namespace mvs {
 // in camera order, poses exact, no 3D points.
 SparseModel SceneSparseModel(const Scene& scene);
 
+// A point or a vector as gt/scene_info.txt writes it ("x y z", 9 significant digits), for every writer of that file.
+std::string Vector3Text(const Eigen::Vector3d& v);
+
 struct SceneFolderSummary {
   double depth_min = 0;  // over all valid ground-truth depths of all views
   double depth_max = 0;
