@@ -58,7 +58,7 @@ endfunction()
 # Libraries, bottom-up: formats, then geometry users, then the network, then the executable.
 # MVS_FOLDERS restricts a build to some folders (partial builds while developing one library).
 set(MVS_ALL_FOLDERS colmap_plugin/formats view_selection fusion_bridge evaluation pointmvsnet/synthetic pointmvsnet
-    colmap_plugin/stereo colmap_plugin/commands tests)
+    colmap_plugin/stereo colmap_plugin/commands pointmvsnet/research/commands tests)
 set(MVS_FOLDERS "${MVS_ALL_FOLDERS}" CACHE STRING "folders to build, in dependency order")
 # A build folder whose MVS_FOLDERS is the default of when it was configured follows the default as folders are
 # added (a partial list set by hand stays).

@@ -15,6 +15,7 @@ WIDTH=${WIDTH:-1920}
 HEIGHT=${HEIGHT:-1080}
 SCENE_VIEWS=${SCENE_VIEWS:-300}
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}  # the research tools
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ $VIEWS -ge 10 ]] || { echo "ERROR: VIEWS must be >= 10 (a measurement over at least 10 views)" >&2; exit 1; }
@@ -23,7 +24,7 @@ rm -rf "$OUT"
 mkdir -p "$OUT"
 
 echo "== Render $VIEWS views of an object at ${WIDTH}x${HEIGHT}"
-$BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.trajectory ring \
+$RESEARCH_BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.trajectory ring \
   --Scene.ring_arc_deg 120 --Scene.seed 5 --Scene.num_views "$VIEWS" --Scene.width "$WIDTH" --Scene.height "$HEIGHT" \
   --Scene.supersampling 1 | tail -1
 echo "== COLMAP SfM on the known poses"

@@ -17,6 +17,7 @@ MAX_IMAGE_SIZE=${MAX_IMAGE_SIZE:-540}
 REPEATS=${REPEATS:-3}
 DATA=${DATA:-../shared/data/tum-rgbd-pairs}
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}  # the research tools
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 command -v /usr/bin/time > /dev/null || { echo "ERROR: /usr/bin/time not found (apt install time)" >&2; exit 1; }
@@ -25,7 +26,7 @@ rm -rf "$OUT"
 mkdir -p "$OUT"
 if [[ -z ${WORKSPACE:-} ]]; then
   [[ -d $DATA ]] || { echo "ERROR: $DATA: no such folder (set DATA or WORKSPACE)" >&2; exit 1; }
-  $BIN export_real_scene --input_path "$DATA" --RealScene.index "$SCENE" --output_path "$OUT/scene" > "$OUT/export.log"
+  $RESEARCH_BIN export_real_scene --input_path "$DATA" --RealScene.index "$SCENE" --output_path "$OUT/scene" > "$OUT/export.log"
   bash scripts/sparse_from_known_poses.sh "$OUT/scene" "$OUT/dense" > "$OUT/sfm.log" 2>&1 ||
     { tail -20 "$OUT/sfm.log"; exit 1; }
   WORKSPACE=$OUT/dense

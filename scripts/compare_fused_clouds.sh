@@ -15,6 +15,7 @@ WEIGHTS=${2:-weights/point_mvsnet.weights}
 WIDTH=${WIDTH:-320}
 HEIGHT=${HEIGHT:-240}
 BIN=build/colmap_plugin/commands/colmap_pointmvsnet
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}  # the research tools
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ -f $WEIGHTS ]] || { echo "ERROR: $WEIGHTS: no such weights file" >&2; exit 1; }
@@ -22,7 +23,7 @@ rm -rf "$OUT"
 mkdir -p "$OUT"
 
 echo "== Scene and COLMAP SfM"
-$BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.seed 11 --Scene.num_views 20 \
+$RESEARCH_BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.seed 11 --Scene.num_views 20 \
   --Scene.width "$WIDTH" --Scene.height "$HEIGHT" | tail -1
 bash scripts/sparse_from_known_poses.sh "$OUT/scene" "$OUT/dense" > "$OUT/sfm.log" 2>&1 || { tail -20 "$OUT/sfm.log"; exit 1; }
 EXTENT=$(awk '$1 == "extent" { print $2 }' "$OUT/dense/gt/scene_info.txt")

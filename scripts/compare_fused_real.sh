@@ -32,6 +32,7 @@ WEIGHTS=${2:-weights/point_mvsnet.weights}
 DATA=${DATA:-../shared/data/tum-rgbd-pairs}  # beside the source tree
 THRESHOLDS=${THRESHOLDS:-0.02 0.05 0.10}
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}  # BIN=copy: a binary a rebuild does not replace mid-run
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ -f $WEIGHTS ]] || { echo "ERROR: $WEIGHTS: no such weights file" >&2; exit 1; }
@@ -39,7 +40,7 @@ export QT_QPA_PLATFORM=offscreen
 read -r -a THRESHOLD_LIST <<< "$THRESHOLDS"
 [[ ${#THRESHOLD_LIST[@]} -gt 0 ]] || { echo "ERROR: THRESHOLDS is empty" >&2; exit 1; }
 if [[ -z ${SCENES:-} ]]; then
-  SCENES=$($BIN export_real_scene --input_path "$DATA" --RealScene.list 1 | awk '!/^#/ { printf "%s ", $1 }')
+  SCENES=$($RESEARCH_BIN export_real_scene --input_path "$DATA" --RealScene.list 1 | awk '!/^#/ { printf "%s ", $1 }')
 fi
 rm -rf "$OUT"
 mkdir -p "$OUT"
@@ -206,7 +207,7 @@ run_without_network() {  # index name views: the defaults' maps of this scene wi
 for index in $SCENES; do
   S="$OUT/scene_$index"
   mkdir -p "$S"
-  $BIN export_real_scene --input_path "$DATA" --RealScene.index "$index" --output_path "$S/scene" \
+  $RESEARCH_BIN export_real_scene --input_path "$DATA" --RealScene.index "$index" --output_path "$S/scene" \
     --RealScene.register_poses "${REGISTER_POSES:-1}" \
     > "$S/export.log" 2>&1 || { cat "$S/export.log" >&2; exit 1; }
   NAME=$(awk '$1 == "scene" { print $2 }' "$S/scene/gt/scene_info.txt")

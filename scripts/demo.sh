@@ -10,20 +10,22 @@ set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 if [[ -x $HERE/../../../bin/colmap_pointmvsnet && ! -d $HERE/../colmap_plugin ]]; then
   BIN=$(realpath "$HERE/../../../bin/colmap_pointmvsnet")  # installed
+  RESEARCH_BIN=$(realpath "$HERE/../../../bin/colmap_pointmvsnet_research")
   OUT=${1:-demo_output}
 else
   cd "$HERE/.."
   BIN=build/colmap_plugin/commands/colmap_pointmvsnet
+  RESEARCH_BIN=build/pointmvsnet/research/commands/colmap_pointmvsnet_research  # renders the scene
   OUT=${1:-demo_output}
 fi
 export QT_QPA_PLATFORM=offscreen
-[[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
+[[ -x $BIN && -x $RESEARCH_BIN ]] || { echo "ERROR: $BIN or $RESEARCH_BIN not built (run scripts/build.sh)" >&2; exit 1; }
 rm -rf "$OUT"
 mkdir -p "$OUT"
 START=$(date +%s)
 
 echo "== 1. Render a 20-view object scene with exact ground truth"
-$BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.seed 11 --Scene.num_views 20 \
+$RESEARCH_BIN render_scene --output_path "$OUT/scene" --Scene.kind object_ring --Scene.seed 11 --Scene.num_views 20 \
   --Scene.width 320 --Scene.height 240 | tail -3
 
 echo "== 2. COLMAP: SIFT (CPU), exhaustive matching, point_triangulator on the known poses, image_undistorter"

@@ -13,6 +13,7 @@ WORK=${1:-temple_pictures}
 VIEW=${2:-templeSR0004.png}
 DATA=${DATA:-../shared/data/middlebury-temple-sparse-ring}
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}  # the research tools
 OUTPUT=${OUTPUT:-docs/images/temple_real.png}
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ -d $DATA ]] || { echo "ERROR: $DATA: no such folder (the Middlebury temple ring)" >&2; exit 1; }
@@ -49,6 +50,6 @@ one_view network_alone --PhotometricRefinement.rounds 0 --PatchMatchStereo.sweep
 one_view plane_sweep --PatchMatchStereo.method plane_sweep
 
 MAPS=stereo/depth_maps/$VIEW
-$BIN render_figure --workspace_path "$WORK/dense" --image_name "$VIEW" --orbit_deg 30 --scale 1.0 \
+$RESEARCH_BIN render_figure --workspace_path "$WORK/dense" --image_name "$VIEW" --orbit_deg 30 --scale 1.0 \
   --depth_unit m --output_path "$OUTPUT" \
   --panels "photograph $VIEW=$WORK/dense/images/$VIEW;defaults=$WORK/dense/$MAPS.geometric.bin;network alone=$WORK/network_alone/$MAPS.photometric.bin;plane sweep=$WORK/plane_sweep/$MAPS.photometric.bin;defaults fused (turned 30 deg)=$WORK/dense/fused.ply"

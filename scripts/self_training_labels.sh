@@ -17,11 +17,12 @@ OUT=${2:?usage: $0 DATA OUT}
 COUNT=${COUNT:-40}
 MIN_FRAMES=${MIN_FRAMES:-3}
 BIN=${BIN:-build/colmap_plugin/commands/colmap_pointmvsnet}
+RESEARCH_BIN=${RESEARCH_BIN:-build/pointmvsnet/research/commands/colmap_pointmvsnet_research}  # the research tools
 export QT_QPA_PLATFORM=offscreen
 [[ -x $BIN ]] || { echo "ERROR: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 [[ -d $DATA ]] || { echo "ERROR: $DATA: no such folder" >&2; exit 1; }
 mkdir -p "$OUT"
-mapfile -t ALL < <($BIN export_real_scene --input_path "$DATA" --RealScene.list 1 --RealScene.min_frames "$MIN_FRAMES" |
+mapfile -t ALL < <($RESEARCH_BIN export_real_scene --input_path "$DATA" --RealScene.list 1 --RealScene.min_frames "$MIN_FRAMES" |
                    awk '!/^#/ { print $1 }')
 [[ ${#ALL[@]} -gt 0 ]] || { echo "ERROR: $DATA: no scene of $MIN_FRAMES or more frames" >&2; exit 1; }
 n=${#ALL[@]}
@@ -35,7 +36,7 @@ for ((k = 0; k < COUNT; ++k)); do
   if [[ ! -f $S/dense/stereo/fusion.cfg ]]; then
     rm -rf "$S"
     mkdir -p "$S"
-    $BIN export_real_scene --input_path "$DATA" --RealScene.index "$index" --RealScene.min_frames "$MIN_FRAMES" \
+    $RESEARCH_BIN export_real_scene --input_path "$DATA" --RealScene.index "$index" --RealScene.min_frames "$MIN_FRAMES" \
       --output_path "$S/scene" > "$S/export.log" 2>&1 || { tail -3 "$S/export.log"; continue; }
     # The data's depth is never a label: kept aside only to measure the labels (evaluate_depth --gt_path).
     [[ -d $S/scene/gt ]] && mv "$S/scene/gt" "$S/ground_truth_not_used"

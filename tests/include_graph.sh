@@ -5,7 +5,9 @@
 # stereo <- commands. Each folder's non-test sources may include project headers of the folders listed for it, and
 # no others; LibTorch headers stay inside pointmvsnet/; no product source includes a test helper (a testing/
 # folder); the per-view pipeline (colmap_plugin/stereo), the methods, the network and the libraries below them
-# include none of the research tools (the renderer of synthetic scenes, the network evaluation, the benchmarks).
+# include none of the research tools (the renderer of synthetic scenes, the network evaluation, the benchmarks), and
+# neither do the product's commands: the research tools' commands are a second executable
+# (pointmvsnet/research/commands/, colmap_pointmvsnet_research).
 # Usage: tests/include_graph.sh SOURCE_DIR
 #        tests/include_graph.sh --self-check   (plants one violation of each rule in a scratch tree: each must fail)
 set -euo pipefail
@@ -23,6 +25,7 @@ if [[ "$1" == --self-check ]]; then
   plant colmap_plugin/formats/up.cc '#include "fusion_bridge/normals.h"' "may include only colmap_plugin/formats"
   plant fusion_bridge/torch.cc '#include <torch/torch.h>' "includes LibTorch outside pointmvsnet/"
   plant pointmvsnet/methods/m.cc '#include "pointmvsnet/research/plane_scene.h"' "includes the research tool"
+  plant colmap_plugin/commands/c.cc '#include "pointmvsnet/research/real_scene_export.h"' "includes the research tool"
   plant view_selection/v.cc '#include "view_selection/testing/x.h"' "includes the test helper"
   echo "PASS: self-check: each planted violation fails"
   exit 0
@@ -48,11 +51,14 @@ declare -A allowed=(
                           pointmvsnet/methods pointmvsnet/synthetic pointmvsnet/training pointmvsnet/research"
   [pointmvsnet/training]="colmap_plugin/formats view_selection fusion_bridge evaluation pointmvsnet
                           pointmvsnet/network pointmvsnet/methods pointmvsnet/synthetic pointmvsnet/training"
+  [pointmvsnet/research/commands]="colmap_plugin/formats view_selection fusion_bridge evaluation pointmvsnet
+                          pointmvsnet/methods pointmvsnet/synthetic pointmvsnet/training pointmvsnet/research
+                          colmap_plugin/stereo colmap_plugin/commands pointmvsnet/research/commands"
 )
 
 # The research tools' headers, and the product files that must not include them.
-research='^(pointmvsnet/research/|pointmvsnet/synthetic/|pointmvsnet/training/network_evaluation\.|pointmvsnet/compute_peak\.|colmap_plugin/commands/benchmark)'
-product_without_research='^(colmap_plugin/formats|view_selection|fusion_bridge|pointmvsnet/network|pointmvsnet/methods)/|^pointmvsnet/[^/]*$|^colmap_plugin/stereo/|^colmap_plugin/commands/(stereo_options|patch_match_stereo|dense|fusion|geometric_filter|import_depth_maps)'
+research='^(pointmvsnet/research/|pointmvsnet/synthetic/|pointmvsnet/training/network_evaluation\.|pointmvsnet/compute_peak\.)'
+product_without_research='^(colmap_plugin/formats|view_selection|fusion_bridge|pointmvsnet/network|pointmvsnet/methods)/|^pointmvsnet/[^/]*$|^colmap_plugin/stereo/|^colmap_plugin/commands/'
 
 is_product_source() {  # not a test, not a test helper
   [[ "$1" != *_test.cc && "$1" != */testing/* ]]

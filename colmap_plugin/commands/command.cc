@@ -5,6 +5,8 @@
 #include "colmap_plugin/commands/project_file.h"
 
 #include <algorithm>
+#include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -55,7 +57,49 @@ void StorePreset(const std::string& command, const OptionPresets& presets,
   po::store(po::command_line_parser(static_cast<int>(argv.size()), argv.data()).options(options).run(), *vm);
 }
 
+std::string& MutableProgramName() {
+  static std::string name = "colmap_pointmvsnet";
+  return name;
+}
+
+void PrintUsage(const std::string& description) {
+  std::cout << ProgramName() << ": " << description << "\n\nUsage: " << ProgramName()
+            << " <command> [options]   (each command takes --help)\n\nCommands:\n";
+  for (const auto& [name, info] : CommandRegistry()) {
+    std::cout << "  " << name << std::string(name.size() < 22 ? 22 - name.size() : 1, ' ') << info.summary << "\n";
+  }
+}
+
 }  // namespace
+
+const std::string& ProgramName() { return MutableProgramName(); }
+
+int RunCommandLine(const std::string& program, const std::string& description, int argc, char** argv) {
+  MutableProgramName() = program;
+  if (argc < 2 || std::string(argv[1]) == "help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
+    PrintUsage(description);
+    return argc < 2 ? 1 : 0;
+  }
+  // `--version` as COLMAP users expect it: the `version` command with its defaults.
+  const std::string command = std::string(argv[1]) == "--version" ? "version" : argv[1];
+  const auto it = CommandRegistry().find(command);
+  if (it == CommandRegistry().end()) {
+    std::cerr << "ERROR: unknown command '" << command << "'\n";
+    PrintUsage(description);
+    return 1;
+  }
+  try {
+    return it->second.run(argc - 1, argv + 1);
+  } catch (const boost::program_options::error& e) {
+    bool has_percent = false;
+    for (int i = 1; i < argc; ++i) has_percent = has_percent || std::strchr(argv[i], '%') != nullptr;
+    std::cerr << "ERROR: " << command << ": " << ProgramOptionsMessage(e, has_percent) << " (see --help)\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "ERROR: " << e.what() << "\n";
+    return 1;
+  }
+}
 
 bool ParseCommandOptions(const std::string& command, const std::string& summary,
                          boost::program_options::options_description& options, int argc, char** argv,
@@ -92,7 +136,7 @@ bool ParseCommandOptions(const std::string& command, const std::string& summary,
   }
   po::store(parsed, vm);
   if (vm.count("help")) {
-    std::cout << "Usage: colmap_pointmvsnet " << command << " [options]\n" << summary << "\n\n" << all << "\n";
+    std::cout << "Usage: " << ProgramName() << " " << command << " [options]\n" << summary << "\n\n" << all << "\n";
     return false;
   }
   if (vm.count("project_path")) {

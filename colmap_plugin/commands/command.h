@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The executable's commands: each command file registers itself with MVS_REGISTER_COMMAND, so adding a
-// command touches only its own file.
+// The executables' commands: each command file registers itself with MVS_REGISTER_COMMAND, so adding a
+// command touches only its own file. colmap_pointmvsnet links the product's commands, colmap_pointmvsnet_research
+// the research tools' (pointmvsnet/research/commands/); both run them through RunCommandLine.
 #pragma once
 
 #include "colmap_plugin/formats/option_values.h"  // ParseNumberList, CheckImageSizeLimit, CheckDropWorstSources
@@ -31,6 +32,13 @@ struct CommandRegistrar {
 
 #define MVS_REGISTER_COMMAND(name, function, summary) \
   static ::mvs::CommandRegistrar mvs_command_registrar_##function(name, function, summary)
+
+// The executable's name, as usage lines and errors print it ("colmap_pointmvsnet" unless RunCommandLine set it).
+const std::string& ProgramName();
+
+// The whole of an executable's main(): dispatch to the registered command argv[1] (`--version` runs `version`),
+// usage with `description` for none, `help` or an unknown one; a thrown error prints "ERROR: ..." and returns 1.
+int RunCommandLine(const std::string& program, const std::string& description, int argc, char** argv);
 
 // Named sets of option values, as `colmap automatic_reconstructor --quality` has: the string option `selector`
 // names one, and its values apply to every option of it the user did not give (on the command line or in the

@@ -200,5 +200,18 @@ TEST(CommandOptions, APresetFillsTheOptionsNotGivenAndGivenOnesWin) {
   EXPECT_EQ(Parse({"--preset", "small"}).num_depth_planes, 96);
 }
 
+// This test binary links the product's commands as colmap_pointmvsnet does: the research tools' commands are in
+// colmap_pointmvsnet_research only, so the user's binary neither offers nor links them.
+TEST(CommandRegistry, TheProductBinaryHoldsTheProductsCommandsOnly) {
+  for (const std::string command : {"patch_match_stereo", "geometric_filter", "fusion", "dense", "batch", "train",
+                                    "import_depth_maps", "evaluate_cloud", "evaluate_depth", "version"}) {
+    EXPECT_EQ(CommandRegistry().count(command), 1u) << command;
+  }
+  for (const std::string command :
+       {"render_scene", "export_real_scene", "evaluate_network", "benchmark_network", "render_figure"}) {
+    EXPECT_EQ(CommandRegistry().count(command), 0u) << command << " is a research tool";
+  }
+}
+
 }  // namespace
 }  // namespace mvs

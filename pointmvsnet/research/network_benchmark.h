@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// What `colmap_pointmvsnet benchmark_network` measures: time, peak memory, multiply-accumulates and achieved
+// What `colmap_pointmvsnet_research benchmark_network` measures: time, peak memory, multiply-accumulates and achieved
 // GFLOP/s of each stage of Point-MVSNet (features, cost volume, 3D CNN, each flow iteration) on a rendered plane
 // scene (plane_scene.h), against this CPU's peak measured with a large matrix product in the same run, and the
 // tensor path the CPU kernels replace as the baseline of every ratio. Sizes above the coarse stage's limit are run

@@ -119,7 +119,7 @@ void ExportScene(const RealScene& scene, const std::string& root, int index, con
 
   std::ostringstream info;
   info.precision(9);
-  info << "# Real scene with sensor ground truth (colmap_pointmvsnet export_real_scene)\n";
+  info << "# Real scene with sensor ground truth (colmap_pointmvsnet_research export_real_scene)\n";
   info << "kind real\n";
   info << "source " << root << "\n";
   info << "scene " << scene.name << "\n";

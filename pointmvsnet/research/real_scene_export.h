@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// What `colmap_pointmvsnet export_real_scene` runs: one real multi-view scene (two-view samples that share frames,
-// merged by real_scenes.h) written as a scene folder in render_scene's layout (pointmvsnet/synthetic/scene_folder.h),
-// so that scripts/sparse_from_known_poses.sh, import_depth_maps and the fused-cloud comparison run on real photographs:
+// What `colmap_pointmvsnet_research export_real_scene` runs: one real multi-view scene (two-view samples that share
+// frames, merged by real_scenes.h) written as a scene folder in render_scene's layout
+// (pointmvsnet/synthetic/scene_folder.h), so that scripts/sparse_from_known_poses.sh, import_depth_maps and the
+// fused-cloud comparison run on real photographs:
 //   images/<sample>_<image name>     the images, byte copies (names unique across the merged samples)
 //   sparse/{cameras,images,points3D}.txt   one PINHOLE camera, the known poses, no points
 //   gt/depth_maps/<name>.bin         ground-truth depth in metres, COLMAP matrix format, 0 = invalid

@@ -100,7 +100,7 @@ SceneFolderSummary WriteSceneFolder(const Scene& scene, const std::string& path,
   const Eigen::AlignedBox3d bounds = scene.mesh.Bounds();
   std::ostringstream info;
   info.precision(9);
-  info << "# Synthetic scene with exact ground truth (colmap_pointmvsnet render_scene)\n";
+  info << "# Synthetic scene with exact ground truth (colmap_pointmvsnet_research render_scene)\n";
   info << "kind " << scene.options.kind << "\n";
   info << "seed " << scene.options.seed << "\n";
   info << "trajectory " << scene.options.trajectory << "\n";

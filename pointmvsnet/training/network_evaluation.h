@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The run behind `colmap_pointmvsnet evaluate_network`: the paper's per-iteration table on held-out data. For
+// The run behind `colmap_pointmvsnet_research evaluate_network`: the paper's per-iteration table on held-out data. For
 // every test view it runs the network up to each PointFlow iteration (coarse, flow_1, ...) and the classical
 // baseline (plane-sweep NCC stereo over the same source views, depth range and number of planes,
 // pointmvsnet/methods/plane_sweep_method.h), brings every map to the final iteration's resolution and scores it

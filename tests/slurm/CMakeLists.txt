@@ -11,7 +11,8 @@ add_test(NAME slurm_cluster_start
 add_test(NAME slurm_cluster_stop
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stop_local_slurm.sh ${MVS_SLURM_CLUSTER_DIR})
 add_test(NAME slurm_array_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:colmap_pointmvsnet>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:colmap_pointmvsnet>
+          $<TARGET_FILE:colmap_pointmvsnet_research>)
 
 set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm TIMEOUT 120)
 set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm TIMEOUT 120)

@@ -44,8 +44,9 @@ fatal() {
 }
 
 main() {
-  [[ $# -eq 1 ]] || { echo "usage: $0 COLMAP_POINTMVSNET" >&2; exit 2; }
+  [[ $# -eq 2 ]] || { echo "usage: $0 COLMAP_POINTMVSNET COLMAP_POINTMVSNET_RESEARCH" >&2; exit 2; }
   BIN=$(realpath "$1")
+  RESEARCH_BIN=$(realpath "$2")  # renders the scene
   [[ -x $BIN ]] || { echo "$BIN: not an executable (build colmap_pointmvsnet first)" >&2; exit 1; }
   export COLMAP_POINTMVSNET=$BIN COLMAP=${COLMAP:-colmap} QT_QPA_PLATFORM=offscreen
   local tool
@@ -73,7 +74,7 @@ main() {
   say "Slurm: $(sinfo --noheader --format='%P %D node(s) %c CPUs %t' | head -1) ($SLURM_CONF)"
 
   say "== scene: $NUM_VIEWS rendered views, COLMAP SfM"
-  "$BIN" render_scene --output_path "$WORK/scene" --Scene.kind object_ring --Scene.seed 11 \
+  "$RESEARCH_BIN" render_scene --output_path "$WORK/scene" --Scene.kind object_ring --Scene.seed 11 \
     --Scene.num_views "$NUM_VIEWS" --Scene.width 320 --Scene.height 240 > "$WORK/render.log" 2>&1 ||
     { cat "$WORK/render.log"; fatal "render_scene failed"; }
   SIFT_MAX_NUM_FEATURES=2048 bash "$SOURCE_ROOT/scripts/sparse_from_known_poses.sh" "$WORK/scene" "$WORK/dense" \

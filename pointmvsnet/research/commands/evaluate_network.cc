@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet evaluate_network: the paper's per-iteration table on held-out data (the network after each
-// PointFlow iteration against plane-sweep NCC stereo over the same views and planes), on synthetic test scenes
+// colmap_pointmvsnet_research evaluate_network: the paper's per-iteration table on held-out data (the network after
+// each PointFlow iteration against plane-sweep NCC stereo over the same views and planes), on synthetic test scenes
 // and, optionally, the TUM RGB-D pairs and the multi-view scenes merged from them. The run itself is
 // pointmvsnet/training/network_evaluation.h; this file parses the options, resolves the run-time defaults and
 // prints (and writes) the tables.

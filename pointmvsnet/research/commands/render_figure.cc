@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet render_figure: panels side by side in one PNG, each a photograph, a point cloud drawn
+// colmap_pointmvsnet_research render_figure: panels side by side in one PNG, each a photograph, a point cloud drawn
 // through a workspace camera, or a depth map in one colour scale shared by all depth panels (the documents'
 // pictures come from scripts/make_pictures.sh, which calls this).
 #include "colmap_plugin/commands/command.h"

@@ -6,6 +6,8 @@
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/sparse_model.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
+#include "colmap_plugin/formats/workspace.h"
+#include "colmap_plugin/stereo/import_depth_maps.h"
 #include "pointmvsnet/training/testing/real_sample_folder.h"
 #include "pointmvsnet/training/training_data.h"
 
@@ -106,7 +108,9 @@ TEST_F(ExportRealSceneTest, WritesTheMergedSceneInTheRenderedSceneLayout) {
   EXPECT_EQ(InfoValue(out_ + "/gt/scene_info.txt", "num_views"), 3);
 
   // The folder is a workspace whose images import_depth_maps finds in gt/depth_maps (the names match).
-  ASSERT_EQ(RunCommand({"import_depth_maps", "--workspace_path", out_, "--input_path", out_ + "/gt/depth_maps"}), 0);
+  EXPECT_EQ(ImportDepthMaps(Workspace(out_, /*check_images=*/false), out_ + "/gt/depth_maps", /*overwrite=*/true,
+                            NormalMapOptions{}),
+            3);
   for (const auto& [name, source] : expected)
     EXPECT_TRUE(fs::exists(out_ + "/stereo/depth_maps/" + name + ".photometric.bin")) << name;
 }

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet render_scene: a synthetic multi-view scene with exact ground truth, written as a folder
+// colmap_pointmvsnet_research render_scene: a synthetic multi-view scene with exact ground truth, written as a folder
 // (images/, sparse/ with the exact PINHOLE cameras, gt/ with depth and normal maps, mesh and scene info).
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/synthetic/scene_folder.h"

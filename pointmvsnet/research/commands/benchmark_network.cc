@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet benchmark_network: its options, then RunNetworkBenchmark
+// colmap_pointmvsnet_research benchmark_network: its options, then RunNetworkBenchmark
 // (pointmvsnet/research/network_benchmark.h).
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/research/network_benchmark.h"

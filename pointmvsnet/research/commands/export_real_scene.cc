@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// colmap_pointmvsnet export_real_scene: its options, then RunRealSceneExport
+// colmap_pointmvsnet_research export_real_scene: its options, then RunRealSceneExport
 // (pointmvsnet/research/real_scene_export.h).
 #include "colmap_plugin/commands/command.h"
 #include "pointmvsnet/research/real_scene_export.h"
