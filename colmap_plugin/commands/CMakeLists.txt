@@ -1,11 +1,13 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# mvs_command_line: what every command of both executables shares (options, presets, project files, dispatch,
-# pictures). The research tools' commands (pointmvsnet/research/commands/) link it, not the product's commands.
-set(MVS_COMMAND_LINE_SOURCES command.cc option_hints.cc project_file.cc refinement_options.cc picture.cc)
+# mvs_command_line: what the commands of both executables share (options, presets, project files, dispatch, the
+# stereo's and the filters' options, pictures). The research tools' commands (pointmvsnet/research/commands/) link
+# it, not the product's commands.
+set(MVS_COMMAND_LINE_SOURCES command.cc option_hints.cc project_file.cc refinement_options.cc stereo_options.cc
+    fusion_options.cc picture.cc)
 add_library(mvs_command_line ${MVS_COMMAND_LINE_SOURCES})
 target_include_directories(mvs_command_line PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mvs_command_line PUBLIC mvs_colmap_formats mvs_depth_methods_whole Boost::program_options opencv_core
-                      PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(mvs_command_line PUBLIC mvs_stereo mvs_fusion_bridge mvs_colmap_formats mvs_depth_methods_whole
+                      Boost::program_options opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 
 # One file per command; each registers itself (command.h), so new commands need no edit here. The commands
 # are an object library so that tests can run them in-process (the registrations come along).

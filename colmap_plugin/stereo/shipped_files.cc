@@ -27,6 +27,12 @@ std::string ShippedWeightsPath() {
   return installed.string();
 }
 
+std::string ShippedScriptPath(const std::string& name) {
+  const fs::path installed = InstalledShareFolder() / "scripts" / name;
+  if (!InstalledShareFolder().empty() && fs::exists(installed)) return installed.string();
+  return (fs::path(MVS_SOURCE_DIR) / "scripts" / name).string();
+}
+
 std::string DefaultTumPairsPath() {
   return (fs::path(MVS_SOURCE_DIR).parent_path() / "shared" / "data" / "tum-rgbd-pairs").string();
 }

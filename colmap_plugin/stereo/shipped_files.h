@@ -11,6 +11,9 @@ namespace mvs {
 // The shipped network: <prefix>/share/colmap_pointmvsnet/weights/point_mvsnet.weights, else
 // <source>/weights/point_mvsnet.weights. Returns the installed path when neither exists (for the error).
 std::string ShippedWeightsPath();
+// A shipped script: <prefix>/share/colmap_pointmvsnet/scripts/<name>, else <source>/scripts/<name>.
+std::string ShippedScriptPath(const std::string& name);
+
 // The TUM RGB-D validation pairs of the source tree's shared data (<source>/../shared/data/tum-rgbd-pairs).
 std::string DefaultTumPairsPath();
 

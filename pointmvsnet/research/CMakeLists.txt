@@ -2,7 +2,9 @@
 # mvs_research: what only makes or judges the shipped weights: benchmark_network's measurements
 # (network_benchmark.h), export_real_scene's real scenes (real_scene_export.h); plane_scene.h is the scene of the
 # benchmark and of the network's tests. No product library includes it (tests/include_graph.sh).
-add_library(mvs_research network_benchmark.cc real_scene_export.cc)
+add_library(mvs_research network_benchmark.cc real_scene_export.cc fused_comparison_table.cc)
 target_include_directories(mvs_research PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_research PUBLIC mvs_pointmvsnet mvs_depth_methods_whole mvs_training mvs_colmap_formats
                       opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+
+mvs_add_test(research_test SOURCES fused_comparison_table_test.cc LIBS mvs_research LABELS unit)

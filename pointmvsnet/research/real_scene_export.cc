@@ -148,6 +148,10 @@ void RealSceneExportOptions::Check() const {
   if (o.index >= 0 && o.output_path.empty()) throw std::invalid_argument("export_real_scene: --output_path is empty");
 }
 
+int CountRealScenes(const std::string& input_path, int min_frames) {
+  return static_cast<int>(MultiViewScenes(input_path, min_frames).size());
+}
+
 void RunRealSceneExport(const RealSceneExportOptions& o) {
   o.Check();
   const std::vector<RealScene> scenes = MultiViewScenes(o.input_path, o.min_frames);

@@ -27,4 +27,7 @@ struct RealSceneExportOptions {
 // file on a bad input.
 void RunRealSceneExport(const RealSceneExportOptions& options);
 
+// How many scenes of at least `min_frames` frames the samples under `input_path` merge into (the indices 0 .. n-1).
+int CountRealScenes(const std::string& input_path, int min_frames);
+
 }  // namespace mvs

@@ -158,39 +158,6 @@ void FillAccuracy(const DepthMetrics& metrics, TrainingLogRow* row) {
   row->within_2 = metrics.accurate_fraction_relative.at(2);
 }
 
-std::string DataDescription(const TrainingRunOptions& options, const TrainingDataOptions& data) {
-  std::ostringstream out;
-  out << "data=synthetic scenes rendered in memory (pointmvsnet/training/training_data.h): kinds";
-  for (const std::string& kind : data.kinds) out << " " << kind;
-  out << "; " << data.width << "x" << data.height << ", ";
-  if (data.min_num_views > 0 && data.min_num_views < data.num_views) out << data.min_num_views << "-";
-  out << data.num_views << " views";
-  if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
-    out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
-  if (data.StretchesDepthRange()) out << ", depth ranges stretched " << data.DepthRangeStretchText();
-  if (data.ground_truth_seen_only) out << ", loss on the pixels a source sees";
-  out << ", sources by the geometric "
-      << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
-  if (!options.real_data_path.empty() && options.real_fraction > 0)
-    out << "real_data=" << options.real_data_path << " (real photographs with ground truth, research use only: see "
-        << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
-        << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
-  if (!options.workspace_data_path.empty() && options.workspace_fraction > 0)
-    out << "workspace_data=" << options.workspace_data_path
-        << (options.workspace_labels == "none"
-                ? " (photometric self-supervision: no labels, the sources warped into the reference, smoothness " +
-                      std::to_string(options.photometric_smoothness) + ")"
-                : " (self-training: the geometric depth maps of these dense workspaces as labels, no ground truth)")
-        << ", " << 100 * options.workspace_fraction << " % of the steps, " << options.workspace_max_image_size
-        << " px, up to " << options.workspace_max_sources << " sources\n";
-  if (options.freeze_batch_norm) out << "freeze_batch_norm=1 (batch norm in inference mode, statistics unchanged)\n";
-  if (options.statistics_only)
-    out << "statistics_only=1 (these steps moved only the batch-norm running statistics; no parameter changed)\n";
-  out << "augment="
-      << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG" : "none") << "\n";
-  return out.str();
-}
-
 // The real multi-view validation of the weights just saved (the schedule of inference: the three iterations of
 // patch_match_stereo's defaults), as evaluate_network scores real views: relative error thresholds, abs rel.
 void ValidateOnRealViews(const TrainingRunPaths& paths, const Trainer& trainer, const TrainingRunOptions& o,
@@ -486,7 +453,7 @@ TrainingRunResult RunTraining(const TrainingRunOptions& o) {
          << "\nbatch_norm_momentum=" << o.batch_norm_momentum << "\ncoarse_only_epochs=" << o.coarse_only_epochs
          << "\ntrained_flow_scales=" << o.flow_scales << "\ntrained_flow_step_fractions=" << o.flow_step_fractions
          << "\n"
-         << DataDescription(o, training_samples.synthetic_options());
+         << TrainingDataDescription(o, training_samples.synthetic_options());
     WriteFileAtomically(paths.info, info.str());
     if (std::filesystem::exists(paths.log)) PlotTrainingCurve(ReadTrainingLog(paths.log), paths.curve);
     last_checkpoint = std::chrono::steady_clock::now();

@@ -4,6 +4,7 @@
 #include "colmap_plugin/formats/option_values.h"
 
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -74,6 +75,39 @@ NetworkConfig TrainingRunOptions::Network() const {
   network.coarse_cost = CoarseCostFromName(coarse_cost);
   network.correlation_groups = correlation_groups;
   return network;
+}
+
+std::string TrainingDataDescription(const TrainingRunOptions& options, const TrainingDataOptions& data) {
+  std::ostringstream out;
+  out << "data=synthetic scenes rendered in memory (pointmvsnet/training/training_data.h): kinds";
+  for (const std::string& kind : data.kinds) out << " " << kind;
+  out << "; " << data.width << "x" << data.height << ", ";
+  if (data.min_num_views > 0 && data.min_num_views < data.num_views) out << data.min_num_views << "-";
+  out << data.num_views << " views";
+  if (data.min_ring_views > 0 && data.min_ring_views < data.ring_views)
+    out << ", object rings of " << data.min_ring_views << "-" << data.ring_views << " cameras";
+  if (data.StretchesDepthRange()) out << ", depth ranges stretched " << data.DepthRangeStretchText();
+  if (data.ground_truth_seen_only) out << ", loss on the pixels a source sees";
+  out << ", sources by the geometric "
+      << "MVSNet score, training photos only, scene seeds of split 'train' base " << options.seed << "\n";
+  if (!options.real_data_path.empty() && options.real_fraction > 0)
+    out << "real_data=" << options.real_data_path << " (real photographs with ground truth, research use only: see "
+        << "the data's README), " << 100 * options.real_fraction << " % of the steps, scaled to "
+        << options.real_max_image_size << " px, up to " << options.real_max_sources << " sources\n";
+  if (!options.workspace_data_path.empty() && options.workspace_fraction > 0)
+    out << "workspace_data=" << options.workspace_data_path
+        << (options.workspace_labels == "none"
+                ? " (photometric self-supervision: no labels, the sources warped into the reference, smoothness " +
+                      std::to_string(options.photometric_smoothness) + ")"
+                : " (self-training: the geometric depth maps of these dense workspaces as labels, no ground truth)")
+        << ", " << 100 * options.workspace_fraction << " % of the steps, " << options.workspace_max_image_size
+        << " px, up to " << options.workspace_max_sources << " sources\n";
+  if (options.freeze_batch_norm) out << "freeze_batch_norm=1 (batch norm in inference mode, statistics unchanged)\n";
+  if (options.statistics_only)
+    out << "statistics_only=1 (these steps moved only the batch-norm running statistics; no parameter changed)\n";
+  out << "augment="
+      << (options.augment ? "per-view exposure, white balance, tone, vignetting, blur, noise, JPEG" : "none") << "\n";
+  return out.str();
 }
 
 }  // namespace mvs

@@ -98,4 +98,7 @@ struct TrainingRunOptions {
   NetworkConfig Network() const;
 };
 
+// The lines of the weights' info file that say what the run trained on (data, labels, augmentation).
+std::string TrainingDataDescription(const TrainingRunOptions& options, const TrainingDataOptions& data);
+
 }  // namespace mvs

@@ -15,5 +15,8 @@ target_link_libraries(colmap_pointmvsnet_research PRIVATE mvs_research_commands)
 install(TARGETS colmap_pointmvsnet_research RUNTIME DESTINATION bin)
 
 file(GLOB MVS_RESEARCH_COMMAND_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+list(REMOVE_ITEM MVS_RESEARCH_COMMAND_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/compare_fused_test.cc)
 mvs_add_test(research_commands_test SOURCES ${MVS_RESEARCH_COMMAND_TESTS}
              LIBS mvs_research_commands mvs_fusion_bridge_testing LABELS unit)
+# compare_fused through the real COLMAP (SfM, fusion): about a minute, so e2e.
+mvs_add_test(compare_fused_test SOURCES compare_fused_test.cc LIBS mvs_research_commands LABELS e2e WHOLE_BINARY)
