@@ -81,33 +81,6 @@ void FilterCommandOptions::Finish(const std::string& command) {
   filter.Check();
 }
 
-bool CheckEveryViewHasMaps(const Workspace& workspace, const std::string& type, bool allow_partial) {
-  const std::vector<PatchMatchEntry> entries = workspace.ReadPatchMatchEntries();
-  std::vector<std::string> without;
-  for (const PatchMatchEntry& entry : entries) {
-    if (!std::filesystem::exists(workspace.DepthMapPath(entry.reference, type))) without.push_back(entry.reference);
-  }
-  std::cout << entries.size() - without.size() << " of " << entries.size() << " views of "
-            << workspace.PatchMatchConfigPath() << " have " << type << " depth maps";
-  if (without.empty()) {
-    std::cout << std::endl;
-    return true;
-  }
-  std::cout << "; without: ";
-  for (size_t i = 0; i < without.size() && i < 5; ++i) std::cout << (i ? ", " : "") << without[i];
-  if (without.size() > 5) std::cout << " and " << without.size() - 5 << " more";
-  std::cout << std::endl;
-  if (allow_partial) {
-    std::cout << "Going on with the views that have them (--allow_partial 1)" << std::endl;
-    return true;
-  }
-  std::cerr << "ERROR: " << without.size() << " views have no " << type
-            << " depth maps, so the result would cover part of the workspace: run patch_match_stereo on them, or "
-               "pass --allow_partial 1 for a partial result"
-            << std::endl;
-  return false;
-}
-
 void AddStereoFusionOptions(po::options_description* options, StereoFusionOptions* o) {
   // clang-format off
   options->add_options()
@@ -129,19 +102,6 @@ void AddStereoFusionOptions(po::options_description* options, StereoFusionOption
       ("StereoFusion.num_threads", po::value<int>(&o->num_threads)->default_value(o->num_threads), "")
       ("StereoFusion.mask_path", po::value<std::string>(&o->mask_path)->default_value(o->mask_path), "");
   // clang-format on
-}
-
-void PrintGeometricFilterSummary(const GeometricFilterResult& result) {
-  size_t input = 0, kept = 0;
-  for (const GeometricFilterViewResult& view : result.views) {
-    input += view.num_input;
-    kept += view.num_kept;
-  }
-  std::cout << "Geometric filter kept " << kept << " of " << input << " depths (" << std::fixed << std::setprecision(1)
-            << (input > 0 ? 100.0 * kept / input : 0.0) << " %) in " << result.views.size() << " views"
-            << std::defaultfloat << std::endl;
-  std::cout << "Elapsed time: " << std::fixed << std::setprecision(3) << result.seconds / 60.0 << " [minutes]"
-            << std::defaultfloat << std::endl;
 }
 
 }  // namespace mvs

@@ -3,6 +3,7 @@
 // --PhotometricFilter.*, --StereoFusion.*), with the libraries' defaults shown in --help.
 #pragma once
 
+#include "colmap_plugin/stereo/workspace_fusion.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/geometric_filter.h"
 
@@ -23,14 +24,6 @@ struct FilterCommandOptions {
   void Finish(const std::string& command);
 };
 
-// Says how many views of patch-match.cfg have `type` depth maps, naming the first views without. False when some
-// lack them and partial results were not asked for (the commands then exit 2, having written nothing): a cloud of
-// 3 views out of 20 must not pass for the workspace's.
-bool CheckEveryViewHasMaps(const Workspace& workspace, const std::string& type, bool allow_partial);
-
 void AddStereoFusionOptions(boost::program_options::options_description* options, StereoFusionOptions* fusion);
-
-// "Geometric filter: view i / N ..." lines come from the library; this prints the COLMAP-style summary.
-void PrintGeometricFilterSummary(const GeometricFilterResult& result);
 
 }  // namespace mvs

@@ -26,17 +26,7 @@ int RunGeometricFilter(int argc, char** argv) {
   filter.Add(&options);
   if (!ParseCommandOptions("geometric_filter", kSummary, options, argc, argv)) return 0;
   filter.Finish("geometric_filter");
-
-  std::cout << "\n==============================================================================\n"
-               "Geometric filter\n"
-               "==============================================================================\n";
-  const Workspace workspace(workspace_path, /*check_images=*/false);
-  if (!CheckEveryViewHasMaps(workspace, filter.filter.input_type, filter.allow_partial)) return 2;
-  const GeometricFilterResult result = GeometricFilter(workspace, filter.filter);
-  const std::vector<std::string> fused = WriteWorkspaceFusionConfig(workspace, filter.filter.output_type);
-  std::cout << "Wrote " << workspace.FusionConfigPath() << " (" << fused.size() << " images)" << std::endl;
-  PrintGeometricFilterSummary(result);
-  return 0;
+  return FilterWorkspace(workspace_path, filter.filter, filter.allow_partial);
 }
 
 }  // namespace

@@ -2,9 +2,10 @@
 # mvs_stereo: what `patch_match_stereo` (and `dense`, `batch`) runs, as a library: the plan of every view, shards,
 # locks and resume (stereo_runner), the per-view stages from the method's estimate to the written maps
 # (stereo_view_maps), the record of what made each view's maps (stereo_map_record), the memory check before any work
-# (stereo_memory) and the finish of the workspace (stereo_finish). The commands parse options and call RunStereo.
+# (stereo_memory), the finish of the workspace (stereo_finish) and the filter and fusion of a workspace's maps
+# (workspace_fusion: geometric_filter, fusion). The commands parse options and call RunStereo.
 add_library(mvs_stereo stereo_runner.cc stereo_view_maps.cc stereo_finish.cc stereo_memory.cc stereo_map_record.cc
-            dense_scene.cc import_depth_maps.cc
+            dense_scene.cc import_depth_maps.cc workspace_fusion.cc
             shipped_files.cc)
 target_include_directories(mvs_stereo PUBLIC ${PROJECT_SOURCE_DIR})
 # Only shipped_files.cc turns this into paths; every default is resolved at run time (installed or source tree).
