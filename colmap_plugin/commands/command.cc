@@ -57,11 +57,6 @@ void StorePreset(const std::string& command, const OptionPresets& presets,
   po::store(po::command_line_parser(static_cast<int>(argv.size()), argv.data()).options(options).run(), *vm);
 }
 
-std::string& MutableProgramName() {
-  static std::string name = "colmap_pointmvsnet";
-  return name;
-}
-
 void PrintUsage(const std::string& description) {
   std::cout << ProgramName() << ": " << description << "\n\nUsage: " << ProgramName()
             << " <command> [options]   (each command takes --help)\n\nCommands:\n";
@@ -72,10 +67,8 @@ void PrintUsage(const std::string& description) {
 
 }  // namespace
 
-const std::string& ProgramName() { return MutableProgramName(); }
-
 int RunCommandLine(const std::string& program, const std::string& description, int argc, char** argv) {
-  MutableProgramName() = program;
+  SetProgramName(program);
   if (argc < 2 || std::string(argv[1]) == "help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
     PrintUsage(description);
     return argc < 2 ? 1 : 0;

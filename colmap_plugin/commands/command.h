@@ -33,9 +33,6 @@ struct CommandRegistrar {
 #define MVS_REGISTER_COMMAND(name, function, summary) \
   static ::mvs::CommandRegistrar mvs_command_registrar_##function(name, function, summary)
 
-// The executable's name, as usage lines and errors print it ("colmap_pointmvsnet" unless RunCommandLine set it).
-const std::string& ProgramName();
-
 // The whole of an executable's main(): dispatch to the registered command argv[1] (`--version` runs `version`),
 // usage with `description` for none, `help` or an unknown one; a thrown error prints "ERROR: ..." and returns 1.
 int RunCommandLine(const std::string& program, const std::string& description, int argc, char** argv);

@@ -2,9 +2,23 @@
 #include "colmap_plugin/commands/option_hints.h"
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 namespace mvs {
+namespace {
+
+std::string& MutableProgramName() {
+  static std::string name = "colmap_pointmvsnet";
+  return name;
+}
+
+}  // namespace
+
+const std::string& ProgramName() { return MutableProgramName(); }
+
+void SetProgramName(const std::string& name) { MutableProgramName() = name; }
+
 namespace {
 
 size_t EditDistance(const std::string& a, const std::string& b) {

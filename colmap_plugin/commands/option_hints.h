@@ -9,6 +9,11 @@
 
 namespace mvs {
 
+// The executable's name, as usage lines and errors print it ("colmap_pointmvsnet" unless set, as RunCommandLine
+// sets it).
+const std::string& ProgramName();
+void SetProgramName(const std::string& name);
+
 // " (did you mean --X?)" for the option name nearest to `name`, when one is near enough to be a typo; else "".
 std::string NearestOptionHint(const std::string& name, const boost::program_options::options_description& options);
 

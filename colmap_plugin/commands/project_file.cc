@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/commands/project_file.h"
 
-#include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/option_hints.h"
 
 #include <sstream>

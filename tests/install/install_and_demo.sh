@@ -12,6 +12,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log"
 [[ -x $PREFIX/bin/colmap_pointmvsnet ]] || fail "no bin/colmap_pointmvsnet in the prefix"
+[[ -x $PREFIX/bin/colmap_pointmvsnet_research ]] || fail "no bin/colmap_pointmvsnet_research (the demo renders its scene with it)"
 [[ -f $PREFIX/share/colmap_pointmvsnet/weights/point_mvsnet.weights ]] || fail "no weights in the prefix"
 [[ -f $PREFIX/share/colmap_pointmvsnet/weights/research_only/point_mvsnet.weights ]] ||
   fail "no research-only weights in the prefix"
@@ -44,6 +45,7 @@ awk -v f="$F" 'BEGIN { exit !(f > 60) }' || fail "seen-surface F-score $F % <= 6
 DEB=$(ls "$WORK"/package/*.deb)
 dpkg-deb -c "$DEB" > "$WORK/package.txt"
 grep -q "./usr/bin/colmap_pointmvsnet" "$WORK/package.txt" || fail "the package has no /usr/bin/colmap_pointmvsnet"
+grep -q "./usr/bin/colmap_pointmvsnet_research" "$WORK/package.txt" || fail "the package has no /usr/bin/colmap_pointmvsnet_research"
 grep -q "./usr/share/colmap_pointmvsnet/weights/point_mvsnet.weights" "$WORK/package.txt" || fail "no weights in the package"
 grep -q "./usr/share/colmap_pointmvsnet/weights/research_only/point_mvsnet.weights" "$WORK/package.txt" ||
   fail "no research-only weights in the package"
