@@ -2,6 +2,7 @@
 #include "fusion_bridge/subprocess.h"
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <stdexcept>
@@ -56,6 +57,7 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
   args.push_back(nullptr);
 
   pid_t pid = 0;
+  const auto start = std::chrono::steady_clock::now();
   const int spawn_error = posix_spawnp(&pid, argv[0].c_str(), &file_actions.actions, nullptr, args.data(), environ);
   close(pipe_fds[1]);
   if (spawn_error != 0) {
@@ -84,6 +86,7 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error("waitpid on '" + argv[0] + "' failed: " + strerror(errno));
   }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {

@@ -13,6 +13,7 @@ struct SubprocessResult {
   int signal = 0;      // the signal that ended it, 0 if it exited
   std::string output;  // stdout and stderr interleaved as written, at most max_output_bytes (the tail)
   bool output_truncated = false;
+  double seconds = 0;  // wall time from the start to the exit
 
   bool Succeeded() const { return signal == 0 && exit_code == 0; }
   // The last `max_lines` lines of the output.

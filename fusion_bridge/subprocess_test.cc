@@ -36,6 +36,12 @@ TEST(RunSubprocess, KeepsTheTailOfLongOutput) {
   EXPECT_EQ(result.OutputTail(2), "4999\n5000");
 }
 
+TEST(RunSubprocess, MeasuresTheWallTime) {
+  const SubprocessResult result = RunSubprocess({"sh", "-c", "sleep 0.3"});
+  EXPECT_GE(result.seconds, 0.3);
+  EXPECT_LT(result.seconds, 5.0);
+}
+
 TEST(RunSubprocess, MissingProgramIsAClearError) {
   try {
     RunSubprocess({"/nonexistent/colmap", "help"});

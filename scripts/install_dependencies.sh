@@ -17,6 +17,7 @@ packages=(
   slurm-wlm munge                         # tests/slurm: a one-node Slurm cluster on localhost (scripts/slurm/)
   clang libclang-rt-14-dev                # libFuzzer and sanitizers for the fuzz targets of the readers (tests/fuzz)
   clang-format                            # the code's one format (.clang-format), checked by tests/format_check.sh
+  time                                    # GNU time: wall time and peak memory of each run of benchmark_stereo
 )
 
 missing=()
