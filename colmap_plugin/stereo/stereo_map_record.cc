@@ -2,6 +2,7 @@
 #include "colmap_plugin/stereo/stereo_map_record.h"
 
 #include "colmap_plugin/formats/option_values.h"
+#include "pointmvsnet/methods/depth_method.h"
 
 namespace mvs {
 namespace {
@@ -65,9 +66,12 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   const NormalMapOptions& normals = o.geometric.normals;
   record.Set("normals", std::to_string(normals.window_radius) + "," + std::to_string(normals.window_step) + "," +
                             FormatDouble(normals.max_relative_depth_difference));
-  if (o.method == "plane_sweep") {
-    AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
-    record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.plane_sweep_extra_window_shares));
+  const DepthMethodTraits traits = DepthMethodTraitsOf(o.method);
+  if (!traits.learned) {  // a classical method: its sweep's settings if it is the sweep, no network
+    if (traits.sweeps_planes) {
+      AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
+      record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.plane_sweep_extra_window_shares));
+    }
     return record;
   }
   record.Set("weights_sha256", weights_sha256);

@@ -2,6 +2,7 @@
 #include "colmap_plugin/stereo/stereo_memory.h"
 
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/depth_method.h"
 
 #include <sys/resource.h>
 
@@ -50,8 +51,8 @@ int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int heigh
   // The sweeps hold every plane's NCC maps only for the semi-global aggregation or when asked to.
   const bool sweep_volumes = options.plane_sweep.semi_global || options.plane_sweep.hold_cost_volumes;
   const double sweep_volume_bytes = sweep_volumes ? 4.0 * options.SweepNumPlanes() * pixels * 2 : 0.0;
-  const double view_share = (1 + views) / 6;  // the fit's 5 views: images and pyramids grow with the views
-  if (options.method == "plane_sweep") {
+  const double view_share = (1 + views) / 6;           // the fit's 5 views: images and pyramids grow with the views
+  if (!DepthMethodTraitsOf(options.method).learned) {  // a classical method: images, pyramids, its sweeps
     return static_cast<int64_t>(kSweepOnlyProcessBytes + kSweepOnlyBytesPerPixel * pixels * view_share +
                                 sweep_volume_bytes);
   }
@@ -105,7 +106,7 @@ std::string ViewMemoryProblem(const StereoOptions& options, const std::string& v
   const cv::Size size = NetworkImageSize(width, height, options.max_image_size);
   std::ostringstream message;
   message << view_name << " (" << size.width << "x" << size.height << ", " << num_views << " views";
-  if (options.method != "plane_sweep") message << ", " << options.num_depth_planes << " planes";
+  if (DepthMethodTraitsOf(options.method).learned) message << ", " << options.num_depth_planes << " planes";
   message << ") needs about " << FormatBytes(needed)
           << " (estimated), more than this machine can give: " << FormatBytes(usable);
   if (memory.address_space_left_bytes >= 0 && memory.address_space_left_bytes == usable) {
@@ -114,7 +115,7 @@ std::string ViewMemoryProblem(const StereoOptions& options, const std::string& v
     message << " available of " << FormatBytes(memory.total_bytes);
   }
   message << ". Lower --PatchMatchStereo.max_image_size";
-  if (options.method != "plane_sweep") message << " or --PointMVSNet.num_depth_planes";
+  if (DepthMethodTraitsOf(options.method).learned) message << " or --PointMVSNet.num_depth_planes";
   message << ", or run on a larger machine; --PatchMatchStereo.check_memory 0 skips this check";
   return message.str();
 }

@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/stereo/stereo_memory.h"
 
+#include "pointmvsnet/methods/depth_method.h"
+
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -9,6 +15,33 @@
 
 namespace mvs {
 namespace {
+
+// A classical method of this test only: registered with the default traits (not learned, not the plane sweep).
+class ConstantDepth : public DepthMethod {
+ public:
+  DepthEstimate Estimate(const InputView&, const std::vector<InputView>&, double, double) const override { return {}; }
+  std::string Description() const override { return "constant depth"; }
+};
+std::unique_ptr<DepthMethod> CreateConstantDepth(const DepthMethodOptions&) {
+  return std::make_unique<ConstantDepth>();
+}
+MVS_REGISTER_DEPTH_METHOD("constant_depth", CreateConstantDepth);
+
+// A method's memory follows what it says it is, not its name: a classical method other than the plane sweep holds
+// no network (it was estimated as the network when the estimate checked for the name "plane_sweep").
+TEST(StereoMemory, AClassicalMethodIsEstimatedWithoutTheNetwork) {
+  StereoOptions classical, sweep, network;
+  classical.method = "constant_depth";
+  sweep.method = "plane_sweep";
+  EXPECT_EQ(EstimateViewPeakBytes(classical, 640, 480, 5), EstimateViewPeakBytes(sweep, 640, 480, 5));
+  EXPECT_LT(2 * EstimateViewPeakBytes(classical, 640, 480, 5), EstimateViewPeakBytes(network, 640, 480, 5));
+  MachineMemory memory;
+  memory.total_bytes = 24000000000;
+  memory.available_bytes = 100000000;  // too little for any view: the message names no network planes
+  const std::string problem = ViewMemoryProblem(classical, "a.png", 640, 480, 5, memory);
+  EXPECT_NE(problem.find("a.png (640x480, 5 views)"), std::string::npos) << problem;
+  EXPECT_EQ(problem.find("planes"), std::string::npos) << problem;
+}
 
 // Peaks measured with /usr/bin/time (docs/benchmark.md, "Memory"): the estimate may err high, by at most 40 %,
 // and never low by more than 5 %.

@@ -222,7 +222,7 @@ void StereoOptions::Check() const {
     require(share > 0 && share < 0.5,
             "--PlaneSweep.extra_window_shares: each share must be in (0, 0.5), got " + std::to_string(share));
   }
-  require(plane_sweep_extra_window_shares.empty() || method == "plane_sweep",
+  require(plane_sweep_extra_window_shares.empty() || DepthMethodTraitsOf(method).sweeps_planes,
           "--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep (the network's further sweeps "
           "are --PatchMatchStereo.sweep_candidate_extra_window_shares)");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
@@ -285,7 +285,7 @@ int StereoOptions::CudaDeviceIndex() const {
 }
 
 size_t StereoOptions::NumSweepMapKinds() const {
-  if (method == "plane_sweep")
+  if (DepthMethodTraitsOf(method).sweeps_planes)
     return plane_sweep_extra_window_shares.empty() ? 0 : 1 + plane_sweep_extra_window_shares.size();
   return sweep_candidate ? 1 + extra_sweep_window_shares.size() : 0;
 }
@@ -377,7 +377,7 @@ StereoReport RunStereo(const StereoOptions& options) {
     }
     if (!worst_problem.empty()) throw std::runtime_error(worst_problem);
   }
-  if (options.method == "point_mvsnet") {
+  if (DepthMethodTraitsOf(options.method).learned) {
     const int num_cuda = DepthEstimator::NumCudaDevices();
     if (options.device == "cuda" && num_cuda == 0) {
       throw std::runtime_error(
@@ -408,11 +408,11 @@ StereoReport RunStereo(const StereoOptions& options) {
   // The sweeps' options (SweepMapKind's order). With method plane_sweep and further windows, the first is the
   // method's own sweep: all are computed in one pass, the first becomes the view's map, the others its candidates.
   std::vector<PlaneSweepOptions> sweep_candidate_options;
-  const bool sweep_is_method = options.method == "plane_sweep";
+  const bool sweep_is_method = DepthMethodTraitsOf(options.method).sweeps_planes;
   if (needs_method) {
     DepthMethodOptions method_options = MethodOptions(options);
     method = CreateDepthMethod(options.method, method_options);  // the base weights checked, with its messages
-    if (options.adapt_statistics && options.method == "point_mvsnet") {
+    if (options.adapt_statistics && DepthMethodTraitsOf(options.method).learned) {
       method_options.weights_path =
           AdaptStatisticsToWorkspace(options.workspace_path, AdaptationOptions(options, method_options.weights_path))
               .weights_path;

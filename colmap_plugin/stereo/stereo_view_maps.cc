@@ -9,6 +9,7 @@
 #include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
+#include "pointmvsnet/methods/depth_method.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_method.h"
 
@@ -39,7 +40,7 @@ constexpr size_t kMaxSharedSweepBytes = size_t{1} << 30;
 }  // namespace
 
 std::string WeightsSha256(const StereoOptions& options) {
-  if (options.method != "point_mvsnet") return "";
+  if (!DepthMethodTraitsOf(options.method).learned) return "";
   const std::string path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
   if (!fs::is_regular_file(path)) return "";
   return FileSha256(path);

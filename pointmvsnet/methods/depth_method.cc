@@ -7,15 +7,31 @@
 namespace mvs {
 namespace {
 
-std::map<std::string, DepthMethodFactory>& Registry() {
-  static std::map<std::string, DepthMethodFactory> registry;
+struct RegisteredMethod {
+  DepthMethodFactory factory;
+  DepthMethodTraits traits;
+};
+
+std::map<std::string, RegisteredMethod>& Registry() {
+  static std::map<std::string, RegisteredMethod> registry;
   return registry;
+}
+
+const RegisteredMethod& Registered(const std::string& name) {
+  const auto it = Registry().find(name);
+  if (it == Registry().end()) {
+    std::string known;
+    for (const std::string& candidate : DepthMethodNames()) known += (known.empty() ? "" : ", ") + candidate;
+    throw std::invalid_argument("unknown stereo method '" + name + "' (known: " + known + ")");
+  }
+  return it->second;
 }
 
 }  // namespace
 
-DepthMethodRegistrar::DepthMethodRegistrar(const std::string& name, DepthMethodFactory factory) {
-  Registry()[name] = std::move(factory);
+DepthMethodRegistrar::DepthMethodRegistrar(const std::string& name, DepthMethodFactory factory,
+                                           DepthMethodTraits traits) {
+  Registry()[name] = RegisteredMethod{std::move(factory), traits};
 }
 
 std::vector<std::string> DepthMethodNames() {
@@ -27,13 +43,9 @@ std::vector<std::string> DepthMethodNames() {
 bool IsDepthMethod(const std::string& name) { return Registry().count(name) > 0; }
 
 std::unique_ptr<DepthMethod> CreateDepthMethod(const std::string& name, const DepthMethodOptions& options) {
-  const auto it = Registry().find(name);
-  if (it == Registry().end()) {
-    std::string known;
-    for (const std::string& candidate : DepthMethodNames()) known += (known.empty() ? "" : ", ") + candidate;
-    throw std::invalid_argument("unknown stereo method '" + name + "' (known: " + known + ")");
-  }
-  return it->second(options);
+  return Registered(name).factory(options);
 }
+
+DepthMethodTraits DepthMethodTraitsOf(const std::string& name) { return Registered(name).traits; }
 
 }  // namespace mvs

@@ -35,16 +35,30 @@ class DepthMethod {
 
 using DepthMethodFactory = std::function<std::unique_ptr<DepthMethod>(const DepthMethodOptions&)>;
 
+// What the pipeline asks of a method by name, before or without creating it, in place of checks on its name. A
+// method registers them beside its factory; the defaults describe a classical method that needs nothing else.
+struct DepthMethodTraits {
+  // A learned network: it reads a weights file (whose hash each view's record holds), runs on --PointMVSNet.device,
+  // adapts its batch-norm statistics to the workspace, and its memory is the network's.
+  bool learned = false;
+  // The NCC plane sweep itself: its further windows (--PlaneSweep.extra_window_shares) come from the same pass as its
+  // map, and its record holds the sweep's settings.
+  bool sweeps_planes = false;
+};
+
 // Throws std::invalid_argument listing the known names for an unknown one.
 std::unique_ptr<DepthMethod> CreateDepthMethod(const std::string& name, const DepthMethodOptions& options);
 std::vector<std::string> DepthMethodNames();  // sorted
 bool IsDepthMethod(const std::string& name);
+// Throws std::invalid_argument as CreateDepthMethod for an unknown name.
+DepthMethodTraits DepthMethodTraitsOf(const std::string& name);
 
 struct DepthMethodRegistrar {
-  DepthMethodRegistrar(const std::string& name, DepthMethodFactory factory);
+  DepthMethodRegistrar(const std::string& name, DepthMethodFactory factory, DepthMethodTraits traits = {});
 };
 
-#define MVS_REGISTER_DEPTH_METHOD(name, factory) \
-  static ::mvs::DepthMethodRegistrar mvs_depth_method_registrar_##factory(name, factory)
+// MVS_REGISTER_DEPTH_METHOD(name, factory) or MVS_REGISTER_DEPTH_METHOD(name, factory, traits).
+#define MVS_REGISTER_DEPTH_METHOD(name, factory, ...) \
+  static ::mvs::DepthMethodRegistrar mvs_depth_method_registrar_##factory(name, factory, ##__VA_ARGS__)
 
 }  // namespace mvs

@@ -24,6 +24,15 @@ TEST(DepthMethod, BothMethodsAreRegisteredByName) {
   }
 }
 
+// The pipeline asks these in place of the names: the network learns and loads weights, the sweep sweeps planes.
+TEST(DepthMethod, EachMethodSaysWhatItIs) {
+  EXPECT_TRUE(DepthMethodTraitsOf("point_mvsnet").learned);
+  EXPECT_FALSE(DepthMethodTraitsOf("point_mvsnet").sweeps_planes);
+  EXPECT_FALSE(DepthMethodTraitsOf("plane_sweep").learned);
+  EXPECT_TRUE(DepthMethodTraitsOf("plane_sweep").sweeps_planes);
+  EXPECT_THROW(DepthMethodTraitsOf("patch_match"), std::invalid_argument);
+}
+
 TEST(DepthMethod, TheNetworkWithoutItsWeightsFileIsAClearError) {
   DepthMethodOptions options;
   options.weights_path = "/nonexistent/net.weights";

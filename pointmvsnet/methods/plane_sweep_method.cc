@@ -104,6 +104,7 @@ std::unique_ptr<DepthMethod> CreatePlaneSweep(const DepthMethodOptions& options)
 
 }  // namespace
 
-MVS_REGISTER_DEPTH_METHOD("plane_sweep", CreatePlaneSweep);
+MVS_REGISTER_DEPTH_METHOD("plane_sweep", CreatePlaneSweep,
+                          DepthMethodTraits{/*learned=*/false, /*sweeps_planes=*/true});
 
 }  // namespace mvs

@@ -39,6 +39,7 @@ std::unique_ptr<DepthMethod> CreatePointMVSNet(const DepthMethodOptions& options
 
 }  // namespace
 
-MVS_REGISTER_DEPTH_METHOD("point_mvsnet", CreatePointMVSNet);
+MVS_REGISTER_DEPTH_METHOD("point_mvsnet", CreatePointMVSNet,
+                          DepthMethodTraits{/*learned=*/true, /*sweeps_planes=*/false});
 
 }  // namespace mvs
