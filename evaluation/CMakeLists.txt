@@ -6,6 +6,7 @@ add_library(mvs_evaluation
   mesh_sampling.cc
   point_triangle_distance.cc
   cloud_metrics.cc
+  cloud_evaluation.cc
   covisibility.cc
   miss_budget.cc)
 target_include_directories(mvs_evaluation PUBLIC ${PROJECT_SOURCE_DIR})
@@ -14,7 +15,7 @@ target_link_libraries(mvs_evaluation PUBLIC mvs_fusion_bridge mvs_view_selection
 
 mvs_add_test(evaluation_test
   SOURCES depth_metrics_test.cc nearest_neighbor_test.cc mesh_sampling_test.cc point_triangle_distance_test.cc
-          cloud_metrics_test.cc covisibility_test.cc miss_budget_test.cc
+          cloud_metrics_test.cc cloud_evaluation_test.cc covisibility_test.cc miss_budget_test.cc
   LIBS mvs_evaluation mvs_fusion_bridge_testing
   LABELS unit)
 

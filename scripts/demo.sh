@@ -60,15 +60,12 @@ $BIN import_depth_maps --workspace_path "$OUT/seen_surface" --input_path "$OUT/d
 fuse "$OUT/seen_surface" photometric
 
 echo "== 6. F-score on the seen surface (threshold 0.5 % of the scene extent)"
-EXTENT=$(awk '$1 == "extent" { print $2 }' "$OUT/dense/gt/scene_info.txt")
-THRESHOLD=$(awk -v e="$EXTENT" 'BEGIN { printf "%.6g", 0.005 * e }')
-score() {  # fused.ply -> "points precision recall F"
-  $BIN evaluate_cloud --input_path "$1" --gt_cloud_path "$OUT/seen_surface/fused.ply" --threshold "$THRESHOLD" |
-    awk '$1 == "points" { p = $2 } $1 == "precision" { pr = $2 } $1 == "recall" { r = $2 } $1 == "F-score" { f = $2 }
-         END { printf "%d %.1f %.1f %.1f\n", p, pr, r, f }'
+score() {  # fused.ply -> "points N precision P recall R F-score F"
+  $BIN evaluate_cloud --input_path "$1" --gt_cloud_path "$OUT/seen_surface/fused.ply" \
+    --scene_info_path "$OUT/dense/gt/scene_info.txt" --threshold_share_of_extent 0.005 --Evaluation.one_line 1
 }
-read -r NET_POINTS NET_PRECISION NET_RECALL NET_F <<< "$(score "$OUT/dense/fused.ply")"
-read -r SWEEP_POINTS SWEEP_PRECISION SWEEP_RECALL SWEEP_F <<< "$(score "$OUT/plane_sweep/fused.ply")"
+read -r _ NET_POINTS _ NET_PRECISION _ NET_RECALL _ NET_F <<< "$(score "$OUT/dense/fused.ply")"
+read -r _ SWEEP_POINTS _ SWEEP_PRECISION _ SWEEP_RECALL _ SWEEP_F <<< "$(score "$OUT/plane_sweep/fused.ply")"
 printf "%-44s %8s %10s %8s %8s\n" "" points precision recall F-score
 printf "%-44s %8d %9.1f%% %7.1f%% %7.1f%%\n" "Point-MVSNet (this product, defaults)" "$NET_POINTS" "$NET_PRECISION" \
   "$NET_RECALL" "$NET_F"

@@ -139,7 +139,8 @@ TEST_F(FusionCommandsTest, FusionThenEvaluation) {
       std::runtime_error);
   // Against itself as ground truth: every distance is 0.
   EXPECT_EQ(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_cloud_path", fused, "--threshold", "0.01"}), 0);
-  EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--threshold", "0.01"}), std::runtime_error);
+  EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--threshold", "0.01"}),
+               std::invalid_argument);  // no ground truth
   EXPECT_THROW(RunCommand({"evaluate_cloud", "--input_path", fused, "--gt_mesh_path", fused, "--threshold", "0.01"}),
                std::runtime_error);  // a cloud has no faces
 }
