@@ -22,7 +22,7 @@ export QT_QPA_PLATFORM=offscreen
 if [[ ! -f $WORK/dense/fused.ply ]]; then
   rm -rf "$WORK"
   echo "== COLMAP SfM on the known poses"
-  bash scripts/middlebury_to_scene.sh "$DATA" "$WORK/scene"
+  "$RESEARCH_BIN" import_middlebury --input_path "$DATA" --output_path "$WORK/scene"
   bash scripts/sparse_from_known_poses.sh "$WORK/scene" "$WORK/dense" > "$WORK/sfm.log" 2>&1 ||
     { tail -20 "$WORK/sfm.log"; exit 1; }
   echo "== patch_match_stereo, defaults (16 views)"

@@ -48,8 +48,8 @@ main() {
   rm -f "$DATABASE"
   rm -rf "$SFM/known_poses" "$SFM/triangulated"
   mkdir -p "$SFM/known_poses" "$SFM/triangulated"
-  START=$(date +%s.%N)
-  elapsed() { awk -v a="$START" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'; }
+  START=$SECONDS
+  elapsed() { echo $((SECONDS - START)); }
 
   echo "== feature_extractor (SIFT on CPU, PINHOLE $FX,$FY,$CX,$CY)"
   "$COLMAP" feature_extractor \

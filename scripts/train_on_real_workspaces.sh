@@ -19,7 +19,8 @@ LABELS=runs/self_training_labels
 [[ -f $LABELS/workspaces.txt ]] || BIN=$BIN bash scripts/self_training_labels.sh ../shared/data/real-training-pairs "$LABELS"
 if [[ ! -f runs/temple/dense/stereo/fusion.cfg ]]; then
   rm -rf runs/temple
-  bash scripts/middlebury_to_scene.sh ../shared/data/middlebury-temple-sparse-ring runs/temple/scene
+  build/pointmvsnet/research/commands/colmap_pointmvsnet_research import_middlebury \
+    --input_path ../shared/data/middlebury-temple-sparse-ring --output_path runs/temple/scene
   bash scripts/sparse_from_known_poses.sh runs/temple/scene runs/temple/dense > runs/temple/sfm.log 2>&1
   QT_QPA_PLATFORM=offscreen $BIN patch_match_stereo --workspace_path runs/temple/dense > runs/temple/stereo.log 2>&1
 fi
