@@ -178,7 +178,7 @@ std::string PixelTable(const std::vector<PixelRow>& rows) {
 
 std::string SummaryTable(const std::vector<FusedRow>& rows, const std::vector<PixelRow>& pixels,
                          const std::vector<std::string>& methods, const std::vector<double>& thresholds,
-                         const std::string& fused_map) {
+                         const std::vector<std::string>& own_maps, const std::string& fused_map) {
   std::ostringstream out;
   out << "| pooled over the scenes | scenes";
   std::string rule = "|---|---:";
@@ -186,18 +186,26 @@ std::string SummaryTable(const std::vector<FusedRow>& rows, const std::vector<Pi
     out << " | F @ " << Format("%g", t * 100) << " cm";
     rule += "|---:";
   }
-  out << " | within 2 % of the ground-truth pixels | stereo s / view |\n" << rule << "|---:|---:|\n";
+  out << " | ground-truth pixels within 2 %: own map | filtered map | stereo s / view |\n"
+      << rule << "|---:|---:|---:|\n";
   const std::vector<PixelPool> pixel_pools = PoolPixels(pixels);
   for (const std::string& method : methods) {
     const MethodPool pool(rows, method, thresholds.size());
     out << "| " << method << " | " << pool.ok << " of " << pool.scenes;
     for (size_t k = 0; k < thresholds.size(); ++k) out << " | " << (pool.ok > 0 ? Percent(pool.PooledF(k)) : "-");
-    std::string within = "-";
-    for (const PixelPool& pixel : pixel_pools) {
-      if (pixel.method == method && pixel.map == fused_map) within = Format("%.3f", Share(pixel.within[1], pixel.gt));
+    const auto within = [&](const std::string& map) -> std::string {
+      for (const PixelPool& pixel : pixel_pools) {
+        if (pixel.method == method && pixel.map == map) return Format("%.3f", Share(pixel.within[1], pixel.gt));
+      }
+      return "";
+    };
+    std::string own;
+    for (const std::string& map : own_maps) {
+      if (own.empty()) own = within(map);
     }
-    out << " | " << within << " | " << (pool.ok > 0 && pool.seconds > 0 ? Format("%.2f", pool.SecondsPerView()) : "")
-        << " |\n";
+    const std::string filtered = within(fused_map);
+    out << " | " << (own.empty() ? "-" : own) << " | " << (filtered.empty() ? "-" : filtered) << " | "
+        << (pool.ok > 0 && pool.seconds > 0 ? Format("%.2f", pool.SecondsPerView()) : "") << " |\n";
   }
   return out.str();
 }

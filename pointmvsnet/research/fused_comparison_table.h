@@ -57,10 +57,12 @@ std::string FusedTable(const std::vector<FusedRow>& rows, const std::vector<std:
 // of ground-truth pixels; within: of the predicted pixels; the last column: ground-truth pixels within 2 %.
 std::string PixelTable(const std::vector<PixelRow>& rows);
 
-// One line per method: pooled F at each threshold, the share of the ground-truth pixels its fused maps (map
-// `fused_map`) have within 2 %, and the stereo's seconds a view. What the README's real-validation table shows.
+// One line per method: pooled F at each threshold; the share of the ground-truth pixels within 2 % of its own map
+// (the first of `own_maps` it has: what the method wrote before the geometric filter) and of its filtered map (the
+// one fused, `fused_map`); the stereo's seconds a view. What the README's real-validation table shows.
 std::string SummaryTable(const std::vector<FusedRow>& rows, const std::vector<PixelRow>& pixels,
                          const std::vector<std::string>& methods, const std::vector<double>& thresholds,
+                         const std::vector<std::string>& own_maps = {"refined (photometric)", "photometric"},
                          const std::string& fused_map = "geometric (fused)");
 
 }  // namespace mvs

@@ -59,17 +59,21 @@ TEST(FusedComparisonTable, PixelsPoolPerMethodAndMapInOrderOfAppearance) {
   EXPECT_EQ(PixelTable(pixels), expected);
 }
 
-TEST(FusedComparisonTable, TheSummaryHasThePooledFAndTheFusedMapsPixels) {
+TEST(FusedComparisonTable, TheSummaryHasThePooledFAndTheOwnAndFilteredMapsPixels) {
   const std::vector<PixelRow> pixels = {
       {"defaults", "geometric (fused)", 0, 1000, 500, {100, 250, 400}},
-      {"defaults", "photometric", 0, 1000, 900, {100, 900, 900}},  // not the fused map: not in the summary
+      {"defaults", "chosen per pixel (unfiltered)", 0, 1000, 900, {100, 800, 900}},  // neither its own nor fused
+      {"defaults", "refined (photometric)", 0, 1000, 900, {100, 300, 900}},
+      {"plane sweep", "photometric", 0, 1000, 800, {80, 160, 400}},
   };
   const std::string expected =
-      "| pooled over the scenes | scenes | F @ 2 cm | within 2 % of the ground-truth pixels | stereo s / view |\n"
-      "|---|---:|---:|---:|---:|\n"
-      "| defaults | 2 of 3 | 44.4 % | 0.250 | 2.57 |\n"
-      "| plane sweep | 1 of 1 | 0.0 % | - | 1.00 |\n"
-      "| network | 0 of 0 | - | - |  |\n";
+      "| pooled over the scenes | scenes | F @ 2 cm | ground-truth pixels within 2 %: own map | filtered map | stereo "
+      "s "
+      "/ view |\n"
+      "|---|---:|---:|---:|---:|---:|\n"
+      "| defaults | 2 of 3 | 44.4 % | 0.300 | 0.250 | 2.57 |\n"
+      "| plane sweep | 1 of 1 | 0.0 % | 0.160 | - | 1.00 |\n"
+      "| network | 0 of 0 | - | - | - |  |\n";
   EXPECT_EQ(SummaryTable(Rows(), pixels, {"defaults", "plane sweep", "network"}, {0.02}), expected);
 }
 

@@ -67,8 +67,8 @@ TEST_F(CompareFusedTest, TheDefaultsAndThePlaneSweepAreScoredOnTheSceneAndTabled
   EXPECT_NE(printed.find(fused), std::string::npos);
   EXPECT_NE(printed.find(pixels), std::string::npos);
   EXPECT_EQ(summary.substr(0, summary.find('\n')),
-            "| pooled over the scenes | scenes | F @ 10 cm | F @ 30 cm | within 2 % of the ground-truth pixels | "
-            "stereo s / view |");
+            "| pooled over the scenes | scenes | F @ 10 cm | F @ 30 cm | ground-truth pixels within 2 %: own map | "
+            "filtered map | stereo s / view |");
   for (const std::string method : {"defaults", "plane sweep NCC"}) {
     EXPECT_EQ(SummaryCell(summary, method, 1), "1 of 1") << summary;
     // Exact ground truth, 10 m deep: at 30 cm (3 % of the depth) nearly all of either cloud is right.
