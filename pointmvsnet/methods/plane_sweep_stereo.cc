@@ -40,14 +40,21 @@ cv::Mat WindowVariance(const cv::Mat& image, const cv::Mat& mean, int radius) {
   return variance;
 }
 
-cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
-                  const cv::Mat& warped, int radius) {
+cv::Mat WindowNccOfProducts(const cv::Mat& reference_mean, const cv::Mat& reference_variance, const cv::Mat& warped,
+                            const cv::Mat& warped_squared, const cv::Mat& reference_times_warped, int radius) {
   const cv::Mat warped_mean = WindowMean(warped, radius);
-  const cv::Mat warped_variance = WindowVariance(warped, warped_mean, radius);
-  const cv::Mat covariance = WindowMean(reference.mul(warped), radius) - reference_mean.mul(warped_mean);
+  cv::Mat warped_variance = WindowMean(warped_squared, radius) - warped_mean.mul(warped_mean);
+  cv::max(warped_variance, 0.0, warped_variance);  // as WindowVariance
+  const cv::Mat covariance = WindowMean(reference_times_warped, radius) - reference_mean.mul(warped_mean);
   cv::Mat denominator;
   cv::sqrt(reference_variance.mul(warped_variance) + 1e-3f, denominator);
   return covariance / denominator;
+}
+
+cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
+                  const cv::Mat& warped, int radius) {
+  return WindowNccOfProducts(reference_mean, reference_variance, warped, warped.mul(warped), reference.mul(warped),
+                             radius);
 }
 
 cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
@@ -363,16 +370,19 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
                           0);
       // Points behind the source camera map through the homography too: they are not seen.
       const SeenRuns seen_runs = SeenRuns::FromHomography(M, source_gray[s].size(), size);
+      // The pixel products once for every window size.
+      const cv::Mat warped_squared = warped.mul(warped), ref_times_warped = ref.mul(warped);
       for (size_t k = 0; k < num_windows; ++k) {
-        // Only where every pixel of the window is inside the source image (elsewhere NaN).
-        const cv::Mat ncc = WindowNccWhereSeen(ref, ref_mean[k], ref_var[k], warped, seen_runs, window_radii[k],
-                                               std::numeric_limits<float>::quiet_NaN());
+        const int radius = window_radii[k];
+        const cv::Mat ncc =
+            WindowNccOfProducts(ref_mean[k], ref_var[k], warped, warped_squared, ref_times_warped, radius);
+        // Only where every pixel of the window is inside the source image.
         for (int r = 0; r < size.height; ++r) {
           const float* ncc_row = ncc.ptr<float>(r);
           float* sum_row = sum[k].ptr<float>(r);
           float* count_row = count[k].ptr<float>(r);
           for (int c = 0; c < size.width; ++c) {
-            if (!std::isnan(ncc_row[c])) sum_row[c] += ncc_row[c], count_row[c] += 1.0f;
+            if (seen_runs.WindowInside(r, c, radius)) sum_row[c] += ncc_row[c], count_row[c] += 1.0f;
           }
         }
       }

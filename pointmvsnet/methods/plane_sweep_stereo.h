@@ -79,6 +79,10 @@ cv::Mat WindowVariance(const cv::Mat& image, const cv::Mat& mean, int radius);
 // reference's pixels); the reference's window mean and variance are passed in since every warp reuses them.
 cv::Mat WindowNcc(const cv::Mat& reference, const cv::Mat& reference_mean, const cv::Mat& reference_variance,
                   const cv::Mat& warped, int radius);
+// The same from the pixel products (warped . warped, reference . warped), which windows of several sizes share: the
+// same maps, bit for bit, as WindowNcc.
+cv::Mat WindowNccOfProducts(const cv::Mat& reference_mean, const cv::Mat& reference_variance, const cv::Mat& warped,
+                            const cv::Mat& warped_squared, const cv::Mat& reference_times_warped, int radius);
 // WindowNcc where the window lies wholly inside the source (`seen`, CV_32F: 1 where the warp came from inside
 // its image, 0 elsewhere, at every pixel of the window), `outside` elsewhere. One loop for the mask: OpenCV's
 // masked operations are 20x its plain ones.

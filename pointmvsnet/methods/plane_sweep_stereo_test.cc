@@ -4,7 +4,9 @@
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <gtest/gtest.h>
+
 #include <Eigen/Dense>
+#include <cstring>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -173,6 +175,24 @@ TEST(SeenRuns, GiveTheMapsOfTheMasksBoxSumsForTheSweepsWindows) {
       EXPECT_EQ(cv::norm(by_runs, by_box, cv::NORM_INF), 0) << "radius " << radius;
       EXPECT_GT(cv::countNonZero(by_runs == -2.0f), 0) << "radius " << radius;
     }
+  }
+}
+
+// The sweep computes the pixel products once for all its windows: the maps must be WindowNcc's, bit for bit.
+TEST(WindowNcc, FromSharedProductsIsTheSameBitForBit) {
+  const cv::Size size(97, 61);
+  cv::Mat reference(size, CV_32F), warped(size, CV_32F);
+  cv::randu(reference, 0, 255);
+  cv::randu(warped, 0, 255);
+  warped(cv::Rect(0, 0, 20, 61)).setTo(0);  // a flat part, as outside a warp
+  const cv::Mat warped_squared = warped.mul(warped), reference_times_warped = reference.mul(warped);
+  for (const int radius : {1, 4, 13}) {
+    const cv::Mat mean = WindowMean(reference, radius);
+    const cv::Mat variance = WindowVariance(reference, mean, radius);
+    const cv::Mat direct = WindowNcc(reference, mean, variance, warped, radius);
+    const cv::Mat shared = WindowNccOfProducts(mean, variance, warped, warped_squared, reference_times_warped, radius);
+    ASSERT_EQ(direct.size(), shared.size());
+    EXPECT_EQ(std::memcmp(direct.data, shared.data, direct.total() * direct.elemSize()), 0) << "radius " << radius;
   }
 }
 

@@ -28,6 +28,11 @@ void StereoBenchmarkOptions::Check() const {
     fail("--output_path must not be the workspace (it is replaced)");
   }
   if (!fs::is_regular_file(binary_path)) fail("--binary_path " + binary_path + ": no such file");
+  for (const BenchmarkConfig& config : configs) {
+    if (!config.binary_path.empty() && !fs::is_regular_file(config.binary_path)) {
+      fail("configuration '" + config.name + "': " + config.binary_path + ": no such file");
+    }
+  }
   if (!fs::is_regular_file(time_path)) fail(time_path + ": not found (apt install time)");
   if (configs.empty()) fail("--Benchmark.configs is empty");
   for (size_t i = 0; i < configs.size(); ++i) {
@@ -149,15 +154,10 @@ std::string RunStereoBenchmark(const StereoBenchmarkOptions& o) {
       const fs::path workspace = fs::path(o.output_path) / ("run_" + std::to_string(k));
       EmptyWorkspace(o.workspace_path, workspace);
       const fs::path time_file = workspace / "time.txt";
-      std::vector<std::string> argv = {o.time_path,
-                                       "-f",
-                                       "%e %M",
-                                       "-o",
-                                       time_file.string(),
-                                       o.binary_path,
-                                       "patch_match_stereo",
-                                       "--workspace_path",
-                                       workspace.string()};
+      const std::string& binary = config.binary_path.empty() ? o.binary_path : config.binary_path;
+      std::vector<std::string> argv = {
+          o.time_path,       "-f", "%e %M", "-o", time_file.string(), binary, "patch_match_stereo", "--workspace_path",
+          workspace.string()};
       argv.insert(argv.end(), config.options.begin(), config.options.end());
       argv.insert(argv.end(), o.options.begin(), o.options.end());
       const SubprocessResult result = RunSubprocess(argv);

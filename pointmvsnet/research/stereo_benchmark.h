@@ -15,6 +15,7 @@ namespace mvs {
 struct BenchmarkConfig {
   std::string name;
   std::vector<std::string> options;  // patch_match_stereo options, as typed
+  std::string binary_path;           // empty: StereoBenchmarkOptions::binary_path (another build: a before / after)
 };
 
 struct BenchmarkRun {

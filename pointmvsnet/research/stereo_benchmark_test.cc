@@ -80,13 +80,23 @@ TEST_F(StereoBenchmarkRun, RunsTheBinaryPerConfigurationAndTablesWhatGnuTimeMeas
 
 TEST_F(StereoBenchmarkRun, AFailingRunNamesItsConfigurationAndLog) {
   if (!fs::exists(o_.time_path)) GTEST_SKIP() << o_.time_path << " is not installed (apt install time)";
-  o_.configs.push_back({"misspelt", {"--PatchMatchStereo.methd", "plane_sweep"}});
+  StereoBenchmarkOptions o = o_;
+  o.configs.push_back({"misspelt", {"--PatchMatchStereo.methd", "plane_sweep"}});
   try {
-    RunStereoBenchmark(o_);
+    RunStereoBenchmark(o);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("'misspelt' failed"), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("misspelt_1.log"), std::string::npos) << error.what();
+  }
+  // A configuration runs its own build when it names one (here one that always fails).
+  o = o_;
+  o.configs.push_back({"another build", {"--PatchMatchStereo.method", "plane_sweep"}, "/bin/false"});
+  try {
+    RunStereoBenchmark(o);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("'another build' failed"), std::string::npos) << error.what();
   }
 }
 
@@ -102,6 +112,9 @@ TEST_F(StereoBenchmarkRun, BadOptionsAreRefusedBeforeAnyRun) {
   EXPECT_THROW(RunStereoBenchmark(o), std::invalid_argument);  // the peer's time without its memory
   o = o_;
   o.binary_path = dir_ / "nowhere";
+  EXPECT_THROW(RunStereoBenchmark(o), std::invalid_argument);
+  o = o_;
+  o.configs.back().binary_path = dir_ / "nowhere";  // a configuration's own build
   EXPECT_THROW(RunStereoBenchmark(o), std::invalid_argument);
   EXPECT_FALSE(fs::exists(o_.output_path));
 }

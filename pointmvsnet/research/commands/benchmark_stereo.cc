@@ -51,7 +51,8 @@ int RunBenchmarkStereo(int argc, char** argv) {
       ("binary_path", po::value<std::string>(&o.binary_path)->default_value(o.binary_path),
        "the colmap_pointmvsnet to run")
       ("Benchmark.configs", po::value<std::string>(&configs)->default_value(configs),
-       "';'-separated 'name|patch_match_stereo options'; the first is the baseline of the ratios")
+       "';'-separated 'name|patch_match_stereo options[|binary]' (a binary of another build: before and after in one "
+       "run); the first is the baseline of the ratios")
       ("Benchmark.options", po::value<std::string>(&options_text)->default_value(options_text),
        "patch_match_stereo options added to every run (space-separated)")
       ("Benchmark.repeats", po::value<int>(&o.repeats)->default_value(o.repeats), "runs of each configuration")
@@ -72,7 +73,10 @@ int RunBenchmarkStereo(int argc, char** argv) {
     if (bar == std::string::npos || bar == 0) {
       throw std::invalid_argument("benchmark_stereo: --Benchmark.configs: '" + item + "' is not 'name|options'");
     }
-    o.configs.push_back(BenchmarkConfig{item.substr(0, bar), Words(item.substr(bar + 1))});
+    const std::string rest = item.substr(bar + 1);
+    const size_t second_bar = rest.find('|');
+    o.configs.push_back(BenchmarkConfig{item.substr(0, bar), Words(rest.substr(0, second_bar)),
+                                        second_bar == std::string::npos ? "" : rest.substr(second_bar + 1)});
   }
   o.options = Words(options_text);
   std::cout << "\n" << RunStereoBenchmark(o);
