@@ -4,7 +4,7 @@
 # (real_scene_export.h), the real validation's tables (fused_comparison_table.h); plane_scene.h is the scene of the
 # benchmark and of the network's tests. No product library includes it (tests/include_graph.sh).
 add_library(mvs_research network_benchmark.cc real_scene_export.cc fused_comparison_table.cc stereo_benchmark.cc
-            middlebury_scene.cc)
+            middlebury_scene.cc scratch_workspace.cc)
 target_include_directories(mvs_research PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_research PUBLIC mvs_fusion_bridge mvs_evaluation mvs_pointmvsnet mvs_depth_methods_whole mvs_training mvs_colmap_formats
                       opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)

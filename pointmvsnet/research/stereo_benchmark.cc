@@ -5,6 +5,7 @@
 #include "colmap_plugin/formats/workspace.h"
 #include "evaluation/statistics.h"
 #include "fusion_bridge/subprocess.h"
+#include "pointmvsnet/research/scratch_workspace.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -115,19 +116,6 @@ std::string StereoBenchmarkTable(const std::vector<BenchmarkRun>& runs, const St
 
 namespace {
 
-// A workspace sharing `dense`'s images and sparse model, with empty maps.
-void EmptyWorkspace(const fs::path& dense, const fs::path& workspace) {
-  fs::remove_all(workspace);
-  for (const char* folder : {"depth_maps", "normal_maps", "confidence_maps"}) {
-    fs::create_directories(workspace / "stereo" / folder);
-  }
-  fs::create_directory_symlink(fs::absolute(dense / "images"), workspace / "images");
-  fs::create_directory_symlink(fs::absolute(dense / "sparse"), workspace / "sparse");
-  for (const char* config : {"patch-match.cfg", "fusion.cfg"}) {
-    if (fs::exists(dense / "stereo" / config)) fs::copy_file(dense / "stereo" / config, workspace / "stereo" / config);
-  }
-}
-
 // The size of the first photometric depth map the run wrote, "WxH".
 std::string MapSize(const fs::path& workspace) {
   for (const auto& entry : fs::directory_iterator(workspace / "stereo" / "depth_maps")) {
@@ -152,7 +140,7 @@ std::string RunStereoBenchmark(const StereoBenchmarkOptions& o) {
     for (size_t k = 0; k < o.configs.size(); ++k) {
       const BenchmarkConfig& config = o.configs[k];
       const fs::path workspace = fs::path(o.output_path) / ("run_" + std::to_string(k));
-      EmptyWorkspace(o.workspace_path, workspace);
+      MakeScratchWorkspace(o.workspace_path, workspace.string());
       const fs::path time_file = workspace / "time.txt";
       const std::string& binary = config.binary_path.empty() ? o.binary_path : config.binary_path;
       std::vector<std::string> argv = {

@@ -2,6 +2,7 @@
 // colmap_pointmvsnet_research benchmark_stereo: its options, then RunStereoBenchmark
 // (pointmvsnet/research/stereo_benchmark.h).
 #include "colmap_plugin/commands/command.h"
+#include "pointmvsnet/research/scratch_workspace.h"
 #include "pointmvsnet/research/stereo_benchmark.h"
 
 #include <filesystem>
@@ -16,13 +17,6 @@ namespace {
 constexpr const char* kSummary =
     "time and peak memory of whole patch_match_stereo runs per configuration (presets, methods, options) on one "
     "workspace, interleaved, with the ratios";
-
-std::vector<std::string> Words(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> words;
-  for (std::string word; in >> word;) words.push_back(word);
-  return words;
-}
 
 // colmap_pointmvsnet beside this build's research binary (the build tree), else beside it (installed).
 std::string DefaultBinary() {
@@ -75,10 +69,10 @@ int RunBenchmarkStereo(int argc, char** argv) {
     }
     const std::string rest = item.substr(bar + 1);
     const size_t second_bar = rest.find('|');
-    o.configs.push_back(BenchmarkConfig{item.substr(0, bar), Words(rest.substr(0, second_bar)),
+    o.configs.push_back(BenchmarkConfig{item.substr(0, bar), OptionWords(rest.substr(0, second_bar)),
                                         second_bar == std::string::npos ? "" : rest.substr(second_bar + 1)});
   }
-  o.options = Words(options_text);
+  o.options = OptionWords(options_text);
   std::cout << "\n" << RunStereoBenchmark(o);
   return 0;
 }

@@ -4,9 +4,9 @@
 #include "colmap_plugin/formats/option_values.h"
 #include "colmap_plugin/stereo/shipped_files.h"
 #include "pointmvsnet/research/commands/fused_comparison.h"
+#include "pointmvsnet/research/scratch_workspace.h"
 
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,13 +16,6 @@ namespace {
 constexpr const char* kSummary =
     "the real validation: TUM RGB-D scenes through COLMAP SfM, each method and COLMAP fusion, scored against the "
     "Kinect surface; markdown tables";
-
-std::vector<std::string> Words(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> words;
-  for (std::string word; in >> word;) words.push_back(word);
-  return words;
-}
 
 int RunCompareFused(int argc, char** argv) {
   namespace po = boost::program_options;
@@ -71,14 +64,14 @@ int RunCompareFused(int argc, char** argv) {
     o.scenes.push_back(static_cast<int>(index));
   }
   o.thresholds = ParseNumberList(thresholds, "compare_fused", "--Comparison.thresholds");
-  o.stereo_options = Words(stereo_options);
-  o.methods.push_back(ComparisonMethod{defaults_name, Words(defaults_options)});
+  o.stereo_options = OptionWords(stereo_options);
+  o.methods.push_back(ComparisonMethod{defaults_name, OptionWords(defaults_options)});
   for (const std::string& variant : variants) {
     const size_t bar = variant.find('|');
     if (bar == std::string::npos || bar == 0) {
       throw std::invalid_argument("compare_fused: --Comparison.variant must be 'name|options', got '" + variant + "'");
     }
-    o.methods.push_back(ComparisonMethod{variant.substr(0, bar), Words(variant.substr(bar + 1))});
+    o.methods.push_back(ComparisonMethod{variant.substr(0, bar), OptionWords(variant.substr(bar + 1))});
   }
   if (plane_sweep)
     o.methods.push_back(ComparisonMethod{"plane sweep NCC", {"--PatchMatchStereo.method", "plane_sweep"}});

@@ -15,6 +15,7 @@
 #include "fusion_bridge/subprocess.h"
 #include "pointmvsnet/research/fused_comparison_table.h"
 #include "pointmvsnet/research/real_scene_export.h"
+#include "pointmvsnet/research/scratch_workspace.h"
 
 #include <chrono>
 #include <cmath>
@@ -76,18 +77,6 @@ class CoutToFile {
   std::ofstream file_;
   std::streambuf* previous_;
 };
-
-// A workspace that shares `dense`'s images and sparse model, with empty stereo maps.
-void CopyWorkspace(const fs::path& dense, const fs::path& workspace) {
-  for (const char* folder : {"depth_maps", "normal_maps", "confidence_maps"}) {
-    fs::create_directories(workspace / "stereo" / folder);
-  }
-  fs::create_directory_symlink(fs::absolute(dense / "images"), workspace / "images");
-  fs::create_directory_symlink(fs::absolute(dense / "sparse"), workspace / "sparse");
-  for (const char* config : {"patch-match.cfg", "fusion.cfg"}) {
-    fs::copy_file(dense / "stereo" / config, workspace / "stereo" / config, fs::copy_options::overwrite_existing);
-  }
-}
 
 std::vector<char*> Argv(std::vector<std::string>& words) {
   std::vector<char*> argv;
@@ -191,7 +180,7 @@ class Comparison {
     }
     std::cout << "== Scene " << index << ": seen surface (the ground-truth depth through COLMAP fusion)" << std::endl;
     const fs::path gt = scene / "gt";
-    CopyWorkspace(dense_, gt);
+    MakeScratchWorkspace(dense_.string(), gt.string());
     // The reference keeps the normals it was first measured with (dense 7x7 plane fits): fusion merges by normals,
     // so the seen-surface cloud, and every score against it, would change with the product's normal default.
     NormalMapOptions normals;
@@ -316,7 +305,7 @@ class Comparison {
 
   void RunMethod(const ComparisonMethod& method) {
     const fs::path workspace = dense_.parent_path() / WorkspaceName(method.name);
-    CopyWorkspace(dense_, workspace);
+    MakeScratchWorkspace(dense_.string(), workspace.string());
     double seconds = 0;
     if (!RunStereo(workspace, method, &seconds)) {
       std::cout << "   " << method.name << ": stereo failed (log: " << (workspace / "stereo.log").string() << ")"
@@ -349,7 +338,7 @@ class Comparison {
     if (candidates.empty()) return;
     // The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
     const fs::path chosen = workspace.string() + ".chosen";
-    CopyWorkspace(dense_, chosen);
+    MakeScratchWorkspace(dense_.string(), chosen.string());
     for (const auto& entry : fs::directory_iterator(workspace / "stereo" / "depth_maps")) {
       const std::string name = entry.path().filename().string();
       if (name.find(".photometric.bin") != std::string::npos) {
@@ -374,7 +363,7 @@ class Comparison {
   void RunWithoutNetwork(const fs::path& defaults) {
     const fs::path workspace = dense_.parent_path() / "without_network";
     if (!fs::exists(defaults / "stereo.log")) return Fail(kWithoutNetworkMethod, "failed: no defaults run");
-    CopyWorkspace(dense_, workspace);
+    MakeScratchWorkspace(dense_.string(), workspace.string());
     const fs::path maps = defaults / "stereo" / "depth_maps";
     for (const auto& entry : fs::directory_iterator(maps)) {
       const std::string name = entry.path().filename().string();
