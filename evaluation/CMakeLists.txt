@@ -2,6 +2,7 @@
 # Scores against ground truth: depth maps (per view, pooled) and point clouds (vs clouds or sampled meshes).
 add_library(mvs_evaluation
   depth_metrics.cc
+  depth_report.cc
   nearest_neighbor.cc
   mesh_sampling.cc
   point_triangle_distance.cc
@@ -15,7 +16,7 @@ target_link_libraries(mvs_evaluation PUBLIC mvs_fusion_bridge mvs_view_selection
 
 mvs_add_test(evaluation_test
   SOURCES depth_metrics_test.cc nearest_neighbor_test.cc mesh_sampling_test.cc point_triangle_distance_test.cc
-          cloud_metrics_test.cc cloud_evaluation_test.cc covisibility_test.cc miss_budget_test.cc
+          cloud_metrics_test.cc cloud_evaluation_test.cc depth_report_test.cc covisibility_test.cc miss_budget_test.cc
   LIBS mvs_evaluation mvs_fusion_bridge_testing
   LABELS unit)
 
