@@ -18,7 +18,7 @@ foreach(source ${MVS_COMMAND_LINE_SOURCES})
 endforeach()
 add_library(mvs_commands OBJECT ${MVS_COMMAND_SOURCES})
 target_include_directories(mvs_commands PUBLIC ${PROJECT_SOURCE_DIR})
-set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS MVS_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(version_report.cc PROPERTIES COMPILE_DEFINITIONS MVS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mvs_commands PUBLIC mvs_command_line mvs_stereo mvs_colmap_formats mvs_view_selection
                       mvs_fusion_bridge mvs_evaluation mvs_depth_methods_whole mvs_pointmvsnet mvs_training
                       mvs_training_runs Boost::program_options opencv_imgcodecs OpenSSL::Crypto)
