@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "evaluation/cloud_evaluation.h"
 
+#include "colmap_plugin/formats/key_value_file.h"
 #include "colmap_plugin/formats/ply.h"
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -24,18 +23,9 @@ void CloudEvaluationOptions::Check() const {
 
 double CloudEvaluationOptions::Threshold() const {
   if (threshold > 0) return threshold;
-  std::ifstream in(scene_info_path);
-  if (!in) throw std::runtime_error(scene_info_path + ": cannot open the scene info file");
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream words(line);
-    std::string key;
-    double extent = 0;
-    if (words >> key && key == "extent") {
-      if (!(words >> extent) || !(extent > 0)) throw std::runtime_error(scene_info_path + ": bad extent line: " + line);
-      return threshold_share_of_extent * extent;
-    }
-  }
-  throw std::runtime_error(scene_info_path + ": no 'extent' line");
+  const double extent = KeyValueFileNumber(scene_info_path, "extent");
+  if (!(extent > 0)) throw std::runtime_error(scene_info_path + ": the extent must be > 0");
+  return threshold_share_of_extent * extent;
 }
 
 CloudMetrics EvaluateCloudFiles(const CloudEvaluationOptions& o) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "tests/e2e/e2e_support.h"
 
+#include "colmap_plugin/formats/key_value_file.h"
 #include "fusion_bridge/map_camera.h"
 #include "pointmvsnet/synthetic/scene_folder.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
@@ -10,8 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace mvs {
@@ -26,19 +25,6 @@ int RunShell(const std::string& command, std::string* log) {
   while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) log->append(buffer.data(), n);
   const int status = pclose(pipe);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-double ReadSceneInfoValue(const std::string& path, const std::string& key) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot open");
-  std::string line;
-  while (std::getline(file, line)) {
-    std::istringstream stream(line);
-    std::string name;
-    double value;
-    if (stream >> name && name == key && stream >> value) return value;
-  }
-  throw std::runtime_error(path + ": no '" + key + "' entry");
 }
 
 E2EScene MakeE2EScene(const std::string& root, const std::string& kind, uint64_t seed, int num_views, int width,
@@ -57,7 +43,7 @@ E2EScene MakeE2EScene(const std::string& root, const std::string& kind, uint64_t
   const int status =
       RunShell("bash '" + script + "' '" + scene.scene_path + "' '" + scene.workspace_path + "'", &scene.sfm_log);
   if (status != 0) throw std::runtime_error("SfM script failed (" + std::to_string(status) + "):\n" + scene.sfm_log);
-  scene.extent = ReadSceneInfoValue(scene.workspace_path + "/gt/scene_info.txt", "extent");
+  scene.extent = KeyValueFileNumber(scene.workspace_path + "/gt/scene_info.txt", "extent");
   return scene;
 }
 

@@ -26,9 +26,6 @@ struct E2EScene {
 E2EScene MakeE2EScene(const std::string& root, const std::string& kind, uint64_t seed, int num_views, int width,
                       int height);
 
-// "key value" of gt/scene_info.txt.
-double ReadSceneInfoValue(const std::string& scene_info_path, const std::string& key);
-
 // Ground-truth depth of a view (gt/depth_maps/<name>.bin of the workspace).
 MatFile ReadGroundTruthDepth(const Workspace& workspace, const std::string& name);
 

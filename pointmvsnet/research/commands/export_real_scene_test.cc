@@ -3,6 +3,7 @@
 // images with their known poses, metric ground-truth depth that import_depth_maps takes, and a positive extent.
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/testing/run_command.h"
+#include "colmap_plugin/formats/key_value_file.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/sparse_model.h"
 #include "colmap_plugin/formats/testing/temp_dir.h"
@@ -25,20 +26,6 @@ namespace mvs {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The value of line "<key> <value>" of a scene_info.txt (NaN when absent).
-double InfoValue(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
-  for (std::string name; in >> name;) {
-    if (name == key) {
-      double value = 0;
-      in >> value;
-      return value;
-    }
-    std::getline(in, name);
-  }
-  return std::nan("");
-}
 
 const Image& ImageNamed(const SparseModel& model, const std::string& name) {
   for (const auto& [id, image] : model.images)
@@ -102,10 +89,10 @@ TEST_F(ExportRealSceneTest, WritesTheMergedSceneInTheRenderedSceneLayout) {
       }
     EXPECT_GT(valid, png.rows * png.cols / 2) << name;
   }
-  const double extent = InfoValue(out_ + "/gt/scene_info.txt", "extent");
+  const double extent = KeyValueFileNumber(out_ + "/gt/scene_info.txt", "extent");
   EXPECT_GT(extent, 0.1);
   EXPECT_LT(extent, 100.0);  // the deepest reference pixel is at 10 m
-  EXPECT_EQ(InfoValue(out_ + "/gt/scene_info.txt", "num_views"), 3);
+  EXPECT_EQ(KeyValueFileNumber(out_ + "/gt/scene_info.txt", "num_views"), 3);
 
   // The folder is a workspace whose images import_depth_maps finds in gt/depth_maps (the names match).
   EXPECT_EQ(ImportDepthMaps(Workspace(out_, /*check_images=*/false), out_ + "/gt/depth_maps", /*overwrite=*/true,

@@ -4,10 +4,12 @@
 #include "colmap_plugin/commands/command.h"
 #include "colmap_plugin/commands/fusion_options.h"
 #include "colmap_plugin/commands/stereo_options.h"
+#include "colmap_plugin/formats/key_value_file.h"
 #include "colmap_plugin/formats/ply.h"
 #include "colmap_plugin/formats/workspace.h"
 #include "colmap_plugin/stereo/import_depth_maps.h"
 #include "colmap_plugin/stereo/stereo_runner.h"
+#include "colmap_plugin/stereo/workspace_fusion.h"
 #include "evaluation/cloud_metrics.h"
 #include "evaluation/depth_metrics.h"
 #include "fusion_bridge/colmap_fusion.h"
@@ -108,10 +110,7 @@ bool RunGeometricFilter(const fs::path& workspace, std::vector<std::string> opti
     filter.Add(&description);
     ParseCommandOptions("geometric_filter", "", description, static_cast<int>(argv.size()), argv.data());
     filter.Finish("geometric_filter");
-    const Workspace ws(workspace.string(), /*check_images=*/false);
-    PrintGeometricFilterSummary(GeometricFilter(ws, filter.filter));
-    WriteWorkspaceFusionConfig(ws, filter.filter.output_type);
-    return true;
+    return FilterWorkspace(workspace.string(), filter.filter, /*allow_partial=*/true) == 0;
   } catch (const std::exception& error) {
     output.log() << "ERROR: " << error.what() << "\n";
     std::cout << "   geometric_filter failed: " << error.what() << std::endl;
@@ -139,17 +138,6 @@ bool Fuse(const fs::path& workspace, const std::string& input_type, const std::s
   }
 }
 
-std::string InfoValue(const fs::path& path, const std::string& key) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string name, value;
-    if (words >> name >> value && name == key) return value;
-  }
-  throw std::runtime_error(path.string() + ": no '" + key + "' line");
-}
-
 class Comparison {
  public:
   explicit Comparison(const FusedComparisonOptions& options) : o_(options) {}
@@ -167,8 +155,8 @@ class Comparison {
       RunRealSceneExport(exported);
     }
     index_ = index;
-    name_ = InfoValue(scene / "scene" / "gt" / "scene_info.txt", "scene");
-    views_ = std::stoi(InfoValue(scene / "scene" / "gt" / "scene_info.txt", "num_views"));
+    name_ = KeyValueFileValue((scene / "scene" / "gt" / "scene_info.txt").string(), "scene");
+    views_ = static_cast<int>(KeyValueFileNumber((scene / "scene" / "gt" / "scene_info.txt").string(), "num_views"));
     dense_ = scene / "dense";
     std::cout << "== Scene " << index << ": " << name_ << " (" << views_ << " views), COLMAP SfM with the known poses"
               << std::endl;
