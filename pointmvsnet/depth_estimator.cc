@@ -36,6 +36,7 @@ void DepthEstimatorOptions::Check() const {
     throw std::invalid_argument("DepthEstimatorOptions: max_image_size must be >= 64 (or <= 0 for none)");
   if (coarse_max_image_size > 0 && coarse_max_image_size < 64)
     throw std::invalid_argument("DepthEstimatorOptions: coarse_max_image_size must be >= 64 (or <= 0 for none)");
+  working.Check("DepthEstimatorOptions: ");
   if (foveation_dilation < 0) throw std::invalid_argument("DepthEstimatorOptions: foveation_dilation must be >= 0");
   if (foveation_tile_size < 1) throw std::invalid_argument("DepthEstimatorOptions: foveation_tile_size must be >= 1");
   if (cuda_device_index < 0) throw std::invalid_argument("DepthEstimatorOptions: cuda_device_index must be >= 0");
@@ -162,12 +163,13 @@ DepthEstimate DepthEstimator::EstimateUnguarded(const InputView& reference, cons
                                 std::to_string(depth_min) + ", " + std::to_string(depth_max));
   const DepthEstimatorOptions& options = impl_->options;
   c10::InferenceMode inference_mode;
-  const int coarse_downscale =
-      CoarseDownscale(NetworkImageSize(reference.image.cols, reference.image.rows, options.max_image_size),
-                      options.coarse_max_image_size);
+  const int max_image_size =
+      options.working.StageMaxImageSize(reference.image.cols, reference.image.rows, options.max_image_size);
+  const int coarse_downscale = CoarseDownscale(
+      NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size), options.coarse_max_image_size);
   std::vector<PreparedView> views;
-  views.push_back(PrepareView(reference, options.max_image_size, impl_->device));
-  for (const InputView& source : sources) views.push_back(PrepareView(source, options.max_image_size, impl_->device));
+  views.push_back(PrepareView(reference, max_image_size, impl_->device));
+  for (const InputView& source : sources) views.push_back(PrepareView(source, max_image_size, impl_->device));
   const ModelInput input = BatchInput({views}, {depth_min}, {depth_max});
 
   RunSettings settings;

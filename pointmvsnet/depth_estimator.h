@@ -37,11 +37,31 @@ enum class FoveationMode {
 // benchmark_network): chosen on validation views, docs/training.md, "Resolution and the coarse stage".
 constexpr int kDefaultCoarseMaxImageSize = 640;
 
+// The resolution a stage works at below the maps' (as OpenMVS's resolution level): `scale` of the maps' longest
+// side, never below min_image_size (nor above the maps' side), and at most max_image_size (<= 0: no limit).
+// The stage's maps are then upsampled to the maps' size by the caller.
+struct WorkingResolution {
+  double scale = 1.0;
+  int max_image_size = -1;
+  int min_image_size = 320;
+  // The longest-side limit (NetworkImageSize's max_image_size) of a stage whose maps have the longest side
+  // `map_side`: -1 where it works at the maps' size.
+  int LongestSideFor(int map_side) const;
+  // The max_image_size a stage passes to NetworkImageSize for a W x H image whose maps are limited to
+  // `maps_max_image_size`: the working limit where it is smaller than the maps', else maps_max_image_size.
+  int StageMaxImageSize(int width, int height, int maps_max_image_size) const;
+  // Throws std::invalid_argument naming the fields as `prefix` + "working_scale", "working_max_image_size", ...
+  void Check(const std::string& prefix) const;
+};
+
 struct DepthEstimatorOptions {
   NetworkConfig network;
   // Longest image side fed to the network (images are scaled down, never up); <= 0: keep the size.
   // Sides are rounded to multiples of 8 (intrinsics scaled exactly) and padded to multiples of 64.
   int max_image_size = -1;
+  // Each view (and its sources) fed at this resolution below max_image_size's, from the reference's size: the
+  // estimate is then smaller than the maps (patch_match_stereo upsamples it).
+  WorkingResolution working;
   // Longest image side the coarse stage sees; larger images are decimated for it by powers of 2 (the flow
   // iterations still refine at 1/8, 1/4, 1/2 of the full size). The coarse cost volume then covers the field
   // of view per cell it was trained with, which on large images decides its accuracy (docs/training.md,
@@ -98,6 +118,7 @@ struct DepthEstimate {
 // Size the network sees for a W x H image: scaled down to max_image_size (if > 0), sides rounded to the
 // nearest multiple of 8 (the maps' grid; the plane-sweep baseline uses it too).
 cv::Size NetworkImageSize(int width, int height, int max_image_size);
+
 // The power of 2 by which the coarse stage decimates an image of the network size `size` so that its longest
 // side is at most coarse_max_image_size (<= 0: 1, no decimation).
 int CoarseDownscale(const cv::Size& size, int coarse_max_image_size);

@@ -47,7 +47,8 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources, depth range and number of "
        "planes; no weights)")
       ("PatchMatchStereo.max_image_size", po::value<int>(&s.max_image_size)->default_value(s.max_image_size),
-       "longest image side fed to the network (-1 = full size)")
+       "longest side of the maps written, as COLMAP's (-1 = the image's size; the network and the sweeps may work "
+       "smaller: --PointMVSNet.working_scale, --PlaneSweep.working_scale)")
       ("PatchMatchStereo.depth_min", po::value<double>(&s.depth_range.depth_min)->default_value(s.depth_range.depth_min),
        "depth range override (-1 = from the sparse points of each view)")
       ("PatchMatchStereo.depth_max", po::value<double>(&s.depth_range.depth_max)->default_value(s.depth_range.depth_max),
@@ -72,6 +73,15 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep.window_radius)->default_value(s.plane_sweep.window_radius),
        "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
        "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
+      ("PlaneSweep.working_scale", DoubleValue(&s.sweep_working.scale),
+       "every plane sweep works at this share of the maps' longest side, its "
+       "maps upsampled to the maps' size; 1: at the maps' size")
+      ("PlaneSweep.working_max_image_size",
+       po::value<int>(&s.sweep_working.max_image_size)->default_value(s.sweep_working.max_image_size),
+       "and at most this longest side (-1: no limit)")
+      ("PlaneSweep.working_min_image_size",
+       po::value<int>(&s.sweep_working.min_image_size)->default_value(s.sweep_working.min_image_size),
+       "and at least this longest side (or the maps')")
       ("PlaneSweep.num_planes", po::value<int>(&s.plane_sweep_num_planes)->default_value(s.plane_sweep_num_planes),
        "planes of every plane sweep (the plane_sweep method's and the network's sweep candidates) over the depth "
        "range (spaced as --PlaneSweep.inverse_depth says); -1: --PointMVSNet.num_depth_planes")
@@ -105,6 +115,15 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<int>(&s.coarse_max_image_size)->default_value(s.coarse_max_image_size),
        "longest side the coarse stage sees: larger images are decimated for it by powers of 2, the iterations "
        "still refine at full size (-1 = no limit)")
+      ("PointMVSNet.working_scale", DoubleValue(&s.network_working.scale),
+       "the network works at this share of the maps' longest side, its maps "
+       "upsampled to the maps' size, where the photometric refinement works; 1: at the maps' size")
+      ("PointMVSNet.working_max_image_size",
+       po::value<int>(&s.network_working.max_image_size)->default_value(s.network_working.max_image_size),
+       "and at most this longest side (-1: no limit)")
+      ("PointMVSNet.working_min_image_size",
+       po::value<int>(&s.network_working.min_image_size)->default_value(s.network_working.min_image_size),
+       "and at least this longest side (or the maps')")
       ("PointMVSNet.num_source_views", po::value<int>(&s.num_source_views)->default_value(s.num_source_views),
        "source views per reference, best first by the MVSNet score")
       ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),

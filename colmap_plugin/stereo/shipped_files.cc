@@ -9,11 +9,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// <prefix>/share/colmap_pointmvsnet when this executable is <prefix>/bin/colmap_pointmvsnet.
-fs::path InstalledShareFolder() {
+fs::path ThisExecutable() {
   std::error_code error;
   const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (error) return {};
+  return error ? fs::path() : executable;
+}
+
+// <prefix>/share/colmap_pointmvsnet when this executable is <prefix>/bin/colmap_pointmvsnet.
+fs::path InstalledShareFolder() {
+  const fs::path executable = ThisExecutable();
+  if (executable.empty()) return {};
   return executable.parent_path().parent_path() / "share" / "colmap_pointmvsnet";
 }
 
@@ -31,6 +36,14 @@ std::string ShippedScriptPath(const std::string& name) {
   const fs::path installed = InstalledShareFolder() / "scripts" / name;
   if (!InstalledShareFolder().empty() && fs::exists(installed)) return installed.string();
   return (fs::path(MVS_SOURCE_DIR) / "scripts" / name).string();
+}
+
+std::string ProductBinaryPath() {
+  const fs::path executable = ThisExecutable();
+  // The build tree: this is build/pointmvsnet/research/commands/colmap_pointmvsnet_research.
+  const fs::path built = executable.parent_path() / "../../../colmap_plugin/commands/colmap_pointmvsnet";
+  if (!executable.empty() && fs::exists(built)) return fs::weakly_canonical(built).string();
+  return (executable.parent_path() / "colmap_pointmvsnet").string();
 }
 
 std::string DefaultTumPairsPath() {

@@ -14,6 +14,10 @@ std::string ShippedWeightsPath();
 // A shipped script: <prefix>/share/colmap_pointmvsnet/scripts/<name>, else <source>/scripts/<name>.
 std::string ShippedScriptPath(const std::string& name);
 
+// The user's binary, for tools that run it as a process: colmap_pointmvsnet of the build tree when this is the
+// build tree's research binary, else the one beside this executable (installed: <prefix>/bin).
+std::string ProductBinaryPath();
+
 // The TUM RGB-D validation pairs of the source tree's shared data (<source>/../shared/data/tum-rgbd-pairs).
 std::string DefaultTumPairsPath();
 

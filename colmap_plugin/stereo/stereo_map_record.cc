@@ -60,6 +60,9 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   record.Set("method", o.method);
   record.Set("image_size", std::to_string(view.width) + "x" + std::to_string(view.height));
   record.Set("max_image_size", std::to_string(o.max_image_size));
+  const auto set_working_size = [&](const std::string& key, int width, int height) {
+    if (width > 0 && width < view.width) record.Set(key, std::to_string(width) + "x" + std::to_string(height));
+  };
   record.Set("sources", Join(view.sources));
   record.Set("depth_range", FormatDouble(view.depth_min) + "," + FormatDouble(view.depth_max));
   record.Set("photometric_filter", o.filter ? "1 min_confidence " + JoinNumbers(o.min_confidence) : "0");
@@ -70,11 +73,13 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   if (!traits.learned) {  // a classical method: its sweep's settings if it is the sweep, no network
     if (traits.sweeps_planes) {
       AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
+      set_working_size("plane_sweep.working_size", view.sweep_width, view.sweep_height);
       record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.plane_sweep_extra_window_shares));
     }
     return record;
   }
   record.Set("weights_sha256", weights_sha256);
+  set_working_size("network_working_size", view.network_width, view.network_height);
   record.Set("network", "planes " + std::to_string(o.num_depth_planes) + ", iterations " +
                             std::to_string(o.num_iterations) + ", steps " +
                             (o.flow_step_fractions.empty() ? "default" : o.flow_step_fractions) + ", coarse max " +
@@ -93,6 +98,7 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   record.Set("sweep_candidate", std::to_string(o.sweep_candidate));
   if (o.sweep_candidate) {
     AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
+    set_working_size("plane_sweep.working_size", view.sweep_width, view.sweep_height);
     record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.extra_sweep_window_shares));
   }
   return record;

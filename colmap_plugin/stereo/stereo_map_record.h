@@ -17,7 +17,10 @@ inline constexpr const char* kStereoRecordMaker = "patch_match_stereo";
 inline constexpr const char* kImportRecordMaker = "import_depth_maps";
 
 struct StereoViewSettings {
-  int width = 0, height = 0;         // the processing size (NetworkImageSize of the view under max_image_size)
+  int width = 0, height = 0;  // the maps' size (NetworkImageSize of the view under max_image_size)
+  // The sizes the network and the sweeps worked at (StereoOptions' working sizes); recorded where smaller than the
+  // maps', so that the records of views below the working sizes read as before those existed.
+  int network_width = 0, network_height = 0, sweep_width = 0, sweep_height = 0;
   std::vector<std::string> sources;  // the sources used, best first
   double depth_min = 0, depth_max = 0;
 };

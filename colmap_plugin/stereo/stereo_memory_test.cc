@@ -52,12 +52,14 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
     int width, height, planes;
     bool network_only;
     double megabytes;
+    WorkingResolution working = {1.0, -1, 320};  // the network's and the sweeps' (scale 1: at the maps' size)
   };
   const std::vector<Measured> measured = {
       {"defaults 320x240", "point_mvsnet", 320, 240, 96, false, 506},
       {"defaults 640x480", "point_mvsnet", 640, 480, 96, false, 848},
       {"defaults 1920x1080", "point_mvsnet", 1920, 1080, 96, false, 1417},
-      {"defaults 2832x2128", "point_mvsnet", 2832, 2128, 96, false, 3700},
+      {"defaults 2832x2128, every stage at full size", "point_mvsnet", 2832, 2128, 96, false, 3721},
+      {"defaults 2832x2128, network and sweeps at 1280", "point_mvsnet", 2832, 2128, 96, false, 3336, {1.0, 1280, 320}},
       {"network 320x240, 1536 planes", "point_mvsnet", 320, 240, 1536, true, 1886},
       {"network 640x480, 384 planes", "point_mvsnet", 640, 480, 384, true, 2034},
       {"network 640x480, 1536 planes", "point_mvsnet", 640, 480, 1536, true, 6923},
@@ -68,6 +70,7 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
     options.method = m.method;
     options.num_depth_planes = m.planes;
     if (m.network_only) options.sweep_candidate = false;
+    options.network_working = options.sweep_working = m.working;
     const double estimate = EstimateViewPeakBytes(options, m.width, m.height, 5) / 1e6;
     EXPECT_GE(estimate, 0.95 * m.megabytes) << m.what;
     EXPECT_LE(estimate, 1.4 * m.megabytes) << m.what;

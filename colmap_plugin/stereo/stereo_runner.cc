@@ -128,6 +128,7 @@ DepthEstimatorOptions EstimatorOptions(const StereoOptions& options) {
   if (!options.flow_step_fractions.empty())  // sizes checked by StereoOptions::Check
     estimator.network.flow_step_fractions = options.FlowStepFractions();
   estimator.max_image_size = options.max_image_size;
+  estimator.working = options.network_working;
   estimator.coarse_max_image_size = options.coarse_max_image_size;
   estimator.drop_worst_sources = options.drop_worst_sources;
   estimator.num_threads = options.num_threads < 0 ? 0 : options.num_threads;
@@ -146,6 +147,7 @@ DepthMethodOptions MethodOptions(const StereoOptions& options) {
   method.weights_path = options.weights_path.empty() ? ShippedWeightsPath() : options.weights_path;
   method.sweep = options.plane_sweep;
   method.sweep.num_planes = options.SweepNumPlanes();
+  if (DepthMethodTraitsOf(options.method).sweeps_planes) method.network.working = options.sweep_working;
   return method;
 }
 
@@ -156,6 +158,7 @@ StatisticsAdaptationOptions AdaptationOptions(const StereoOptions& options, cons
   adaptation.num_iterations = options.num_iterations;
   if (!options.flow_step_fractions.empty()) adaptation.flow_step_fractions = options.FlowStepFractions();
   adaptation.max_image_size = options.max_image_size;
+  adaptation.working = options.network_working;  // the images as inference sees them
   adaptation.coarse_max_image_size = options.coarse_max_image_size;
   adaptation.max_views = options.adapt_max_views;
   adaptation.crop_share = options.adapt_crop_share;
@@ -228,6 +231,8 @@ void StereoOptions::Check() const {
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
+  network_working.Check("--PointMVSNet.");
+  sweep_working.Check("--PlaneSweep.");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(adapt_max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
   require(adapt_chunk_points == 0 || adapt_chunk_points >= 1000,

@@ -18,6 +18,8 @@
 
 namespace mvs {
 
+inline constexpr WorkingResolution kDefaultWorkingResolution{0.5, 1280, 320};
+
 struct StereoOptions {
   std::string workspace_path;
   std::string workspace_format = "COLMAP";
@@ -38,7 +40,20 @@ struct StereoOptions {
   std::vector<double> plane_sweep_extra_window_shares;
 
   // Network and inference (--PointMVSNet.*).
-  int max_image_size = -1;  // longest side fed to the network, -1 = image size
+  int max_image_size = -1;  // longest side of the maps written, -1 = image size
+  // The resolutions the network and the plane sweeps work at, below the maps' (--PointMVSNet.working_*,
+  // --PlaneSweep.working_*): their maps are upsampled to the maps' size (fusion_bridge/depth_sampling.h), where the
+  // refinement and the geometric filter work. On the real validation half the maps' size loses nothing for the
+  // network and the sweeps and saves most of their time (docs/quality.md, "Working resolution").
+  WorkingResolution network_working = kDefaultWorkingResolution;
+  WorkingResolution sweep_working = kDefaultWorkingResolution;
+  // The max_image_size each stage passes to NetworkImageSize for a view of width x height.
+  int NetworkMaxImageSize(int width, int height) const {
+    return network_working.StageMaxImageSize(width, height, max_image_size);
+  }
+  int SweepMaxImageSize(int width, int height) const {
+    return sweep_working.StageMaxImageSize(width, height, max_image_size);
+  }
   // The coarse stage sees images decimated by powers of 2 to at most this side (-1: the full image); it was
   // trained at 320x256 and loses accuracy on much larger grids (docs/training.md, "Resolution").
   int coarse_max_image_size = kDefaultCoarseMaxImageSize;

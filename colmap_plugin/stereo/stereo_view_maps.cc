@@ -53,6 +53,13 @@ MapRecord ViewMapRecord(const Workspace& workspace, const StereoViewPlan& plan, 
   StereoViewSettings settings;
   settings.width = size.width;
   settings.height = size.height;
+  const cv::Size network =
+      NetworkImageSize(view.width, view.height, options.NetworkMaxImageSize(view.width, view.height));
+  const cv::Size sweep = NetworkImageSize(view.width, view.height, options.SweepMaxImageSize(view.width, view.height));
+  settings.network_width = network.width;
+  settings.network_height = network.height;
+  settings.sweep_width = sweep.width;
+  settings.sweep_height = sweep.height;
   for (const ScoredView& source : plan.sources) settings.sources.push_back(source.name);
   settings.depth_min = plan.range.min;
   settings.depth_max = plan.range.max;
@@ -146,7 +153,8 @@ std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std
                                            const DepthRange& range, const View& view, const StereoOptions& options,
                                            const std::vector<PlaneSweepOptions>& candidates) {
   if (candidates.empty()) return {};
-  const cv::Size size = NetworkImageSize(view.width, view.height, options.max_image_size);
+  const int max_image_size = options.SweepMaxImageSize(view.width, view.height);
+  const cv::Size size = NetworkImageSize(view.width, view.height, max_image_size);
   std::vector<int> radii;     // distinct, in order of first use
   std::vector<size_t> which;  // per candidate, its entry of radii
   for (const PlaneSweepOptions& candidate : candidates) {
@@ -158,11 +166,11 @@ std::vector<DepthEstimate> SweepCandidates(const InputView& reference, const std
   std::vector<DepthEstimate> unique;
   if (PlaneSweepPassBytes(size, candidates.front(), radii.size()) <= kMaxSharedSweepBytes) {
     unique = EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(), radii,
-                                         options.max_image_size);
+                                         max_image_size);
   } else {
     for (const int radius : radii) {
       unique.push_back(EstimateByPlaneSweepWindows(reference, sources, range.min, range.max, candidates.front(),
-                                                   {radius}, options.max_image_size)
+                                                   {radius}, max_image_size)
                            .front());
     }
   }
@@ -239,7 +247,11 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
       const float d = sweep.depth[i];
       sweep_depth.data()[i] = std::isfinite(d) && d > 0 ? d : 0.0f;
     }
-    if (sweep_depth.width() != depth.width() || sweep_depth.height() != depth.height()) {
+    // A sweep at a smaller working size is upsampled as the network's maps are; one larger than the maps (the
+    // network's maps at half size) is decimated.
+    if (sweep_depth.width() < depth.width()) {
+      sweep_depth = UpsampleDepthMap(sweep_depth, depth.width(), depth.height());
+    } else if (sweep_depth.width() > depth.width() || sweep_depth.height() != depth.height()) {
       sweep_depth = ResizeNearest(sweep_depth, depth.width(), depth.height());
     }
     WriteMatFile(workspace.DepthMapPath(view.name, SweepMapKind(first_sweep + k)), sweep_depth);

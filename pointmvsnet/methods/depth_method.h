@@ -19,7 +19,7 @@ namespace mvs {
 struct DepthMethodOptions {
   DepthEstimatorOptions network;  // point_mvsnet: inference options (max_image_size included)
   std::string weights_path;       // point_mvsnet: the weights file
-  PlaneSweepOptions sweep;        // plane_sweep: planes, window (max_image_size from `network`)
+  PlaneSweepOptions sweep;        // plane_sweep: planes, window (max_image_size and working from `network`)
 };
 
 class DepthMethod {

@@ -84,18 +84,21 @@ namespace {
 class PlaneSweepMethod : public DepthMethod {
  public:
   explicit PlaneSweepMethod(const DepthMethodOptions& options)
-      : sweep_(options.sweep), max_image_size_(options.network.max_image_size) {
+      : sweep_(options.sweep), max_image_size_(options.network.max_image_size), working_(options.network.working) {
     sweep_.Check();
   }
   DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
                          double depth_max) const override {
-    return EstimateByPlaneSweep(reference, sources, depth_min, depth_max, sweep_, max_image_size_);
+    return EstimateByPlaneSweep(
+        reference, sources, depth_min, depth_max, sweep_,
+        working_.StageMaxImageSize(reference.image.cols, reference.image.rows, max_image_size_));
   }
   std::string Description() const override { return "Method: " + PlaneSweepDescription(sweep_); }
 
  private:
   PlaneSweepOptions sweep_;
   int max_image_size_;
+  WorkingResolution working_;
 };
 
 std::unique_ptr<DepthMethod> CreatePlaneSweep(const DepthMethodOptions& options) {

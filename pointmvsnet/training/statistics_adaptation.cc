@@ -42,8 +42,13 @@ std::map<std::string, std::string> Record(const StatisticsAdaptationOptions& o, 
   }
   schedule << "D=" << o.num_depth_planes << " iterations=" << o.num_iterations << " steps=";
   for (const double step : o.flow_step_fractions) schedule << step << ",";
-  schedule << " max_image_size=" << o.max_image_size << " coarse_max_image_size=" << o.coarse_max_image_size
-           << " chunk_points=" << o.chunk_points << " crop_share=" << o.crop_share << " modules=";
+  schedule << " max_image_size=" << o.max_image_size;
+  // Only where it reduces, so that files adapted before it existed stay valid.
+  if (o.working.scale < 1 || o.working.max_image_size > 0) {
+    schedule << " working=" << o.working.scale << "," << o.working.max_image_size << "," << o.working.min_image_size;
+  }
+  schedule << " coarse_max_image_size=" << o.coarse_max_image_size << " chunk_points=" << o.chunk_points
+           << " crop_share=" << o.crop_share << " modules=";
   for (const std::string& module : o.modules) schedule << module << ",";
   return {{"adapted_base_weights", Hex(StableHash(base_bytes))},
           {"adapted_views", std::to_string(views.size()) + " views, plans " + Hex(StableHash(names.str()))},
@@ -170,7 +175,9 @@ StatisticsAdaptationResult AdaptStatisticsToWorkspace(const std::string& workspa
       std::fflush(stdout);
       continue;
     }
-    ScaleSampleToNetworkSize(&sample, options.max_image_size);
+    ScaleSampleToNetworkSize(&sample,
+                             options.working.StageMaxImageSize(sample.reference.image.cols, sample.reference.image.rows,
+                                                               options.max_image_size));
     const int coarse_downscale = CoarseDownscale(sample.reference.image.size(), options.coarse_max_image_size);
     CropReference(&sample, options.crop_share, k);
     trainer.UpdateStatistics({sample}, coarse_downscale);

@@ -22,6 +22,7 @@ struct StatisticsAdaptationOptions {
   int num_iterations = 3;
   std::vector<double> flow_step_fractions;  // empty: the test schedule's
   int max_image_size = -1;
+  WorkingResolution working;  // inference's (DepthEstimatorOptions::working): the views scaled as it scales them
   int coarse_max_image_size = 640;
   int64_t chunk_points = kDefaultFlowChunkPoints;  // PointFlow tile of a pass (0: the whole map, one update)
   // Views passed: this many spread evenly over the workspace (all when it has no more). Each pass costs about one

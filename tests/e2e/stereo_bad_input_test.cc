@@ -389,6 +389,52 @@ TEST_F(StereoCommand, MapsMadeWithOtherSettingsAreRecomputedAndTheLogSaysWhy) {
       << log;
 }
 
+// The network and the sweeps may work below the maps' size: the maps stay at the maps' size (the sweeps' candidates
+// upsampled as the network's maps are), the record says at what size each stage worked, and a working resolution
+// that does not reduce this view (its floor, 320 px, is above the view's 128) leaves the record, so the maps, as they
+// were.
+TEST_F(StereoCommand, StagesWorkingBelowTheMapsSizeWriteFullSizeMapsAndRecordTheirSize) {
+  const std::string workspace_path = CopyWorkspace("working_sizes");
+  const Workspace workspace(workspace_path);
+  const std::string name = workspace.view(0).name;
+  std::string log;
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
+  const std::map<std::string, std::string> full_size = MapBytes(workspace_path);
+  const std::string full_record = ReadFileBytes(MapRecordPath(workspace, name));
+  EXPECT_EQ(full_record.find("working_size"), std::string::npos) << full_record;
+  log.clear();
+  ASSERT_EQ(
+      RunShell(SmallCommand(workspace_path, weights_) + " --PointMVSNet.working_scale 1 --PlaneSweep.working_scale 0.5",
+               &log),
+      0)
+      << log;
+  EXPECT_NE(log.find("Skipped: its maps exist"), std::string::npos) << log;
+  EXPECT_EQ(log.find("Recomputing"), std::string::npos) << log;
+  log.clear();
+  ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_) +
+                         " --PointMVSNet.working_scale 0.5 --PointMVSNet.working_min_image_size 64"
+                         " --PlaneSweep.working_scale 0.5 --PlaneSweep.working_min_image_size 64",
+                     &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("Recomputing: its maps were made with other settings: network_working_size (none) -> 64x48, "
+                     "plane_sweep.working_size (none) -> 64x48"),
+            std::string::npos)
+      << log;
+  const std::string record = ReadFileBytes(MapRecordPath(workspace, name));
+  EXPECT_NE(record.find("image_size=128x96\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("network_working_size=64x48\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("plane_sweep.working_size=64x48\n"), std::string::npos) << record;
+  for (const std::string& kind : {std::string("photometric"), std::string("sweep"), std::string("sweep_2")}) {
+    const MatFile map = ReadMatFile(workspace.DepthMapPath(name, kind), 1);
+    EXPECT_EQ(map.width(), 128) << kind;
+    EXPECT_EQ(map.height(), 96) << kind;
+  }
+  const std::string sweep_path = fs::relative(workspace.DepthMapPath(name, "sweep"), workspace_path).string();
+  EXPECT_NE(MapBytes(workspace_path).at(sweep_path), full_size.at(sweep_path)) << "the sweep worked at 64x48";
+  EXPECT_TRUE(fs::exists(workspace.DepthMapPath(name, "geometric")));
+}
+
 // Maps of import_depth_maps are kept by a later patch_match_stereo (they have no confidence map), and the stale
 // confidence and candidate maps of an earlier run are removed on import, or the filter would read them.
 TEST_F(StereoCommand, ImportedMapsAreKeptAndReplaceWhatWasThere) {

@@ -2,6 +2,7 @@
 // colmap_pointmvsnet_research benchmark_stereo: its options, then RunStereoBenchmark
 // (pointmvsnet/research/stereo_benchmark.h).
 #include "colmap_plugin/commands/command.h"
+#include "colmap_plugin/stereo/shipped_files.h"
 #include "pointmvsnet/research/scratch_workspace.h"
 #include "pointmvsnet/research/stereo_benchmark.h"
 
@@ -18,19 +19,10 @@ constexpr const char* kSummary =
     "time and peak memory of whole patch_match_stereo runs per configuration (presets, methods, options) on one "
     "workspace, interleaved, with the ratios";
 
-// colmap_pointmvsnet beside this build's research binary (the build tree), else beside it (installed).
-std::string DefaultBinary() {
-  std::error_code error;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  const std::filesystem::path built = self.parent_path() / "../../../colmap_plugin/commands/colmap_pointmvsnet";
-  if (!error && std::filesystem::exists(built)) return std::filesystem::weakly_canonical(built).string();
-  return (self.parent_path() / "colmap_pointmvsnet").string();
-}
-
 int RunBenchmarkStereo(int argc, char** argv) {
   namespace po = boost::program_options;
   StereoBenchmarkOptions o;
-  o.binary_path = DefaultBinary();
+  o.binary_path = ProductBinaryPath();
   std::string configs =
       "default|;fast|--PatchMatchStereo.preset fast;one plane sweep|--PatchMatchStereo.method "
       "plane_sweep";

@@ -113,7 +113,7 @@ bool RunGeometricFilter(const fs::path& workspace, std::vector<std::string> opti
     return FilterWorkspace(workspace.string(), filter.filter, /*allow_partial=*/true) == 0;
   } catch (const std::exception& error) {
     output.log() << "ERROR: " << error.what() << "\n";
-    std::cout << "   geometric_filter failed: " << error.what() << std::endl;
+    std::cerr << "   geometric_filter failed: " << error.what() << std::endl;  // cout goes to the log here
     return false;
   }
 }
@@ -311,31 +311,24 @@ class Comparison {
   // The network's refined, unrefined and per-pixel chosen maps.
   void ScoreNetworkPixels(const fs::path& workspace, const ComparisonMethod& method) {
     ScorePixels(workspace, "photometric", method.name, "refined (photometric)");
-    std::vector<fs::path> candidates;
-    bool unrefined = false;
+    std::vector<fs::path> inputs;  // the filter's: each view's photometric map and its candidates
+    bool unrefined = false, any_candidate = false;
     for (const auto& entry : fs::directory_iterator(workspace / "stereo" / "depth_maps")) {
       const std::string name = entry.path().filename().string();
       if (name.size() < 4 || name.substr(name.size() - 4) != ".bin") continue;
-      if (name.find(".photometric.bin") != std::string::npos || name.find(".geometric.bin") != std::string::npos) {
-        continue;
+      if (name.find(".geometric.bin") != std::string::npos) continue;
+      if (name.find(".photometric.bin") == std::string::npos) {
+        unrefined = unrefined || name.find(".unrefined.bin") != std::string::npos;
+        any_candidate = true;
       }
-      unrefined = unrefined || name.find(".unrefined.bin") != std::string::npos;
-      candidates.push_back(entry.path());
+      inputs.push_back(entry.path());
     }
     if (unrefined) ScorePixels(workspace, "unrefined", method.name, "before the refinement");
-    if (candidates.empty()) return;
+    if (!any_candidate) return;
     // The geometric filter's per-pixel choice without its removal (min_num_consistent 0), in a scratch copy.
     const fs::path chosen = workspace.string() + ".chosen";
     MakeScratchWorkspace(dense_.string(), chosen.string());
-    for (const auto& entry : fs::directory_iterator(workspace / "stereo" / "depth_maps")) {
-      const std::string name = entry.path().filename().string();
-      if (name.find(".photometric.bin") != std::string::npos) {
-        fs::copy_file(entry.path(), chosen / "stereo" / "depth_maps" / name);
-      }
-    }
-    for (const fs::path& candidate : candidates) {
-      fs::copy_file(candidate, chosen / "stereo" / "depth_maps" / candidate.filename());
-    }
+    for (const fs::path& input : inputs) fs::copy_file(input, chosen / "stereo" / "depth_maps" / input.filename());
     std::vector<std::string> options = method.options;
     options.insert(options.end(), o_.stereo_options.begin(), o_.stereo_options.end());
     std::vector<std::string> filter = FilterOptionsOf(options);
