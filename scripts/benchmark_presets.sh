@@ -6,8 +6,10 @@
 # WORKSPACE, a dense workspace given. The runs and the table are `colmap_pointmvsnet_research benchmark_stereo`'s:
 # each run from empty maps under GNU time; the median wall time, seconds a view, the peak RSS and the ratios against
 # the defaults of the same run (OUT/presets_table.md); with PEER_SECONDS_PER_VIEW and PEER_RSS_MB (PatchmatchNet's
-# figures, measured elsewhere), the ratios against those too.
+# figures, measured elsewhere), the ratios against those too. CONFIGS: benchmark_stereo's "name|options;..." (default:
+# its own, the presets and one plane sweep).
 # Usage: [SCENE=11] [MAX_IMAGE_SIZE=540] [REPEATS=3] [WORKSPACE=dense] [PEER_SECONDS_PER_VIEW=1.9 PEER_RSS_MB=730]
+#        [CONFIGS="default|;fast|--PatchMatchStereo.preset fast"]
 #        scripts/benchmark_presets.sh [OUT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,12 +32,13 @@ if [[ -z ${WORKSPACE:-} ]]; then
   WORKSPACE=$OUT/dense
 fi
 [[ -f $WORKSPACE/stereo/patch-match.cfg ]] || { echo "ERROR: $WORKSPACE: not a dense workspace" >&2; exit 1; }
-peer=()
+extra=()
+[[ -n ${CONFIGS:-} ]] && extra+=(--Benchmark.configs "$CONFIGS")
 if [[ -n ${PEER_SECONDS_PER_VIEW:-} && -n ${PEER_RSS_MB:-} ]]; then
-  peer=(--Benchmark.peer_name PatchmatchNet --Benchmark.peer_seconds_per_view "$PEER_SECONDS_PER_VIEW"
+  extra+=(--Benchmark.peer_name PatchmatchNet --Benchmark.peer_seconds_per_view "$PEER_SECONDS_PER_VIEW"
         --Benchmark.peer_rss_mb "$PEER_RSS_MB")
 fi
 "$RESEARCH_BIN" benchmark_stereo --workspace_path "$WORKSPACE" --output_path "$OUT/runs" --binary_path "$BIN" \
-  --Benchmark.repeats "$REPEATS" --Benchmark.options "--PatchMatchStereo.max_image_size $MAX_IMAGE_SIZE" "${peer[@]}" |
+  --Benchmark.repeats "$REPEATS" --Benchmark.options "--PatchMatchStereo.max_image_size $MAX_IMAGE_SIZE" "${extra[@]}" |
   tee "$OUT/benchmark.log"
 cp "$OUT/runs/stereo_benchmark.md" "$OUT/presets_table.md"

@@ -83,8 +83,9 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<int>(&s.sweep_working.min_image_size)->default_value(s.sweep_working.min_image_size),
        "and at least this longest side (or the maps')")
       ("PlaneSweep.num_planes", po::value<int>(&s.plane_sweep_num_planes)->default_value(s.plane_sweep_num_planes),
-       "planes of every plane sweep (the plane_sweep method's and the network's sweep candidates) over the depth "
-       "range (spaced as --PlaneSweep.inverse_depth says); -1: --PointMVSNet.num_depth_planes")
+       "planes of the plane_sweep method's sweeps (and of the network's sweep candidates where "
+       "--PatchMatchStereo.sweep_candidate_num_planes is -1) over the depth range (spaced as --PlaneSweep.inverse_depth "
+       "says); -1: --PointMVSNet.num_depth_planes")
       ("PlaneSweep.extra_window_shares",
        po::value<std::string>(&plane_sweep_extra_window_shares)->default_value(plane_sweep_extra_window_shares),
        "with --PatchMatchStereo.method plane_sweep, further sweeps in the same pass with windows of these shares of "
@@ -178,8 +179,11 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        "geometric filter (worth it without the sweep candidate; beside it, it cost the real validation)")
       ("PatchMatchStereo.sweep_candidate",
        po::value<bool>(&s.sweep_candidate)->default_value(s.sweep_candidate),
-       "with the network, also run the plane sweep on each view (*.sweep.bin, about half the network's time); the "
+       "with the network, also run the plane sweep on each view (*.sweep.bin); the "
        "geometric filter takes, per pixel, the candidate most source views agree with")
+      ("PatchMatchStereo.sweep_candidate_num_planes",
+       po::value<int>(&s.sweep_candidate_num_planes)->default_value(s.sweep_candidate_num_planes),
+       "planes of the sweep candidates (-1: --PlaneSweep.num_planes)")
       ("PatchMatchStereo.sweep_candidate_extra_window_shares",
        po::value<std::string>(&extra_sweep_window_shares)->default_value(extra_sweep_window_shares),
        "with sweep_candidate, further sweeps with windows of these shares of the image's longest side "

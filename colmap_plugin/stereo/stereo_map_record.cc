@@ -97,7 +97,7 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   record.Set("keep_unrefined", std::to_string(o.keep_unrefined && o.refinement.Enabled()));
   record.Set("sweep_candidate", std::to_string(o.sweep_candidate));
   if (o.sweep_candidate) {
-    AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
+    AddPlaneSweep(o.plane_sweep, o.CandidateSweepNumPlanes(), &record);
     set_working_size("plane_sweep.working_size", view.sweep_width, view.sweep_height);
     record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.extra_sweep_window_shares));
   }

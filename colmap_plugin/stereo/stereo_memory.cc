@@ -50,7 +50,9 @@ int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int heigh
   const double views = std::max(2, num_views);
   // The sweeps hold every plane's NCC maps only for the semi-global aggregation or when asked to.
   const bool sweep_volumes = options.plane_sweep.semi_global || options.plane_sweep.hold_cost_volumes;
-  const double sweep_volume_bytes = sweep_volumes ? 4.0 * options.SweepNumPlanes() * pixels * 2 : 0.0;
+  const double sweep_planes =
+      DepthMethodTraitsOf(options.method).learned ? options.CandidateSweepNumPlanes() : options.SweepNumPlanes();
+  const double sweep_volume_bytes = sweep_volumes ? 4.0 * sweep_planes * pixels * 2 : 0.0;
   const double view_share = (1 + views) / 6;           // the fit's 5 views: images and pyramids grow with the views
   if (!DepthMethodTraitsOf(options.method).learned) {  // a classical method: images, pyramids, its sweeps
     return static_cast<int64_t>(kSweepOnlyProcessBytes + kSweepOnlyBytesPerPixel * pixels * view_share +

@@ -244,6 +244,8 @@ void StereoOptions::Check() const {
   }
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
   require(plane_sweep_num_planes == -1 || plane_sweep_num_planes >= 2, "--PlaneSweep.num_planes must be -1 or >= 2");
+  require(sweep_candidate_num_planes == -1 || sweep_candidate_num_planes >= 2,
+          "--PatchMatchStereo.sweep_candidate_num_planes must be -1 or >= 2");
   CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
   require(num_iterations >= 0 && num_iterations <= 4, "--PointMVSNet.num_iterations must be 0..4");
   if (!flow_step_fractions.empty()) {
@@ -428,6 +430,7 @@ StereoReport RunStereo(const StereoOptions& options) {
         sweep_is_method ? options.plane_sweep_extra_window_shares : options.extra_sweep_window_shares;
     if (options.NumSweepMapKinds() > 0) {
       PlaneSweepOptions sweep = MethodOptions(options).sweep;
+      if (!sweep_is_method) sweep.num_planes = options.CandidateSweepNumPlanes();
       sweep_candidate_options.push_back(sweep);
       for (const double share : extra_shares) {
         sweep.window_radius = -1;

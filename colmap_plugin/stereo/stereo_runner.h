@@ -33,6 +33,12 @@ struct StereoOptions {
   // Planes of every plane sweep (the method's and the network's candidates); -1: num_depth_planes, the network's.
   int plane_sweep_num_planes = -1;
   int SweepNumPlanes() const { return plane_sweep_num_planes > 0 ? plane_sweep_num_planes : num_depth_planes; }
+  // Planes of the network's sweep candidates (-1: SweepNumPlanes()). The per-pixel choice loses nothing with half
+  // the network's 96 on the real validation, at less time (docs/quality.md, "Every stage").
+  int sweep_candidate_num_planes = 48;
+  int CandidateSweepNumPlanes() const {
+    return sweep_candidate_num_planes > 0 ? sweep_candidate_num_planes : SweepNumPlanes();
+  }
   // With method plane_sweep, further sweeps of each view with windows of these shares of the image's longest side,
   // computed in the same pass and written as <name>.sweep_1.bin, sweep_2, ...: the geometric filter's further
   // candidates, as the network's extra_sweep_window_shares (the fast preset: the defaults' sweeps and per-pixel

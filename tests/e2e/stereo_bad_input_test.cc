@@ -356,6 +356,8 @@ TEST_F(StereoCommand, MapsMadeWithOtherSettingsAreRecomputedAndTheLogSaysWhy) {
   EXPECT_NE(record.find("method=point_mvsnet\n"), std::string::npos) << record;
   EXPECT_NE(record.find("weights_sha256="), std::string::npos) << record;
   EXPECT_NE(record.find("image_size=128x96\n"), std::string::npos) << record;
+  // The sweep candidates' own planes (not the network's 16).
+  EXPECT_NE(record.find("plane_sweep.num_planes=48\n"), std::string::npos) << record;
   log.clear();
   ASSERT_EQ(RunShell(SmallCommand(workspace_path, weights_), &log), 0) << log;
   EXPECT_EQ(log.find("Recomputing"), std::string::npos) << log;
