@@ -30,7 +30,8 @@ struct StereoOptions {
   std::string method = "point_mvsnet";
   // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is SweepNumPlanes().
   PlaneSweepOptions plane_sweep;
-  // Planes of every plane sweep (the method's and the network's candidates); -1: num_depth_planes, the network's.
+  // Planes of the plane_sweep method's sweeps (and of the network's candidates where sweep_candidate_num_planes is
+  // -1); -1: num_depth_planes, the network's.
   int plane_sweep_num_planes = -1;
   int SweepNumPlanes() const { return plane_sweep_num_planes > 0 ? plane_sweep_num_planes : num_depth_planes; }
   // Planes of the network's sweep candidates (-1: SweepNumPlanes()). The per-pixel choice loses nothing with half
