@@ -198,6 +198,7 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
   ASSERT_EQ(network.extra_sweep_window_shares.size(), 2u);
   // At 128 px the default fine window (1.4 %) rounds to the main one's 5x5: these give 11x11 and 19x19.
   network.extra_sweep_window_shares = {0.09, 0.15};
+  network.sweep_candidate_num_planes = -1;  // the plane_sweep method's planes: the candidate is its map exactly
   sweep.method = "plane_sweep";
   ASSERT_EQ(RunStereo(network).Count(StereoViewReport::Status::kDone), 5u);
   ASSERT_EQ(RunStereo(sweep).Count(StereoViewReport::Status::kDone), 5u);
