@@ -24,6 +24,26 @@ StereoCommandOptions::StereoCommandOptions() {
   for (size_t i = 0; i < stereo.adapt_modules.size(); ++i) adapt_modules += (i ? "," : "") + stereo.adapt_modules[i];
 }
 
+namespace {
+
+// <section>.working_scale / working_max_image_size / working_min_image_size of one stage's WorkingResolution.
+void AddWorkingResolutionOptions(const std::string& section, const std::string& scale_help, WorkingResolution* working,
+                                 po::options_description* options) {
+  // clang-format off
+  options->add_options()
+      ((section + ".working_scale").c_str(), DoubleValue(&working->scale),
+       (scale_help + "; 1: at the maps' size").c_str())
+      ((section + ".working_max_image_size").c_str(),
+       po::value<int>(&working->max_image_size)->default_value(working->max_image_size),
+       "and at most this longest side (-1: no limit)")
+      ((section + ".working_min_image_size").c_str(),
+       po::value<int>(&working->min_image_size)->default_value(working->min_image_size),
+       "and at least this longest side (or the maps')");
+  // clang-format on
+}
+
+}  // namespace
+
 void StereoCommandOptions::Add(po::options_description* options, bool with_workspace) {
   StereoOptions& s = stereo;
   if (with_workspace) {
@@ -73,15 +93,12 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep.window_radius)->default_value(s.plane_sweep.window_radius),
        "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
        "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
-      ("PlaneSweep.working_scale", DoubleValue(&s.sweep_working.scale),
-       "every plane sweep works at this share of the maps' longest side, its "
-       "maps upsampled to the maps' size; 1: at the maps' size")
-      ("PlaneSweep.working_max_image_size",
-       po::value<int>(&s.sweep_working.max_image_size)->default_value(s.sweep_working.max_image_size),
-       "and at most this longest side (-1: no limit)")
-      ("PlaneSweep.working_min_image_size",
-       po::value<int>(&s.sweep_working.min_image_size)->default_value(s.sweep_working.min_image_size),
-       "and at least this longest side (or the maps')")
+      ;
+  AddWorkingResolutionOptions("PlaneSweep",
+                              "every plane sweep works at this share of the maps' longest side, its maps upsampled to "
+                              "the maps' size",
+                              &s.sweep_working, options);
+  options->add_options()
       ("PlaneSweep.num_planes", po::value<int>(&s.plane_sweep_num_planes)->default_value(s.plane_sweep_num_planes),
        "planes of the plane_sweep method's sweeps (and of the network's sweep candidates where "
        "--PatchMatchStereo.sweep_candidate_num_planes is -1) over the depth range (spaced as --PlaneSweep.inverse_depth "
@@ -116,15 +133,12 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
        po::value<int>(&s.coarse_max_image_size)->default_value(s.coarse_max_image_size),
        "longest side the coarse stage sees: larger images are decimated for it by powers of 2, the iterations "
        "still refine at full size (-1 = no limit)")
-      ("PointMVSNet.working_scale", DoubleValue(&s.network_working.scale),
-       "the network works at this share of the maps' longest side, its maps "
-       "upsampled to the maps' size, where the photometric refinement works; 1: at the maps' size")
-      ("PointMVSNet.working_max_image_size",
-       po::value<int>(&s.network_working.max_image_size)->default_value(s.network_working.max_image_size),
-       "and at most this longest side (-1: no limit)")
-      ("PointMVSNet.working_min_image_size",
-       po::value<int>(&s.network_working.min_image_size)->default_value(s.network_working.min_image_size),
-       "and at least this longest side (or the maps')")
+      ;
+  AddWorkingResolutionOptions("PointMVSNet",
+                              "the network works at this share of the maps' longest side, its maps upsampled to the "
+                              "maps' size, where the photometric refinement works",
+                              &s.network_working, options);
+  options->add_options()
       ("PointMVSNet.num_source_views", po::value<int>(&s.num_source_views)->default_value(s.num_source_views),
        "source views per reference, best first by the MVSNet score")
       ("PointMVSNet.num_depth_planes", po::value<int>(&s.num_depth_planes)->default_value(s.num_depth_planes),
