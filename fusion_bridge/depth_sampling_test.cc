@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 namespace mvs {
 namespace {
 
@@ -25,6 +28,38 @@ TEST(DepthSampling, UpsamplingInterpolatesOneSurfaceAndNeverMixesTwo) {
   }
   EXPECT_EQ(up.at(7, 15), 0.0f);  // the invalid pixel stays invalid
   EXPECT_EQ(up.at(0, 15), 2.0f);
+}
+
+// The sampler's own floor and round give the library's integers, at the halves and next to them too, where a
+// rounding of x + 0.5 would go wrong (0.49999999999999994 + 0.5 is 1 in doubles).
+TEST(DepthSampling, IntegerRoundingMatchesTheLibrary) {
+  using depth_sampling_internal::FloorToInt;
+  using depth_sampling_internal::RoundHalfAwayFromZero;
+  std::vector<double> xs = {-0.49999999999999994, -0.25, -0.0, 0.0, 0.49999999999999994, 0.5, 1.5, 2.5, 3.0, 1e6 + 0.5};
+  for (double k = -0.5; k < 40; k += 0.5) {
+    xs.push_back(k);
+    xs.push_back(std::nextafter(k, -1e9));
+    xs.push_back(std::nextafter(k, 1e9));
+  }
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-0.5, 3000.0);
+  for (int i = 0; i < 100000; ++i) xs.push_back(uniform(random));
+  for (const double x : xs) {
+    EXPECT_EQ(FloorToInt(x), static_cast<int>(std::floor(x))) << x;
+    EXPECT_EQ(RoundHalfAwayFromZero(x), static_cast<int>(std::lround(x))) << x;
+  }
+}
+
+// Off the bilinear case (an invalid neighbour) the nearest pixel is taken, halves rounding away from zero.
+TEST(DepthSampling, NearestPixelWhereANeighbourIsInvalid) {
+  MatFile depth(4, 1, 1);
+  for (int c = 0; c < 4; ++c) depth.at(0, c) = 1.0f + c;
+  EXPECT_EQ(SampleDepth(depth, 1.5, 0.0), 3.0);  // one row: no four neighbours; x = 1.5 rounds to 2
+  EXPECT_EQ(SampleDepth(depth, 1.49, 0.0), 2.0);
+  EXPECT_EQ(SampleDepth(depth, -0.4, 0.0), 1.0);  // inside the first pixel's half
+  EXPECT_EQ(SampleDepth(depth, -0.5, 0.0), 0.0);  // outside the map
+  EXPECT_EQ(SampleDepth(depth, 3.49, 0.0), 4.0);
+  EXPECT_EQ(SampleDepth(depth, 3.5, 0.0), 0.0);
 }
 
 TEST(DepthSampling, NearestResizeKeepsEveryChannel) {

@@ -154,21 +154,30 @@ struct SourceCheck {
     if (!(q.z() > 0.0)) return kNoAgreement;
     const double x = q.x() / q.z();
     const double y = q.y() / q.z();
-    double best = RoundTripDisagreement(SampleDepth(*depth, x, y), x, y, c, r, d, K_r, options, max_error_sq);
+    const Eigen::Vector3d ray = R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0);  // shared by the candidates
+    const double d_main = SampleDepth(*depth, x, y);
+    double best = RoundTripDisagreement(d_main, ray, c, r, d, K_r, options, max_error_sq);
+    double last_sampled = d_main;
     for (const MatFile* alternative : alternatives) {
       if (first && best < kNoAgreement) return best;
-      best = std::min(
-          best, RoundTripDisagreement(SampleDepth(*alternative, x, y), x, y, c, r, d, K_r, options, max_error_sq));
+      // A candidate that samples the depth just tested (where the sweeps or the refinement agree) gives the same
+      // round trip.
+      const double d_src = SampleDepth(*alternative, x, y);
+      if (d_src == last_sampled || d_src == d_main) continue;
+      last_sampled = d_src;
+      best = std::min(best, RoundTripDisagreement(d_src, ray, c, r, d, K_r, options, max_error_sq));
     }
     return best;
   }
 
   // Where source depth d_src at source pixel (x, y) lands back on reference pixel (c, r) at about depth d, the
   // relative depth error and the reprojection error, each over its limit, summed (0..2); else kNoAgreement.
-  double RoundTripDisagreement(double d_src, double x, double y, int c, int r, double d, const Eigen::Matrix3d& K_r,
-                               const ConsistencyOptions& options, double max_error_sq) const {
+  // `ray`: R_sr K_s^-1 (x, y, 1).
+  double RoundTripDisagreement(double d_src, const Eigen::Vector3d& ray, int c, int r, double d,
+                               const Eigen::Matrix3d& K_r, const ConsistencyOptions& options,
+                               double max_error_sq) const {
     if (!(d_src > 0.0)) return kNoAgreement;
-    const Eigen::Vector3d back = d_src * (R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0)) + t_sr;
+    const Eigen::Vector3d back = d_src * ray + t_sr;
     if (!(back.z() > 0.0)) return kNoAgreement;
     const double depth_error = std::abs(back.z() - d) / (options.max_relative_depth_error * d);
     if (depth_error > 1.0) return kNoAgreement;

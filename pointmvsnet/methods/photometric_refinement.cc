@@ -4,6 +4,8 @@
 #include "pointmvsnet/methods/plane_sweep_method.h"
 
 #include <Eigen/Dense>
+#include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -42,31 +44,108 @@ SourceRays MakeRays(const PlaneSweepView& reference, const PlaneSweepView& sourc
   return rays;
 }
 
-// The source resampled at the reference pixels' projections of `depth`, and where that sample exists (inside the
-// source, in front of it, and a depth to project).
-void WarpSource(const SourceRays& rays, const cv::Mat& depth, cv::Mat* warped, cv::Mat* seen) {
+// Where reference pixel c of a row lands in the source at depth d (as MakeRays' rays): (x, y), or (-1, -1) where no
+// sample exists (no depth, behind the source, outside it).
+inline void ProjectPixel(const float* a, float d, const Eigen::Vector3f& b, float max_x, float max_y, float* x,
+                         float* y) {
+  const float z = a[2] * d + b.z();
+  *x = *y = -1;
+  if (!(d > 0) || !(z > 1e-6f)) return;
+  const float u = (a[0] * d + b.x()) / z, v = (a[1] * d + b.y()) / z;
+  if (u < 0 || v < 0 || u > max_x || v > max_y) return;
+  *x = u, *y = v;
+}
+
+// The source resampled at the reference pixels' projections of `depth` (0 where no sample exists); `map_x` is -1
+// exactly there. Four pixels at a time with OpenCV's universal intrinsics: the same float operations as
+// ProjectPixel, so the same maps bit for bit. The maps are the caller's buffers, reused from one source to the next.
+void WarpSource(const SourceRays& rays, const cv::Mat& depth, cv::Mat* map_x, cv::Mat* map_y, cv::Mat* warped) {
   const cv::Size size = depth.size();
-  cv::Mat map_x(size, CV_32F), map_y(size, CV_32F);
-  *seen = cv::Mat::zeros(size, CV_32F);
+  map_x->create(size, CV_32F);
+  map_y->create(size, CV_32F);
   const float max_x = static_cast<float>(rays.gray.cols - 1), max_y = static_cast<float>(rays.gray.rows - 1);
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-    for (int r = rows.start; r < rows.end; ++r) {
-      const cv::Vec3f* a = rays.a.ptr<cv::Vec3f>(r);
-      const float* d = depth.ptr<float>(r);
-      float* x = map_x.ptr<float>(r);
-      float* y = map_y.ptr<float>(r);
-      float* s = seen->ptr<float>(r);
-      for (int c = 0; c < size.width; ++c) {
-        const float z = a[c][2] * d[c] + rays.b.z();
-        x[c] = y[c] = -1;
-        if (!(d[c] > 0) || !(z > 1e-6f)) continue;
-        const float u = (a[c][0] * d[c] + rays.b.x()) / z, v = (a[c][1] * d[c] + rays.b.y()) / z;
-        if (u < 0 || v < 0 || u > max_x || v > max_y) continue;
-        x[c] = u, y[c] = v, s[c] = 1;
-      }
+  for (int r = 0; r < size.height; ++r) {
+    const float* a = rays.a.ptr<float>(r);
+    const float* d = depth.ptr<float>(r);
+    float* x = map_x->ptr<float>(r);
+    float* y = map_y->ptr<float>(r);
+    int c = 0;
+#if CV_SIMD128
+    const cv::v_float32x4 bx = cv::v_setall_f32(rays.b.x()), by = cv::v_setall_f32(rays.b.y()),
+                          bz = cv::v_setall_f32(rays.b.z()), zero = cv::v_setzero_f32(),
+                          min_z = cv::v_setall_f32(1e-6f), none = cv::v_setall_f32(-1.0f),
+                          last_x = cv::v_setall_f32(max_x), last_y = cv::v_setall_f32(max_y);
+    for (; c + 4 <= size.width; c += 4) {
+      cv::v_float32x4 a0, a1, a2;
+      cv::v_load_deinterleave(a + 3 * c, a0, a1, a2);
+      const cv::v_float32x4 dc = cv::v_load(d + c);
+      const cv::v_float32x4 z = a2 * dc + bz;
+      const cv::v_float32x4 u = (a0 * dc + bx) / z, v = (a1 * dc + by) / z;
+      const cv::v_float32x4 seen = (dc > zero) & (z > min_z) & ~((u < zero) | (v < zero) | (u > last_x) | (v > last_y));
+      cv::v_store(x + c, cv::v_select(seen, u, none));
+      cv::v_store(y + c, cv::v_select(seen, v, none));
     }
-  });
-  cv::remap(rays.gray, *warped, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+#endif
+    for (; c < size.width; ++c) ProjectPixel(a + 3 * c, d[c], rays.b, max_x, max_y, x + c, y + c);
+  }
+  cv::remap(rays.gray, *warped, *map_x, *map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+}
+
+// One task's buffers, reused from one hypothesis and source to the next: fresh image-sized allocations are page
+// faults, which cost more than the arithmetic.
+struct WindowNccScratch {
+  cv::Mat hypothesis, map_x, map_y, warped, packed, means, sum, seen_by;
+  std::vector<float> ncc;
+};
+
+// The window means of one source's four per-pixel NCC terms at one hypothesis: the warped value, its square, its
+// product with the reference and whether it was seen, packed in one 4-channel image and box-filtered at once.
+void WarpedWindowMeans(const SourceRays& rays, const cv::Mat& depth, const cv::Mat& ref, int radius,
+                       WindowNccScratch* scratch) {
+  WarpSource(rays, depth, &scratch->map_x, &scratch->map_y, &scratch->warped);
+  const cv::Size size = depth.size();
+  scratch->packed.create(size, CV_32FC4);
+  for (int r = 0; r < size.height; ++r) {
+    const float* w = scratch->warped.ptr<float>(r);
+    const float* x = scratch->map_x.ptr<float>(r);
+    const float* g = ref.ptr<float>(r);
+    cv::Vec4f* out = scratch->packed.ptr<cv::Vec4f>(r);
+    for (int c = 0; c < size.width; ++c) out[c] = {w[c], w[c] * w[c], g[c] * w[c], x[c] != -1.0f ? 1.0f : 0.0f};
+  }
+  cv::boxFilter(scratch->packed, scratch->means, CV_32F, cv::Size(2 * radius + 1, 2 * radius + 1), cv::Point(-1, -1),
+                true, cv::BORDER_REFLECT);
+}
+
+// The NCC at one pixel from its window means, or -2 where the window was not wholly seen: WindowNccWhereSeen's
+// float operations in its order, so the same value bit for bit.
+inline float NccOfMeans(const float* means, float ref_mean, float ref_var) {
+  if (!(means[3] > 0.999f)) return -2.0f;
+  const float warped_mean = means[0];
+  const float warped_var = std::max(means[1] - warped_mean * warped_mean, 0.0f);
+  const float covariance = means[2] - ref_mean * warped_mean;
+  return covariance / std::sqrt(ref_var * warped_var + 1e-3f);
+}
+
+// Row r of one source's NCC (NccOfMeans) into `ncc`.
+void NccRow(const cv::Mat& means, const cv::Mat& ref_mean, const cv::Mat& ref_var, int r, float* ncc) {
+  const float* m = means.ptr<float>(r);
+  const float* rm = ref_mean.ptr<float>(r);
+  const float* rv = ref_var.ptr<float>(r);
+  const int width = means.cols;
+  int c = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 zero = cv::v_setzero_f32(), all_seen = cv::v_setall_f32(0.999f),
+                        epsilon = cv::v_setall_f32(1e-3f), outside = cv::v_setall_f32(-2.0f);
+  for (; c + 4 <= width; c += 4) {
+    cv::v_float32x4 warped_mean, warped_square, product, seen;
+    cv::v_load_deinterleave(m + 4 * c, warped_mean, warped_square, product, seen);
+    const cv::v_float32x4 warped_var = cv::v_max(warped_square - warped_mean * warped_mean, zero);
+    const cv::v_float32x4 covariance = product - cv::v_load(rm + c) * warped_mean;
+    const cv::v_float32x4 value = covariance / cv::v_sqrt(cv::v_load(rv + c) * warped_var + epsilon);
+    cv::v_store(ncc + c, cv::v_select(seen > all_seen, value, outside));
+  }
+#endif
+  for (; c < width; ++c) ncc[c] = NccOfMeans(m + 4 * c, rm[c], rv[c]);
 }
 
 // The surface a round's windows follow and its hypotheses are relative to: the round's input itself, or (in a
@@ -201,16 +280,44 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     const cv::Mat base = result.depth.clone();
     const cv::Mat shape = SearchShape(base, round, options);  // pixels without a peak keep `base`
     // Hypotheses are independent: each is one task on OpenCV's threads (the OpenCV calls inside run serially).
-    const auto score_hypothesis = [&](int k) {
-      const cv::Mat hypothesis = shape * (1.0 + k * step);
-      std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
-      for (int s = 0; s < num_sources; ++s) {
-        cv::Mat warped, seen;
-        WarpSource(rays[s], hypothesis, &warped, &seen);
-        source_ncc[s] = WindowNccWhereSeen(ref, ref_mean, ref_var, warped, seen, radius, -2.0f);
-      }
+    const auto score_hypothesis = [&](int k, WindowNccScratch& scratch) {
+      shape.convertTo(scratch.hypothesis, CV_32F, 1.0 + k * step);  // as shape * (1 + k step)
+      const cv::Mat& hypothesis = scratch.hypothesis;
       cv::Mat& mean = score[k + n];
       mean.create(size, CV_32F);
+      if (best_count >= num_sources) {
+        // The mean over every source that sees the window (NCC > -1.5, as below), summed in source order as the
+        // partial-sort path below sums it when it sorts nothing.
+        scratch.sum.create(size, CV_32F);
+        scratch.sum.setTo(0.0f);
+        scratch.seen_by.create(size, CV_32S);
+        scratch.seen_by.setTo(0);
+        scratch.ncc.resize(size.width);
+        const float* ncc = scratch.ncc.data();
+        for (int s = 0; s < num_sources; ++s) {
+          WarpedWindowMeans(rays[s], hypothesis, ref, radius, &scratch);
+          for (int r = 0; r < size.height; ++r) {
+            NccRow(scratch.means, ref_mean, ref_var, r, scratch.ncc.data());
+            float* sum_row = scratch.sum.ptr<float>(r);
+            int* seen_row = scratch.seen_by.ptr<int>(r);
+            for (int c = 0; c < size.width; ++c)
+              if (ncc[c] > -1.5f) sum_row[c] += ncc[c], ++seen_row[c];
+          }
+        }
+        for (int r = 0; r < size.height; ++r) {
+          const float* sum_row = scratch.sum.ptr<float>(r);
+          const int* seen_row = scratch.seen_by.ptr<int>(r);
+          float* out = mean.ptr<float>(r);
+          for (int c = 0; c < size.width; ++c) out[c] = seen_row[c] == 0 ? -1.0f : sum_row[c] / seen_row[c];
+        }
+        return;
+      }
+      std::vector<cv::Mat> source_ncc(num_sources);  // per source, -2 where it does not see the whole window
+      for (int s = 0; s < num_sources; ++s) {
+        WarpedWindowMeans(rays[s], hypothesis, ref, radius, &scratch);
+        source_ncc[s].create(size, CV_32F);
+        for (int r = 0; r < size.height; ++r) NccRow(scratch.means, ref_mean, ref_var, r, source_ncc[s].ptr<float>(r));
+      }
       std::vector<float> values(num_sources);
       for (int r = 0; r < size.height; ++r) {
         float* out = mean.ptr<float>(r);
@@ -233,26 +340,41 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
         }
       }
     };
-    cv::parallel_for_(cv::Range(-n, n + 1), [&](const cv::Range& range) {
-      for (int k = range.start; k < range.end; ++k) score_hypothesis(k);
-    });
+    // One stripe a thread, each with its buffers (hypotheses cost alike, so this balances).
+    cv::parallel_for_(
+        cv::Range(-n, n + 1),
+        [&](const cv::Range& range) {
+          WindowNccScratch scratch;
+          for (int k = range.start; k < range.end; ++k) score_hypothesis(k, scratch);
+        },
+        std::max(1, cv::getNumThreads()));
     cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+      // Each pixel's winner (the first best) and the curve's sum, the hypotheses in order; a row at a time, each
+      // hypothesis' row read in one stream.
+      std::vector<int> row_best(size.width);
+      std::vector<float> row_best_value(size.width);
+      std::vector<double> row_curve_sum(size.width);
       for (int r = rows.start; r < rows.end; ++r) {
         const float* d0 = base.ptr<float>(r);
         const float* center = shape.ptr<float>(r);
         const float* variance = ref_var.ptr<float>(r);
         float* d = result.depth.ptr<float>(r);
         float* best_ncc = result.best_ncc.ptr<float>(r);
+        std::fill(row_best.begin(), row_best.end(), 0);
+        std::fill(row_best_value.begin(), row_best_value.end(), -2.0f);
+        std::fill(row_curve_sum.begin(), row_curve_sum.end(), 0.0);
+        for (int h = 0; h < hypotheses; ++h) {
+          const float* values = score[h].ptr<float>(r);
+          for (int c = 0; c < size.width; ++c) {
+            row_curve_sum[c] += values[c];
+            if (values[c] > row_best_value[c]) row_best_value[c] = values[c], row_best[c] = h;
+          }
+        }
         for (int c = 0; c < size.width; ++c) {
           if (!(d0[c] > 0)) continue;
-          int best = 0;
-          float best_value = -2;
-          double curve_sum = 0;
-          for (int h = 0; h < hypotheses; ++h) {
-            const float v = score[h].ptr<float>(r)[c];
-            curve_sum += v;
-            if (v > best_value) best_value = v, best = h;
-          }
+          const int best = row_best[c];
+          const float best_value = row_best_value[c];
+          const double curve_sum = row_curve_sum[c];
           best_ncc[c] = best_value;
           // A winner on the searched range's edge is no peak: the match may lie further, or nowhere.
           if (best == 0 || best == hypotheses - 1 || best_value < options.min_ncc || variance[c] < min_variance ||
