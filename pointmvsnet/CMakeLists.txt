@@ -12,6 +12,7 @@ add_library(mvs_pointmvsnet
   point_mvsnet.cc
   weights_file.cc
   weights_file_format.cc
+  image_size.cc
   view_input.cc
   depth_estimator.cc
   training/trainer.cc
@@ -24,7 +25,7 @@ target_link_libraries(mvs_pointmvsnet
 
 # The tests use the LibTorch side directly (modules, geometry), so they link torch themselves.
 mvs_add_test(pointmvsnet_test
- SOURCES network/network_test.cc network/fused_variance_test.cc point_mvsnet_test.cc view_input_test.cc
+ SOURCES network/network_test.cc network/fused_variance_test.cc point_mvsnet_test.cc image_size_test.cc
          training/trainer_test.cc training/photometric_loss_test.cc
  LIBS mvs_pointmvsnet ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
  LABELS unit)

@@ -6,6 +6,7 @@
 // (c * W / w, r * H / h); depth is the camera z of the reference view.
 #pragma once
 
+#include "pointmvsnet/image_size.h"
 #include "pointmvsnet/network_config.h"
 
 #include <Eigen/Core>
@@ -36,23 +37,6 @@ enum class FoveationMode {
 // The commands' default for DepthEstimatorOptions::coarse_max_image_size (patch_match_stereo, evaluate_network,
 // benchmark_network): chosen on validation views, docs/training.md, "Resolution and the coarse stage".
 constexpr int kDefaultCoarseMaxImageSize = 640;
-
-// The resolution a stage works at below the maps' (as OpenMVS's resolution level): `scale` of the maps' longest
-// side, never below min_image_size (nor above the maps' side), and at most max_image_size (<= 0: no limit).
-// The stage's maps are then upsampled to the maps' size by the caller.
-struct WorkingResolution {
-  double scale = 1.0;
-  int max_image_size = -1;
-  int min_image_size = 320;
-  // The longest-side limit (NetworkImageSize's max_image_size) of a stage whose maps have the longest side
-  // `map_side`: -1 where it works at the maps' size.
-  int LongestSideFor(int map_side) const;
-  // The max_image_size a stage passes to NetworkImageSize for a W x H image whose maps are limited to
-  // `maps_max_image_size`: the working limit where it is smaller than the maps', else maps_max_image_size.
-  int StageMaxImageSize(int width, int height, int maps_max_image_size) const;
-  // Throws std::invalid_argument naming the fields as `prefix` + "working_scale", "working_max_image_size", ...
-  void Check(const std::string& prefix) const;
-};
 
 struct DepthEstimatorOptions {
   NetworkConfig network;
@@ -114,14 +98,6 @@ struct DepthEstimate {
 
   float DepthAt(int col, int row) const { return depth[static_cast<size_t>(row) * width + col]; }
 };
-
-// Size the network sees for a W x H image: scaled down to max_image_size (if > 0), sides rounded to the
-// nearest multiple of 8 (the maps' grid; the plane-sweep baseline uses it too).
-cv::Size NetworkImageSize(int width, int height, int max_image_size);
-
-// The power of 2 by which the coarse stage decimates an image of the network size `size` so that its longest
-// side is at most coarse_max_image_size (<= 0: 1, no decimation).
-int CoarseDownscale(const cv::Size& size, int coarse_max_image_size);
 
 class DepthEstimator {
  public:

@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # mvs_stereo: what `patch_match_stereo` (and `dense`, `batch`) runs, as a library: the plan of every view, shards,
-# locks and resume (stereo_runner), the per-view stages from the method's estimate to the written maps
+# locks and resume (stereo_runner), the run's options (stereo_options), the per-view stages from the method's estimate to the written maps
 # (stereo_view_maps), the record of what made each view's maps (stereo_map_record), the memory check before any work
 # (stereo_memory), the finish of the workspace (stereo_finish) and the filter and fusion of a workspace's maps
 # (workspace_fusion: geometric_filter, fusion). The commands parse options and call RunStereo.
-add_library(mvs_stereo stereo_runner.cc stereo_view_maps.cc stereo_finish.cc stereo_memory.cc stereo_map_record.cc
+add_library(mvs_stereo stereo_options.cc stereo_runner.cc stereo_view_maps.cc stereo_finish.cc stereo_memory.cc stereo_map_record.cc
             dense_scene.cc import_depth_maps.cc workspace_fusion.cc
             shipped_files.cc)
 target_include_directories(mvs_stereo PUBLIC ${PROJECT_SOURCE_DIR})

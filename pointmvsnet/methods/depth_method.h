@@ -1,25 +1,41 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Dense stereo methods behind one interface: the depth (and confidences) of a reference view from source views
-// within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` and `evaluate_network` choose one
-// by name; each method registers itself in its own file (point_mvsnet_method.cc, plane_sweep_method.cc), so a
-// third method is one new file here.
+// within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` chooses one by name; each method
+// registers itself, its factory and its traits in its own file (point_mvsnet_method.cc, plane_sweep_method.cc)
+// and reads its own options group, so a third method is one new file (tests/e2e/fronto_parallel_method.cc).
 #pragma once
 
 #include "pointmvsnet/depth_estimator.h"
-#include "pointmvsnet/methods/plane_sweep_stereo.h"
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <typeindex>
 #include <vector>
 
 namespace mvs {
 
-// What the methods take; each reads its part.
-struct DepthMethodOptions {
-  DepthEstimatorOptions network;  // point_mvsnet: inference options (max_image_size included)
-  std::string weights_path;       // point_mvsnet: the weights file
-  PlaneSweepOptions sweep;        // plane_sweep: planes, window (max_image_size and working from `network`)
+// What the methods take: one options group per method, each a struct declared beside its method
+// (PointMVSNetMethodOptions in point_mvsnet_method.h, PlaneSweepMethodOptions in plane_sweep_method.h), held by
+// type, so that a method adds its group without this header knowing it. A method reads its own group; a group not
+// set reads as its defaults.
+class DepthMethodOptions {
+ public:
+  template <typename Group>
+  void Set(Group group) {
+    groups_[std::type_index(typeid(Group))] = std::make_shared<const Group>(std::move(group));
+  }
+  template <typename Group>
+  const Group& Get() const {
+    const auto found = groups_.find(std::type_index(typeid(Group)));
+    if (found != groups_.end()) return *static_cast<const Group*>(found->second.get());
+    static const Group defaults{};
+    return defaults;
+  }
+
+ private:
+  std::map<std::type_index, std::shared_ptr<const void>> groups_;
 };
 
 class DepthMethod {

@@ -3,12 +3,34 @@
 // through the interface with the network's image scaling.
 #include "pointmvsnet/methods/depth_method.h"
 
+#include "pointmvsnet/methods/plane_sweep_method.h"
+#include "pointmvsnet/methods/point_mvsnet_method.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 namespace mvs {
 namespace {
+
+// A method's options group is held by its type: what is set reads back, a group never set reads as its defaults,
+// and groups do not see each other.
+TEST(DepthMethod, OptionsGroupsAreHeldByTheirType) {
+  struct ThirdMethodOptions {
+    int planes = 3;
+  };
+  DepthMethodOptions options;
+  EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 3);
+  options.Set(ThirdMethodOptions{7});
+  PlaneSweepMethodOptions sweep;
+  sweep.sweep.num_planes = 64;
+  options.Set(sweep);
+  EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 7);
+  EXPECT_EQ(options.Get<PlaneSweepMethodOptions>().sweep.num_planes, 64);
+  EXPECT_TRUE(options.Get<PointMVSNetMethodOptions>().weights_path.empty());
+  options.Set(ThirdMethodOptions{9});  // replaced, not added
+  EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 9);
+}
 
 TEST(DepthMethod, BothMethodsAreRegisteredByName) {
   const std::vector<std::string> names = DepthMethodNames();
@@ -35,7 +57,9 @@ TEST(DepthMethod, EachMethodSaysWhatItIs) {
 
 TEST(DepthMethod, TheNetworkWithoutItsWeightsFileIsAClearError) {
   DepthMethodOptions options;
-  options.weights_path = "/nonexistent/net.weights";
+  PointMVSNetMethodOptions network;
+  network.weights_path = "/nonexistent/net.weights";
+  options.Set(network);
   try {
     CreateDepthMethod("point_mvsnet", options);
     FAIL() << "a missing weights file must throw";
@@ -56,7 +80,9 @@ TEST(DepthMethod, PlaneSweepThroughTheInterfaceFindsAFrontoParallelPlane) {
   texture(cv::Rect(10, 0, 118, 96)).copyTo(shifted(cv::Rect(0, 0, 118, 96)));
   InputView source{shifted, K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.2, 0, 0)};
   DepthMethodOptions options;
-  options.sweep.num_planes = 64;
+  PlaneSweepMethodOptions sweep;
+  sweep.sweep.num_planes = 64;
+  options.Set(sweep);
   const auto method = CreateDepthMethod("plane_sweep", options);
   EXPECT_NE(method->Description().find("64 planes"), std::string::npos);
   EXPECT_FALSE(method->RefinedPhotometrically());  // its own NCC needs no second NCC search

@@ -83,8 +83,8 @@ namespace {
 
 class PlaneSweepMethod : public DepthMethod {
  public:
-  explicit PlaneSweepMethod(const DepthMethodOptions& options)
-      : sweep_(options.sweep), max_image_size_(options.network.max_image_size), working_(options.network.working) {
+  explicit PlaneSweepMethod(const PlaneSweepMethodOptions& options)
+      : sweep_(options.sweep), max_image_size_(options.max_image_size), working_(options.working) {
     sweep_.Check();
   }
   DepthEstimate Estimate(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
@@ -102,7 +102,7 @@ class PlaneSweepMethod : public DepthMethod {
 };
 
 std::unique_ptr<DepthMethod> CreatePlaneSweep(const DepthMethodOptions& options) {
-  return std::make_unique<PlaneSweepMethod>(options);
+  return std::make_unique<PlaneSweepMethod>(options.Get<PlaneSweepMethodOptions>());
 }
 
 }  // namespace

@@ -13,6 +13,14 @@
 
 namespace mvs {
 
+// The plane_sweep method's options group (depth_method.h): the sweep, and the size it works at (the maps' limit and
+// the working resolution below it).
+struct PlaneSweepMethodOptions {
+  PlaneSweepOptions sweep;
+  int max_image_size = -1;  // the maps' longest side (NetworkImageSize's), -1: the image's
+  WorkingResolution working;
+};
+
 // `view` resized to `size`, with K scaled so that pixel c of the resized image is image coordinate c * W / w.
 PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size);
 // The sources of a reference scaled to `reference_size`: each keeps its own aspect, scaled by the reference's

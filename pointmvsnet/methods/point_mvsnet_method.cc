@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The network: Point-MVSNet through LibTorch (pointmvsnet/depth_estimator.h) as a stereo method.
+#include "pointmvsnet/methods/point_mvsnet_method.h"
+
 #include "pointmvsnet/methods/depth_method.h"
 
 #include <filesystem>
@@ -10,7 +11,7 @@ namespace {
 
 class PointMVSNetMethod : public DepthMethod {
  public:
-  explicit PointMVSNetMethod(const DepthMethodOptions& options) : weights_path_(options.weights_path) {
+  explicit PointMVSNetMethod(const PointMVSNetMethodOptions& options) : weights_path_(options.weights_path) {
     if (!std::filesystem::exists(weights_path_)) {
       throw std::runtime_error(weights_path_ +
                                ": weights file not found (train with `colmap_pointmvsnet train` "
@@ -34,7 +35,7 @@ class PointMVSNetMethod : public DepthMethod {
 };
 
 std::unique_ptr<DepthMethod> CreatePointMVSNet(const DepthMethodOptions& options) {
-  return std::make_unique<PointMVSNetMethod>(options);
+  return std::make_unique<PointMVSNetMethod>(options.Get<PointMVSNetMethodOptions>());
 }
 
 }  // namespace

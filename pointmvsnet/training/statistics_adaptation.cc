@@ -44,7 +44,7 @@ std::map<std::string, std::string> Record(const StatisticsAdaptationOptions& o, 
   for (const double step : o.flow_step_fractions) schedule << step << ",";
   schedule << " max_image_size=" << o.max_image_size;
   // Only where it reduces, so that files adapted before it existed stay valid.
-  if (o.working.scale < 1 || o.working.max_image_size > 0) {
+  if (o.working.MayReduce()) {
     schedule << " working=" << o.working.scale << "," << o.working.max_image_size << "," << o.working.min_image_size;
   }
   schedule << " coarse_max_image_size=" << o.coarse_max_image_size << " chunk_points=" << o.chunk_points

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The sizes a view is processed at: the network's grid (multiples of 8) and a stage's working resolution below the
 // maps' (a share of their side, within a floor and a cap).
-#include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/image_size.h"
 
 #include <gtest/gtest.h>
 
@@ -33,6 +33,12 @@ TEST(WorkingResolution, TheStagesLimitFollowsTheMapsLimit) {
   EXPECT_EQ(half.StageMaxImageSize(128, 96, -1), -1);     // the maps' limit, unchanged
   EXPECT_EQ(half.StageMaxImageSize(128, 96, 100), 100);
   EXPECT_EQ(NetworkImageSize(640, 480, half.StageMaxImageSize(640, 480, -1)), cv::Size(320, 240));
+}
+
+TEST(WorkingResolution, MayReduceOnlyWithAShareBelowOneOrACap) {
+  EXPECT_FALSE((WorkingResolution{1.0, -1, 320}).MayReduce());
+  EXPECT_TRUE((WorkingResolution{0.5, -1, 320}).MayReduce());
+  EXPECT_TRUE((WorkingResolution{1.0, 1280, 320}).MayReduce());
 }
 
 TEST(WorkingResolution, BadValuesAreRefusedWithTheOptionsName) {
