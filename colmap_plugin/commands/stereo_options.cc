@@ -57,12 +57,14 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("workspace_format", po::value<std::string>(&s.workspace_format)->default_value(s.workspace_format),
        "COLMAP (the only format)")
       ("PatchMatchStereo.preset", po::value<std::string>(&preset)->default_value(preset),
-       "default | fast: a starting point for the options below, each of which still changes it when given. "
-       "default: the network, its photometric refinement, three plane sweeps as further candidates and the "
-       "geometric filter's per-pixel choice. fast: the same three sweeps (one pass) and the choice without the "
-       "network, over 48 planes (--PatchMatchStereo.method plane_sweep --PlaneSweep.extra_window_shares 0.014,0.048 "
-       "--PlaneSweep.num_planes 48). Their time "
-       "and quality: README.md, \"Presets\"")
+       "default | quality | fast: a starting point for the options below, each of which still changes it when "
+       "given. default: the network, its photometric refinement, three plane sweeps as further candidates and the "
+       "geometric filter's per-pixel choice. quality: the same with the network's third PointFlow iteration, the "
+       "refinement's first round over 24 steps a side and the adaptation on whole views (--PointMVSNet.num_iterations "
+       "3 --PhotometricRefinement.steps_per_side 24 --PointMVSNet.adapt_crop_share 1). fast: the same three sweeps "
+       "(one pass) and the choice without the network, over 48 planes (--PatchMatchStereo.method plane_sweep "
+       "--PlaneSweep.extra_window_shares 0.014,0.048 --PlaneSweep.num_planes 48). Their time and quality: README.md, "
+       "\"Presets\"")
       ("PatchMatchStereo.method", po::value<std::string>(&s.method)->default_value(s.method),
        "point_mvsnet | plane_sweep (classical NCC plane sweep over the same sources, depth range and number of "
        "planes; no weights)")
@@ -225,6 +227,10 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
 const OptionPresets& StereoCommandOptions::Presets() {
   static const OptionPresets presets = {"PatchMatchStereo.preset",
                                         {{"default", {}},
+                                         {"quality",
+                                          {{"PointMVSNet.num_iterations", "3"},
+                                           {"PhotometricRefinement.steps_per_side", "24"},
+                                           {"PointMVSNet.adapt_crop_share", "1"}}},
                                          {"fast",
                                           {{"PatchMatchStereo.method", "plane_sweep"},
                                            {"PlaneSweep.extra_window_shares", "0.014,0.048"},

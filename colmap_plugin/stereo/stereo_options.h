@@ -65,7 +65,10 @@ struct StereoOptions {
   int num_source_views = 4;  // at most this many of the selected sources (5 views with the reference)
   int num_depth_planes = 96;
   int drop_worst_sources = -1;  // DepthEstimatorOptions::drop_worst_sources (-1: as the weights were trained)
-  int num_iterations = 3;       // PointFlow iterations (<= those of the schedule: 1/8, 1/4, 1/2)
+  // PointFlow iterations (<= those of the schedule: maps at 1/8, 1/4, 1/2 of the working size). Two: the
+  // refinement and the sweeps' candidates give the detail a third would, on the real validation, at less time
+  // (docs/quality.md, "Every stage").
+  int num_iterations = 2;
   // Comma-separated depth steps of the iterations as fractions of the coarse interval; empty = the paper's
   // test schedule (1, 0.75, 0.15, 0.1) cut to num_iterations.
   std::string flow_step_fractions;
@@ -78,7 +81,7 @@ struct StereoOptions {
   // feature networks, which see the images (a pass of them alone costs a fraction of a view's network run).
   bool adapt_statistics = true;
   int adapt_max_views = 40;
-  double adapt_crop_share = 1.0;                         // StatisticsAdaptationOptions::crop_share
+  double adapt_crop_share = 0.5;                         // StatisticsAdaptationOptions::crop_share
   int64_t adapt_chunk_points = kDefaultFlowChunkPoints;  // StatisticsAdaptationOptions::chunk_points (0: one tile)
   std::vector<std::string> adapt_modules = {"coarse_feature", "flow_feature"};  // (empty: all)
   // Maps written at the size of the images fed to the network (the last iteration's maps upsampled without

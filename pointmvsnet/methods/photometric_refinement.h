@@ -26,7 +26,7 @@ struct PhotometricRefinementOptions {
   // poses (docs/quality.md gives the figures).
   int rounds = 2;
   double search_range = 0.4;  // first round: relative offsets in [-search_range, search_range]
-  int steps_per_side = 24;    // first round: hypotheses on each side of the current depth
+  int steps_per_side = 12;    // first round: hypotheses on each side of the current depth
   // Later rounds search one step of the round before on each side, in this many steps.
   int refine_steps_per_side = 4;
   int window_radius = 3;  // (2 r + 1)^2 NCC windows

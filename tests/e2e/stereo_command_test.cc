@@ -257,6 +257,40 @@ TEST_F(StereoCommand, PlaneSweepDepthIsAFurtherCandidateOfTheFilter) {
   }
 }
 
+// The quality preset is the defaults with the network's third iteration, the refinement's finer first round and the
+// adaptation on whole views; each view's record says so, and a given option still beats the preset's.
+TEST_F(StereoCommand, QualityPresetRunsTheThirdIterationAndTheFinerSearch) {
+  const std::string path = CopyWorkspace("quality");
+  const Workspace workspace(path);
+  const std::string view = workspace.view(0).name;
+  const std::string common = " --PointMVSNet.num_depth_planes 16 --PointMVSNet.weights_path " + weights_ +
+                             " --image_names " + view + " --PatchMatchStereo.geom_consistency 0 --workspace_path " +
+                             path;
+  std::string log;
+  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo" + common, &log), 0) << log;
+  std::string record = ReadFileBytes(MapRecordPath(workspace, view));
+  EXPECT_NE(record.find("iterations 2,"), std::string::npos) << record;
+  EXPECT_NE(record.find("refinement.search=0.40000000000000002,12,4\n"), std::string::npos) << record;
+  EXPECT_NE(record.find(", crop 0.5,"), std::string::npos) << record;
+  ASSERT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset quality" + common, &log), 0) << log;
+  EXPECT_NE(log.find("Preset: quality"), std::string::npos) << log;
+  EXPECT_NE(log.find("Recomputing"), std::string::npos) << "the preset's maps are other maps\n" << log;
+  record = ReadFileBytes(MapRecordPath(workspace, view));
+  EXPECT_NE(record.find("iterations 3,"), std::string::npos) << record;
+  EXPECT_NE(record.find("refinement.search=0.40000000000000002,24,4\n"), std::string::npos) << record;
+  EXPECT_NE(record.find(", crop 1,"), std::string::npos) << record;
+  ASSERT_EQ(RunShell(kBinary +
+                         " patch_match_stereo --PatchMatchStereo.preset quality "
+                         "--PhotometricRefinement.steps_per_side 16" +
+                         common,
+                     &log),
+            0)
+      << log;
+  record = ReadFileBytes(MapRecordPath(workspace, view));
+  EXPECT_NE(record.find("refinement.search=0.40000000000000002,16,4\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("iterations 3,"), std::string::npos) << record;
+}
+
 TEST_F(StereoCommand, FastPresetIsTheSweepsAndTheirChoiceWithoutTheNetwork) {
   const std::string fast_path = CopyWorkspace("fast"), sweep_path = CopyWorkspace("one_sweep");
   // Weights that do not exist: neither run may load the network.
@@ -322,7 +356,8 @@ TEST_F(StereoCommand, FastPresetIsTheSweepsAndTheirChoiceWithoutTheNetwork) {
         << view.name;
   }
   EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --PatchMatchStereo.preset quick" + common + fast_path, &log), 1);
-  EXPECT_NE(log.find("--PatchMatchStereo.preset must be default | fast, got 'quick'"), std::string::npos) << log;
+  EXPECT_NE(log.find("--PatchMatchStereo.preset must be default | fast | quality, got 'quick'"), std::string::npos)
+      << log;
   EXPECT_EQ(RunShell(kBinary + " patch_match_stereo --PlaneSweep.extra_window_shares 0.05" + common + fast_path, &log),
             1);
   EXPECT_NE(log.find("--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep"), std::string::npos)
