@@ -54,9 +54,10 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
         const Eigen::Vector3d& center = points[static_cast<size_t>(r) * width + c];
         const double max_difference = options.max_relative_depth_difference * d;
         // Moments of the usable window points (relative to the centre, for precision) and of their pixel offsets.
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
-        double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
+        // The outer products' six distinct entries only, and the offsets' moments in integers (exact): the same
+        // sums, in the same order, as Eigen's full 3x3 accumulation, so the same normals bit for bit.
+        double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+        long su = 0, sv = 0, suu = 0, svv = 0, suv = 0;
         int count = 0;
         for (int dr = -reach; dr <= reach; dr += step) {
           const int rr = r + dr;
@@ -66,20 +67,24 @@ MatFile ComputeNormalMap(const MatFile& depth, const Eigen::Matrix3d& K, const N
             if (cc < 0 || cc >= width) continue;
             const double dn = depth.at(rr, cc);
             if (!(dn > 0.0) || std::abs(dn - d) > max_difference) continue;
-            const Eigen::Vector3d p = points[static_cast<size_t>(rr) * width + cc] - center;
-            sum += p;
-            sum_outer += p * p.transpose();
-            const double u = cc - c, v = rr - r;
-            su += u, sv += v, suu += u * u, svv += v * v, suv += u * v;
+            const Eigen::Vector3d& q = points[static_cast<size_t>(rr) * width + cc];
+            const double px = q.x() - center.x(), py = q.y() - center.y(), pz = q.z() - center.z();
+            sx += px, sy += py, sz += pz;
+            xx += px * px, xy += px * py, xz += px * pz, yy += py * py, yz += py * pz, zz += pz * pz;
+            su += dc, sv += dr, suu += dc * dc, svv += dr * dr, suv += dc * dr;
             ++count;
           }
         }
         if (count < 3) continue;
         // The usable pixels must not lie on one image line (then the plane through them is undetermined).
-        const double cuu = suu / count - (su / count) * (su / count);
-        const double cvv = svv / count - (sv / count) * (sv / count);
-        const double cuv = suv / count - (su / count) * (sv / count);
+        const double mean_u = static_cast<double>(su) / count, mean_v = static_cast<double>(sv) / count;
+        const double cuu = static_cast<double>(suu) / count - mean_u * mean_u;
+        const double cvv = static_cast<double>(svv) / count - mean_v * mean_v;
+        const double cuv = static_cast<double>(suv) / count - mean_u * mean_v;
         if (cuu * cvv - cuv * cuv < 1e-6) continue;
+        const Eigen::Vector3d sum(sx, sy, sz);
+        Eigen::Matrix3d sum_outer;
+        sum_outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
         const Eigen::Vector3d mean = sum / count;
         const Eigen::Matrix3d covariance = sum_outer / count - mean * mean.transpose();
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
