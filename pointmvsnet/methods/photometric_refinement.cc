@@ -279,7 +279,8 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
     const int hypotheses = 2 * n + 1;
     const cv::Mat base = result.depth.clone();
     const cv::Mat shape = SearchShape(base, round, options);  // pixels without a peak keep `base`
-    // Hypotheses are independent: each is one task on OpenCV's threads (the OpenCV calls inside run serially).
+    // Hypotheses are independent: they are split in stripes, one a thread on OpenCV's threads (the OpenCV calls
+    // inside run serially).
     const auto score_hypothesis = [&](int k, WindowNccScratch& scratch) {
       shape.convertTo(scratch.hypothesis, CV_32F, 1.0 + k * step);  // as shape * (1 + k step)
       const cv::Mat& hypothesis = scratch.hypothesis;
@@ -340,7 +341,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
         }
       }
     };
-    // One stripe a thread, each with its buffers (hypotheses cost alike, so this balances).
+    // Each stripe with its buffers (hypotheses cost alike, so one stripe a thread balances).
     cv::parallel_for_(
         cv::Range(-n, n + 1),
         [&](const cv::Range& range) {
