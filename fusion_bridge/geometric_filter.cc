@@ -154,9 +154,17 @@ struct SourceCheck {
     if (!(q.z() > 0.0)) return kNoAgreement;
     const double x = q.x() / q.z();
     const double y = q.y() / q.z();
-    const Eigen::Vector3d ray = R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0);  // shared by the candidates
+    // The ray back from (x, y), shared by the candidates, made at the first one with a depth (most samples of
+    // an inconsistent pixel have none).
+    Eigen::Vector3d ray;
+    bool has_ray = false;
+    const auto round_trip = [&](double d_src) {
+      if (!(d_src > 0.0)) return kNoAgreement;
+      if (!has_ray) ray = R_sr_K_s_inv * Eigen::Vector3d(x, y, 1.0), has_ray = true;
+      return RoundTripDisagreement(d_src, ray, c, r, d, K_r, options, max_error_sq);
+    };
     const double d_main = SampleDepth(*depth, x, y);
-    double best = RoundTripDisagreement(d_main, ray, c, r, d, K_r, options, max_error_sq);
+    double best = round_trip(d_main);
     double last_sampled = d_main;
     for (const MatFile* alternative : alternatives) {
       if (first && best < kNoAgreement) return best;
@@ -165,7 +173,7 @@ struct SourceCheck {
       const double d_src = SampleDepth(*alternative, x, y);
       if (d_src == last_sampled || d_src == d_main) continue;
       last_sampled = d_src;
-      best = std::min(best, RoundTripDisagreement(d_src, ray, c, r, d, K_r, options, max_error_sq));
+      best = std::min(best, round_trip(d_src));
     }
     return best;
   }

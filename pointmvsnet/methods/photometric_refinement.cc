@@ -294,11 +294,11 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
         scratch.seen_by.create(size, CV_32S);
         scratch.seen_by.setTo(0);
         scratch.ncc.resize(size.width);
-        const float* ncc = scratch.ncc.data();
+        float* ncc = scratch.ncc.data();
         for (int s = 0; s < num_sources; ++s) {
           WarpedWindowMeans(rays[s], hypothesis, ref, radius, &scratch);
           for (int r = 0; r < size.height; ++r) {
-            NccRow(scratch.means, ref_mean, ref_var, r, scratch.ncc.data());
+            NccRow(scratch.means, ref_mean, ref_var, r, ncc);
             float* sum_row = scratch.sum.ptr<float>(r);
             int* seen_row = scratch.seen_by.ptr<int>(r);
             for (int c = 0; c < size.width; ++c)
