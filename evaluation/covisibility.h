@@ -4,6 +4,8 @@
 // rest (occluded in every source, or outside them) a network can at best guess from context.
 #pragma once
 
+#include "colmap_plugin/formats/camera.h"
+
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
@@ -11,12 +13,8 @@
 
 namespace mvs {
 
-// A camera (x_cam = R x_world + t, pixel = K x_cam; integer pixel coordinates are the depth map's pixel
-// centres) with its ground-truth depth map (CV_32F, <= 0 where unknown).
-struct DepthView {
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+// A camera at its depth map's size with its ground-truth depth map (CV_32F, <= 0 where unknown).
+struct DepthView : PinholeCamera {
   cv::Mat depth;
 };
 

@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # From depth maps to fused.ply: normals, photometric and geometric filters, COLMAP's stereo_fusion.
 add_library(mvs_fusion_bridge
-  map_camera.cc
   depth_sampling.cc
   normals.cc
   photometric_filter.cc

@@ -23,7 +23,7 @@ MatFile UpsampleDepthMap(const MatFile& depth, int width, int height) {
   const double sx = static_cast<double>(depth.width()) / width, sy = static_cast<double>(depth.height()) / height;
   for (int r = 0; r < height; ++r) {
     for (int c = 0; c < width; ++c) {
-      const double d = SampleDepth(depth, (c + 0.5) * sx - 0.5, (r + 0.5) * sy - 0.5);
+      const double d = SampleDepth(depth, SourceCoordinate(c, sx), SourceCoordinate(r, sy));
       out.at(r, c) = d > 0.0 ? static_cast<float>(d) : 0.0f;
     }
   }
@@ -33,14 +33,10 @@ MatFile UpsampleDepthMap(const MatFile& depth, int width, int height) {
 MatFile ResizeNearest(const MatFile& map, int width, int height) {
   CheckSize(map, width, height, "ResizeNearest");
   MatFile out(width, height, map.channels());
+  const size_t plane = static_cast<size_t>(map.width()) * map.height(), out_plane = static_cast<size_t>(width) * height;
   for (int k = 0; k < map.channels(); ++k) {
-    for (int r = 0; r < height; ++r) {
-      const int rs = std::min(map.height() - 1, static_cast<int>((r + 0.5) * map.height() / height));
-      for (int c = 0; c < width; ++c) {
-        const int cs = std::min(map.width() - 1, static_cast<int>((c + 0.5) * map.width() / width));
-        out.at(r, c, k) = map.at(rs, cs, k);
-      }
-    }
+    ResampleNearest(map.data().data() + k * plane, map.width(), map.height(), out.data().data() + k * out_plane, width,
+                    height);
   }
   return out;
 }

@@ -4,6 +4,7 @@
 // the stereo writes maps at the image's size by sampling the network's half-size map this way.
 #pragma once
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/mat_file.h"
 
 #include <algorithm>
@@ -52,10 +53,12 @@ inline double SampleDepth(const MatFile& depth, double x, double y) {
   return depth.at(yn, xn);
 }
 
-// `depth` resampled to width x height (same field of view: pixel centres scaled), by SampleDepth; invalid stays 0.
+// `depth` resampled to width x height, pixel areas aligned (SourceCoordinate, camera.h), by SampleDepth; invalid
+// stays 0.
 MatFile UpsampleDepthMap(const MatFile& depth, int width, int height);
 
-// Any map resampled to width x height by its nearest pixel, every channel (confidence maps).
+// Any map resampled to width x height by its nearest pixel (NearestSourcePixel, camera.h), every channel
+// (confidence maps).
 MatFile ResizeNearest(const MatFile& map, int width, int height);
 
 }  // namespace mvs

@@ -30,6 +30,24 @@ TEST(DepthSampling, UpsamplingInterpolatesOneSurfaceAndNeverMixesTwo) {
   EXPECT_EQ(up.at(0, 15), 2.0f);
 }
 
+// A map computed on an image shrunk by area averaging (cv::resize's INTER_AREA, as the network's and the sweeps'
+// images are) goes back to the image's size onto the content it was computed from: a ramp that holds each shrunk
+// pixel's own image coordinate, 2c + 0.5, comes back as every image pixel's column; a step between image columns
+// 9 and 10 comes back between them.
+TEST(DepthSampling, ResamplingBackToTheImagesSizeLandsOnTheShrunkContent) {
+  MatFile ramp(10, 3, 1), step(10, 3, 1);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 10; ++c) {
+      ramp.at(r, c) = 100.0f + 2 * c + 0.5f;
+      step.at(r, c) = 2 * c + 1 <= 9 ? 1.0f : 2.0f;  // shrunk pixel c covers image columns 2c, 2c + 1
+    }
+  }
+  const MatFile up = UpsampleDepthMap(ramp, 20, 6);
+  for (int c = 1; c < 19; ++c) EXPECT_NEAR(up.at(2, c), 100.0f + c, 1e-4) << c;
+  const MatFile nearest = ResizeNearest(step, 20, 6);
+  for (int c = 0; c < 20; ++c) EXPECT_EQ(nearest.at(4, c), c <= 9 ? 1.0f : 2.0f) << c;
+}
+
 // The sampler's own floor and round give the library's integers, at the halves and next to them too, where a
 // rounding of x + 0.5 would go wrong (0.49999999999999994 + 0.5 is 1 in doubles).
 TEST(DepthSampling, IntegerRoundingMatchesTheLibrary) {

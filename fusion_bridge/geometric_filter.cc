@@ -464,13 +464,13 @@ GeometricFilterResult GeometricFilter(const Workspace& workspace, const Geometri
         const size_t ref = references[job];
         const View& view = workspace.view(ref);
         const MatFile& ref_depth = depths.at(ref);
-        CameraDepthMap reference{&ref_depth, MapCamera::FromView(view, ref_depth.width(), ref_depth.height()),
+        CameraDepthMap reference{&ref_depth, view.ScaledTo(ref_depth.width(), ref_depth.height()),
                                  alternatives_of(ref)};
         std::vector<CameraDepthMap> sources;
         for (const size_t s : sources_of.at(ref)) {
           const MatFile& src_depth = depths.at(s);
-          sources.push_back({&src_depth, MapCamera::FromView(workspace.view(s), src_depth.width(), src_depth.height()),
-                             alternatives_of(s)});
+          sources.push_back(
+              {&src_depth, workspace.view(s).ScaledTo(src_depth.width(), src_depth.height()), alternatives_of(s)});
         }
         GeometricFilterViewResult& view_result = result.views[job];
         view_result.name = view.name;

@@ -6,10 +6,10 @@
 // on which fewer than min_num_consistent source views agree are removed.
 #pragma once
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/map_kinds.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/workspace.h"
-#include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
 
@@ -50,7 +50,7 @@ struct ConsistencyOptions {
 
 struct CameraDepthMap {
   const MatFile* depth = nullptr;  // 1 channel, <= 0 invalid
-  MapCamera camera;                // for the map's own resolution
+  PinholeCamera camera;            // for the map's own resolution
   // Further candidate depths per pixel (each the size of `depth`, <= 0 none; a null entry is a missing map),
   // e.g. the network's depth before the photometric refinement and the plane sweep's. A source agrees with a
   // reference depth when any of its candidates does; a reference pixel takes the candidate most sources agree

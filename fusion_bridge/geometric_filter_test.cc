@@ -22,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<MapCamera> SceneCameras(const SparseModel& model, int map_width, int map_height) {
-  std::vector<MapCamera> cameras;
+std::vector<PinholeCamera> SceneCameras(const SparseModel& model, int map_width, int map_height) {
+  std::vector<PinholeCamera> cameras;
   for (const auto& [id, image] : model.images) {
     View view;
     const Camera& camera = model.cameras.at(image.camera_id);
@@ -32,13 +32,13 @@ std::vector<MapCamera> SceneCameras(const SparseModel& model, int map_width, int
     view.K = camera.K();
     view.R = image.R();
     view.t = image.tvec;
-    cameras.push_back(MapCamera::FromView(view, map_width, map_height));
+    cameras.push_back(view.ScaledTo(map_width, map_height));
   }
   return cameras;
 }
 
 // Whether the world point projects in front of `camera` and at least `margin` pixels inside its map.
-bool SeesWithMargin(const MapCamera& camera, const Eigen::Vector3d& world, double margin) {
+bool SeesWithMargin(const PinholeCamera& camera, const Eigen::Vector3d& world, double margin) {
   const Eigen::Vector3d p = camera.ProjectWorld(world);
   return p.z() > 0 && p.x() >= margin && p.y() >= margin && p.x() <= camera.width - 1 - margin &&
          p.y() <= camera.height - 1 - margin;
@@ -55,9 +55,9 @@ TEST_P(GeometricFilterSceneTest, KeepsConsistentPixelsAndRemovesOutliers) {
   scene.baseline = 2.5;  // wide, so the borders of the reference are seen by one source only
   const SparseModel model = testing::MakePlaneSceneModel(scene);
   const int w = scene.width / map_scale, h = scene.height / map_scale;
-  const std::vector<MapCamera> cameras = SceneCameras(model, w, h);
+  const std::vector<PinholeCamera> cameras = SceneCameras(model, w, h);
   std::vector<MatFile> depths;
-  for (const MapCamera& camera : cameras) depths.push_back(testing::RenderPlaneDepth(camera, scene.plane));
+  for (const PinholeCamera& camera : cameras) depths.push_back(testing::RenderPlaneDepth(camera, scene.plane));
 
   const size_t ref = 1;
   MatFile reference = depths[ref];
@@ -113,9 +113,9 @@ TEST(ChooseConsistentDepths, TakesTheCandidateTheSourcesAgreeWith) {
   scene.num_views = 3;
   const SparseModel model = testing::MakePlaneSceneModel(scene);
   const int w = scene.width, h = scene.height;
-  const std::vector<MapCamera> cameras = SceneCameras(model, w, h);
+  const std::vector<PinholeCamera> cameras = SceneCameras(model, w, h);
   std::vector<MatFile> exact;
-  for (const MapCamera& camera : cameras) exact.push_back(testing::RenderPlaneDepth(camera, scene.plane));
+  for (const PinholeCamera& camera : cameras) exact.push_back(testing::RenderPlaneDepth(camera, scene.plane));
   const auto scaled = [](const MatFile& depth, float factor) {
     MatFile out = depth;
     for (float& d : out.data()) d *= factor;
@@ -196,9 +196,9 @@ TEST(FilterDepthMapGeometrically, ViewsWithManySourcesNeedMoreOfThemToAgree) {
   testing::PlaneSceneOptions scene;
   scene.num_views = 5;
   const SparseModel model = testing::MakePlaneSceneModel(scene);
-  const std::vector<MapCamera> cameras = SceneCameras(model, scene.width, scene.height);
+  const std::vector<PinholeCamera> cameras = SceneCameras(model, scene.width, scene.height);
   std::vector<MatFile> exact, wrong;
-  for (const MapCamera& camera : cameras) {
+  for (const PinholeCamera& camera : cameras) {
     exact.push_back(testing::RenderPlaneDepth(camera, scene.plane));
     wrong.push_back(exact.back());
     for (float& d : wrong.back().data()) d *= 1.1f;
@@ -229,7 +229,7 @@ TEST(FilterDepthMapGeometrically, ViewsWithCandidatesAreCheckedMoreTightly) {
   testing::PlaneSceneOptions scene;
   scene.num_views = 2;
   const SparseModel model = testing::MakePlaneSceneModel(scene);
-  const std::vector<MapCamera> cameras = SceneCameras(model, scene.width, scene.height);
+  const std::vector<PinholeCamera> cameras = SceneCameras(model, scene.width, scene.height);
   const MatFile reference = testing::RenderPlaneDepth(cameras[0], scene.plane);
   MatFile source = testing::RenderPlaneDepth(cameras[1], scene.plane);
   for (float& d : source.data()) d *= 1.007f;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/normals.h"
 
-#include "fusion_bridge/map_camera.h"
+#include "colmap_plugin/formats/camera.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -123,7 +123,7 @@ int WriteMissingNormalMaps(const Workspace& workspace, const std::string& type, 
     const std::string normal_path = workspace.NormalMapPath(view.name, type);
     if (!std::filesystem::exists(depth_path) || std::filesystem::exists(normal_path)) continue;
     const MatFile depth = ReadMatFile(depth_path, 1);
-    const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+    const PinholeCamera camera = view.ScaledTo(depth.width(), depth.height());
     WriteMatFile(normal_path, ComputeNormalMap(depth, camera.K, options));
     ++written;
   }

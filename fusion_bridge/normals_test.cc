@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fusion_bridge/normals.h"
 
-#include "fusion_bridge/map_camera.h"
+#include "colmap_plugin/formats/camera.h"
 #include "fusion_bridge/testing/plane_scene.h"
 
 #include <gtest/gtest.h>
@@ -13,20 +13,20 @@
 namespace mvs {
 namespace {
 
-MapCamera TestCamera(int width, int height, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+PinholeCamera TestCamera(int width, int height, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   View view;
   view.width = 160;
   view.height = 120;
   view.K << 140, 0, 80, 0, 140, 60, 0, 0, 1;
   view.R = R;
-  return MapCamera::FromView(view, width, height);
+  return view.ScaledTo(width, height);
 }
 
 Eigen::Vector3f NormalAt(const MatFile& normals, int r, int c) {
   return Eigen::Vector3f(normals.at(r, c, 0), normals.at(r, c, 1), normals.at(r, c, 2));
 }
 
-void ExpectPlaneNormals(const MapCamera& camera, const testing::Plane& plane) {
+void ExpectPlaneNormals(const PinholeCamera& camera, const testing::Plane& plane) {
   const MatFile depth = testing::RenderPlaneDepth(camera, plane);
   const MatFile normals = ComputeNormalMap(depth, camera.K);
   ASSERT_EQ(normals.channels(), 3);
@@ -73,7 +73,7 @@ TEST(ComputeNormalMap, PlaneBehindTheNormalDirectionIsFlippedToFaceTheCamera) {
 }
 
 TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero) {
-  const MapCamera camera = TestCamera(40, 30);
+  const PinholeCamera camera = TestCamera(40, 30);
   MatFile depth(40, 30, 1, 5.0f);
   for (int r = 0; r < 30; ++r) {
     for (int c = 20; c < 40; ++c) depth.at(r, c) = 10.0f;  // a second fronto-parallel plane
@@ -98,7 +98,7 @@ TEST(ComputeNormalMap, DepthEdgesUseOneSidedDifferencesAndIsolatedPixelsGetZero)
 
 // Median angle (degrees) between the normals of a noisy plane depth map and the true normal.
 double MedianNormalErrorDeg(int window_radius, double noise, int window_step = 1) {
-  const MapCamera camera = TestCamera(160, 120);
+  const PinholeCamera camera = TestCamera(160, 120);
   testing::Plane plane;
   MatFile depth = testing::RenderPlaneDepth(camera, plane);
   std::mt19937 random(4);
@@ -154,19 +154,6 @@ TEST(MaskNormalMap, ZeroesNormalsOfInvalidDepth) {
   EXPECT_EQ(normals.at(0, 0, 1), 0.5f);
   MatFile wrong(3, 3, 3);
   EXPECT_THROW(MaskNormalMap(depth, &wrong), std::runtime_error);
-}
-
-TEST(ScaleIntrinsics, FollowsFusionsPixelConvention) {
-  Eigen::Matrix3d K;
-  K << 100, 0, 50, 0, 110, 40, 0, 0, 1;
-  const Eigen::Matrix3d half = ScaleIntrinsics(K, 100, 80, 50, 40);
-  // Map pixel (c, r) is image point (2c, 2r): projecting an image point p gives p / 2 in the map.
-  const Eigen::Vector3d X(0.3, -0.2, 2.0);
-  const Eigen::Vector3d p_image = K * X;
-  const Eigen::Vector3d p_map = half * X;
-  EXPECT_NEAR(p_map.x() / p_map.z(), 0.5 * p_image.x() / p_image.z(), 1e-12);
-  EXPECT_NEAR(p_map.y() / p_map.z(), 0.5 * p_image.y() / p_image.z(), 1e-12);
-  EXPECT_THROW(ScaleIntrinsics(K, 0, 80, 50, 40), std::runtime_error);
 }
 
 }  // namespace

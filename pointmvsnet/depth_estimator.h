@@ -2,11 +2,12 @@
 // The interface the rest of the project calls: views in, depth and confidence maps out. No LibTorch types
 // cross this header.
 //
-// Depth map convention (COLMAP's): pixel (c, r) of a w x h map of a W x H image is image coordinate
-// (c * W / w, r * H / h); depth is the camera z of the reference view.
+// Depth maps follow colmap_plugin/formats/camera.h: depth is the camera z of the reference view, and a map
+// smaller than the image has the reference camera scaled to its size.
 #pragma once
 
 #include "pointmvsnet/image_size.h"
+#include "pointmvsnet/input_view.h"
 #include "pointmvsnet/network_config.h"
 
 #include <Eigen/Core>
@@ -19,15 +20,6 @@
 #include <vector>
 
 namespace mvs {
-
-// One view: the image as cv::imread gives it (8-bit BGR or gray; float images are taken as they are),
-// its intrinsics for that image size and its world-to-camera pose.
-struct InputView {
-  cv::Mat image;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-};
 
 enum class FoveationMode {
   kNone,  // refine every pixel

@@ -46,11 +46,7 @@ PreparedView PrepareView(const InputView& view, int max_image_size, const torch:
   image = torch::constant_pad_nd(image, {0, Wp - size.width, 0, Hp - size.height}, 0.0);
   prepared.image = NormalizeImage(image, size.width, size.height).to(device);
 
-  // COLMAP's scaling of intrinsics to another image size: K' = diag(sx, sy, 1) K.
-  Eigen::Matrix3d scaling = Eigen::Matrix3d::Identity();
-  scaling(0, 0) = static_cast<double>(size.width) / view.image.cols;
-  scaling(1, 1) = static_cast<double>(size.height) / view.image.rows;
-  const Eigen::Matrix3d K = scaling * view.K;
+  const Eigen::Matrix3d K = ScaleIntrinsics(view.K, view.image.cols, view.image.rows, size.width, size.height);
   auto to_tensor = [&](const double* data, std::vector<int64_t> shape, bool row_major_3x3) {
     torch::Tensor t = torch::empty(shape, torch::kFloat64);
     double* out = t.data_ptr<double>();

@@ -5,6 +5,7 @@
 #include "colmap_plugin/commands/refinement_options.h"
 #include "colmap_plugin/formats/option_values.h"
 #include "fusion_bridge/photometric_filter.h"
+#include "pointmvsnet/methods/method_options_section.h"
 
 #include <iostream>
 #include <sstream>
@@ -222,6 +223,7 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
     // clang-format on
   }
   filter.Add(options);
+  AddMethodOptions(options, &s.method_options);
 }
 
 const OptionPresets& StereoCommandOptions::Presets() {

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_library(mvs_colmap_formats
+  camera.cc
   sparse_model.cc
   sparse_model_writer.cc
   mat_file.cc
@@ -15,7 +16,7 @@ target_include_directories(mvs_colmap_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvs_colmap_formats PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)
 
 mvs_add_test(colmap_formats_test
-  SOURCES sparse_model_test.cc mat_file_test.cc workspace_test.cc file_lock_test.cc ply_test.cc map_record_test.cc
+  SOURCES camera_test.cc sparse_model_test.cc mat_file_test.cc workspace_test.cc file_lock_test.cc ply_test.cc map_record_test.cc
           file_digest_test.cc key_value_file_test.cc
   LIBS mvs_colmap_formats
   LABELS unit)

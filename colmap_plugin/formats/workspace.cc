@@ -65,12 +65,6 @@ std::string ReadConfigText(const std::string& path) {
 
 }  // namespace
 
-Eigen::Matrix<double, 3, 4> View::P() const {
-  Eigen::Matrix<double, 3, 4> Rt;
-  Rt << R, t;
-  return K * Rt;
-}
-
 std::string ReadFileContents(const std::string& path) {
   // A folder opens as a stream on Linux and fails only on the first read, with a message naming no file.
   if (fs::is_directory(path)) throw std::runtime_error(path + ": is a folder, not a file");

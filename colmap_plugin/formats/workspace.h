@@ -4,6 +4,7 @@
 //   stereo/{depth_maps,normal_maps,confidence_maps}/<name>.<type>.bin
 #pragma once
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/sparse_model.h"
 
 #include <Eigen/Core>
@@ -14,21 +15,12 @@
 
 namespace mvs {
 
-// One registered, undistorted view with what dense stereo needs.
-struct View {
+// One registered, undistorted view with what dense stereo needs: its camera (at the image's size) and image.
+struct View : PinholeCamera {
   uint32_t image_id = 0;
-  std::string name;        // as in the model, may contain sub-folders
-  std::string image_path;  // <workspace>/images/<name>
-  int width = 0;
-  int height = 0;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world-to-camera
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  std::string name;                   // as in the model, may contain sub-folders
+  std::string image_path;             // <workspace>/images/<name>
   std::vector<uint64_t> point3D_ids;  // sparse points this view observes (unique)
-
-  Eigen::Vector3d Center() const { return -R.transpose() * t; }
-  // 3x4 projection K [R | t].
-  Eigen::Matrix<double, 3, 4> P() const;
 };
 
 // One entry of stereo/patch-match.cfg: a reference image and how its sources are chosen.

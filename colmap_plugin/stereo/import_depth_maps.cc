@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/stereo/import_depth_maps.h"
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/map_kinds.h"
 #include "colmap_plugin/formats/map_record.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/stereo/stereo_map_record.h"
-#include "fusion_bridge/map_camera.h"
 
 #include <filesystem>
 #include <iostream>
@@ -45,7 +45,7 @@ int ImportDepthMaps(const Workspace& workspace, const std::string& input_path, b
     if (!overwrite && fs::exists(depth_path)) continue;
     std::cout << "Importing view " << i + 1 << " / " << maps.size() << " for " << view.name << std::endl;
     const MatFile& depth = maps[i].second;
-    const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+    const PinholeCamera camera = view.ScaledTo(depth.width(), depth.height());
     // The old depth map goes first and the new one comes last, after the record: a stopped import leaves no depth
     // map beside a record that does not describe it.
     fs::remove(depth_path);

@@ -3,6 +3,7 @@
 
 #include "colmap_plugin/formats/option_values.h"
 #include "pointmvsnet/methods/depth_method.h"
+#include "pointmvsnet/methods/method_options_section.h"
 
 namespace mvs {
 namespace {
@@ -58,6 +59,7 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   MapRecord record;
   record.Set("made_by", kStereoRecordMaker);
   record.Set("method", o.method);
+  for (const auto& [key, value] : MethodOptionValues(o.method, o.method_options)) record.Set(key, value);
   record.Set("image_size", std::to_string(view.width) + "x" + std::to_string(view.height));
   record.Set("max_image_size", std::to_string(o.max_image_size));
   const auto set_working_size = [&](const std::string& key, int width, int height) {

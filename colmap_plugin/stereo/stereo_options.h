@@ -6,6 +6,7 @@
 
 #include "fusion_bridge/geometric_filter.h"
 #include "pointmvsnet/depth_estimator.h"
+#include "pointmvsnet/methods/depth_method.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "view_selection/depth_range.h"
@@ -26,6 +27,9 @@ struct StereoOptions {
   // (the classical NCC baseline over the same sources and num_depth_planes planes, at the full processing
   // size; no weights needed).
   std::string method = "point_mvsnet";
+  // The options of the methods that declare their own (pointmvsnet/methods/method_options_section.h), parsed by the
+  // commands; the shipped methods' groups are filled from the fields below.
+  DepthMethodOptions method_options;
   // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is SweepNumPlanes().
   PlaneSweepOptions plane_sweep;
   // Planes of the plane_sweep method's sweeps (and of the network's candidates where sweep_candidate_num_planes is

@@ -4,6 +4,7 @@
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/point_mvsnet_method.h"
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"
@@ -16,7 +17,6 @@
 #include "colmap_plugin/stereo/stereo_view_maps.h"
 #include "fusion_bridge/colmap_fusion.h"
 #include "fusion_bridge/depth_sampling.h"
-#include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/methods/depth_method.h"
@@ -153,9 +153,10 @@ PlaneSweepOptions SweepOptions(const StereoOptions& options) {
   return sweep;
 }
 
-// Every method's options group: the network's and the plane sweep's (a method reads its own).
+// Every method's options group: those the methods declare themselves, the network's and the plane sweep's (a method
+// reads its own).
 DepthMethodOptions MethodOptions(const StereoOptions& options) {
-  DepthMethodOptions method;
+  DepthMethodOptions method = options.method_options;
   method.Set(NetworkMethodOptions(options));
   method.Set(PlaneSweepMethodOptions{SweepOptions(options), options.max_image_size, options.sweep_working});
   return method;

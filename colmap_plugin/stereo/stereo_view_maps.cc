@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "colmap_plugin/stereo/stereo_view_maps.h"
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/stereo/shipped_files.h"
 #include "colmap_plugin/stereo/stereo_map_record.h"
 #include "fusion_bridge/depth_sampling.h"
-#include "fusion_bridge/map_camera.h"
 #include "fusion_bridge/normals.h"
 #include "fusion_bridge/photometric_filter.h"
 #include "pointmvsnet/methods/depth_method.h"
@@ -234,7 +234,7 @@ WrittenMaps WriteViewMaps(const Workspace& workspace, const View& view, const De
       ApplyPhotometricFilter(confidence, photometric, &*unrefined, workspace.ConfidenceMapPath(view.name));
     }
   }
-  const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+  const PinholeCamera camera = view.ScaledTo(depth.width(), depth.height());
   MatFile normals = ComputeNormalMap(depth, camera.K, options.geometric.normals);
   written.width = depth.width();
   written.height = depth.height();

@@ -106,7 +106,7 @@ SparseModel MakePlaneSceneModel(const PlaneSceneOptions& options) {
   return model;
 }
 
-MatFile RenderPlaneDepth(const MapCamera& camera, const Plane& plane) {
+MatFile RenderPlaneDepth(const PinholeCamera& camera, const Plane& plane) {
   MatFile depth(camera.width, camera.height, 1, 0.0f);
   const Eigen::Vector3d center = -camera.R.transpose() * camera.t;
   for (int r = 0; r < camera.height; ++r) {
@@ -133,7 +133,7 @@ SparseModel WritePlaneWorkspace(const std::string& dir, const PlaneSceneOptions&
     view.K = model.cameras.at(image.camera_id).K();
     view.R = image.R();
     view.t = image.tvec;
-    const MapCamera image_camera = MapCamera::FromView(view, options.width, options.height);
+    const PinholeCamera image_camera = view.ScaledTo(options.width, options.height);
     cv::Mat pixels(options.height, options.width, CV_8UC3, cv::Scalar(0, 0, 0));
     const MatFile image_depth = RenderPlaneDepth(image_camera, options.plane);
     for (int r = 0; r < options.height; ++r) {
@@ -144,7 +144,7 @@ SparseModel WritePlaneWorkspace(const std::string& dir, const PlaneSceneOptions&
     }
     const std::string image_path = dir + "/images/" + image.name;
     if (!cv::imwrite(image_path, pixels)) throw std::runtime_error(image_path + ": cannot write the test image");
-    const MapCamera map_camera = MapCamera::FromView(view, map_width, map_height);
+    const PinholeCamera map_camera = view.ScaledTo(map_width, map_height);
     WriteMatFile(dir + "/stereo/depth_maps/" + image.name + ".photometric.bin",
                  RenderPlaneDepth(map_camera, options.plane));
   }

@@ -3,9 +3,9 @@
 // maps, sparse points with tracks and images, so filters and COLMAP's fusion can be checked against the truth.
 #pragma once
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/mat_file.h"
 #include "colmap_plugin/formats/sparse_model.h"
-#include "fusion_bridge/map_camera.h"
 
 #include <Eigen/Core>
 
@@ -40,7 +40,7 @@ struct PlaneSceneOptions {
 SparseModel MakePlaneSceneModel(const PlaneSceneOptions& options);
 
 // Exact depth (z in the camera) of the plane at every map pixel, 0 where the ray misses it.
-MatFile RenderPlaneDepth(const MapCamera& camera, const Plane& plane);
+MatFile RenderPlaneDepth(const PinholeCamera& camera, const Plane& plane);
 
 // Writes images/<name>.png, sparse/*.bin and stereo/depth_maps/<name>.photometric.bin into `dir`
 // (no normal maps, no fusion.cfg). Image names are view_<i>.png.

@@ -4,13 +4,14 @@
 # names, are not dropped by the linker.
 add_library(mvs_depth_methods STATIC
   depth_method.cc
+  method_options_section.cc
   point_mvsnet_method.cc
   plane_sweep_stereo.cc
   semi_global_aggregation.cc
   plane_sweep_method.cc
   photometric_refinement.cc)
 target_include_directories(mvs_depth_methods PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mvs_depth_methods PUBLIC mvs_pointmvsnet opencv_core PRIVATE opencv_imgproc)
+target_link_libraries(mvs_depth_methods PUBLIC mvs_pointmvsnet opencv_core Boost::program_options PRIVATE opencv_imgproc)
 add_library(mvs_depth_methods_whole INTERFACE)
 target_link_libraries(mvs_depth_methods_whole INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,mvs_depth_methods>")
 

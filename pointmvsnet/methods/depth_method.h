@@ -2,7 +2,8 @@
 // Dense stereo methods behind one interface: the depth (and confidences) of a reference view from source views
 // within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` chooses one by name; each method
 // registers itself, its factory and its traits in its own file (point_mvsnet_method.cc, plane_sweep_method.cc)
-// and reads its own options group, so a third method is one new file (tests/e2e/fronto_parallel_method.cc).
+// and reads its own options group, which a new method declares on the command line beside itself
+// (method_options_section.h), so a third method is one new file (tests/e2e/fronto_parallel_method.cc).
 #pragma once
 
 #include "pointmvsnet/depth_estimator.h"
@@ -24,7 +25,7 @@ class DepthMethodOptions {
  public:
   template <typename Group>
   void Set(Group group) {
-    groups_[std::type_index(typeid(Group))] = std::make_shared<const Group>(std::move(group));
+    groups_[std::type_index(typeid(Group))] = std::make_shared<Group>(std::move(group));
   }
   template <typename Group>
   const Group& Get() const {
@@ -33,9 +34,17 @@ class DepthMethodOptions {
     static const Group defaults{};
     return defaults;
   }
+  // The group itself, its defaults first when not set: what a command line parses values into
+  // (method_options_section.h). Copies of these options share the group, so it is changed before they are copied.
+  template <typename Group>
+  Group& Mutable() {
+    std::shared_ptr<void>& group = groups_[std::type_index(typeid(Group))];
+    if (!group) group = std::make_shared<Group>();
+    return *static_cast<Group*>(group.get());
+  }
 
  private:
-  std::map<std::type_index, std::shared_ptr<const void>> groups_;
+  std::map<std::type_index, std::shared_ptr<void>> groups_;
 };
 
 class DepthMethod {

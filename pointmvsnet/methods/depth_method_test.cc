@@ -74,11 +74,16 @@ TEST(DepthMethod, PlaneSweepThroughTheInterfaceFindsAFrontoParallelPlane) {
   cv::randu(texture, cv::Scalar::all(0), cv::Scalar::all(255));
   Eigen::Matrix3d K;
   K << 100, 0, 64, 0, 100, 48, 0, 0, 1;
-  InputView reference{texture, K, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  PinholeCamera camera;
+  camera.width = 128;
+  camera.height = 96;
+  camera.K = K;
+  InputView reference{camera, texture};
   // The source camera sits at x = 0.2: a point (X, Y, 2) projects 100 * 0.2 / 2 = 10 pixels to the left.
   cv::Mat shifted(texture.size(), texture.type(), cv::Scalar::all(0));
   texture(cv::Rect(10, 0, 118, 96)).copyTo(shifted(cv::Rect(0, 0, 118, 96)));
-  InputView source{shifted, K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.2, 0, 0)};
+  camera.t = Eigen::Vector3d(-0.2, 0, 0);
+  InputView source{camera, shifted};
   DepthMethodOptions options;
   PlaneSweepMethodOptions sweep;
   sweep.sweep.num_planes = 64;

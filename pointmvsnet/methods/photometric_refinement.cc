@@ -26,7 +26,7 @@ struct SourceRays {
   cv::Mat gray;
 };
 
-SourceRays MakeRays(const PlaneSweepView& reference, const PlaneSweepView& source, const cv::Size& size) {
+SourceRays MakeRays(const InputView& reference, const InputView& source, const cv::Size& size) {
   const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
   const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;
   const Eigen::Matrix3d A = source.K * R_rel * reference.K.inverse();
@@ -242,8 +242,8 @@ PhotometricRefinementOptions PhotometricRefinementOptions::WithOverrides(const s
   return result;
 }
 
-PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& reference,
-                                                       const std::vector<PlaneSweepView>& sources, const cv::Mat& depth,
+PhotometricRefinementResult RefineDepthPhotometrically(const InputView& reference,
+                                                       const std::vector<InputView>& sources, const cv::Mat& depth,
                                                        const PhotometricRefinementOptions& options) {
   options.Check();
   if (sources.empty()) throw std::invalid_argument("RefineDepthPhotometrically: need at least one source view");
@@ -256,7 +256,7 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
   const cv::Mat ref_mean = WindowMean(ref, radius);
   const cv::Mat ref_var = WindowVariance(ref, ref_mean, radius);
   std::vector<SourceRays> rays;
-  for (const PlaneSweepView& source : sources) rays.push_back(MakeRays(reference, source, size));
+  for (const InputView& source : sources) rays.push_back(MakeRays(reference, source, size));
 
   const int later_steps = options.refine_steps_per_side * (options.shape_median_size > 0 ? 2 : 1);
   const int max_hypotheses = 2 * std::max(options.steps_per_side, later_steps) + 1;
@@ -411,8 +411,8 @@ PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& ref
 PhotometricRefinementResult RefineDepthMapPhotometrically(const InputView& reference,
                                                           const std::vector<InputView>& sources, const cv::Mat& depth,
                                                           const PhotometricRefinementOptions& options) {
-  return RefineDepthPhotometrically(ToPlaneSweepView(reference, depth.size()),
-                                    ToPlaneSweepSources(reference, sources, depth.size()), depth, options);
+  return RefineDepthPhotometrically(ViewAtSize(reference, depth.size()),
+                                    SourcesAtReferenceScale(reference, sources, depth.size()), depth, options);
 }
 
 }  // namespace mvs

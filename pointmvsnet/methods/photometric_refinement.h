@@ -75,8 +75,8 @@ struct PhotometricRefinementResult {
 
 // `depth` (CV_32F, 0 = none) is the reference's depth at the reference image's size; sources keep their own
 // sizes (K for each). Throws std::invalid_argument when there is no source or the sizes disagree.
-PhotometricRefinementResult RefineDepthPhotometrically(const PlaneSweepView& reference,
-                                                       const std::vector<PlaneSweepView>& sources, const cv::Mat& depth,
+PhotometricRefinementResult RefineDepthPhotometrically(const InputView& reference,
+                                                       const std::vector<InputView>& sources, const cv::Mat& depth,
                                                        const PhotometricRefinementOptions& options);
 
 // The same for views as the stereo methods take them: they are scaled to the map's size first (pixel c of a

@@ -21,10 +21,10 @@ research::PlaneScene Scene() {
   return research::RenderPlaneScene(160, 120, kPlaneDepth, {{0.25, 0.0}, {-0.2, 0.1}, {0.0, -0.22}});
 }
 
-PlaneSweepView Full(const InputView& view) { return ToPlaneSweepView(view, view.image.size()); }
+InputView Full(const InputView& view) { return ViewAtSize(view, view.image.size()); }
 
-std::vector<PlaneSweepView> Sources(const research::PlaneScene& scene) {
-  std::vector<PlaneSweepView> sources;
+std::vector<InputView> Sources(const research::PlaneScene& scene) {
+  std::vector<InputView> sources;
   for (const InputView& source : scene.sources) sources.push_back(Full(source));
   return sources;
 }

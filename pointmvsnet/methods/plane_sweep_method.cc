@@ -11,28 +11,27 @@
 
 namespace mvs {
 
-PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size) {
-  PlaneSweepView out;
+InputView ViewAtSize(const InputView& view, const cv::Size& size) {
+  InputView out;
   if (size == view.image.size())
     out.image = view.image;
   else
     cv::resize(view.image, out.image, size, 0, 0, cv::INTER_AREA);
-  Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();
-  scale(0, 0) = static_cast<double>(size.width) / view.image.cols;
-  scale(1, 1) = static_cast<double>(size.height) / view.image.rows;
-  out.K = scale * view.K;
+  out.width = size.width;
+  out.height = size.height;
+  out.K = ScaleIntrinsics(view.K, view.image.cols, view.image.rows, size.width, size.height);
   out.R = view.R;
   out.t = view.t;
   return out;
 }
 
-std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, const std::vector<InputView>& sources,
-                                                const cv::Size& reference_size) {
+std::vector<InputView> SourcesAtReferenceScale(const InputView& reference, const std::vector<InputView>& sources,
+                                               const cv::Size& reference_size) {
   const double scale = static_cast<double>(reference_size.width) / reference.image.cols;
-  std::vector<PlaneSweepView> scaled;
+  std::vector<InputView> scaled;
   for (const InputView& source : sources) {
-    scaled.push_back(ToPlaneSweepView(source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
-                                                       std::max(8, static_cast<int>(source.image.rows * scale)))));
+    scaled.push_back(ViewAtSize(source, cv::Size(std::max(8, static_cast<int>(source.image.cols * scale)),
+                                                 std::max(8, static_cast<int>(source.image.rows * scale)))));
   }
   return scaled;
 }
@@ -60,8 +59,8 @@ std::vector<DepthEstimate> EstimateByPlaneSweepWindows(const InputView& referenc
   const auto start = std::chrono::steady_clock::now();
   const cv::Size size = NetworkImageSize(reference.image.cols, reference.image.rows, max_image_size);
   const std::vector<PlaneSweepResult> results =
-      PlaneSweepStereoWindows(ToPlaneSweepView(reference, size), ToPlaneSweepSources(reference, sources, size),
-                              depth_min, depth_max, options, window_radii);
+      PlaneSweepStereoWindows(ViewAtSize(reference, size), SourcesAtReferenceScale(reference, sources, size), depth_min,
+                              depth_max, options, window_radii);
   std::vector<DepthEstimate> estimates;
   for (const PlaneSweepResult& result : results) {
     DepthEstimate& estimate = estimates.emplace_back();

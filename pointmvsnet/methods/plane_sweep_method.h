@@ -21,12 +21,12 @@ struct PlaneSweepMethodOptions {
   WorkingResolution working;
 };
 
-// `view` resized to `size`, with K scaled so that pixel c of the resized image is image coordinate c * W / w.
-PlaneSweepView ToPlaneSweepView(const InputView& view, const cv::Size& size);
+// `view` resized to `size` (cv::resize's area averaging), its camera scaled to that size (camera.h).
+InputView ViewAtSize(const InputView& view, const cv::Size& size);
 // The sources of a reference scaled to `reference_size`: each keeps its own aspect, scaled by the reference's
 // factor (at least 8 pixels a side).
-std::vector<PlaneSweepView> ToPlaneSweepSources(const InputView& reference, const std::vector<InputView>& sources,
-                                                const cv::Size& reference_size);
+std::vector<InputView> SourcesAtReferenceScale(const InputView& reference, const std::vector<InputView>& sources,
+                                               const cv::Size& reference_size);
 
 // "plane-sweep NCC stereo (96 planes, windows of 3 % of the image's side)": the method's and each sweep candidate's.
 std::string PlaneSweepDescription(const PlaneSweepOptions& options);

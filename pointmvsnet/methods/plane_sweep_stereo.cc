@@ -308,16 +308,16 @@ size_t PlaneSweepPassBytes(const cv::Size& size, const PlaneSweepOptions& option
   return num_windows * volume + (options.semi_global ? 4 * volume : 0) + size.area() * WinnerFold::BytesPerPixel();
 }
 
-PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
-                                  double depth_min, double depth_max, const PlaneSweepOptions& options) {
+PlaneSweepResult PlaneSweepStereo(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                  double depth_max, const PlaneSweepOptions& options) {
   options.Check();
   const int radius = options.WindowRadiusFor(reference.image.size());
   return PlaneSweepStereoWindows(reference, sources, depth_min, depth_max, options, {radius}).front();
 }
 
-std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& reference,
-                                                      const std::vector<PlaneSweepView>& sources, double depth_min,
-                                                      double depth_max, const PlaneSweepOptions& options,
+std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const InputView& reference, const std::vector<InputView>& sources,
+                                                      double depth_min, double depth_max,
+                                                      const PlaneSweepOptions& options,
                                                       const std::vector<int>& window_radii) {
   options.Check();
   if (sources.empty()) throw std::invalid_argument("PlaneSweepStereo: need at least one source view");
@@ -336,7 +336,7 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
   }
 
   std::vector<cv::Mat> source_gray;
-  for (const PlaneSweepView& source : sources) source_gray.push_back(GrayFloatImage(source.image));
+  for (const InputView& source : sources) source_gray.push_back(GrayFloatImage(source.image));
 
   // Each plane's mean NCC of window k over the sources that see the whole window at it (-1 where none does). The
   // warps are shared by the windows; only the box sums differ. Planes are swept in batches, each plane one task
@@ -356,7 +356,7 @@ std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& refe
       count[k] = cv::Mat::zeros(size, CV_32F);
     }
     for (size_t s = 0; s < sources.size(); ++s) {
-      const PlaneSweepView& source = sources[s];
+      const InputView& source = sources[s];
       // X_src = R_rel X_ref + t_rel; on the plane z_ref = depth: X_src = (R_rel + t_rel [0 0 1] / depth) X_ref.
       const Eigen::Matrix3d R_rel = source.R * reference.R.transpose();
       const Eigen::Vector3d t_rel = source.t - R_rel * reference.t;

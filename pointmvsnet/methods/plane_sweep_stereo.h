@@ -5,27 +5,21 @@
 // 1 / depth by default, the network's are even in depth), a sub-plane parabola fit and a confidence from the
 // cost curve.
 //
-// Pixel convention: pixel (c, r) of an image is the point K^-1 [c, r, 1] of its camera (as in the network and
-// in COLMAP's depth maps).
+// Pixel convention: colmap_plugin/formats/camera.h (pixel (c, r) of an image is the point K^-1 [c, r, 1] of its
+// camera).
 #pragma once
+
+#include "pointmvsnet/input_view.h"
+#include "pointmvsnet/methods/semi_global_aggregation.h"
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-
-#include "pointmvsnet/methods/semi_global_aggregation.h"
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
 namespace mvs {
-
-struct PlaneSweepView {
-  cv::Mat image;  // 8-bit BGR or gray, or CV_32F gray
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world-to-camera
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-};
 
 // The default window's side as a share of the image's longest side: 19x19 at 640 px, 9x9 at 320. The real
 // validation's fused F peaked near this share at both sizes (docs/quality.md, "The plane sweep's window").
@@ -120,14 +114,14 @@ cv::Mat WindowNccWhereSeen(const cv::Mat& reference, const cv::Mat& reference_me
 std::vector<double> PlaneSweepDepths(double depth_min, double depth_max, const PlaneSweepOptions& options);
 
 // Throws std::invalid_argument when there is no source, an image is empty or the depth range is not 0 < min < max.
-PlaneSweepResult PlaneSweepStereo(const PlaneSweepView& reference, const std::vector<PlaneSweepView>& sources,
-                                  double depth_min, double depth_max, const PlaneSweepOptions& options = {});
+PlaneSweepResult PlaneSweepStereo(const InputView& reference, const std::vector<InputView>& sources, double depth_min,
+                                  double depth_max, const PlaneSweepOptions& options = {});
 
 // The same sweep with several windows at once (options' window ignored): each plane's warps are made once and
 // shared, so k windows cost less than k sweeps, and each result is exactly PlaneSweepStereo's with that window.
-std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const PlaneSweepView& reference,
-                                                      const std::vector<PlaneSweepView>& sources, double depth_min,
-                                                      double depth_max, const PlaneSweepOptions& options,
+std::vector<PlaneSweepResult> PlaneSweepStereoWindows(const InputView& reference, const std::vector<InputView>& sources,
+                                                      double depth_min, double depth_max,
+                                                      const PlaneSweepOptions& options,
                                                       const std::vector<int>& window_radii);
 // Bytes a sweep of `num_windows` windows at `size` holds besides its images: a few planes' maps and the winners
 // per window, or with the semi-global aggregation (or hold_cost_volumes) every window's cost volume.

@@ -53,21 +53,21 @@ cv::Mat Texture(int width, int height) {
 }
 
 // Views of the plane z = depth (reference frame) textured with `texture`, sources shifted by `baselines`.
-std::vector<PlaneSweepView> PlaneViews(const cv::Mat& texture, int width, int height, double depth,
-                                       const std::vector<Eigen::Vector3d>& baselines) {
+std::vector<InputView> PlaneViews(const cv::Mat& texture, int width, int height, double depth,
+                                  const std::vector<Eigen::Vector3d>& baselines) {
   Eigen::Matrix3d K;
   K << 1.1 * width, 0, width / 2.0 - 0.3, 0, 1.1 * width, height / 2.0 + 0.2, 0, 0, 1;
   Eigen::Matrix3d texture_to_reference = Eigen::Matrix3d::Identity();
   texture_to_reference(0, 2) = -width / 2.0;
   texture_to_reference(1, 2) = -height / 2.0;
-  std::vector<PlaneSweepView> views;
+  std::vector<InputView> views;
   for (const Eigen::Vector3d& t : baselines) {
     const Eigen::Matrix3d H = K * (Eigen::Matrix3d::Identity() + t * Eigen::RowVector3d(0, 0, 1) / depth) *
                               K.inverse() * texture_to_reference;
     cv::Mat M(3, 3, CV_64F);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) M.at<double>(r, c) = H(r, c);
-    PlaneSweepView view;
+    InputView view;
     cv::warpPerspective(texture, view.image, M, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
     view.K = K;
     view.t = t;
@@ -199,7 +199,7 @@ TEST(WindowNcc, FromSharedProductsIsTheSameBitForBit) {
 TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
   const int width = 96, height = 72;
   const double depth = 4.37;  // between planes of the sweep
-  const std::vector<PlaneSweepView> views =
+  const std::vector<InputView> views =
       PlaneViews(Texture(width, height), width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
   PlaneSweepOptions options;
   options.num_planes = 32;
@@ -227,7 +227,7 @@ TEST(PlaneSweepStereo, FindsTheDepthOfATexturedPlane) {
 // The planes and the winner's rows run on OpenCV's threads; the maps must not depend on how many there are.
 TEST(PlaneSweepStereo, GivesTheSameMapsOnOneThreadAndOnSeveral) {
   const int width = 96, height = 72;
-  const std::vector<PlaneSweepView> views =
+  const std::vector<InputView> views =
       PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
   const int threads_before = cv::getNumThreads();
   std::vector<PlaneSweepResult> results;
@@ -245,7 +245,7 @@ TEST(PlaneSweepStereo, GivesTheSameMapsOnOneThreadAndOnSeveral) {
 // Several windows in one pass share the warps: each result is exactly the sweep with that window alone.
 TEST(PlaneSweepStereo, SeveralWindowsInOnePassGiveEachWindowsOwnMaps) {
   const int width = 96, height = 72;
-  const std::vector<PlaneSweepView> views =
+  const std::vector<InputView> views =
       PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
   const std::vector<int> radii = {2, 4, 7};
   const std::vector<PlaneSweepResult> together =
@@ -275,10 +275,9 @@ TEST(PlaneSweepStereo, SemiGlobalAggregationFillsAWeaklyTexturedPatch) {
   texture(patch).convertTo(weak, CV_8UC3, 0.04, 128 * (1 - 0.04));
   weak.copyTo(texture(patch));
   const double depth = 4.37;
-  std::vector<PlaneSweepView> views =
-      PlaneViews(texture, width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
+  std::vector<InputView> views = PlaneViews(texture, width, height, depth, {{0, 0, 0}, {0.9, 0, 0}, {-0.8, 0.15, 0}});
   cv::RNG random(3);
-  for (PlaneSweepView& view : views) {  // each camera's own sensor noise, as strong as the patch's texture
+  for (InputView& view : views) {  // each camera's own sensor noise, as strong as the patch's texture
     cv::Mat noisy;
     view.image.convertTo(noisy, CV_32FC3);
     cv::Mat noise(noisy.size(), noisy.type());
@@ -312,7 +311,7 @@ TEST(PlaneSweepStereo, SemiGlobalAggregationFillsAWeaklyTexturedPatch) {
 // no multiple of it. The pass holds a small share of the volumes' bytes.
 TEST(PlaneSweepStereo, FoldingThePlanesAsTheyAreSweptGivesTheMapsOfTheWholeVolume) {
   const int width = 96, height = 72;
-  const std::vector<PlaneSweepView> views =
+  const std::vector<InputView> views =
       PlaneViews(Texture(width, height), width, height, 4.37, {{0, 0, 0}, {1.5, 0, 0}, {-0.8, 0.6, 0.3}});
   PlaneSweepOptions held;
   held.num_planes = 31;
@@ -379,10 +378,10 @@ TEST(PlaneSweepStereo, TheDefaultWindowScalesWithTheImage) {
 }
 
 TEST(PlaneSweepStereo, FlatImagesGetNoDepthAndBadInputThrows) {
-  PlaneSweepView flat;
+  InputView flat;
   flat.image = cv::Mat(40, 50, CV_8UC3, cv::Scalar(128, 128, 128));
   flat.K << 50, 0, 25, 0, 50, 20, 0, 0, 1;
-  PlaneSweepView source = flat;
+  InputView source = flat;
   source.t = Eigen::Vector3d(0.2, 0, 0);
   const PlaneSweepResult result = PlaneSweepStereo(flat, {source}, 1.0, 3.0);
   EXPECT_EQ(cv::countNonZero(result.depth), 0);

@@ -128,9 +128,9 @@ double MedianSecondsOnThreads(const std::function<void()>& run, int num_threads,
 std::string ClassicalStageTimes(const research::PlaneScene& scene, const NetworkBenchmarkOptions& options) {
   const int threads = options.num_threads > 0 ? options.num_threads : cv::getNumberOfCPUs();
   const cv::Size size = scene.reference.image.size();
-  const PlaneSweepView reference = ToPlaneSweepView(scene.reference, size);
-  std::vector<PlaneSweepView> sources;
-  for (const InputView& source : scene.sources) sources.push_back(ToPlaneSweepView(source, size));
+  const InputView reference = ViewAtSize(scene.reference, size);
+  std::vector<InputView> sources;
+  for (const InputView& source : scene.sources) sources.push_back(ViewAtSize(source, size));
   PlaneSweepOptions sweep_options;
   sweep_options.num_planes = options.num_depth_planes;
   const cv::Mat start_depth(size, CV_32F, cv::Scalar(1.05 * kBenchmarkPlaneDepth));

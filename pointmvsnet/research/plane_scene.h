@@ -55,6 +55,8 @@ inline PlaneScene RenderPlaneScene(int width, int height, double plane_depth,
     cv::warpPerspective(texture, image, M, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
     InputView view;
     view.image = image;
+    view.width = width;
+    view.height = height;
     view.K = K;
     view.R = Eigen::Matrix3d::Identity();
     view.t = t;

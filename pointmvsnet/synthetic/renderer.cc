@@ -61,10 +61,10 @@ std::vector<ClipPlane> FrustumPlanes(const SceneCamera& camera, double near) {
   const double guard = std::max(camera.width, camera.height);
   return {
       {{0, 0, 1}, -near},
-      {{camera.fx, 0, camera.cx + guard}, 0},
-      {{-camera.fx, 0, camera.width + guard - camera.cx}, 0},
-      {{0, camera.fy, camera.cy + guard}, 0},
-      {{0, -camera.fy, camera.height + guard - camera.cy}, 0},
+      {{camera.K(0, 0), 0, camera.K(0, 2) + guard}, 0},
+      {{-camera.K(0, 0), 0, camera.width + guard - camera.K(0, 2)}, 0},
+      {{0, camera.K(1, 1), camera.K(1, 2) + guard}, 0},
+      {{0, -camera.K(1, 1), camera.height + guard - camera.K(1, 2)}, 0},
   };
 }
 
@@ -177,8 +177,8 @@ std::vector<RasterTriangle> SetupRaster(const SceneCamera& camera, const std::ve
     double fx[3], fy[3];
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d& p = tri.v[k].position;
-      const double u = camera.fx * p.x() / p.z() + camera.cx;
-      const double v = camera.fy * p.y() / p.z() + camera.cy;
+      const double u = camera.K(0, 0) * p.x() / p.z() + camera.K(0, 2);
+      const double v = camera.K(1, 1) * p.y() / p.z() + camera.K(1, 2);
       fx[k] = s * u - o;
       fy[k] = s * v - o;
     }
@@ -210,9 +210,11 @@ std::vector<RasterTriangle> SetupRaster(const SceneCamera& camera, const std::ve
     if (r.min_x > r.max_x || r.min_y > r.max_y) continue;
     // 1/z = (n . d) / h with d = ((u - cx)/fx, (v - cy)/fy, 1) and u = (i + o)/s.
     const Eigen::Vector3d& n = tri.plane_normal;
-    r.inv_z_a = n.x() / (camera.fx * s * h);
-    r.inv_z_b = n.y() / (camera.fy * s * h);
-    r.inv_z_c = (n.x() * (o / s - camera.cx) / camera.fx + n.y() * (o / s - camera.cy) / camera.fy + n.z()) / h;
+    r.inv_z_a = n.x() / (camera.K(0, 0) * s * h);
+    r.inv_z_b = n.y() / (camera.K(1, 1) * s * h);
+    r.inv_z_c = (n.x() * (o / s - camera.K(0, 2)) / camera.K(0, 0) + n.y() * (o / s - camera.K(1, 2)) / camera.K(1, 1) +
+                 n.z()) /
+                h;
     r.clipped = static_cast<int>(index);
     const double area_f = (fx[r.order[1]] - fx[r.order[0]]) * (fy[r.order[2]] - fy[r.order[0]]) -
                           (fy[r.order[1]] - fy[r.order[0]]) * (fx[r.order[2]] - fx[r.order[0]]);
@@ -373,8 +375,8 @@ Eigen::Vector3f Shade(const ShadingContext& context, int id, float x, float y, f
   Eigen::Vector3f normal = w[0] * tri.v[0].normal + w[1] * tri.v[1].normal + w[2] * tri.v[2].normal;
   const SceneCamera& camera = context.camera;
   const double s = context.grid.scale, o = context.grid.offset;
-  const Eigen::Vector3f ray(static_cast<float>(((x + o) / s - camera.cx) / camera.fx),
-                            static_cast<float>(((y + o) / s - camera.cy) / camera.fy), 1.0f);
+  const Eigen::Vector3f ray(static_cast<float>(((x + o) / s - camera.K(0, 2)) / camera.K(0, 0)),
+                            static_cast<float>(((y + o) / s - camera.K(1, 2)) / camera.K(1, 1)), 1.0f);
   // Two-sided surfaces: light the side the camera sees.
   if (normal.dot(ray) > 0) normal = -normal;
   normal.normalize();
@@ -452,7 +454,7 @@ RenderedView RenderView(const Scene& scene, const SceneCamera& camera) {
 }
 
 RenderedView RenderView(const Scene& scene, const SceneCamera& camera, const RenderOptions& options) {
-  if (camera.width <= 0 || camera.height <= 0 || !(camera.fx > 0) || !(camera.fy > 0)) {
+  if (camera.width <= 0 || camera.height <= 0 || !(camera.K(0, 0) > 0) || !(camera.K(1, 1) > 0)) {
     throw std::runtime_error("RenderView: camera '" + camera.name + "' has no valid size / focal length");
   }
   if (options.supersampling < 1 || options.supersampling > 8) {
@@ -499,8 +501,8 @@ RenderedView RenderView(const Scene& scene, const SceneCamera& camera, const Ren
         float w[3];
         Barycentrics(r, static_cast<float>(col), static_cast<float>(row), w);
         Eigen::Vector3f normal = w[0] * tri.v[0].normal + w[1] * tri.v[1].normal + w[2] * tri.v[2].normal;
-        const Eigen::Vector3f ray(static_cast<float>((col - camera.cx) / camera.fx),
-                                  static_cast<float>((row - camera.cy) / camera.fy), 1.0f);
+        const Eigen::Vector3f ray(static_cast<float>((col - camera.K(0, 2)) / camera.K(0, 0)),
+                                  static_cast<float>((row - camera.K(1, 2)) / camera.K(1, 1)), 1.0f);
         if (normal.dot(ray) > 0) normal = -normal;
         normal.normalize();
         normal_row[col] = cv::Vec3f(normal.x(), normal.y(), normal.z());

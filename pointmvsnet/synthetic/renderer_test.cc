@@ -16,9 +16,9 @@ SceneCamera TestCamera(int width, int height, double focal) {
   camera.name = "test.png";
   camera.width = width;
   camera.height = height;
-  camera.fx = camera.fy = focal;
-  camera.cx = 0.5 * width;
-  camera.cy = 0.5 * height;
+  camera.K(0, 0) = camera.K(1, 1) = focal;
+  camera.K(0, 2) = 0.5 * width;
+  camera.K(1, 2) = 0.5 * height;
   return camera;  // at the origin, looking along +z
 }
 
@@ -71,7 +71,7 @@ TEST(RenderViewTest, TiltedPlaneDepthFollowsRaysThroughIntegerPixelCoordinates) 
   int checked = 0;
   for (int r = 0; r < 60; ++r) {
     for (int c = 0; c < 80; ++c) {
-      const Eigen::Vector3d ray((c - camera.cx) / camera.fx, (r - camera.cy) / camera.fy, 1.0);
+      const Eigen::Vector3d ray((c - camera.K(0, 2)) / camera.K(0, 0), (r - camera.K(1, 2)) / camera.K(1, 1), 1.0);
       const double expected = h / n.dot(ray);
       ASSERT_NEAR(view.depth.at<float>(r, c), expected, 2e-6 * expected) << "pixel " << c << ", " << r;
       ++checked;
@@ -157,11 +157,12 @@ TEST(RenderViewTest, ViewsOfAGeneratedSceneAgreeWhereBothSeeTheSurface) {
         const float d = views[i].depth.at<float>(r, c);
         if (d <= 0) continue;
         // Unproject pixel (c, r) of view i (integer coordinates) and project into view j.
-        const Eigen::Vector3d x_cam = d * Eigen::Vector3d((c - a.cx) / a.fx, (r - a.cy) / a.fy, 1.0);
+        const Eigen::Vector3d x_cam =
+            d * Eigen::Vector3d((c - a.K(0, 2)) / a.K(0, 0), (r - a.K(1, 2)) / a.K(1, 1), 1.0);
         const Eigen::Vector3d x_world = a.R.transpose() * (x_cam - a.t);
         const Eigen::Vector3d y = b.R * x_world + b.t;
         if (y.z() <= 0) continue;
-        const double u = b.fx * y.x() / y.z() + b.cx, v = b.fy * y.y() / y.z() + b.cy;
+        const double u = b.K(0, 0) * y.x() / y.z() + b.K(0, 2), v = b.K(1, 1) * y.y() / y.z() + b.K(1, 2);
         const int c0 = static_cast<int>(std::floor(u)), r0 = static_cast<int>(std::floor(v));
         if (c0 < 0 || r0 < 0 || c0 + 1 >= b.width || r0 + 1 >= b.height) continue;
         const cv::Mat& depth = views[j].depth;

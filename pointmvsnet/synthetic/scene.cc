@@ -37,12 +37,6 @@ void SceneOptions::Check() const {
   if (!(blur_sigma >= 0.0 && blur_sigma <= 100.0)) fail("blur_sigma must be in [0, 100]");
 }
 
-Eigen::Matrix3d SceneCamera::K() const {
-  Eigen::Matrix3d K;
-  K << fx, 0, cx, 0, fy, cy, 0, 0, 1;
-  return K;
-}
-
 SceneCamera SceneCamera::LookAt(const Eigen::Vector3d& center, const Eigen::Vector3d& target) {
   const Eigen::Vector3d forward = (target - center).normalized();
   Eigen::Vector3d up(0, 0, 1);

@@ -6,6 +6,8 @@
 #include "pointmvsnet/synthetic/texture_library.h"
 #include "pointmvsnet/synthetic/triangle_mesh.h"
 
+#include "colmap_plugin/formats/camera.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -48,19 +50,12 @@ struct SceneOptions {
   void Check() const;
 };
 
-// A PINHOLE camera with its pose and its photometric setting.
-struct SceneCamera {
-  std::string name;  // image name, e.g. "000000.png"
-  int width = 0;
-  int height = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world-to-camera
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+// A PINHOLE camera (K's fx, fy, cx, cy) with its pose, image name and photometric setting.
+struct SceneCamera : PinholeCamera {
+  std::string name;       // image name, e.g. "000000.png"
   double exposure = 1.0;  // gain applied to the rendered radiance
   uint64_t noise_seed = 0;
 
-  Eigen::Matrix3d K() const;
-  Eigen::Vector3d Center() const { return -R.transpose() * t; }
   // Camera looking from `center` at `target` with world +z up (image y points down).
   static SceneCamera LookAt(const Eigen::Vector3d& center, const Eigen::Vector3d& target);
 };

@@ -45,13 +45,13 @@ SparseModel SceneSparseModel(const Scene& scene) {
     uint32_t camera_id = 0;
     for (const auto& [id, camera] : model.cameras) {
       if (camera.width == static_cast<uint64_t>(view.width) && camera.height == static_cast<uint64_t>(view.height) &&
-          camera.params == std::vector<double>{view.fx, view.fy, view.cx, view.cy}) {
+          camera.params == std::vector<double>{view.K(0, 0), view.K(1, 1), view.K(0, 2), view.K(1, 2)}) {
         camera_id = id;
       }
     }
     if (camera_id == 0) {
       const Camera camera = Camera::Pinhole(static_cast<uint32_t>(model.cameras.size() + 1), view.width, view.height,
-                                            view.fx, view.fy, view.cx, view.cy);
+                                            view.K(0, 0), view.K(1, 1), view.K(0, 2), view.K(1, 2));
       camera_id = camera.camera_id;
       model.cameras[camera_id] = camera;
     }

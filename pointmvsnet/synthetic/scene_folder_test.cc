@@ -59,7 +59,7 @@ TEST_F(SceneFolderTest, WritesImagesGroundTruthAndAModelThatReadsBack) {
   const Camera& camera = model.cameras.at(1);
   EXPECT_EQ(camera.model, CameraModel::kPinhole);
   EXPECT_EQ(camera.width, 80u);
-  EXPECT_NEAR(camera.params[0], scene.cameras[0].fx, 1e-9);
+  EXPECT_NEAR(camera.params[0], scene.cameras[0].K(0, 0), 1e-9);
   EXPECT_NEAR(camera.params[2], 40.0, 1e-12);
   EXPECT_TRUE(model.points3D.empty());
   for (uint32_t id = 1; id <= 3; ++id) {

@@ -507,9 +507,9 @@ Scene GenerateScene(const SceneOptions& options, const std::vector<std::shared_p
     camera.name = ViewName(i);
     camera.width = options.width;
     camera.height = options.height;
-    camera.fx = camera.fy = focal;
-    camera.cx = 0.5 * options.width;
-    camera.cy = 0.5 * options.height;
+    camera.K(0, 0) = camera.K(1, 1) = focal;
+    camera.K(0, 2) = 0.5 * options.width;
+    camera.K(1, 2) = 0.5 * options.height;
     camera.exposure = 1.0 + exposure_random.Uniform(-options.exposure_variation, options.exposure_variation);
     camera.noise_seed = MixSeed(MixSeed(options.seed, kNoise), static_cast<uint64_t>(i));
     scene.cameras.push_back(camera);

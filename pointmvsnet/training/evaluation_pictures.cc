@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/training/evaluation_pictures.h"
 
+#include "pointmvsnet/input_view.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -19,8 +21,7 @@ cv::Mat DepthImage(const cv::Mat& depth, double depth_min, double depth_max, con
 }
 
 cv::Mat ErrorImage(const cv::Mat& depth, const cv::Mat& truth) {
-  cv::Mat sampled;
-  cv::resize(depth, sampled, truth.size(), 0, 0, cv::INTER_NEAREST);
+  const cv::Mat sampled = ResizeNearestMap(depth, truth.size());
   cv::Mat image(truth.size(), CV_8UC3, cv::Scalar::all(0));
   for (int r = 0; r < truth.rows; ++r)
     for (int c = 0; c < truth.cols; ++c) {

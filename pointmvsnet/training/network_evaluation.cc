@@ -69,10 +69,7 @@ NetworkConfig EvaluateNetworkOptions::Schedule() const {
 
 std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, int width, int height) {
   std::vector<float> out(static_cast<size_t>(width) * height);
-  for (int r = 0; r < height; ++r)
-    for (int c = 0; c < width; ++c)
-      out[static_cast<size_t>(r) * width + c] =
-          map[static_cast<size_t>(std::min(h - 1, r * h / height)) * w + std::min(w - 1, c * w / width)];
+  ResampleNearest(map.data(), w, h, out.data(), width, height);
   return out;
 }
 

@@ -108,8 +108,9 @@ struct NetworkEvaluation {
 // that cannot be read (no multi-view scene in tum_path, a source pose that does not register).
 NetworkEvaluation EvaluateNetwork(const EvaluateNetworkOptions& options);
 
-// Nearest-neighbour resampling of a w x h map to width x height, as the network upsamples between iterations
-// (pixel c -> c * w / width): how every map is brought to the final iteration's grid.
+// Nearest-neighbour resampling of a w x h map to width x height (colmap_plugin/formats/camera.h): how every map is
+// brought to the final iteration's grid. At the integer factors between iterations it picks the pixel the network's
+// own upsampling picks.
 std::vector<float> ResampleNearest(const std::vector<float>& map, int w, int h, int width, int height);
 
 }  // namespace mvs

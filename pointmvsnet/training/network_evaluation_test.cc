@@ -82,9 +82,10 @@ TEST(NetworkEvaluation, OptionsNameTheCommandLineOptionTheyReject) {
 }
 
 TEST(NetworkEvaluation, ResamplesMapsByNearestNeighbour) {
-  // 2x2 -> 4x2: each column twice; 4x2 -> 2x1: pixel c of the result is c * 4 / 2 of the input.
+  // 2x2 -> 4x2: each column twice; 4x2 -> 2x1: pixel c of the result takes input pixel (2c + 1, 1), whose area
+  // holds the centre of the result's pixel.
   EXPECT_EQ(ResampleNearest({1, 2, 3, 4}, 2, 2, 4, 2), (std::vector<float>{1, 1, 2, 2, 3, 3, 4, 4}));
-  EXPECT_EQ(ResampleNearest({1, 2, 3, 4, 5, 6, 7, 8}, 4, 2, 2, 1), (std::vector<float>{1, 3}));
+  EXPECT_EQ(ResampleNearest({1, 2, 3, 4, 5, 6, 7, 8}, 4, 2, 2, 1), (std::vector<float>{6, 8}));
   EXPECT_EQ(ResampleNearest({5}, 1, 1, 3, 2), (std::vector<float>(6, 5.0f)));
 }
 

@@ -70,21 +70,11 @@ cv::Size SampleSize(int width, int height, int max_image_size) {
 cv::Mat SampleDepth(const RealFrame& frame, const cv::Size& size) {
   const cv::Mat full = ReadRealFrameDepth(frame);
   if (full.size() == size) return full;
-  cv::Mat depth;
-  cv::resize(full, depth, size, 0, 0, cv::INTER_NEAREST);
-  return depth;
-}
-
-Eigen::Matrix3d ScaledK(const RealFrame& frame, const cv::Size& size) {
-  Eigen::Matrix3d K = frame.K;
-  const double sx = static_cast<double>(size.width) / frame.width, sy = static_cast<double>(size.height) / frame.height;
-  K.row(0) *= sx;
-  K.row(1) *= sy;
-  return K;
+  return ResizeNearestMap(full, size);
 }
 
 DepthView FrameDepthView(const RealFrame& frame, const cv::Size& size, const cv::Mat& depth) {
-  return DepthView{ScaledK(frame, size), frame.R, frame.t, depth};
+  return DepthView{frame.ScaledTo(size.width, size.height), depth};
 }
 
 // Sources of `reference` by overlap (share of its ground truth a frame sees), given every frame's sample depth.
@@ -264,14 +254,8 @@ TrainingSample LoadRealSample(const RealScene& scene, int reference, const RealS
     if (image.empty()) throw std::runtime_error(frame.image_path + ": cannot read");
     if (image.cols != frame.width || image.rows != frame.height)
       throw std::runtime_error(frame.image_path + ": size differs from its camera in " + frame.sample + "/sparse");
-    InputView view;
-    if (image.size() == size)
-      view.image = image;
-    else
-      cv::resize(image, view.image, size, 0, 0, cv::INTER_AREA);
-    view.K = ScaledK(frame, size);
-    view.R = frame.R;
-    view.t = frame.t;
+    InputView view{frame.ScaledTo(size.width, size.height), image};
+    if (image.size() != size) cv::resize(image, view.image, size, 0, 0, cv::INTER_AREA);
     return view;
   };
   TrainingSample sample;

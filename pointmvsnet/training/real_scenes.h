@@ -22,15 +22,12 @@ namespace mvs {
 // sensor maps (Kinect, Xtion, MVS) each carry about 1 % of noise.
 constexpr double kRealSeenTolerance = 0.03;
 
-struct RealFrame {
+// A frame's camera (at its image's size) with its image and ground-truth depth.
+struct RealFrame : PinholeCamera {
   std::string sample;      // folder the frame was read from (the first, when several samples hold it)
   std::string image_path;  // colour image
   std::string depth_path;  // 16-bit PNG, depth = value * depth_scale, 0 = unknown
   double depth_scale = 0.001;
-  int width = 0, height = 0;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // world to camera
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
 };
 
 struct RealScene {

@@ -74,11 +74,16 @@ TEST(RealScenes, SampleHasScaledCamerasTruthAndRangedSources) {
   ASSERT_FALSE(choice.frames.empty());
   for (size_t s = 1; s < choice.overlaps.size(); ++s) EXPECT_GE(choice.overlaps[s - 1], choice.overlaps[s]);
   EXPECT_EQ(sample.source_depths.size(), sample.sources.size());
-  // Depth in metres at the sample's size; the range brackets it as COLMAP's stretch does.
+  // Depth in metres at the sample's size, by the maps' nearest resampler: label pixel (c, r) is frame pixel
+  // (2c + 1, 2r + 1), whose area holds its centre; the range brackets it as COLMAP's stretch does.
   ASSERT_EQ(sample.depth.size(), cv::Size(64, 48));
+  const cv::Mat full = ReadRealFrameDepth(scenes[0].frames[0]);
+  ASSERT_EQ(full.size(), cv::Size(128, 96));
+  for (int r = 0; r < 48; ++r)
+    for (int c = 0; c < 64; ++c) ASSERT_EQ(sample.depth.at<float>(r, c), full.at<float>(2 * r + 1, 2 * c + 1));
   double lo = 0, hi = 0;
   cv::minMaxLoc(sample.depth, nullptr, &hi);
-  EXPECT_NEAR(hi, 10.0, 0.02);
+  EXPECT_NEAR(hi, 10.0, 0.05);
   cv::minMaxLoc(sample.depth, &lo, nullptr, nullptr, nullptr, sample.depth > 0);
   EXPECT_LT(sample.depth_min, lo);
   EXPECT_GT(sample.depth_max, hi);

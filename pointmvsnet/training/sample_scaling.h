@@ -8,8 +8,8 @@
 
 namespace mvs {
 
-// Every view of `sample` at the size the network gives it under `max_image_size` (NetworkImageSize; intrinsics scaled
-// as PrepareView scales them, K' = diag(sx, sy, 1) K) and its label map (nearest) at the reference's new size.
+// Every view of `sample` at the size the network gives it under `max_image_size` (NetworkImageSize; the camera scaled
+// as PrepareView scales it, colmap_plugin/formats/camera.h) and its label map (nearest) at the reference's new size.
 void ScaleSampleToNetworkSize(TrainingSample* sample, int max_image_size);
 
 }  // namespace mvs

@@ -27,12 +27,7 @@ enum Stream : uint64_t {
 };
 
 InputView ToInputView(const SceneCamera& pixel_centre_camera, const cv::Mat& image) {
-  InputView view;
-  view.image = image;
-  view.K = pixel_centre_camera.K();
-  view.R = pixel_centre_camera.R;
-  view.t = pixel_centre_camera.t;
-  return view;
+  return InputView{pixel_centre_camera, image};
 }
 
 double ValidFraction(const cv::Mat& depth) {
@@ -117,15 +112,15 @@ uint64_t SceneSeed(DataSplit split, uint64_t base_seed, int64_t index) {
 
 SceneCamera PixelCentreCamera(const SceneCamera& camera) {
   SceneCamera shifted = camera;
-  shifted.cx -= 0.5;
-  shifted.cy -= 0.5;
+  shifted.K(0, 2) -= 0.5;
+  shifted.K(1, 2) -= 0.5;
   return shifted;
 }
 
 double GeometricViewScore(const SceneCamera& reference, const cv::Mat& reference_depth, const SceneCamera& candidate,
                           const cv::Mat& candidate_depth, int stride, const ViewScoreOptions& options) {
-  const Eigen::Matrix3d K_inv = reference.K().inverse();
-  const Eigen::Matrix3d K_candidate = candidate.K();
+  const Eigen::Matrix3d K_inv = reference.K.inverse();
+  const Eigen::Matrix3d K_candidate = candidate.K;
   const Eigen::Vector3d reference_center = reference.Center(), candidate_center = candidate.Center();
   double score = 0;
   for (int r = stride / 2; r < reference_depth.rows; r += stride) {

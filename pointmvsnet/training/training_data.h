@@ -85,9 +85,7 @@ struct TrainingDataOptions {
 };
 
 // A view's camera with a depth map, for the covisibility test (evaluation/covisibility.h).
-inline DepthView ToDepthView(const InputView& view, const cv::Mat& depth) {
-  return DepthView{view.K, view.R, view.t, depth};
-}
+inline DepthView ToDepthView(const InputView& view, const cv::Mat& depth) { return DepthView{view, depth}; }
 
 // Seed of scene `index` of a split: the split and the base seed occupy the high bits, so no two splits
 // (and no two base seeds below 2^24) share a scene.

@@ -229,13 +229,14 @@ TEST(TrainingData, GeometricScoreFavoursSmallBaselinesAndSeesOcclusion) {
   SceneCamera reference = SceneCamera::LookAt({0, -4, 1}, {0, 0, 1});
   reference.width = 64;
   reference.height = 48;
-  reference.fx = reference.fy = 60;
-  reference.cx = 32;
-  reference.cy = 24;
+  reference.K(0, 0) = reference.K(1, 1) = 60;
+  reference.K(0, 2) = 32;
+  reference.K(1, 2) = 24;
   cv::Mat wall(48, 64, CV_32F, cv::Scalar(4.0f));
   auto camera_at = [&](double x) {
     SceneCamera camera = SceneCamera::LookAt({x, -4, 1}, {x, 0, 1});
-    camera.width = 64, camera.height = 48, camera.fx = camera.fy = 60, camera.cx = 32, camera.cy = 24;
+    camera.width = 64, camera.height = 48, camera.K(0, 0) = camera.K(1, 1) = 60, camera.K(0, 2) = 32,
+    camera.K(1, 2) = 24;
     return camera;
   };
   // theta0 = 5 deg at depth 4 is a baseline of about 0.35; 2.0 is far beyond it.
@@ -246,7 +247,7 @@ TEST(TrainingData, GeometricScoreFavoursSmallBaselinesAndSeesOcclusion) {
   // The candidate's depth says something nearer hides the wall: nothing is shared.
   cv::Mat occluder(48, 64, CV_32F, cv::Scalar(2.0f));
   EXPECT_EQ(GeometricViewScore(reference, wall, camera_at(0.35), occluder, 2), 0.0);
-  EXPECT_DOUBLE_EQ(PixelCentreCamera(reference).cx, 31.5);
+  EXPECT_DOUBLE_EQ(PixelCentreCamera(reference).K(0, 2), 31.5);
 }
 
 }  // namespace

@@ -20,9 +20,7 @@ InputView ReadWorkspaceView(const View& view) {
                              std::to_string(input.image.rows) + " but its camera is " + std::to_string(view.width) +
                              "x" + std::to_string(view.height));
   }
-  input.K = view.K;
-  input.R = view.R;
-  input.t = view.t;
+  static_cast<PinholeCamera&>(input) = view;
   return input;
 }
 
@@ -39,9 +37,7 @@ cv::Mat ReadLabel(const Workspace& workspace, const View& view) {
       label.at<float>(r, c) = std::isfinite(d) && d > 0 ? d : 0.0f;
     }
   if (label.cols != view.width || label.rows != view.height) {
-    cv::Mat resized;
-    cv::resize(label, resized, cv::Size(view.width, view.height), 0, 0, cv::INTER_NEAREST);
-    label = resized;
+    label = ResizeNearestMap(label, cv::Size(view.width, view.height));
   }
   return label;
 }

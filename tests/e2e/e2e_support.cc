@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "tests/e2e/e2e_support.h"
 
+#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/key_value_file.h"
-#include "fusion_bridge/map_camera.h"
 #include "pointmvsnet/synthetic/scene_folder.h"
 #include "pointmvsnet/synthetic/scene_generator.h"
 
@@ -55,7 +55,7 @@ std::vector<Eigen::Vector3f> GroundTruthVisibleCloud(const Workspace& workspace,
   std::vector<Eigen::Vector3f> cloud;
   for (const View& view : workspace.views()) {
     const MatFile depth = ReadGroundTruthDepth(workspace, view.name);
-    const MapCamera camera = MapCamera::FromView(view, depth.width(), depth.height());
+    const PinholeCamera camera = view.ScaledTo(depth.width(), depth.height());
     for (int r = 0; r < depth.height(); r += stride) {
       for (int c = 0; c < depth.width(); c += stride) {
         const float d = depth.at(r, c);
@@ -94,7 +94,7 @@ std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorks
   uint64_t next_id = 1;
   for (size_t v = 0; v < cameras_only.views().size(); ++v) {
     const View& view = cameras_only.view(v);
-    const MapCamera camera = MapCamera::FromView(view, depths[v].width(), depths[v].height());
+    const PinholeCamera camera = view.ScaledTo(depths[v].width(), depths[v].height());
     for (int r = options.point_stride / 2; r < depths[v].height(); r += options.point_stride) {
       for (int c = options.point_stride / 2; c < depths[v].width(); c += options.point_stride) {
         const float d = depths[v].at(r, c);
@@ -105,7 +105,7 @@ std::string MakeSyntheticWorkspace(const std::string& root, const SyntheticWorks
         point.xyz = world;
         for (size_t o = 0; o < cameras_only.views().size(); ++o) {
           const View& other = cameras_only.view(o);
-          const MapCamera other_camera = MapCamera::FromView(other, depths[o].width(), depths[o].height());
+          const PinholeCamera other_camera = other.ScaledTo(depths[o].width(), depths[o].height());
           const Eigen::Vector3d p = other_camera.ProjectWorld(world);
           const int oc = static_cast<int>(std::lround(p.x())), orow = static_cast<int>(std::lround(p.y()));
           if (p.z() <= 0 || oc < 0 || orow < 0 || oc >= depths[o].width() || orow >= depths[o].height()) continue;
