@@ -22,7 +22,6 @@ int RunCompareFused(int argc, char** argv) {
   FusedComparisonOptions o;
   o.data_path = DefaultTumPairsPath();
   o.weights_path = ShippedWeightsPath();
-  o.sfm_script = ShippedScriptPath("sparse_from_known_poses.sh");
   std::string scenes, thresholds = "0.02,0.05,0.1", defaults_options, stereo_options;
   std::string defaults_name = "defaults";
   std::vector<std::string> variants;

@@ -16,6 +16,7 @@
 #include "fusion_bridge/geometric_filter.h"
 #include "fusion_bridge/subprocess.h"
 #include "pointmvsnet/research/fused_comparison_table.h"
+#include "pointmvsnet/research/known_pose_sfm.h"
 #include "pointmvsnet/research/real_scene_export.h"
 #include "pointmvsnet/research/scratch_workspace.h"
 
@@ -60,7 +61,6 @@ void FusedComparisonOptions::Check() const {
     }
   }
   if (without_network && methods.front().IsPlaneSweep()) fail("the without-network rows need the network first");
-  if (!fs::is_regular_file(sfm_script)) fail(sfm_script + ": no such script (sparse_from_known_poses.sh)");
 }
 
 namespace {
@@ -160,10 +160,15 @@ class Comparison {
     dense_ = scene / "dense";
     std::cout << "== Scene " << index << ": " << name_ << " (" << views_ << " views), COLMAP SfM with the known poses"
               << std::endl;
-    const SubprocessResult sfm = RunSubprocess({"bash", o_.sfm_script, (scene / "scene").string(), dense_.string()});
-    std::ofstream(scene / "sfm.log") << sfm.output;
-    if (!sfm.Succeeded()) {
-      std::cout << "   SfM failed:\n" << sfm.OutputTail(3) << std::endl;
+    try {
+      KnownPoseSfmOptions sfm;
+      sfm.scene_path = (scene / "scene").string();
+      sfm.output_path = dense_.string();
+      sfm.colmap_path = o_.colmap_path;
+      CoutToFile log(scene / "sfm.log");
+      TriangulateKnownPoses(sfm);
+    } catch (const std::exception& error) {
+      std::cout << "   SfM failed: " << error.what() << std::endl;
       return FailScene("failed: SfM");
     }
     std::cout << "== Scene " << index << ": seen surface (the ground-truth depth through COLMAP fusion)" << std::endl;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // What `compare_fused` runs: the real validation. Each real multi-view scene of the TUM RGB-D pairs (two-view pairs
 // that share a frame, merged; RunRealSceneExport) goes through COLMAP SfM with its known poses
-// (scripts/sparse_from_known_poses.sh), then through each method, which is patch_match_stereo with its own options
+// (TriangulateKnownPoses, known_pose_sfm.h), then through each method, which is patch_match_stereo with its own options
 // run in this process, and the unchanged `colmap stereo_fusion --input_type geometric`. Every fused cloud is scored
 // against the surface the cameras see (the Kinect depth maps imported and fused by COLMAP) at metric thresholds, and
 // every method's maps per pixel against the Kinect depth; the tables are fused_comparison_table.h's.
@@ -34,7 +34,6 @@ struct FusedComparisonOptions {
   std::vector<std::string> stereo_options;  // added to every method's (e.g. filter settings)
   bool register_poses = true;               // export_real_scene --RealScene.register_poses
   std::string colmap_path = "colmap";
-  std::string sfm_script;  // sparse_from_known_poses.sh
 
   void Check() const;  // throws std::invalid_argument naming the option
 };
