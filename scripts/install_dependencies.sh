@@ -11,7 +11,7 @@ packages=(
   libjemalloc2                            # allocator for long training runs (docs/training.md: 3x faster steps)
   libopencv-dev libeigen3-dev libceres-dev libboost-program-options-dev libgtest-dev libnanoflann-dev
   libssl-dev                              # SHA-256 of the weights (colmap_pointmvsnet --version)
-  sqlite3                                 # reads COLMAP's database ids in the SfM script
+  sqlite3                                 # reads the image ids of COLMAP's database (triangulate_known_poses)
   python3-skimage opencv-doc plasma-workspace-wallpapers mate-backgrounds   # photographs: renderer textures
   xvfb                                    # headless display for COLMAP's Qt parts
   slurm-wlm munge                         # tests/slurm: a one-node Slurm cluster on localhost (scripts/slurm/)
