@@ -15,13 +15,23 @@ namespace mvs {
 namespace {
 
 // The model's constants, fitted to peaks measured with /usr/bin/time on this project's 2-core machine
-// (docs/benchmark.md, "Memory"): the process with its libraries, the per-pixel maps, images, feature
-// pyramids and sweeps of a view, and the coarse stage per plane and cell (its volume and the U-Net's activations).
-constexpr double kProcessBytes = 400e6;
-constexpr double kBytesPerPixel = 600;
+// (docs/benchmark.md, "Memory"). With the network: the process with its libraries; a pixel of the maps (the
+// refinement's and the filter's buffers, the candidates, the images at full size); a pixel of the images the network
+// and the sweeps work on (feature pyramids); the coarse stage per plane and cell (its volume and the U-Net's
+// activations); a point of the last PointFlow iteration's tile (hypotheses x pixels, at most the tile's
+// chunk_points). The plane_sweep method: the process; a pixel of the maps; a pixel of the sweep's images; a further
+// window's sweep per pixel of them.
+constexpr double kProcessBytes = 220e6;
+constexpr double kBytesPerMapPixel = 325;
+constexpr double kBytesPerWorkingPixel = 40;
 constexpr double kNetworkBytesPerPlaneCell = 850;
-constexpr double kSweepOnlyProcessBytes = 200e6;
-constexpr double kSweepOnlyBytesPerPixel = 400;
+constexpr double kBytesPerFlowPoint = 2000;
+constexpr double kSweepOnlyProcessBytes = 180e6;
+constexpr double kSweepOnlyBytesPerMapPixel = 75;
+constexpr double kSweepOnlyBytesPerWorkingPixel = 180;
+constexpr double kSweepOnlyBytesPerFurtherWindowPixel = 95;
+
+double Pixels(const cv::Size& size) { return static_cast<double>(size.width) * size.height; }
 
 // Reads "Key:   123 kB" from /proc/meminfo text.
 int64_t MeminfoBytes(const std::string& text, const std::string& key) {
@@ -45,27 +55,44 @@ int64_t MappedBytesNow() {
 }  // namespace
 
 int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int height, int num_views) {
-  const cv::Size size = NetworkImageSize(width, height, options.max_image_size);
-  const double pixels = static_cast<double>(size.width) * size.height;
+  const double map_pixels = Pixels(NetworkImageSize(width, height, options.max_image_size));
+  const cv::Size network_size = NetworkImageSize(width, height, options.NetworkMaxImageSize(width, height));
+  const double sweep_pixels = Pixels(NetworkImageSize(width, height, options.SweepMaxImageSize(width, height)));
   const double views = std::max(2, num_views);
   // The sweeps hold every plane's NCC maps only for the semi-global aggregation or when asked to.
   const bool sweep_volumes = options.plane_sweep.semi_global || options.plane_sweep.hold_cost_volumes;
   const double sweep_planes =
       DepthMethodTraitsOf(options.method).learned ? options.CandidateSweepNumPlanes() : options.SweepNumPlanes();
-  const double sweep_volume_bytes = sweep_volumes ? 4.0 * sweep_planes * pixels * 2 : 0.0;
+  const double sweep_volume_bytes = sweep_volumes ? 4.0 * sweep_planes * sweep_pixels * 2 : 0.0;
   const double view_share = (1 + views) / 6;           // the fit's 5 views: images and pyramids grow with the views
-  if (!DepthMethodTraitsOf(options.method).learned) {  // a classical method: images, pyramids, its sweeps
-    return static_cast<int64_t>(kSweepOnlyProcessBytes + kSweepOnlyBytesPerPixel * pixels * view_share +
-                                sweep_volume_bytes);
+  if (!DepthMethodTraitsOf(options.method).learned) {  // a classical method: images, its sweeps, the maps
+    const double further_windows =
+        DepthMethodTraitsOf(options.method).sweeps_planes ? options.plane_sweep_extra_window_shares.size() : 0;
+    return static_cast<int64_t>(
+        kSweepOnlyProcessBytes +
+        (kSweepOnlyBytesPerMapPixel * map_pixels +
+         (kSweepOnlyBytesPerWorkingPixel + kSweepOnlyBytesPerFurtherWindowPixel * further_windows) * sweep_pixels) *
+            view_share +
+        sweep_volume_bytes);
   }
-  // The coarse stage's grid: the image decimated to coarse_max_image_size, padded to multiples of 64, at 1/8.
-  const int factor = CoarseDownscale(size, options.coarse_max_image_size);
-  const double coarse_width = (size.width / factor + 63) / 64 * 64,
-               coarse_height = (size.height / factor + 63) / 64 * 64;
+  // The coarse stage's grid: the network's image decimated to coarse_max_image_size, padded to multiples of 64, at
+  // 1/8.
+  const int factor = CoarseDownscale(network_size, options.coarse_max_image_size);
+  const double coarse_width = (network_size.width / factor + 63) / 64 * 64,
+               coarse_height = (network_size.height / factor + 63) / 64 * 64;
   const double cells = coarse_width / 8 * coarse_height / 8;
   const double network_bytes = kNetworkBytesPerPlaneCell * options.num_depth_planes * cells;  // any view count
+  // The last PointFlow iteration works at 1/8, 1/4 or 1/2 of the network's image, its tile of 5 hypotheses a pixel
+  // bounded by chunk_points.
+  const int last_scale = 8 >> (std::clamp(options.num_iterations, 1, 3) - 1);
+  const double flow_points =
+      std::min<double>(5.0 * (network_size.width / last_scale) * (network_size.height / last_scale),
+                       static_cast<double>(kDefaultFlowChunkPoints));
+  const double working_pixels = std::max(Pixels(network_size), options.sweep_candidate ? sweep_pixels : 0.0);
   const double sweeps = options.sweep_candidate ? sweep_volume_bytes : 0.0;
-  return static_cast<int64_t>(kProcessBytes + kBytesPerPixel * pixels * view_share + network_bytes + sweeps);
+  return static_cast<int64_t>(kProcessBytes +
+                              (kBytesPerMapPixel * map_pixels + kBytesPerWorkingPixel * working_pixels) * view_share +
+                              network_bytes + kBytesPerFlowPoint * flow_points + sweeps);
 }
 
 int64_t MachineMemory::UsableBytes() const {

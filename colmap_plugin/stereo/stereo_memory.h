@@ -12,10 +12,11 @@
 namespace mvs {
 
 // Peak resident bytes of the whole process while it computes one view of `width` x `height` (before
-// max_image_size), with `num_views` views (reference and sources). A linear model of the terms that grow:
-// the network's coarse volume (planes x coarse cells) and the per-pixel maps, images and sweeps, fitted to
-// measured peaks from 320x240 to 2832x2128 and from 96 to 1536 planes; it errs on the high side (docs/benchmark.md,
-// "Memory").
+// max_image_size), with `num_views` views (reference and sources). A linear model of the terms that grow: the
+// maps' pixels, the pixels of the network's and the sweeps' working images, the network's coarse volume (planes x
+// coarse cells at its working size) and its last PointFlow tile, fitted to measured peaks from 320x240 to 2832x2128,
+// from 96 to 1536 planes, with the presets and every stage at the maps' size; it errs on the high side
+// (docs/benchmark.md, "Memory").
 int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int height, int num_views);
 
 struct MachineMemory {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,43 +44,80 @@ TEST(StereoMemory, AClassicalMethodIsEstimatedWithoutTheNetwork) {
   EXPECT_EQ(problem.find("planes"), std::string::npos) << problem;
 }
 
-// Peaks measured with /usr/bin/time (docs/benchmark.md, "Memory"): the estimate may err high, by at most 40 %,
-// and never low by more than 5 %.
+// Peaks of one view with 4 sources, measured with /usr/bin/time (docs/benchmark.md, "Memory"): the estimate errs
+// high, by at most 35 %, and never low.
 TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
+  const WorkingResolution maps_size = {1.0, -1, 320};  // the network and the sweeps at the maps' size
   struct Measured {
     const char* what;
-    std::string method;
-    int width, height, planes;
-    bool network_only;
+    int width, height;
     double megabytes;
-    WorkingResolution working = {1.0, -1, 320};  // the network's and the sweeps' (scale 1: at the maps' size)
+    std::function<void(StereoOptions*)> configure;
   };
+  const auto preset_quality = [](StereoOptions* o) {
+    o->num_iterations = 3;
+    o->refinement.steps_per_side = 24;
+    o->adapt_crop_share = 1;
+  };
+  const auto network_alone = [&](int planes, bool at_maps_size) {
+    return [=](StereoOptions* o) {
+      o->sweep_candidate = false;
+      o->num_depth_planes = planes;
+      if (at_maps_size) o->network_working = maps_size;
+    };
+  };
+  const auto plane_sweep = [](int further_windows) {
+    return [=](StereoOptions* o) {
+      o->method = "plane_sweep";
+      if (further_windows) o->plane_sweep_extra_window_shares = {0.014, 0.048};
+    };
+  };
+  const auto none = [](StereoOptions*) {};
   const std::vector<Measured> measured = {
-      {"defaults 320x240", "point_mvsnet", 320, 240, 96, false, 506},
-      {"defaults 640x480", "point_mvsnet", 640, 480, 96, false, 848},
-      {"defaults 1920x1080", "point_mvsnet", 1920, 1080, 96, false, 1417},
-      {"defaults 2832x2128, every stage at full size", "point_mvsnet", 2832, 2128, 96, false, 3721},
-      {"defaults 2832x2128, network and sweeps at 1280", "point_mvsnet", 2832, 2128, 96, false, 3336, {1.0, 1280, 320}},
-      {"network 320x240, 1536 planes", "point_mvsnet", 320, 240, 1536, true, 1886},
-      {"network 640x480, 384 planes", "point_mvsnet", 640, 480, 384, true, 2034},
-      {"network 640x480, 1536 planes", "point_mvsnet", 640, 480, 1536, true, 6923},
-      {"plane sweep 640x480", "plane_sweep", 640, 480, 48, false, 293},
+      {"defaults 640x480", 640, 480, 386, none},
+      {"defaults 320x240", 320, 240, 337, none},
+      {"defaults 1920x1080", 1920, 1080, 1177, none},
+      {"defaults 2832x2128", 2832, 2128, 2841, none},
+      {"every stage at the maps' size 640x480", 640, 480, 737,
+       [&](StereoOptions* o) { o->network_working = o->sweep_working = maps_size; }},
+      {"every stage at the maps' size 2832x2128", 2832, 2128, 2830,
+       [&](StereoOptions* o) { o->network_working = o->sweep_working = maps_size; }},
+      {"three iterations 640x480", 640, 480, 539, [](StereoOptions* o) { o->num_iterations = 3; }},
+      {"three iterations 1920x1080", 1920, 1080, 1186, [](StereoOptions* o) { o->num_iterations = 3; }},
+      {"adaptation on whole views 640x480", 640, 480, 384, [](StereoOptions* o) { o->adapt_crop_share = 1; }},
+      {"quality 640x480", 640, 480, 570, preset_quality},
+      {"quality 1920x1080", 1920, 1080, 1371, preset_quality},
+      {"the network alone at the maps' size, 640x480, 384 planes", 640, 480, 2012, network_alone(384, true)},
+      {"the network alone at the maps' size, 640x480, 1536 planes", 640, 480, 6802, network_alone(1536, true)},
+      {"the network alone, 320x240, 1536 planes", 320, 240, 1848, network_alone(1536, false)},
+      {"plane sweep 640x480", 640, 480, 200, plane_sweep(0)},
+      {"plane sweep 1920x1080", 1920, 1080, 394, plane_sweep(0)},
+      {"plane sweep 2832x2128", 2832, 2128, 770, plane_sweep(0)},
+      {"plane sweep at the maps' size 640x480", 640, 480, 239,
+       [](StereoOptions* o) {
+         o->method = "plane_sweep";
+         o->sweep_working = {1.0, -1, 320};
+       }},
+      {"fast 640x480", 640, 480, 214, plane_sweep(2)},
+      {"fast 1920x1080", 1920, 1080, 480, plane_sweep(2)},
+      {"fast 2832x2128", 2832, 2128, 981, plane_sweep(2)},
   };
   for (const Measured& m : measured) {
     StereoOptions options;
-    options.method = m.method;
-    options.num_depth_planes = m.planes;
-    if (m.network_only) options.sweep_candidate = false;
-    options.network_working = options.sweep_working = m.working;
+    m.configure(&options);
     const double estimate = EstimateViewPeakBytes(options, m.width, m.height, 5) / 1e6;
-    EXPECT_GE(estimate, 0.95 * m.megabytes) << m.what;
-    EXPECT_LE(estimate, 1.4 * m.megabytes) << m.what;
+    EXPECT_GE(estimate, m.megabytes) << m.what;
+    EXPECT_LE(estimate, 1.35 * m.megabytes) << m.what;
   }
-  // The coarse volume grows with the planes; max_image_size shrinks the view.
+  // The coarse volume grows with the planes (at the network's working size: 320x240 for these maps, 96 more
+  // planes of 40x32 cells); a working size below the maps' lowers the estimate; max_image_size shrinks the view.
   StereoOptions options;
   const int64_t base = EstimateViewPeakBytes(options, 640, 480, 5);
   options.num_depth_planes = 192;
-  EXPECT_GT(EstimateViewPeakBytes(options, 640, 480, 5), base + 300000000);
+  EXPECT_GT(EstimateViewPeakBytes(options, 640, 480, 5), base + 90000000);
+  StereoOptions at_maps_size;
+  at_maps_size.network_working = at_maps_size.sweep_working = maps_size;
+  EXPECT_GT(EstimateViewPeakBytes(at_maps_size, 1920, 1080, 5), EstimateViewPeakBytes(StereoOptions(), 1920, 1080, 5));
   options.num_depth_planes = 96;
   options.max_image_size = 320;
   EXPECT_EQ(EstimateViewPeakBytes(options, 640, 480, 5), EstimateViewPeakBytes(StereoOptions(), 320, 240, 5));
