@@ -2,6 +2,7 @@
 // The method registry: both methods are there by name, an unknown name lists them, and the plane sweep runs
 // through the interface with the network's image scaling.
 #include "pointmvsnet/methods/depth_method.h"
+#include "pointmvsnet/methods/method_options_section.h"
 
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/point_mvsnet_method.h"
@@ -9,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <sstream>
+#include <utility>
 
 namespace mvs {
 namespace {
@@ -30,6 +33,46 @@ TEST(DepthMethod, OptionsGroupsAreHeldByTheirType) {
   EXPECT_TRUE(options.Get<PointMVSNetMethodOptions>().weights_path.empty());
   options.Set(ThirdMethodOptions{9});  // replaced, not added
   EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 9);
+}
+
+// A method's own options: parsed into its group (which copies of the options share), written as text for its record,
+// with their defaults in --help; a second section of one method, or one section name for two, is refused.
+struct TestSweepOptions {
+  int num_planes = 12;
+  double share = 0.25;
+  bool fine = false;
+  std::string mode = "a";
+};
+void DeclareTestSweepOptions(MethodOptions<TestSweepOptions>* options) {
+  options->Add("num_planes", &TestSweepOptions::num_planes, "planes");
+  options->Add("share", &TestSweepOptions::share, "a share");
+  options->Add("fine", &TestSweepOptions::fine, "a flag");
+  options->Add("mode", &TestSweepOptions::mode, "a word");
+}
+MVS_REGISTER_METHOD_OPTIONS(TestSweepOptions, "test_sweep", "TestSweep", DeclareTestSweepOptions);
+
+TEST(DepthMethod, AMethodsOwnOptionsAreParsedIntoItsGroupAndRecorded) {
+  namespace po = boost::program_options;
+  DepthMethodOptions values;
+  po::options_description options("Options");
+  AddMethodOptions(&options, &values);
+  std::ostringstream help;
+  help << options;
+  EXPECT_NE(help.str().find("Method test_sweep (--TestSweep.*)"), std::string::npos) << help.str();
+  EXPECT_NE(help.str().find("--TestSweep.share arg (=0.25)"), std::string::npos) << help.str();
+  const char* argv[] = {"x", "--TestSweep.num_planes", "30", "--TestSweep.fine", "1", "--TestSweep.mode", "b"};
+  po::variables_map parsed;
+  po::store(po::parse_command_line(7, argv, options), parsed);
+  po::notify(parsed);
+  const DepthMethodOptions copy = values;
+  EXPECT_EQ(copy.Get<TestSweepOptions>().num_planes, 30);
+  EXPECT_TRUE(copy.Get<TestSweepOptions>().fine);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"TestSweep.num_planes", "30"}, {"TestSweep.share", "0.25"}, {"TestSweep.fine", "1"}, {"TestSweep.mode", "b"}};
+  EXPECT_EQ(MethodOptionValues("test_sweep", copy), expected);
+  EXPECT_TRUE(MethodOptionValues("plane_sweep", copy).empty());  // declares none of its own
+  EXPECT_THROW(RegisterMethodOptionsSection({"test_sweep", "Other", nullptr, nullptr}), std::logic_error);
+  EXPECT_THROW(RegisterMethodOptionsSection({"other_method", "TestSweep", nullptr, nullptr}), std::logic_error);
 }
 
 TEST(DepthMethod, BothMethodsAreRegisteredByName) {
