@@ -37,4 +37,7 @@ struct WorkingResolution {
   void Check(const std::string& prefix) const;
 };
 
+// The network's and the sweeps' default: half the maps' longest side, at least 320 and at most 1280 pixels.
+inline constexpr WorkingResolution kDefaultWorkingResolution{0.5, 1280, 320};
+
 }  // namespace mvs

@@ -93,42 +93,6 @@ void StereoCommandOptions::Add(po::options_description* options, bool with_works
       ("PatchMatchStereo.filter_min_num_consistent",
        po::value<int>(&colmap_min_num_consistent)->default_value(colmap_min_num_consistent),
        "as GeometricFilter.min_num_consistent, which it overrides when given (-1 = not given)")
-      ("PlaneSweep.window_radius", po::value<int>(&s.plane_sweep.window_radius)->default_value(s.plane_sweep.window_radius),
-       "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
-       "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)")
-      ;
-  AddWorkingResolutionOptions("PlaneSweep",
-                              "every plane sweep works at this share of the maps' longest side, its maps upsampled to "
-                              "the maps' size",
-                              &s.sweep_working, options);
-  options->add_options()
-      ("PlaneSweep.num_planes", po::value<int>(&s.plane_sweep_num_planes)->default_value(s.plane_sweep_num_planes),
-       "planes of the plane_sweep method's sweeps (and of the network's sweep candidates where "
-       "--PatchMatchStereo.sweep_candidate_num_planes is -1) over the depth range (spaced as --PlaneSweep.inverse_depth "
-       "says); -1: --PointMVSNet.num_depth_planes")
-      ("PlaneSweep.extra_window_shares",
-       po::value<std::string>(&plane_sweep_extra_window_shares)->default_value(plane_sweep_extra_window_shares),
-       "with --PatchMatchStereo.method plane_sweep, further sweeps in the same pass with windows of these shares of "
-       "the image's longest side (*.sweep_1.bin, *.sweep_2.bin, ...; 0.014,0.048: 9x9 and 31x31 at 640 px), "
-       "further candidates of the geometric filter; none: one sweep")
-      ("PlaneSweep.inverse_depth", po::value<bool>(&s.plane_sweep.inverse_depth)->default_value(s.plane_sweep.inverse_depth),
-       "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
-       "network's")
-      ("PlaneSweep.semi_global", po::value<bool>(&s.plane_sweep.semi_global)->default_value(s.plane_sweep.semi_global),
-       "aggregate the plane sweep's costs semi-globally (along semi_global_num_paths image paths) before taking each "
-       "pixel's best plane: better depth maps, no better fused clouds on the real validation (docs/quality.md)")
-      ("PlaneSweep.semi_global_num_paths",
-       po::value<int>(&s.plane_sweep.semi_global_options.num_paths)->default_value(s.plane_sweep.semi_global_options.num_paths),
-       "paths of the semi-global aggregation: 4 (rows and columns) or 8 (also the diagonals)")
-      ("PlaneSweep.semi_global_small_penalty",
-       DoubleValue(&s.plane_sweep.semi_global_options.small_penalty),
-       "its penalty, in units of (1 - NCC) / 2, where a neighbour's plane is one plane off")
-      ("PlaneSweep.semi_global_large_penalty",
-       DoubleValue(&s.plane_sweep.semi_global_options.large_penalty),
-       "its penalty where a neighbour's plane is further off and the image is flat between them")
-      ("PlaneSweep.semi_global_edge_gray_levels",
-       DoubleValue(&s.plane_sweep.semi_global_options.edge_gray_levels),
-       "the large penalty is divided by 1 + the grey-level step between the neighbours over this (8-bit units)")
       ("PointMVSNet.weights_path", po::value<std::string>(&s.weights_path)->default_value(""),
        "network weights (empty = the shipped ones: share/colmap_pointmvsnet/weights/ beside an installed binary, "
        "else weights/ of the source tree)")
@@ -274,10 +238,7 @@ void StereoCommandOptions::Finish(const std::string& command) {
                                                            "--PatchMatchStereo.sweep_candidate_extra_window_shares");
   stereo.adapt_modules = adapt_modules == "all" ? std::vector<std::string>()
                                                 : ParseNameList(adapt_modules, command, "--PointMVSNet.adapt_modules");
-  stereo.plane_sweep_extra_window_shares =
-      plane_sweep_extra_window_shares == "none"
-          ? std::vector<double>()
-          : ParseNumberList(plane_sweep_extra_window_shares, command, "--PlaneSweep.extra_window_shares");
+  FinishMethodOptions(&stereo.method_options, command);
   if (preset != "default") std::cout << "Preset: " << preset << std::endl;
   ParseShard(shard, &stereo.shard_index, &stereo.shard_count);
   if (colmap_min_num_consistent != -1) {

@@ -18,11 +18,10 @@ namespace mvs {
 struct StereoCommandOptions {
   StereoOptions stereo;
   FilterCommandOptions filter;
-  std::string image_names;                               // comma-separated
-  std::string extra_sweep_window_shares;                 // comma-separated numbers
-  std::string plane_sweep_extra_window_shares = "none";  // comma-separated numbers
-  std::string preset = "default";                        // a name of Presets()
-  std::string adapt_modules;                             // comma-separated module names
+  std::string image_names;                // comma-separated
+  std::string extra_sweep_window_shares;  // comma-separated numbers
+  std::string preset = "default";         // a name of Presets()
+  std::string adapt_modules;              // comma-separated module names
   std::string shard = "0/1";
   // COLMAP's filter_min_num_consistent, when given (-1: GeometricFilter.min_num_consistent decides).
   int colmap_min_num_consistent = -1;

@@ -74,9 +74,9 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   const DepthMethodTraits traits = DepthMethodTraitsOf(o.method);
   if (!traits.learned) {  // a classical method: its sweep's settings if it is the sweep, no network
     if (traits.sweeps_planes) {
-      AddPlaneSweep(o.plane_sweep, o.SweepNumPlanes(), &record);
+      AddPlaneSweep(o.PlaneSweep().sweep, o.SweepNumPlanes(), &record);
       set_working_size("plane_sweep.working_size", view.sweep_width, view.sweep_height);
-      record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.plane_sweep_extra_window_shares));
+      record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.PlaneSweep().extra_window_shares));
     }
     return record;
   }
@@ -99,7 +99,7 @@ MapRecord StereoMapRecord(const StereoOptions& o, const std::string& weights_sha
   record.Set("keep_unrefined", std::to_string(o.keep_unrefined && o.refinement.Enabled()));
   record.Set("sweep_candidate", std::to_string(o.sweep_candidate));
   if (o.sweep_candidate) {
-    AddPlaneSweep(o.plane_sweep, o.CandidateSweepNumPlanes(), &record);
+    AddPlaneSweep(o.PlaneSweep().sweep, o.CandidateSweepNumPlanes(), &record);
     set_working_size("plane_sweep.working_size", view.sweep_width, view.sweep_height);
     record.Set("plane_sweep.extra_window_shares", JoinNumbers(o.extra_sweep_window_shares));
   }

@@ -60,14 +60,14 @@ int64_t EstimateViewPeakBytes(const StereoOptions& options, int width, int heigh
   const double sweep_pixels = Pixels(NetworkImageSize(width, height, options.SweepMaxImageSize(width, height)));
   const double views = std::max(2, num_views);
   // The sweeps hold every plane's NCC maps only for the semi-global aggregation or when asked to.
-  const bool sweep_volumes = options.plane_sweep.semi_global || options.plane_sweep.hold_cost_volumes;
+  const bool sweep_volumes = options.PlaneSweep().sweep.semi_global || options.PlaneSweep().sweep.hold_cost_volumes;
   const double sweep_planes =
       DepthMethodTraitsOf(options.method).learned ? options.CandidateSweepNumPlanes() : options.SweepNumPlanes();
   const double sweep_volume_bytes = sweep_volumes ? 4.0 * sweep_planes * sweep_pixels * 2 : 0.0;
   const double view_share = (1 + views) / 6;           // the fit's 5 views: images and pyramids grow with the views
   if (!DepthMethodTraitsOf(options.method).learned) {  // a classical method: images, its sweeps, the maps
     const double further_windows =
-        DepthMethodTraitsOf(options.method).sweeps_planes ? options.plane_sweep_extra_window_shares.size() : 0;
+        DepthMethodTraitsOf(options.method).sweeps_planes ? options.PlaneSweep().extra_window_shares.size() : 0;
     return static_cast<int64_t>(
         kSweepOnlyProcessBytes +
         (kSweepOnlyBytesPerMapPixel * map_pixels +

@@ -69,7 +69,7 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
   const auto plane_sweep = [](int further_windows) {
     return [=](StereoOptions* o) {
       o->method = "plane_sweep";
-      if (further_windows) o->plane_sweep_extra_window_shares = {0.014, 0.048};
+      if (further_windows) o->MutablePlaneSweep().extra_window_shares = {0.014, 0.048};
     };
   };
   const auto none = [](StereoOptions*) {};
@@ -79,9 +79,15 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
       {"defaults 1920x1080", 1920, 1080, 1177, none},
       {"defaults 2832x2128", 2832, 2128, 2841, none},
       {"every stage at the maps' size 640x480", 640, 480, 737,
-       [&](StereoOptions* o) { o->network_working = o->sweep_working = maps_size; }},
+       [&](StereoOptions* o) {
+         o->network_working = maps_size;
+         o->MutablePlaneSweep().working = maps_size;
+       }},
       {"every stage at the maps' size 2832x2128", 2832, 2128, 2830,
-       [&](StereoOptions* o) { o->network_working = o->sweep_working = maps_size; }},
+       [&](StereoOptions* o) {
+         o->network_working = maps_size;
+         o->MutablePlaneSweep().working = maps_size;
+       }},
       {"three iterations 640x480", 640, 480, 539, [](StereoOptions* o) { o->num_iterations = 3; }},
       {"three iterations 1920x1080", 1920, 1080, 1186, [](StereoOptions* o) { o->num_iterations = 3; }},
       {"adaptation on whole views 640x480", 640, 480, 384, [](StereoOptions* o) { o->adapt_crop_share = 1; }},
@@ -96,7 +102,7 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
       {"plane sweep at the maps' size 640x480", 640, 480, 239,
        [](StereoOptions* o) {
          o->method = "plane_sweep";
-         o->sweep_working = {1.0, -1, 320};
+         o->MutablePlaneSweep().working = {1.0, -1, 320};
        }},
       {"fast 640x480", 640, 480, 214, plane_sweep(2)},
       {"fast 1920x1080", 1920, 1080, 480, plane_sweep(2)},
@@ -116,7 +122,8 @@ TEST(StereoMemory, TheEstimateCoversTheMeasuredPeaks) {
   options.num_depth_planes = 192;
   EXPECT_GT(EstimateViewPeakBytes(options, 640, 480, 5), base + 90000000);
   StereoOptions at_maps_size;
-  at_maps_size.network_working = at_maps_size.sweep_working = maps_size;
+  at_maps_size.network_working = maps_size;
+  at_maps_size.MutablePlaneSweep().working = maps_size;
   EXPECT_GT(EstimateViewPeakBytes(at_maps_size, 1920, 1080, 5), EstimateViewPeakBytes(StereoOptions(), 1920, 1080, 5));
   options.num_depth_planes = 96;
   options.max_image_size = 320;

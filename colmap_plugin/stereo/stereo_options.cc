@@ -38,34 +38,20 @@ void StereoOptions::Check() const {
     for (const std::string& name : DepthMethodNames()) known += (known.empty() ? "" : " or ") + name;
     require(false, "--PatchMatchStereo.method must be " + known + ", got '" + method + "'");
   }
-  require(plane_sweep.window_radius >= 1 || plane_sweep.window_radius == -1,
-          "--PlaneSweep.window_radius must be -1 (3 % of the image's side) or >= 1");
-  try {  // the library's rules, with the option's name: each field is --PlaneSweep.semi_global_<field>
-    plane_sweep.semi_global_options.Check();
-  } catch (const std::invalid_argument& error) {
-    const std::string prefix = "SemiGlobalOptions: ";
-    std::string what = error.what();
-    if (what.rfind(prefix, 0) == 0) what = "--PlaneSweep.semi_global_" + what.substr(prefix.size());
-    throw std::invalid_argument(what);
-  }
+  PlaneSweep().Check();
   for (const double share : extra_sweep_window_shares) {
     require(share > 0 && share < 0.5,
             "--PatchMatchStereo.sweep_candidate_extra_window_shares: each share must be "
             "in (0, 0.5), got " +
                 std::to_string(share));
   }
-  for (const double share : plane_sweep_extra_window_shares) {
-    require(share > 0 && share < 0.5,
-            "--PlaneSweep.extra_window_shares: each share must be in (0, 0.5), got " + std::to_string(share));
-  }
-  require(plane_sweep_extra_window_shares.empty() || DepthMethodTraitsOf(method).sweeps_planes,
+  require(PlaneSweep().extra_window_shares.empty() || DepthMethodTraitsOf(method).sweeps_planes,
           "--PlaneSweep.extra_window_shares needs --PatchMatchStereo.method plane_sweep (the network's further sweeps "
           "are --PatchMatchStereo.sweep_candidate_extra_window_shares)");
   require(workspace_format == "COLMAP", "--workspace_format: only COLMAP is supported, got '" + workspace_format + "'");
   CheckImageSizeLimit(max_image_size, "patch_match_stereo", "--PatchMatchStereo.max_image_size");
   CheckImageSizeLimit(coarse_max_image_size, "patch_match_stereo", "--PointMVSNet.coarse_max_image_size");
   network_working.Check("--PointMVSNet.");
-  sweep_working.Check("--PlaneSweep.");
   require(num_source_views >= 1, "--PointMVSNet.num_source_views must be >= 1");
   require(adapt_max_views >= 1, "--PointMVSNet.adapt_max_views must be >= 1");
   require(adapt_chunk_points == 0 || adapt_chunk_points >= 1000,
@@ -76,7 +62,6 @@ void StereoOptions::Check() const {
                 "' (coarse_feature, flow_feature, volume_unet or point_flow)");
   }
   require(num_depth_planes >= 8 && num_depth_planes % 8 == 0, "--PointMVSNet.num_depth_planes must be a multiple of 8");
-  require(plane_sweep_num_planes == -1 || plane_sweep_num_planes >= 2, "--PlaneSweep.num_planes must be -1 or >= 2");
   require(sweep_candidate_num_planes == -1 || sweep_candidate_num_planes >= 2,
           "--PatchMatchStereo.sweep_candidate_num_planes must be -1 or >= 2");
   CheckDropWorstSources(drop_worst_sources, "patch_match_stereo", "--PointMVSNet.drop_worst_sources");
@@ -126,7 +111,7 @@ int StereoOptions::CudaDeviceIndex() const {
 
 size_t StereoOptions::NumSweepMapKinds() const {
   if (DepthMethodTraitsOf(method).sweeps_planes)
-    return plane_sweep_extra_window_shares.empty() ? 0 : 1 + plane_sweep_extra_window_shares.size();
+    return PlaneSweep().extra_window_shares.empty() ? 0 : 1 + PlaneSweep().extra_window_shares.size();
   return sweep_candidate ? 1 + extra_sweep_window_shares.size() : 0;
 }
 

@@ -8,6 +8,7 @@
 #include "pointmvsnet/depth_estimator.h"
 #include "pointmvsnet/methods/depth_method.h"
 #include "pointmvsnet/methods/photometric_refinement.h"
+#include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/plane_sweep_stereo.h"
 #include "view_selection/depth_range.h"
 #include "view_selection/stereo_view_plan.h"
@@ -16,8 +17,6 @@
 #include <vector>
 
 namespace mvs {
-
-inline constexpr WorkingResolution kDefaultWorkingResolution{0.5, 1280, 320};
 
 struct StereoOptions {
   std::string workspace_path;
@@ -28,40 +27,34 @@ struct StereoOptions {
   // size; no weights needed).
   std::string method = "point_mvsnet";
   // The options of the methods that declare their own (pointmvsnet/methods/method_options_section.h), parsed by the
-  // commands; the shipped methods' groups are filled from the fields below.
+  // commands: the plane sweep's (--PlaneSweep.*, PlaneSweep()) and a further method's; the network's group is filled
+  // from the fields below.
   DepthMethodOptions method_options;
-  // The plane sweep's window and planes (--PlaneSweep.*); its number of planes is SweepNumPlanes().
-  PlaneSweepOptions plane_sweep;
-  // Planes of the plane_sweep method's sweeps (and of the network's candidates where sweep_candidate_num_planes is
-  // -1); -1: num_depth_planes, the network's.
-  int plane_sweep_num_planes = -1;
-  int SweepNumPlanes() const { return plane_sweep_num_planes > 0 ? plane_sweep_num_planes : num_depth_planes; }
+  // The plane sweep's options (its window, planes, further windows and working resolution), which the plane_sweep
+  // method and the network's sweep candidates both start from; its number of planes is SweepNumPlanes().
+  const PlaneSweepMethodOptions& PlaneSweep() const { return method_options.Get<PlaneSweepMethodOptions>(); }
+  PlaneSweepMethodOptions& MutablePlaneSweep() { return method_options.Mutable<PlaneSweepMethodOptions>(); }
+  int SweepNumPlanes() const { return PlaneSweep().num_planes > 0 ? PlaneSweep().num_planes : num_depth_planes; }
   // Planes of the network's sweep candidates (-1: SweepNumPlanes()). The per-pixel choice loses nothing with half
   // the network's 96 on the real validation, at less time (docs/quality.md, "Every stage").
   int sweep_candidate_num_planes = 48;
   int CandidateSweepNumPlanes() const {
     return sweep_candidate_num_planes > 0 ? sweep_candidate_num_planes : SweepNumPlanes();
   }
-  // With method plane_sweep, further sweeps of each view with windows of these shares of the image's longest side,
-  // computed in the same pass and written as <name>.sweep_1.bin, sweep_2, ...: the geometric filter's further
-  // candidates, as the network's extra_sweep_window_shares (the fast preset: the defaults' sweeps and per-pixel
-  // choice without the network). Empty: one sweep.
-  std::vector<double> plane_sweep_extra_window_shares;
 
   // Network and inference (--PointMVSNet.*).
   int max_image_size = -1;  // longest side of the maps written, -1 = image size
-  // The resolutions the network and the plane sweeps work at, below the maps' (--PointMVSNet.working_*,
-  // --PlaneSweep.working_*): their maps are upsampled to the maps' size (fusion_bridge/depth_sampling.h), where the
+  // The resolution the network works at, below the maps' (--PointMVSNet.working_*; the sweeps' is
+  // PlaneSweep().working): its maps are upsampled to the maps' size (fusion_bridge/depth_sampling.h), where the
   // refinement and the geometric filter work. On the real validation half the maps' size loses nothing for the
   // network and the sweeps and saves most of their time (docs/quality.md, "Working resolution").
   WorkingResolution network_working = kDefaultWorkingResolution;
-  WorkingResolution sweep_working = kDefaultWorkingResolution;
   // The max_image_size each stage passes to NetworkImageSize for a view of width x height.
   int NetworkMaxImageSize(int width, int height) const {
     return network_working.StageMaxImageSize(width, height, max_image_size);
   }
   int SweepMaxImageSize(int width, int height) const {
-    return sweep_working.StageMaxImageSize(width, height, max_image_size);
+    return PlaneSweep().working.StageMaxImageSize(width, height, max_image_size);
   }
   // The coarse stage sees images decimated by powers of 2 to at most this side (-1: the full image); it was
   // trained at 320x256 and loses accuracy on much larger grids (docs/training.md, "Resolution").

@@ -148,7 +148,7 @@ PointMVSNetMethodOptions NetworkMethodOptions(const StereoOptions& options) {
 
 // The plane sweep's options: the plane_sweep method's, and those the sweep candidates start from.
 PlaneSweepOptions SweepOptions(const StereoOptions& options) {
-  PlaneSweepOptions sweep = options.plane_sweep;
+  PlaneSweepOptions sweep = options.PlaneSweep().sweep;
   sweep.num_planes = options.SweepNumPlanes();
   return sweep;
 }
@@ -158,7 +158,10 @@ PlaneSweepOptions SweepOptions(const StereoOptions& options) {
 DepthMethodOptions MethodOptions(const StereoOptions& options) {
   DepthMethodOptions method = options.method_options;
   method.Set(NetworkMethodOptions(options));
-  method.Set(PlaneSweepMethodOptions{SweepOptions(options), options.max_image_size, options.sweep_working});
+  PlaneSweepMethodOptions sweep = options.PlaneSweep();
+  sweep.sweep = SweepOptions(options);
+  sweep.max_image_size = options.max_image_size;
+  method.Set(sweep);
   return method;
 }
 
@@ -318,7 +321,7 @@ StereoReport RunStereo(const StereoOptions& options) {
     }
     std::cout << method->Description() << std::endl;
     const std::vector<double>& extra_shares =
-        sweep_is_method ? options.plane_sweep_extra_window_shares : options.extra_sweep_window_shares;
+        sweep_is_method ? options.PlaneSweep().extra_window_shares : options.extra_sweep_window_shares;
     if (options.NumSweepMapKinds() > 0) {
       PlaneSweepOptions sweep = SweepOptions(options);
       if (!sweep_is_method) sweep.num_planes = options.CandidateSweepNumPlanes();

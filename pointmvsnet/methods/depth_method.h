@@ -34,12 +34,16 @@ class DepthMethodOptions {
     static const Group defaults{};
     return defaults;
   }
-  // The group itself, its defaults first when not set: what a command line parses values into
-  // (method_options_section.h). Copies of these options share the group, so it is changed before they are copied.
+  // The group itself, to change in place, its defaults first when not set: what a command line parses values into
+  // (method_options_section.h). A group that copies of these options share is copied first, so that a change here
+  // changes no other copy.
   template <typename Group>
   Group& Mutable() {
     std::shared_ptr<void>& group = groups_[std::type_index(typeid(Group))];
-    if (!group) group = std::make_shared<Group>();
+    if (!group)
+      group = std::make_shared<Group>();
+    else if (group.use_count() > 1)
+      group = std::make_shared<Group>(*static_cast<const Group*>(group.get()));
     return *static_cast<Group*>(group.get());
   }
 

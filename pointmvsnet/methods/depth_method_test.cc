@@ -33,10 +33,18 @@ TEST(DepthMethod, OptionsGroupsAreHeldByTheirType) {
   EXPECT_TRUE(options.Get<PointMVSNetMethodOptions>().weights_path.empty());
   options.Set(ThirdMethodOptions{9});  // replaced, not added
   EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 9);
+  // A copy changed in place leaves the options it was copied from as they were, and the other way round.
+  DepthMethodOptions copy = options;
+  copy.Mutable<ThirdMethodOptions>().planes = 11;
+  options.Mutable<PlaneSweepMethodOptions>().num_planes = 32;
+  EXPECT_EQ(options.Get<ThirdMethodOptions>().planes, 9);
+  EXPECT_EQ(copy.Get<ThirdMethodOptions>().planes, 11);
+  EXPECT_EQ(copy.Get<PlaneSweepMethodOptions>().num_planes, -1);
+  EXPECT_EQ(options.Get<PlaneSweepMethodOptions>().sweep.num_planes, 64);  // the rest of the group kept
 }
 
-// A method's own options: parsed into its group (which copies of the options share), written as text for its record,
-// with their defaults in --help; a second section of one method, or one section name for two, is refused.
+// A method's own options: parsed into its group (which later copies of the options carry), written as text for its
+// record, with their defaults in --help; a second section of one method, or one section name for two, is refused.
 struct TestSweepOptions {
   int num_planes = 12;
   double share = 0.25;
@@ -60,6 +68,7 @@ TEST(DepthMethod, AMethodsOwnOptionsAreParsedIntoItsGroupAndRecorded) {
   help << options;
   EXPECT_NE(help.str().find("Method test_sweep (--TestSweep.*)"), std::string::npos) << help.str();
   EXPECT_NE(help.str().find("--TestSweep.share arg (=0.25)"), std::string::npos) << help.str();
+  EXPECT_NE(help.str().find("--PlaneSweep.num_planes arg (=-1)"), std::string::npos) << help.str();
   const char* argv[] = {"x", "--TestSweep.num_planes", "30", "--TestSweep.fine", "1", "--TestSweep.mode", "b"};
   po::variables_map parsed;
   po::store(po::parse_command_line(7, argv, options), parsed);
@@ -70,9 +79,15 @@ TEST(DepthMethod, AMethodsOwnOptionsAreParsedIntoItsGroupAndRecorded) {
   const std::vector<std::pair<std::string, std::string>> expected = {
       {"TestSweep.num_planes", "30"}, {"TestSweep.share", "0.25"}, {"TestSweep.fine", "1"}, {"TestSweep.mode", "b"}};
   EXPECT_EQ(MethodOptionValues("test_sweep", copy), expected);
-  EXPECT_TRUE(MethodOptionValues("plane_sweep", copy).empty());  // declares none of its own
-  EXPECT_THROW(RegisterMethodOptionsSection({"test_sweep", "Other", nullptr, nullptr}), std::logic_error);
-  EXPECT_THROW(RegisterMethodOptionsSection({"other_method", "TestSweep", nullptr, nullptr}), std::logic_error);
+  EXPECT_TRUE(MethodOptionValues("plane_sweep", copy).empty());   // the pipeline records the sweep's options itself
+  EXPECT_TRUE(MethodOptionValues("point_mvsnet", copy).empty());  // declares none here
+  MethodOptionsSection again;
+  again.method = "test_sweep";
+  again.section = "Other";
+  EXPECT_THROW(RegisterMethodOptionsSection(again), std::logic_error);
+  again.method = "other_method";
+  again.section = "TestSweep";
+  EXPECT_THROW(RegisterMethodOptionsSection(again), std::logic_error);
 }
 
 TEST(DepthMethod, BothMethodsAreRegisteredByName) {

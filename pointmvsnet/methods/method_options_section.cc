@@ -30,16 +30,21 @@ void RegisterMethodOptionsSection(MethodOptionsSection section) {
 
 void AddMethodOptions(boost::program_options::options_description* options, DepthMethodOptions* values) {
   for (const MethodOptionsSection& section : Sections()) {
-    boost::program_options::options_description group("Method " + section.method + " (--" + section.section + ".*)");
+    boost::program_options::options_description group(section.caption);
     section.declare(&group, values);
     options->add(group);
   }
 }
 
+void FinishMethodOptions(DepthMethodOptions* values, const std::string& command) {
+  for (const MethodOptionsSection& section : Sections())
+    if (section.finish) section.finish(values, command);
+}
+
 std::vector<std::pair<std::string, std::string>> MethodOptionValues(const std::string& method,
                                                                     const DepthMethodOptions& values) {
   for (const MethodOptionsSection& section : Sections())
-    if (section.method == method) return section.values(values);
+    if (section.method == method && section.values) return section.values(values);
   return {};
 }
 

@@ -4,9 +4,9 @@
 // DepthMethodOptions (where the method's factory reads it), and written into each view's record, so that a changed
 // value recomputes that method's maps on a resumed run.
 //
-// The shipped methods' options (--PointMVSNet.*, --PlaneSweep.*) are read by further stages of the pipeline too (the
-// sweep candidates, the adaptation, the memory estimate, the record), so StereoOptions holds them and the runner
-// fills their groups; a method whose options only it reads declares them here.
+// The plane sweep declares its --PlaneSweep.* so (plane_sweep_method.cc; the network's sweep candidates start from
+// the same group, and its record is the pipeline's). The network's --PointMVSNet.* stay StereoOptions' fields: the
+// adaptation, the memory estimate, the device checks and the record read most of them.
 #pragma once
 
 #include "colmap_plugin/formats/option_values.h"
@@ -28,8 +28,12 @@ namespace mvs {
 struct MethodOptionsSection {
   std::string method;   // the registered method's name
   std::string section;  // its options are --<section>.<name>
+  std::string caption;  // the title of its options in --help
   std::function<void(boost::program_options::options_description*, DepthMethodOptions*)> declare;
-  // ("<section>.<name>", value) of every option, from the group in `values`.
+  // Completes and checks the group in `values` after parsing; may be empty.
+  std::function<void(DepthMethodOptions* values, const std::string& command)> finish;
+  // ("<section>.<name>", value) of every option, from the group in `values`, for the method's record; empty for a
+  // method that records its options itself.
   std::function<std::vector<std::pair<std::string, std::string>>(const DepthMethodOptions& values)> values;
 };
 
@@ -39,24 +43,41 @@ void RegisterMethodOptionsSection(MethodOptionsSection section);
 
 // Every registered section's options, a titled group each, added to `options`, bound to the groups in `values`.
 void AddMethodOptions(boost::program_options::options_description* options, DepthMethodOptions* values);
-// The values of `method`'s own options in `values` (empty for a method that declares none), for its record.
+// Every section's finishing step on `values`, after parsing: throws std::invalid_argument naming `command` or the
+// option.
+void FinishMethodOptions(DepthMethodOptions* values, const std::string& command);
+// The values of `method`'s own options in `values` (empty for a method that declares none or records its own), for
+// its record.
 std::vector<std::pair<std::string, std::string>> MethodOptionValues(const std::string& method,
                                                                     const DepthMethodOptions& values);
 
-// What a method's file declares: each option as a member of its options group.
+// What a method's file declares: each option as a field of its options group.
 template <typename Group>
 class MethodOptions {
  public:
+  // An option of a member of the group.
   template <typename T>
   void Add(const std::string& name, T Group::*member, const std::string& help) {
+    AddField<T>(
+        name, [member](Group& group) -> T& { return group.*member; }, help);
+  }
+  // An option of any field the group holds (a member of a member).
+  template <typename T>
+  void AddField(const std::string& name, std::function<T&(Group&)> field, const std::string& help) {
     static_assert(std::is_arithmetic_v<T> || std::is_same_v<T, std::string>, "options are numbers, flags or text");
     options_.push_back(Option{name, help,
-                              [member](Group& group) -> boost::program_options::value_semantic* {
-                                T* target = &(group.*member);
+                              [field](Group& group) -> boost::program_options::value_semantic* {
+                                T* target = &field(group);
                                 return boost::program_options::value<T>(target)->default_value(*target, Text(*target));
                               },
-                              [member](const Group& group) { return Text(group.*member); }});
+                              [field](const Group& group) { return Text(field(const_cast<Group&>(group))); }});
   }
+  // The title of the options in --help (default: "Method <name> (--<Section>.*)").
+  void Caption(const std::string& caption) { caption_ = caption; }
+  // Run after parsing: parse text fields (throw std::invalid_argument naming `command` and the option).
+  void Finish(std::function<void(Group&, const std::string& command)> finish) { finish_ = std::move(finish); }
+  // The method writes these options into its record itself: they are not added as <Section>.<name> keys.
+  void RecordedByTheMethod() { recorded_ = false; }
 
  private:
   template <typename>
@@ -76,6 +97,9 @@ class MethodOptions {
     std::function<std::string(const Group&)> text;
   };
   std::vector<Option> options_;
+  std::string caption_;
+  std::function<void(Group&, const std::string&)> finish_;
+  bool recorded_ = true;
 };
 
 template <typename Group>
@@ -84,20 +108,32 @@ struct MethodOptionsRegistrar {
                          void (*declare)(MethodOptions<Group>* options)) {
     auto declared = std::make_shared<MethodOptions<Group>>();
     declare(declared.get());
-    RegisterMethodOptionsSection(MethodOptionsSection{
-        method, section,
-        [declared, section](boost::program_options::options_description* options, DepthMethodOptions* values) {
-          Group& group = values->Mutable<Group>();
-          for (const auto& option : declared->options_) {
-            options->add_options()((section + "." + option.name).c_str(), option.bind(group), option.help.c_str());
-          }
-        },
-        [declared, section](const DepthMethodOptions& values) {
-          std::vector<std::pair<std::string, std::string>> texts;
-          for (const auto& option : declared->options_)
-            texts.emplace_back(section + "." + option.name, option.text(values.Get<Group>()));
-          return texts;
-        }});
+    MethodOptionsSection registered;
+    registered.method = method;
+    registered.section = section;
+    registered.caption =
+        declared->caption_.empty() ? "Method " + method + " (--" + section + ".*)" : declared->caption_;
+    registered.declare = [declared, section](boost::program_options::options_description* options,
+                                             DepthMethodOptions* values) {
+      Group& group = values->Mutable<Group>();
+      for (const auto& option : declared->options_) {
+        options->add_options()((section + "." + option.name).c_str(), option.bind(group), option.help.c_str());
+      }
+    };
+    if (declared->finish_) {
+      registered.finish = [declared](DepthMethodOptions* values, const std::string& command) {
+        declared->finish_(values->Mutable<Group>(), command);
+      };
+    }
+    if (declared->recorded_) {
+      registered.values = [declared, section](const DepthMethodOptions& values) {
+        std::vector<std::pair<std::string, std::string>> texts;
+        for (const auto& option : declared->options_)
+          texts.emplace_back(section + "." + option.name, option.text(values.Get<Group>()));
+        return texts;
+      };
+    }
+    RegisterMethodOptionsSection(std::move(registered));
   }
 };
 

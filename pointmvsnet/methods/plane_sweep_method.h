@@ -13,12 +13,23 @@
 
 namespace mvs {
 
-// The plane_sweep method's options group (depth_method.h): the sweep, and the size it works at (the maps' limit and
-// the working resolution below it).
+// The plane sweep's options group (depth_method.h), declared on the command line in plane_sweep_method.cc
+// (--PlaneSweep.*): the plane_sweep method's, and those the network's sweep candidates start from.
 struct PlaneSweepMethodOptions {
-  PlaneSweepOptions sweep;
-  int max_image_size = -1;  // the maps' longest side (NetworkImageSize's), -1: the image's
-  WorkingResolution working;
+  PlaneSweepOptions sweep;  // its num_planes is the count the pipeline resolves from num_planes
+  // --PlaneSweep.num_planes: planes of the plane_sweep method's sweeps (and of the network's candidates where
+  // StereoOptions::sweep_candidate_num_planes is -1); -1: the network's num_depth_planes.
+  int num_planes = -1;
+  // --PlaneSweep.extra_window_shares: with the plane_sweep method, further sweeps in the same pass with windows of
+  // these shares of the image's longest side, written as <name>.sweep_1.bin, sweep_2, ...: the geometric filter's
+  // further candidates (the fast preset). Empty: one sweep. The text as given is parsed into the numbers after parsing.
+  std::vector<double> extra_window_shares;
+  std::string extra_window_shares_text = "none";
+  int max_image_size = -1;  // the maps' longest side (NetworkImageSize's), -1: the image's; the pipeline's
+  WorkingResolution working = kDefaultWorkingResolution;  // --PlaneSweep.working_*
+
+  // Throws std::invalid_argument naming the --PlaneSweep option that is wrong.
+  void Check() const;
 };
 
 // `view` resized to `size` (cv::resize's area averaging), its camera scaled to that size (camera.h).
