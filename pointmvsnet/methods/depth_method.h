@@ -2,8 +2,9 @@
 // Dense stereo methods behind one interface: the depth (and confidences) of a reference view from source views
 // within a depth range. `patch_match_stereo --PatchMatchStereo.method <name>` chooses one by name; each method
 // registers itself, its factory and its traits in its own file (point_mvsnet_method.cc, plane_sweep_method.cc)
-// and reads its own options group, which a new method declares on the command line beside itself
-// (method_options_section.h), so a third method is one new file (tests/e2e/fronto_parallel_method.cc).
+// and reads its own options group, which it may declare on the command line beside itself too
+// (method_options_section.h: the plane sweep's --PlaneSweep.*), so a third method is one new file
+// (tests/e2e/fronto_parallel_method.cc).
 #pragma once
 
 #include "pointmvsnet/depth_estimator.h"
