@@ -4,7 +4,6 @@
 #include "pointmvsnet/methods/plane_sweep_method.h"
 #include "pointmvsnet/methods/point_mvsnet_method.h"
 
-#include "colmap_plugin/formats/camera.h"
 #include "colmap_plugin/formats/file_digest.h"
 #include "colmap_plugin/formats/file_lock.h"
 #include "colmap_plugin/formats/mat_file.h"

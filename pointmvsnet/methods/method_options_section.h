@@ -55,22 +55,21 @@ std::vector<std::pair<std::string, std::string>> MethodOptionValues(const std::s
 template <typename Group>
 class MethodOptions {
  public:
-  // An option of a member of the group.
+  // An option of a member of the group, of a member of one of its members, or one level deeper.
   template <typename T>
   void Add(const std::string& name, T Group::*member, const std::string& help) {
     AddField<T>(
         name, [member](Group& group) -> T& { return group.*member; }, help);
   }
-  // An option of any field the group holds (a member of a member).
-  template <typename T>
-  void AddField(const std::string& name, std::function<T&(Group&)> field, const std::string& help) {
-    static_assert(std::is_arithmetic_v<T> || std::is_same_v<T, std::string>, "options are numbers, flags or text");
-    options_.push_back(Option{name, help,
-                              [field](Group& group) -> boost::program_options::value_semantic* {
-                                T* target = &field(group);
-                                return boost::program_options::value<T>(target)->default_value(*target, Text(*target));
-                              },
-                              [field](const Group& group) { return Text(field(const_cast<Group&>(group))); }});
+  template <typename Part, typename T>
+  void Add(const std::string& name, Part Group::*part, T Part::*member, const std::string& help) {
+    AddField<T>(
+        name, [part, member](Group& group) -> T& { return (group.*part).*member; }, help);
+  }
+  template <typename Part, typename Inner, typename T>
+  void Add(const std::string& name, Part Group::*part, Inner Part::*inner, T Inner::*member, const std::string& help) {
+    AddField<T>(
+        name, [part, inner, member](Group& group) -> T& { return ((group.*part).*inner).*member; }, help);
   }
   // The title of the options in --help (default: "Method <name> (--<Section>.*)").
   void Caption(const std::string& caption) { caption_ = caption; }
@@ -82,6 +81,18 @@ class MethodOptions {
  private:
   template <typename>
   friend struct MethodOptionsRegistrar;
+  // An option of the field `field` gives of the group.
+  template <typename T>
+  void AddField(const std::string& name, std::function<T&(Group&)> field, const std::string& help) {
+    static_assert(std::is_arithmetic_v<T> || std::is_same_v<T, std::string>, "options are numbers, flags or text");
+    options_.push_back(Option{name, help,
+                              [field](Group& group) -> boost::program_options::value_semantic* {
+                                T* target = &field(group);
+                                return boost::program_options::value<T>(target)->default_value(*target, Text(*target));
+                              },
+                              [field](const Group& group) { return Text(field(const_cast<Group&>(group))); }});
+  }
+
   template <typename T>
   static std::string Text(const T& value) {
     if constexpr (std::is_same_v<T, std::string>)

@@ -141,20 +141,18 @@ void DeclarePlaneSweepOptions(MethodOptions<PlaneSweepMethodOptions>* options) {
   using Group = PlaneSweepMethodOptions;
   options->Caption("The plane sweep: the plane_sweep method's and the network's sweep candidates' (--PlaneSweep.*)");
   options->RecordedByTheMethod();
-  options->AddField<int>(
-      "window_radius", [](Group& g) -> int& { return g.sweep.window_radius; },
+  options->Add(
+      "window_radius", &Group::sweep, &PlaneSweepOptions::window_radius,
       "NCC window radius of the plane sweep ((2 r + 1)^2 pixels), the plane_sweep method's and the network's sweep "
       "candidate's; -1: a side of 3 % of the image's longest side (19x19 at 640 px, 9x9 at 320)");
-  options->AddField<double>(
-      "working_scale", [](Group& g) -> double& { return g.working.scale; },
+  options->Add(
+      "working_scale", &Group::working, &WorkingResolution::scale,
       "every plane sweep works at this share of the maps' longest side, its maps upsampled to the maps' size; 1: at "
       "the maps' size");
-  options->AddField<int>(
-      "working_max_image_size", [](Group& g) -> int& { return g.working.max_image_size; },
-      "and at most this longest side (-1: no limit)");
-  options->AddField<int>(
-      "working_min_image_size", [](Group& g) -> int& { return g.working.min_image_size; },
-      "and at least this longest side (or the maps')");
+  options->Add("working_max_image_size", &Group::working, &WorkingResolution::max_image_size,
+               "and at most this longest side (-1: no limit)");
+  options->Add("working_min_image_size", &Group::working, &WorkingResolution::min_image_size,
+               "and at least this longest side (or the maps')");
   options->Add("num_planes", &Group::num_planes,
                "planes of the plane_sweep method's sweeps (and of the network's sweep candidates where "
                "--PatchMatchStereo.sweep_candidate_num_planes is -1) over the depth range (spaced as "
@@ -164,25 +162,26 @@ void DeclarePlaneSweepOptions(MethodOptions<PlaneSweepMethodOptions>* options) {
       "with --PatchMatchStereo.method plane_sweep, further sweeps in the same pass with windows of these shares "
       "of the image's longest side (*.sweep_1.bin, *.sweep_2.bin, ...; 0.014,0.048: 9x9 and 31x31 at 640 px), "
       "further candidates of the geometric filter; none: one sweep");
-  options->AddField<bool>(
-      "inverse_depth", [](Group& g) -> bool& { return g.sweep.inverse_depth; },
+  options->Add(
+      "inverse_depth", &Group::sweep, &PlaneSweepOptions::inverse_depth,
       "the plane sweep's planes evenly spaced in 1 / depth (even steps of disparity); 0: evenly in depth, as the "
       "network's");
-  options->AddField<bool>(
-      "semi_global", [](Group& g) -> bool& { return g.sweep.semi_global; },
+  options->Add(
+      "semi_global", &Group::sweep, &PlaneSweepOptions::semi_global,
       "aggregate the plane sweep's costs semi-globally (along semi_global_num_paths image paths) before taking each "
       "pixel's best plane: better depth maps, no better fused clouds on the real validation (docs/quality.md)");
-  options->AddField<int>(
-      "semi_global_num_paths", [](Group& g) -> int& { return g.sweep.semi_global_options.num_paths; },
-      "paths of the semi-global aggregation: 4 (rows and columns) or 8 (also the diagonals)");
-  options->AddField<double>(
-      "semi_global_small_penalty", [](Group& g) -> double& { return g.sweep.semi_global_options.small_penalty; },
-      "its penalty, in units of (1 - NCC) / 2, where a neighbour's plane is one plane off");
-  options->AddField<double>(
-      "semi_global_large_penalty", [](Group& g) -> double& { return g.sweep.semi_global_options.large_penalty; },
-      "its penalty where a neighbour's plane is further off and the image is flat between them");
-  options->AddField<double>(
-      "semi_global_edge_gray_levels", [](Group& g) -> double& { return g.sweep.semi_global_options.edge_gray_levels; },
+  options->Add("semi_global_num_paths", &Group::sweep, &PlaneSweepOptions::semi_global_options,
+               &SemiGlobalOptions::num_paths,
+               "paths of the semi-global aggregation: 4 (rows and columns) or 8 (also the diagonals)");
+  options->Add("semi_global_small_penalty", &Group::sweep, &PlaneSweepOptions::semi_global_options,
+               &SemiGlobalOptions::small_penalty,
+               "its penalty, in units of (1 - NCC) / 2, where a neighbour's plane is one plane off");
+  options->Add("semi_global_large_penalty", &Group::sweep, &PlaneSweepOptions::semi_global_options,
+               &SemiGlobalOptions::large_penalty,
+               "its penalty where a neighbour's plane is further off and the image is flat between them");
+  options->Add(
+      "semi_global_edge_gray_levels", &Group::sweep, &PlaneSweepOptions::semi_global_options,
+      &SemiGlobalOptions::edge_gray_levels,
       "the large penalty is divided by 1 + the grey-level step between the neighbours over this (8-bit units)");
   options->Finish([](Group& g, const std::string& command) {
     g.extra_window_shares = g.extra_window_shares_text == "none" ? std::vector<double>()

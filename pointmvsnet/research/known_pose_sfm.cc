@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pointmvsnet/research/known_pose_sfm.h"
 
+#include "colmap_plugin/formats/workspace.h"
 #include "fusion_bridge/subprocess.h"
 
 #include <chrono>
@@ -24,30 +25,35 @@ std::string Format(const char* format, double value) {
   return text;
 }
 
-// The one PINHOLE camera of the scene's known model; throws naming the file.
-const Camera& SceneCamera(const SparseModel& model, const std::string& scene_path) {
-  const std::string cameras = scene_path + "/sparse/cameras.txt";
+// The scene's known model (cameras.txt, images.txt) after checking it has one PINHOLE camera; throws
+// std::invalid_argument naming the file.
+SparseModel ReadKnownModel(const std::string& scene_path) {
+  const fs::path sparse = fs::path(scene_path) / "sparse";
+  const std::string cameras = (sparse / "cameras.txt").string(), images = (sparse / "images.txt").string();
+  if (!fs::is_regular_file(cameras) || !fs::is_regular_file(images))
+    throw std::invalid_argument(sparse.string() + ": needs cameras.txt and images.txt (the known poses)");
+  SparseModel model;
+  model.cameras = ParseCamerasText(ReadFileContents(cameras), cameras);
+  model.images = ParseImagesText(ReadFileContents(images), images);
   if (model.cameras.size() != 1)
     throw std::invalid_argument(cameras + ": expected exactly one camera, found " +
                                 std::to_string(model.cameras.size()));
   const Camera& camera = model.cameras.begin()->second;
   if (camera.model != CameraModel::kPinhole)
     throw std::invalid_argument(cameras + ": expected a PINHOLE camera, found " + CameraModelName(camera.model));
-  return camera;
+  return model;
 }
 
-SparseModel ReadKnownModel(const std::string& scene_path) {
-  const fs::path sparse = fs::path(scene_path) / "sparse";
-  if (!fs::is_regular_file(sparse / "cameras.txt") || !fs::is_regular_file(sparse / "images.txt"))
-    throw std::invalid_argument(sparse.string() + ": needs cameras.txt and images.txt (the known poses)");
-  SparseModel model;
-  std::ifstream cameras(sparse / "cameras.txt"), images(sparse / "images.txt");
-  std::stringstream cameras_text, images_text;
-  cameras_text << cameras.rdbuf();
-  images_text << images.rdbuf();
-  model.cameras = ParseCamerasText(cameras_text.str(), (sparse / "cameras.txt").string());
-  model.images = ParseImagesText(images_text.str(), (sparse / "images.txt").string());
-  return model;
+// The options' own checks (KnownPoseSfmOptions::Check without reading the scene's model).
+void CheckOptions(const KnownPoseSfmOptions& o) {
+  if (o.scene_path.empty()) throw std::invalid_argument("triangulate_known_poses: --scene_path is empty");
+  if (o.output_path.empty()) throw std::invalid_argument("triangulate_known_poses: --output_path is empty");
+  if (fs::weakly_canonical(o.scene_path) == fs::weakly_canonical(o.output_path))
+    throw std::invalid_argument("triangulate_known_poses: --output_path must differ from --scene_path");
+  if (!fs::is_directory(fs::path(o.scene_path) / "images"))
+    throw std::invalid_argument(o.scene_path + "/images: no such folder (expected a scene with known poses)");
+  if (o.sift_max_num_features < 1)
+    throw std::invalid_argument("triangulate_known_poses: --SiftExtraction.max_num_features must be at least 1");
 }
 
 class Steps {
@@ -87,15 +93,8 @@ std::string SqliteQuery(const KnownPoseSfmOptions& options, const std::string& d
 }  // namespace
 
 void KnownPoseSfmOptions::Check() const {
-  if (scene_path.empty()) throw std::invalid_argument("triangulate_known_poses: --scene_path is empty");
-  if (output_path.empty()) throw std::invalid_argument("triangulate_known_poses: --output_path is empty");
-  if (fs::weakly_canonical(scene_path) == fs::weakly_canonical(output_path))
-    throw std::invalid_argument("triangulate_known_poses: --output_path must differ from --scene_path");
-  if (!fs::is_directory(fs::path(scene_path) / "images"))
-    throw std::invalid_argument(scene_path + "/images: no such folder (expected a scene with known poses)");
-  if (sift_max_num_features < 1)
-    throw std::invalid_argument("triangulate_known_poses: --SiftExtraction.max_num_features must be at least 1");
-  SceneCamera(ReadKnownModel(scene_path), scene_path);
+  CheckOptions(*this);
+  ReadKnownModel(scene_path);
 }
 
 std::map<std::string, uint32_t> ParseDatabaseImages(const std::string& text, const std::string& source) {
@@ -148,11 +147,11 @@ SparseModel KnownPosesWithDatabaseIds(const SparseModel& known, const std::map<s
 }
 
 KnownPoseSfmReport TriangulateKnownPoses(const KnownPoseSfmOptions& options) {
-  options.Check();
+  CheckOptions(options);
+  const SparseModel known = ReadKnownModel(options.scene_path);  // checked once, read once
   // COLMAP's Qt parts must not look for a display (a value the caller set stays).
   ::setenv("QT_QPA_PLATFORM", "offscreen", /*overwrite=*/0);
-  const SparseModel known = ReadKnownModel(options.scene_path);
-  const Camera& camera = SceneCamera(known, options.scene_path);
+  const Camera& camera = known.cameras.begin()->second;
   const fs::path output(options.output_path), scene(options.scene_path);
   const fs::path sfm = output / "sfm", database = sfm / "database.db";
   fs::create_directories(sfm);
